@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(aploop VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(APLOOP_BUILD_TESTS "Build the unit tests" ON)
+option(APLOOP_BUILD_BENCH "Build the benchmark and reproduction programs in bench/" ON)
+option(APLOOP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(APLOOP_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+
+# Everything lands in predictable places: the CLI in build/bin, benchmarks in build/bench.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+include(AploopDependencies)
+include(AploopHelpers)
+
+if(APLOOP_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Modules, lowest first (docs: ../shared/design.md). A module folder that does
+# not exist yet is simply skipped, so modules can land one at a time.
+set(APLOOP_MODULES core epf camera sim eval vo sec geometry exec)
+foreach(module IN LISTS APLOOP_MODULES)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+    list(APPEND APLOOP_ENABLED_MODULES ${module})
+  endif()
+endforeach()
+message(STATUS "aploop modules: ${APLOOP_ENABLED_MODULES}")
+
+add_subdirectory(apps/aploop)
+if(APLOOP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(APLOOP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+message(STATUS "aploop options: tests=${APLOOP_BUILD_TESTS} bench=${APLOOP_BUILD_BENCH} fuzz=${APLOOP_FUZZ} sanitize='${APLOOP_SANITIZE}'")

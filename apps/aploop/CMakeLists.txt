@@ -1,0 +1,20 @@
+# Each subcommand is a cmd_*.cpp that registers itself (command.hpp); the glob
+# lets modules add commands without editing this file.
+file(GLOB APLOOP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(aploop main.cpp command.cpp ${APLOOP_CLI_COMMANDS})
+target_link_libraries(aploop PRIVATE CLI11::CLI11 aploop_warnings)
+foreach(module IN LISTS APLOOP_ENABLED_MODULES)
+  target_link_libraries(aploop PRIVATE aploop::${module})
+endforeach()
+
+# End-to-end CLI checks (exit codes, one-line errors, no partial outputs):
+# every apps/aploop/tests/<name>_test.sh is one ctest, called with the CLI
+# binary and the source directory.
+if(APLOOP_BUILD_TESTS)
+  file(GLOB APLOOP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.sh)
+  foreach(script IN LISTS APLOOP_CLI_TESTS)
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:aploop> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
+  endforeach()
+endif()

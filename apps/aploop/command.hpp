@@ -1,0 +1,39 @@
+#pragma once
+// Subcommand registry of the aploop CLI. Each subcommand lives in its own
+// cmd_<name>.cpp and registers itself with APLOOP_COMMAND, so adding a
+// command never touches main.cpp. The CLI only parses, wires modules and
+// prints; algorithms live in the libraries.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace aploop::cli {
+
+/// Exit codes: 0 success, 1 an expected negative result (e.g. no plan),
+/// 2 bad input or usage (one-line message on stderr).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitNegative = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct Context {
+  int exit_code = kExitOk;  ///< A subcommand may set kExitNegative.
+};
+
+/// Adds the subcommand(s) to `app`; callbacks throw aploop::Error on bad input.
+using Setup = std::function<void(CLI::App& app, Context& ctx)>;
+
+/// Registers a subcommand setup; sorted by `name` for a stable --help.
+bool register_command(const std::string& name, Setup setup);
+
+/// Calls every registered setup on `app`.
+void setup_all(CLI::App& app, Context& ctx);
+
+}  // namespace aploop::cli
+
+#define APLOOP_CLI_CONCAT_(a, b) a##b
+#define APLOOP_CLI_CONCAT(a, b) APLOOP_CLI_CONCAT_(a, b)
+/// Registers `setup_fn` (void(CLI::App&, Context&)) under `name` at start-up.
+#define APLOOP_COMMAND(name, setup_fn)                                  \
+  static const bool APLOOP_CLI_CONCAT(aploop_cmd_registered_, __LINE__) = \
+      ::aploop::cli::register_command(name, setup_fn)

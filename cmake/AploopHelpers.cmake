@@ -1,0 +1,32 @@
+# Shared target helpers: every module is a library aploop::<name> with public
+# headers in include/aploop/<name>/ and one test binary aploop_<name>_tests.
+
+add_library(aploop_warnings INTERFACE)
+target_compile_options(aploop_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
+if(APLOOP_SANITIZE)
+  target_compile_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE})
+endif()
+
+# aploop_module(<name> SOURCES ... [TESTS ...] [DEPS ...] [PRIVATE_DEPS ...])
+function(aploop_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;TESTS;DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
+  add_library(aploop_${name} STATIC ${M_SOURCES})
+  add_library(aploop::${name} ALIAS aploop_${name})
+  target_include_directories(aploop_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(aploop_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS} aploop_warnings)
+  set_target_properties(aploop_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(APLOOP_BUILD_TESTS AND M_TESTS)
+    add_executable(aploop_${name}_tests ${M_TESTS})
+    set_target_properties(aploop_${name}_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                          ${PROJECT_BINARY_DIR}/tests)
+    target_include_directories(aploop_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(aploop_${name}_tests PRIVATE aploop_${name} ${M_TEST_DEPS}
+                                                       GTest::gtest GTest::gtest_main aploop_warnings)
+    target_compile_definitions(aploop_${name}_tests PRIVATE
+                               APLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(aploop_${name}_tests DISCOVERY_TIMEOUT 120
+                         PROPERTIES LABELS ${name})
+  endif()
+endfunction()

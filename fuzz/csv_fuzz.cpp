@@ -1,0 +1,20 @@
+// libFuzzer target for the CSV reader: any byte string either parses into a
+// consistent table or throws aploop::Error; nothing else is allowed.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "aploop/core/csv.hpp"
+#include "aploop/core/error.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    const auto table = aploop::parse_csv(
+        std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
+    for (const auto& column : table.columns) {
+      if (column.size() != table.rows()) __builtin_trap();
+    }
+  } catch (const aploop::Error&) {
+  }
+  return 0;
+}
