@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
+#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
 
 namespace aploop::bench {
@@ -307,6 +308,52 @@ std::vector<double> peer_median_1d(std::span<const double> x, int ksize) {
     y[i] = w[r];
   }
   return y;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
+double Score::mean_rmse() const { return mean_of(rmse); }
+double Score::mean_psnr() const { return mean_of(psnr); }
+double Score::mean_ms() const { return mean_of(ms); }
+
+Score score_photos(const std::vector<Photo>& photos,
+                   const std::function<cv::Mat(const cv::Mat&)>& filter,
+                   const std::function<void()>& on_done) {
+  Score s;
+  for (const auto& p : photos) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const cv::Mat out = filter(p.noisy);
+    s.ms.push_back(ms_since(t0));
+    s.rmse.push_back(rmse(p.original, out));
+    s.psnr.push_back(psnr(p.original, out));
+    if (on_done) on_done();
+  }
+  return s;
+}
+
+void write_png(const std::filesystem::path& path, const cv::Mat& image) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    require(cv::imwrite(tmp.string(), image), path.string() + ": cannot write PNG");
+  });
+}
+
+cv::Mat labelled(const cv::Mat& image, const std::string& text, int strip) {
+  cv::Mat bgr;
+  if (image.channels() == 1) {
+    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+  } else {
+    bgr = image;
+  }
+  cv::Mat out(bgr.rows + strip, bgr.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  bgr.copyTo(out(cv::Rect(0, strip, bgr.cols, bgr.rows)));
+  cv::putText(out, text, cv::Point(6, strip - 8), cv::FONT_HERSHEY_SIMPLEX, 0.55,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return out;
 }
 
 double median_of(std::vector<double> values) {

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <opencv2/core/mat.hpp>
 #include <random>
 #include <span>
@@ -140,6 +141,30 @@ std::vector<double> peer_bilateral_1d(std::span<const double> x, double sigma_co
 /// Running median of `ksize` samples (odd).
 std::vector<double> peer_median_1d(std::span<const double> x, int ksize = 9);
 
+// ------------------------------------------------------------- scoring ---
+
+/// Per-photo RMSE, PSNR and wall time of one filter on the protocol photos.
+struct Score {
+  std::vector<double> rmse, psnr, ms;
+  [[nodiscard]] double mean_rmse() const;
+  [[nodiscard]] double mean_psnr() const;
+  [[nodiscard]] double mean_ms() const;
+};
+
+/// Runs `filter` on every photo's noisy image and scores it against the
+/// original; `on_done` (may be empty) is called after each photo.
+Score score_photos(const std::vector<Photo>& photos,
+                   const std::function<cv::Mat(const cv::Mat&)>& filter,
+                   const std::function<void()>& on_done = {});
+
+// ------------------------------------------------------------- figures ---
+
+/// Writes a PNG atomically (aploop::write_atomically), creating the folder.
+void write_png(const std::filesystem::path& path, const cv::Mat& image);
+
+/// `image` (8-bit, 1 or 3 channels) as BGR with `text` on a white strip above.
+cv::Mat labelled(const cv::Mat& image, const std::string& text, int strip = 28);
+
 // ------------------------------------------------------------------ timing ---
 
 /// Milliseconds of wall time since `start`.
@@ -148,6 +173,8 @@ inline double ms_since(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+/// Arithmetic mean (0 for an empty vector).
+double mean_of(const std::vector<double>& values);
 /// Median of a copy of `values` (0 for an empty vector).
 double median_of(std::vector<double> values);
 
