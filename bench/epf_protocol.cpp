@@ -163,13 +163,14 @@ cv::Mat peer_nlm(const cv::Mat& in, float h, float h_colour, int template_size, 
 // -------------------------------------------------------------------- 1-D ---
 
 const SignalSpec& signal_spec(Signal1d signal) {
-  // See bench/epf_table_1d.cpp for why these values: they make the
-  // un-denoised RMSE match the thesis's "none" rows (10.0 / 15.2 / 18.1 for
-  // the alternating line, 10.0 / 14.1 / 17.1 for the sawtooth, 10.0 / 12.9 /
-  // 16.1 for the sinusoid) with impulses at the signal's own extremes.
-  static const SignalSpec kAlternating{"alternating line", 0.0, 96.0, 0.0, 96.0};
-  static const SignalSpec kSawtooth{"sawtooth", 0.0, 100.0, 0.0, 100.0};
-  static const SignalSpec kSinusoid{"sinusoid", 0.0, 100.0, 0.0, 100.0};
+  // The thesis gives no amplitudes. Rule (stated in bench/epf_table_1d.cpp
+  // and docs/benchmarks.md): the peak is fixed by the thesis's "none / Gauss"
+  // PSNR (peak = 10 * 10^(PSNR/20) at sigma 10: 130 / 120 / 100), impulses
+  // are the signal's own minimum and maximum, and the range is chosen so the
+  // "none / s&p" RMSE matches (15.2 / 14.1 / 12.9).
+  static const SignalSpec kAlternating{"alternating line", 34.0, 130.0, 34.0, 130.0};
+  static const SignalSpec kSawtooth{"sawtooth", 11.0, 120.0, 11.0, 120.0};
+  static const SignalSpec kSinusoid{"sinusoid", 6.0, 100.0, 6.0, 100.0};
   switch (signal) {
     case Signal1d::kAlternating:
       return kAlternating;
@@ -204,7 +205,8 @@ std::vector<double> make_signal(Signal1d signal, std::size_t n) {
         unit = (i / 100) % 2 == 0 ? 0.0 : 1.0;
         break;
       case Signal1d::kSawtooth:
-        unit = (x - 100.0 * std::floor(x / 100.0)) / 100.0;  // x - floor_100(x), period 100
+        // x - floor_100(x) takes the values 0..99; /99 puts the last one on `high`.
+        unit = (x - 100.0 * std::floor(x / 100.0)) / 99.0;
         break;
       case Signal1d::kSinusoid:
         unit = 0.5 + 0.5 * std::sin(2.0 * std::numbers::pi * x / 250.0);
