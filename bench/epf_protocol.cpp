@@ -68,7 +68,7 @@ const std::vector<std::string>& protocol_photo_files() {
   return files;
 }
 
-std::vector<Photo> load_protocol_photos() {
+std::vector<Photo> load_protocol_photos(cv::Size size) {
   std::vector<Photo> photos;
   const auto dir = opencv_data_dir();
   std::uint32_t index = 0;
@@ -80,7 +80,7 @@ std::vector<Photo> load_protocol_photos() {
                                 "package or set APLOOP_OPENCV_DATA)");
     Photo photo;
     photo.name = std::filesystem::path(file).stem().string();
-    cv::resize(image, photo.original, cv::Size(kPhotoWidth, kPhotoHeight), 0, 0, cv::INTER_AREA);
+    cv::resize(image, photo.original, size, 0, 0, cv::INTER_AREA);
     // A fixed seed per image (not one stream for all) keeps an image's noise
     // unchanged when the list grows or a program filters only some photos.
     photo.seed = 20'000 + index++;

@@ -61,7 +61,8 @@ struct Photo {
 
 /// Loads, resizes (INTER_AREA) and corrupts the 8 photos. Throws aploop::Error
 /// naming the file if one cannot be read (install the opencv-doc package).
-std::vector<Photo> load_protocol_photos();
+/// Other sizes than 480x320 are for the speed programs (same seeds).
+std::vector<Photo> load_protocol_photos(cv::Size size = {kPhotoWidth, kPhotoHeight});
 
 /// The 2-D noise model: Gaussian sigma on every channel of every pixel (result
 /// rounded and saturated to 8 bit), then exactly round(fraction * pixels)

@@ -1,0 +1,400 @@
+// epf_speed: EPF speed side by side with cv::ximgproc::edgePreservingFilter,
+// all in one run so that the machine's state is the same for every filter:
+//  1. 480x320 RGB, one thread (Options::threads = 1 and cv::setNumThreads(1)):
+//     ximgproc (d = 10, tau = 10) vs our reference mode (k = 10, tau = 10) and
+//     our default mode; rounds interleave the filters so a load change on the
+//     shared machine hits all of them; medians over the rounds.
+//  2. 640x480 RGB with 2 threads and with 1 thread: frames/s, both modes.
+//  3. The streaming 1-D filter on a synthetic 6-channel 200 Hz IMU stream:
+//     samples/s, latency in samples and in ms at 200 Hz, time per push.
+//  4. Time against frame size (the thesis's six sizes) and window size
+//     (3, 5, 10, 15, 20) at one thread: a table and docs/img/epf_scaling.png.
+// The last lines are machine-readable (issue 2):
+//   speedup_vs_ximgproc_480x320_1thread_reference <ratio>
+//   speedup_vs_ximgproc_480x320_1thread <ratio>      (default mode)
+//   fps_640x480_2threads <fps>                      (default mode)
+//   fps_640x480_1thread <fps>                       (default mode)
+//
+//   build/bench/epf_speed [--rounds N] [--quick] [--img-dir docs/img] [--no-images]
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/edgepreserving_filter.hpp>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "aploop/core/error.hpp"
+#include "aploop/epf/image.hpp"
+#include "aploop/epf/stream.hpp"
+#include "epf_protocol.hpp"
+
+namespace {
+
+namespace ab = aploop::bench;
+using Clock = std::chrono::steady_clock;
+using aploop::epf::Mode;
+using aploop::epf::Options;
+
+// Timing uses the issue's window 10x10 for both modes (window = 0: the mode's
+// own default window); tau: the thesis's 10 for the reference, automatic for
+// the default mode. Time does not depend on tau (thesis; spec "Time").
+Options make_options(Mode mode, int threads, int window = 10) {
+  Options o;
+  o.mode = mode;
+  o.threads = threads;
+  if (mode == Mode::kReference) o.tau = 10;
+  if (window > 0) o.window = {window};
+  return o;
+}
+
+/// Wall ms of each call of `f` on frames[i % n]: at least `min_reps` calls and
+/// at least `min_ms` in total (after one untimed warm-up call).
+std::vector<double> time_calls(const std::vector<cv::Mat>& frames,
+                               const std::function<void(const cv::Mat&)>& f, int min_reps,
+                               double min_ms) {
+  f(frames.front());
+  std::vector<double> ms;
+  double total = 0;
+  for (std::size_t i = 0; static_cast<int>(i) < min_reps || total < min_ms; ++i) {
+    const auto t0 = Clock::now();
+    f(frames[i % frames.size()]);
+    ms.push_back(ab::ms_since(t0));
+    total += ms.back();
+  }
+  return ms;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(std::lround(p * (v.size() - 1))));
+  return v[i];
+}
+
+std::vector<cv::Mat> noisy_frames(cv::Size size) {
+  std::vector<cv::Mat> frames;
+  for (auto& p : ab::load_protocol_photos(size)) frames.push_back(p.noisy);
+  return frames;
+}
+
+struct Series {
+  std::string name;
+  cv::Scalar colour;
+  std::vector<double> x, y;
+};
+
+// A small line plot (x, y axes from 0) with a legend, drawn with OpenCV.
+cv::Mat plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+             const std::vector<Series>& series) {
+  const int w = 560, h = 390, left = 70, right = 20, top = 56, bottom = 50;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  double xmax = 0, ymax = 0;
+  for (const auto& s : series) {
+    for (double v : s.x) xmax = std::max(xmax, v);
+    for (double v : s.y) ymax = std::max(ymax, v);
+  }
+  // Axis ends on a "nice" value (1, 2, 2.5, 5 x 10^k) so the 4 ticks read well.
+  auto nice = [](double v) {
+    if (v <= 0) return 1.0;
+    const double p = std::pow(10.0, std::floor(std::log10(v)));
+    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+      if (m * p >= v) return m * p;
+    }
+    return 10 * p;
+  };
+  xmax = nice(xmax * 1.02);
+  ymax = nice(ymax * 1.05);
+  auto px = [&](double x, double y) {
+    return cv::Point(static_cast<int>(left + x / xmax * (w - left - right)),
+                     static_cast<int>(h - bottom - y / ymax * (h - top - bottom)));
+  };
+  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
+  for (int i = 0; i <= 4; ++i) {
+    const double yv = ymax * i / 4, xv = xmax * i / 4;
+    cv::line(img, px(0, yv), px(xmax, yv), grey, 1);
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", yv);
+    cv::putText(img, b, px(0, yv) + cv::Point(-60, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1,
+                cv::LINE_AA);
+    std::snprintf(b, sizeof b, "%g", xv);
+    cv::putText(img, b, px(xv, 0) + cv::Point(-10, 18), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1,
+                cv::LINE_AA);
+  }
+  cv::line(img, px(0, 0), px(xmax, 0), black, 1);
+  cv::line(img, px(0, 0), px(0, ymax), black, 1);
+  cv::putText(img, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1, cv::LINE_AA);
+  cv::putText(img, xlabel, {left + 120, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+              cv::LINE_AA);
+  cv::putText(img, ylabel, {4, top - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  int ly = top + 14;
+  for (const auto& s : series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      cv::circle(img, px(s.x[i], s.y[i]), 3, s.colour, cv::FILLED, cv::LINE_AA);
+      if (i > 0)
+        cv::line(img, px(s.x[i - 1], s.y[i - 1]), px(s.x[i], s.y[i]), s.colour, 2, cv::LINE_AA);
+    }
+    cv::line(img, {left + 20, ly}, {left + 45, ly}, s.colour, 2, cv::LINE_AA);
+    cv::putText(img, s.name, {left + 52, ly + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                cv::LINE_AA);
+    ly += 18;
+  }
+  return img;
+}
+
+// A synthetic 6-axis IMU at 200 Hz (gyro x/y/z, accel x/y/z, all in the same
+// sample units so one tau fits): slow motion, sensor noise sigma 2, and 1 %
+// spikes (vibration hits, bus glitches).
+std::vector<std::vector<float>> imu_stream(std::size_t n, double noise_sigma) {
+  std::mt19937 rng(4242);
+  std::vector<std::vector<float>> s(n, std::vector<float>(6));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) / 200.0;
+    for (int c = 0; c < 6; ++c) {
+      const double clean = 40.0 * std::sin(2 * std::numbers::pi * (0.3 + 0.2 * c) * t + c) +
+                           (i / 1000 % 2 == 0 ? 0.0 : 25.0);  // steps: manoeuvres
+      double v = clean + noise_sigma * ab::normal01(rng);
+      if (ab::uniform01(rng) < 0.01) v += ab::uniform01(rng) < 0.5 ? -80 : 80;
+      s[i][c] = static_cast<float>(v);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  int rounds = 7;  // ximgproc frames (≈0.7-3 s each here)
+  bool quick = false;
+  std::string img_dir = "docs/img";
+  bool images = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--rounds" && i + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--quick") {
+      quick = true;
+      rounds = 2;
+    } else if (a == "--img-dir" && i + 1 < argc) {
+      img_dir = argv[++i];
+    } else if (a == "--no-images") {
+      images = false;
+    } else if (a == "--help" || a == "-h") {
+      std::puts(
+          "usage: epf_speed [--rounds N] [--quick] [--img-dir DIR] [--no-images]\n"
+          "example: epf_speed | tail -4");
+      return 0;
+    } else {
+      std::fprintf(stderr, "epf_speed: unknown argument %s\n", argv[i]);
+      return 2;
+    }
+  }
+  const double min_ms = quick ? 300 : 2000;  // per measurement of our filters
+  const int min_reps = quick ? 5 : 20;
+
+  std::printf("# EPF speed (one run, side by side)\n\nhardware threads: %u, OpenCV %s\n\n",
+              std::thread::hardware_concurrency(), CV_VERSION);
+
+  // ---- 1. 480x320, one thread, vs ximgproc ----
+  cv::setNumThreads(1);
+  const auto frames480 = noisy_frames({480, 320});
+  const Options ref1 = make_options(Mode::kReference, 1);
+  const Options def1 = make_options(Mode::kImproved, 1);
+  std::vector<double> t_x, t_ref, t_def;
+  cv::Mat out;
+  // Warm-ups (first-touch allocations, lazy initialisation).
+  cv::ximgproc::edgePreservingFilter(frames480[0], out, 10, 10);
+  out = aploop::epf::denoise_image(frames480[0], ref1);
+  out = aploop::epf::denoise_image(frames480[0], def1);
+  std::fprintf(stderr, "epf_speed: 480x320 side by side, %d rounds\n", rounds);
+  for (int r = 0; r < rounds; ++r) {
+    const cv::Mat& f = frames480[r % frames480.size()];
+    auto t0 = Clock::now();
+    cv::ximgproc::edgePreservingFilter(f, out, 10, 10);
+    t_x.push_back(ab::ms_since(t0));
+    // Several of ours per ximgproc frame, so each median rests on many calls.
+    const double budget = std::max(200.0, min_ms / rounds);
+    for (auto [opt, times] : {std::pair{&ref1, &t_ref}, std::pair{&def1, &t_def}}) {
+      double spent = 0;
+      for (int k = 0; k < 3 || spent < budget; ++k) {
+        t0 = Clock::now();
+        out = aploop::epf::denoise_image(frames480[(r + k) % frames480.size()], *opt);
+        times->push_back(ab::ms_since(t0));
+        spent += times->back();
+      }
+    }
+    std::fprintf(stderr, "  round %d: ximgproc %.0f ms\n", r + 1, t_x.back());
+  }
+  const double mx = ab::median_of(t_x), mref = ab::median_of(t_ref), mdef = ab::median_of(t_def);
+  std::printf("## 480x320 RGB, window 10x10, 1 thread\n\n");
+  std::printf("| filter | median ms/frame | min | max | calls | speedup vs ximgproc |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  auto row = [&](const char* name, const std::vector<double>& t, double med) {
+    std::printf("| %s | %.2f | %.2f | %.2f | %zu | %.1fx |\n", name, med,
+                *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end()),
+                t.size(), mx / med);
+  };
+  row("cv::ximgproc::edgePreservingFilter d=10 tau=10", t_x, mx);
+  row("aploop reference EPF k=10 tau=10", t_ref, mref);
+  row("aploop default EPF (improved) k=10", t_def, mdef);
+  {
+    // What a user gets without setting a window, if that differs from 10x10.
+    const Options own = make_options(Mode::kImproved, 1, 0);
+    const auto w = own.resolved_window(2);
+    if (w != std::vector<int>{10, 10}) {
+      const auto t = time_calls(
+          frames480, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, own); }, min_reps,
+          min_ms / 2);
+      const std::string name = "aploop default EPF, its default window " + std::to_string(w[0]) +
+                               "x" + std::to_string(w[1]) + " (timed after the rounds)";
+      row(name.c_str(), t, ab::median_of(t));
+    }
+  }
+
+  // ---- 2. 640x480, 2 and 1 threads ----
+  const auto frames640 = noisy_frames({640, 480});
+  std::printf(
+      "\n## 640x480 RGB, window 10x10\n\n| mode | threads | median ms/frame | "
+      "p90 ms | fps (1000/median) |\n|---|---|---|---|---|\n");
+  double fps_def[3] = {0, 0, 0};
+  for (Mode mode : {Mode::kReference, Mode::kImproved}) {
+    for (int threads : {2, 1}) {
+      cv::setNumThreads(threads);
+      const Options o = make_options(mode, threads);
+      const auto t = time_calls(
+          frames640, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); }, min_reps,
+          min_ms);
+      const double med = ab::median_of(t);
+      std::printf("| %s | %d | %.2f | %.2f | %.1f |\n",
+                  mode == Mode::kReference ? "reference" : "default", threads, med,
+                  percentile(t, 0.9), 1000.0 / med);
+      if (mode == Mode::kImproved) fps_def[threads] = 1000.0 / med;
+    }
+  }
+  cv::setNumThreads(1);
+
+  // ---- 3. streaming 1-D, 6-channel IMU ----
+  {
+    const double noise_sigma = 2.0;
+    const std::size_t n = quick ? 20'000 : 200'000;
+    const auto stream = imu_stream(n, noise_sigma);
+    std::printf("\n## Streaming 1-D filter, 6-channel IMU at 200 Hz (%zu samples, 1 thread)\n\n",
+                n);
+    std::printf(
+        "| mode | window | latency [samples] | latency at 200 Hz [ms] | samples/s | "
+        "median us/push | p99 us/push | max us/push |\n|---|---|---|---|---|---|---|---|\n");
+    for (Mode mode : {Mode::kReference, Mode::kImproved}) {
+      Options o;
+      o.mode = mode;
+      o.threads = 1;
+      if (mode == Mode::kReference) {
+        o.window = {11};
+        o.tau = 30;
+      }
+      aploop::epf::StreamFilter filter(6, o, noise_sigma);
+      std::vector<double> push_us;
+      push_us.reserve(n);
+      std::size_t outputs = 0;
+      double checksum = 0;
+      const auto t_all = Clock::now();
+      for (const auto& s : stream) {
+        const auto t0 = Clock::now();
+        auto y = filter.push(s);
+        push_us.push_back(1000.0 * ab::ms_since(t0));
+        if (y) {
+          ++outputs;
+          checksum += (*y)[0];
+        }
+      }
+      outputs += filter.flush().size();
+      const double total_ms = ab::ms_since(t_all);
+      const auto win = o.resolved_window(1);
+      std::printf("| %s | %d | %zu | %.1f | %.3g | %.2f | %.2f | %.1f |\n",
+                  mode == Mode::kReference ? "reference" : "default", win.front(), filter.latency(),
+                  1000.0 * static_cast<double>(filter.latency()) / 200.0,
+                  static_cast<double>(n) / (total_ms / 1000.0), ab::median_of(push_us),
+                  percentile(push_us, 0.99), *std::max_element(push_us.begin(), push_us.end()));
+      aploop::require(outputs == n, "stream filter returned " + std::to_string(outputs) +
+                                        " samples for " + std::to_string(n) + " pushed");
+      (void)checksum;
+    }
+    std::printf(
+        "\nsamples/s counts 6-channel samples (wall time of push() over the whole stream, "
+        "including the timers); latency = StreamFilter::latency().\n");
+  }
+
+  // ---- 4. scaling with frame size and window size (1 thread) ----
+  const std::vector<cv::Size> sizes = {{240, 180}, {320, 240}, {480, 320},
+                                       {640, 480}, {800, 600}, {1024, 768}};
+  std::vector<Series> size_series = {{"reference", cv::Scalar(200, 80, 0), {}, {}},
+                                     {"default", cv::Scalar(0, 0, 220), {}, {}}};
+  std::printf(
+      "\n## Time against frame size (window 10x10, 1 thread)\n\n| size | megapixels | reference ms "
+      "| reference ns/pixel | "
+      "default ms | default ns/pixel |\n|---|---|---|---|---|---|\n");
+  for (const auto& size : sizes) {
+    const auto frames = noisy_frames(size);
+    const double mp = size.area() / 1e6;
+    double med[2];
+    int i = 0;
+    for (Mode mode : {Mode::kReference, Mode::kImproved}) {
+      const Options o = make_options(mode, 1);
+      med[i] = ab::median_of(time_calls(
+          frames, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); }, quick ? 3 : 10,
+          quick ? 100 : 600));
+      size_series[i].x.push_back(mp);
+      size_series[i].y.push_back(med[i]);
+      ++i;
+    }
+    std::printf("| %dx%d | %.3f | %.2f | %.1f | %.2f | %.1f |\n", size.width, size.height, mp,
+                med[0], med[0] / mp, med[1], med[1] / mp);
+  }
+  std::vector<Series> window_series = {{"reference", cv::Scalar(200, 80, 0), {}, {}},
+                                       {"default", cv::Scalar(0, 0, 220), {}, {}}};
+  std::printf(
+      "\n## Time against window size (480x320, 1 thread)\n\n| window | reference ms | "
+      "default ms |\n|---|---|---|\n");
+  for (int k : {3, 5, 10, 15, 20}) {
+    double med[2];
+    int i = 0;
+    for (Mode mode : {Mode::kReference, Mode::kImproved}) {
+      const Options o = make_options(mode, 1, k);
+      med[i] = ab::median_of(time_calls(
+          frames480, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); },
+          quick ? 3 : 10, quick ? 100 : 600));
+      window_series[i].x.push_back(k);
+      window_series[i].y.push_back(med[i]);
+      ++i;
+    }
+    std::printf("| %dx%d | %.2f | %.2f |\n", k, k, med[0], med[1]);
+  }
+  if (images) {
+    cv::Mat a =
+        plot("EPF time vs frame size (window 10, 1 thread)", "megapixels", "ms/frame", size_series);
+    cv::Mat b = plot("EPF time vs window size (480x320, 1 thread)", "window k (k x k)", "ms/frame",
+                     window_series);
+    cv::Mat both;
+    cv::hconcat(a, b, both);
+    const auto path = std::filesystem::path(img_dir) / "epf_scaling.png";
+    ab::write_png(path, both);
+    std::printf("\nScaling plot: `%s`\n", path.c_str());
+  }
+
+  // ---- machine-readable summary (last lines) ----
+  std::printf("\nspeedup_vs_ximgproc_480x320_1thread_reference %.1f\n", mx / mref);
+  std::printf("speedup_vs_ximgproc_480x320_1thread %.1f\n", mx / mdef);
+  std::printf("fps_640x480_2threads %.1f\n", fps_def[2]);
+  std::printf("fps_640x480_1thread %.1f\n", fps_def[1]);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "epf_speed: error: %s\n", e.what());
+  return 2;
+}
