@@ -61,6 +61,17 @@ struct Options {
   bool robust_stats = true;
   /// Soft weights instead of the binary edge decision per window.
   bool soft_edges = true;
+  /// Weight of a sample's own (cleaned) value, in units of tau^2; the windows
+  /// containing it add up to about N * tau^2 / 4 in flat regions.
+  double self_weight = 0.05;
+  /// Known noise sigma of the data (per channel, sample units); NaN = estimate
+  /// it from the data. Used for the outlier threshold and the automatic tau.
+  double noise_sigma = std::numeric_limits<double>::quiet_NaN();
+  /// Value range used by outlier_floor; NaN = max - min of each channel.
+  double value_range = std::numeric_limits<double>::quiet_NaN();
+  /// Outlier threshold floor as a fraction of the channel's value range, so
+  /// noise-free data with impulses (estimated sigma 0) still keeps its detail.
+  double outlier_floor = 0.02;
 
   /// Worker threads; 0 = all hardware threads. Results never depend on it.
   int threads = 0;

@@ -4,6 +4,12 @@
 // the batch filter() of the whole stream sample for sample (the stream start
 // and end are mirrored exactly like the batch borders), so a log filtered
 // offline matches what the robot saw online.
+//
+// The delay is the filter's reach, not half a window: the output at p
+// depends on every window containing p, the last of which ends k - 1
+// samples later, plus the radius r of the pre-stage (Gaussian kernel in the
+// reference mode: 2; outlier stage of the improved mode: 4): latency =
+// k - 1 + r. For N = 11 that is 12 or 14 samples, 60 or 70 ms at 200 Hz.
 
 #include <cstddef>
 #include <deque>
@@ -17,10 +23,12 @@ namespace aploop::epf {
 
 class StreamFilter {
  public:
-  /// `channels` values per sample. Automatic tau (NaN) needs a noise level:
-  /// the stream filter uses `noise_sigma` (> 0) instead of estimating it from
-  /// data it has not seen. Throws aploop::Error on invalid options.
-  StreamFilter(int channels, const Options& options, double noise_sigma = 0);
+  /// `channels` values per sample. The improved mode cannot estimate the
+  /// noise from data it has not seen: give a fixed `options.tau` or the
+  /// sensor's noise sigma (`options.noise_sigma`, e.g. from its datasheet).
+  /// Without `options.value_range` the outlier floor is 0. Throws
+  /// aploop::Error on invalid options.
+  StreamFilter(int channels, const Options& options);
 
   /// Pushes one sample (`channels` values, finite). Returns the filtered
   /// sample `latency()` samples back, once that many have arrived.
@@ -32,13 +40,12 @@ class StreamFilter {
 
   /// Delay in samples between a pushed sample and its filtered output.
   [[nodiscard]] std::size_t latency() const { return latency_; }
-  [[nodiscard]] double tau() const { return tau_; }
 
  private:
-  std::vector<float> evaluate(std::size_t p, std::size_t known, bool at_end) const;
+  std::vector<float> evaluate(std::size_t p) const;
   int channels_;
   Options options_;
-  double tau_;
+  std::size_t window_;
   std::size_t latency_;
   std::size_t first_index_ = 0;  // stream index of history_.front()
   std::size_t next_out_ = 0;     // next stream index to output

@@ -1,0 +1,108 @@
+// Invariants every EPF mode must keep (design.md): a constant signal stays
+// constant, the 1-D and N-d paths agree, results do not depend on the
+// thread count, and bad options are refused with a message naming the field.
+#include <gtest/gtest.h>
+
+#include "aploop/core/error.hpp"
+#include "aploop/epf/filter.hpp"
+#include "test_util.hpp"
+
+namespace aploop::epf {
+namespace {
+
+Options with_mode(Mode m) {
+  Options o;
+  o.mode = m;
+  return o;
+}
+
+class EveryMode : public ::testing::TestWithParam<Mode> {};
+
+TEST_P(EveryMode, ConstantStaysConstant) {
+  for (const auto& shape : std::vector<std::vector<std::size_t>>{{200}, {40, 30}, {12, 13, 14}}) {
+    Array a(shape, 3);
+    for (std::size_t i = 0; i < a.data.size(); ++i) a.data[i] = 17.0f + static_cast<float>(i % 3);
+    const Array out = filter(a, with_mode(GetParam()));
+    for (std::size_t i = 0; i < a.data.size(); ++i) ASSERT_NEAR(out.data[i], a.data[i], 1e-4) << i;
+  }
+}
+
+TEST_P(EveryMode, OneDAndNdPathsAgree) {
+  Options o = with_mode(GetParam());
+  o.tau = 20;
+  o.noise_sigma = 4;  // fixed, so both calls use the same statistics
+  const Array signal = testing::noisy_step(1, 257, 2, 4.0f, 0.05, 3);
+  Array as_1d = signal;
+  as_1d.shape = {257};
+  Array as_2d = signal;  // a 1 x 257 image with a 1 x 9 window
+  as_2d.shape = {1, 257};
+  Array as_3d = signal;  // a 1 x 1 x 257 volume
+  as_3d.shape = {1, 1, 257};
+  o.window = {9};
+  const Array a = filter(as_1d, o);
+  o.window = {1, 9};
+  const Array b = filter(as_2d, o);
+  o.window = {1, 1, 9};
+  const Array c = filter(as_3d, o);
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    ASSERT_NEAR(a.data[i], b.data[i], 1e-4);
+    ASSERT_NEAR(b.data[i], c.data[i], 1e-4);
+  }
+}
+
+TEST_P(EveryMode, ThreadCountDoesNotChangeResults) {
+  const Array in = testing::noisy_step(97, 131, 3, 5.0f, 0.04, 5);
+  Options o = with_mode(GetParam());
+  o.threads = 1;
+  const Array one = filter(in, o);
+  for (int t : {2, 3, 8}) {
+    o.threads = t;
+    const Array many = filter(in, o);
+    ASSERT_EQ(one.data, many.data) << t << " threads";
+  }
+}
+
+TEST_P(EveryMode, RejectsBadOptionsNamingTheField) {
+  const Array in = testing::noisy_step(20, 20, 3, 5.0f, 0, 1);
+  auto expect = [&](Options o, const std::string& field, const Array* data = nullptr) {
+    try {
+      (void)filter(data ? *data : in, o);
+      FAIL() << "accepted bad " << field;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  Options o = with_mode(GetParam());
+  o.window = {0};
+  expect(o, "window");
+  o.window = {21};
+  expect(o, "larger than the data");
+  o.window = {3, 3, 3};
+  expect(o, "window");
+  o = with_mode(GetParam());
+  o.tau = -1;
+  expect(o, "tau");
+  o.tau = std::numeric_limits<double>::infinity();
+  expect(o, "tau");
+  o = with_mode(GetParam());
+  o.smooth_kernel = 4;
+  expect(o, "smooth_kernel");
+  Array nan = in;
+  nan.data[7] = std::numeric_limits<float>::quiet_NaN();
+  expect(with_mode(GetParam()), "NaN", &nan);
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, EveryMode, ::testing::Values(Mode::kReference, Mode::kImproved),
+                         [](const auto& info) {
+                           return info.param == Mode::kReference ? "Reference" : "Improved";
+                         });
+
+TEST(NoiseEstimate, RecoversSigmaOnStructuredDataWithImpulses) {
+  for (float sigma : {2.0f, 5.0f, 10.0f}) {
+    const Array in = testing::noisy_step(200, 200, 1, sigma, 0.04, 9);
+    EXPECT_NEAR(estimate_noise_sigma(in), sigma, 0.15 * sigma);
+  }
+}
+
+}  // namespace
+}  // namespace aploop::epf

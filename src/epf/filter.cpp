@@ -1,0 +1,265 @@
+#include "aploop/epf/filter.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "aploop/core/error.hpp"
+#include "grid.hpp"
+#include "kernels.hpp"
+#include "planes.hpp"
+
+namespace aploop::epf {
+namespace {
+using detail::Grid;
+using detail::Plane;
+
+constexpr std::size_t kBlock = 4096;  // samples per work item along the last axis
+
+/// Work items: every last-axis line, cut into blocks of kBlock samples.
+struct Blocks {
+  const Grid& g;
+  std::size_t per_line;
+  [[nodiscard]] std::size_t count() const { return g.outer * per_line; }
+  template <class F>
+  void run(int threads, F&& fn) const {
+    detail::parallel_for(count(), threads, [&](std::size_t i) {
+      const std::size_t q = i / per_line;
+      const std::size_t j0 = (i % per_line) * kBlock;
+      fn(q, j0, std::min(g.line, j0 + kBlock));
+    });
+  }
+};
+
+/// Padded planes and window statistics of the data in `source`.
+struct WindowState {
+  std::vector<Plane> s, m;
+  Plane d;
+  std::vector<const float*> s_ptr;
+  std::vector<float*> m_ptr;
+  detail::Planes planes{};
+
+  WindowState(const Grid& g, const std::vector<Plane>& source, int threads)
+      : s(source.size(), Plane(g.plane)),
+        m(source.size(), Plane(g.plane, 0.0f)),
+        d(g.plane, std::numeric_limits<float>::infinity()) {
+    for (std::size_t c = 0; c < source.size(); ++c) {
+      g.fill_mirrored(source[c].data(), s[c].data());
+      s_ptr.push_back(s[c].data());
+      m_ptr.push_back(m[c].data());
+    }
+    planes = {s_ptr.data(), m_ptr.data(), d.data(), static_cast<int>(source.size())};
+    Blocks{g, (g.line + kBlock - 1) / kBlock}.run(
+        threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
+          detail::window_stats(g, planes, q, j0, j1);
+        });
+  }
+
+  [[nodiscard]] std::size_t count_edges(const Grid& g, float tau) const {
+    std::size_t edges = 0;
+    for (std::size_t q = 0; q < g.outer; ++q) {
+      const float* row = d.data() + g.md_base(q);
+      for (std::size_t j = 0; j < g.line; ++j) edges += row[j] > tau ? 1 : 0;
+    }
+    return edges;
+  }
+};
+
+std::vector<const float*> const_ptrs(const std::vector<Plane>& planes) {
+  std::vector<const float*> p;
+  for (const auto& pl : planes) p.push_back(pl.data());
+  return p;
+}
+std::vector<float*> ptrs(std::vector<Plane>& planes) {
+  std::vector<float*> p;
+  for (auto& pl : planes) p.push_back(pl.data());
+  return p;
+}
+
+Array run_reference(const Array& in, const Options& o, const std::vector<int>& window,
+                    Summary& summary) {
+  const auto raw = detail::split_channels(in);
+  std::vector<Plane> smoothed;
+  for (const auto& plane : raw) {
+    smoothed.push_back(detail::gaussian_smooth(plane, in.shape, o.smooth_kernel, o.smooth_sigma));
+  }
+  const Grid g(in.shape, window);
+  const auto tau = static_cast<float>(std::isnan(o.tau) ? 10.0 : o.tau);
+  const WindowState ws(g, smoothed, o.threads);
+  std::vector<Plane> out(raw.size(), Plane(in.samples()));
+  const auto raw_ptr = const_ptrs(raw);
+  const auto out_ptr = ptrs(out);
+  const bool noise_only = o.update == ReferenceUpdate::kNoiseOnly;
+  Blocks{g, (g.line + kBlock - 1) / kBlock}.run(
+      o.threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
+        detail::gather_reference(g, ws.planes, raw_ptr.data(), out_ptr.data(), tau, noise_only, q,
+                                 j0, j1);
+      });
+  summary.tau = tau;
+  summary.windows = in.samples();
+  summary.edge_windows = ws.count_edges(g, tau);
+  return detail::merge_channels(out, in.shape);
+}
+
+/// Outlier stage of the improved mode: a channel value is an outlier when it
+/// lies further than max(outlier_k * sigma, floor) from the median of its
+/// 3^dims neighbourhood (signals: 5 samples); it is replaced by that median. This is the
+/// EPF's "noise" class decided with a robust centre, so impulses no longer
+/// inflate the statistics of every window they fall into.
+std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::size_t>& shape,
+                             const std::vector<double>& sigma, const Options& o) {
+  // Signals (one axis longer than 1) need 5 samples for a median that
+  // survives two adjacent impulses; images and volumes have 9 or 27 in 3^dims.
+  std::size_t long_axes = 0;
+  for (auto n : shape) long_axes += n > 1 ? 1 : 0;
+  std::vector<int> box(shape.size());
+  for (std::size_t d = 0; d < shape.size(); ++d) {
+    box[d] = static_cast<int>(std::min<std::size_t>(long_axes <= 1 ? 5 : 3, shape[d]));
+    if (box[d] % 2 == 0) box[d] -= 1;
+  }
+  const Grid g(shape, box);
+  std::size_t replaced = 0;
+  Plane padded(g.plane);
+  Plane median(planes.empty() ? 0 : planes[0].size());
+  for (std::size_t c = 0; c < planes.size(); ++c) {
+    auto& plane = planes[c];
+    g.fill_mirrored(plane.data(), padded.data());
+    Blocks{g, (g.line + kBlock - 1) / kBlock}.run(
+        o.threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
+          detail::box_median(g, padded.data(), median.data(), q, j0, j1);
+        });
+    const auto [lo, hi] = std::minmax_element(plane.begin(), plane.end());
+    const double range = std::isnan(o.value_range) ? *hi - *lo : o.value_range;
+    const auto threshold = static_cast<float>(std::max(o.outlier_k * sigma[c], o.outlier_floor * range));
+    // Pass 1: candidates against the plain box median.
+    Plane flags(plane.size(), 0.0f);
+    std::vector<std::size_t> candidates;
+    for (std::size_t i = 0; i < plane.size(); ++i) {
+      if (std::abs(plane[i] - median[i]) > threshold) {
+        flags[i] = 1.0f;
+        candidates.push_back(i);
+      }
+    }
+    // Pass 2: a candidate's median is taken again over its neighbours that
+    // are not candidates themselves. Two impulses next to an edge can drag
+    // the plain median across it and flag a clean sample; this pass clears
+    // such false alarms and gives real impulses a replacement value that
+    // other impulses did not bias.
+    Plane padded_flags(g.plane);
+    g.fill_mirrored(flags.data(), padded_flags.data());
+    std::vector<float> values;
+    for (std::size_t i : candidates) {
+      const std::size_t q = i / g.line;
+      const std::size_t centre = g.s_base(q) + i % g.line;
+      values.clear();
+      for (const std::ptrdiff_t off : g.offset) {
+        const std::size_t at = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(centre) + off);
+        if (padded_flags[at] == 0.0f) values.push_back(padded[at]);
+      }
+      float replacement = median[i];
+      if (!values.empty()) {
+        auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+        std::nth_element(values.begin(), mid, values.end());
+        replacement = *mid;
+      }
+      if (std::abs(plane[i] - replacement) > threshold) {
+        plane[i] = replacement;
+        ++replaced;
+      }
+    }
+  }
+  return replaced;
+}
+
+std::vector<double> channel_sigmas(const std::vector<Plane>& planes,
+                                   const std::vector<std::size_t>& shape) {
+  std::vector<double> s;
+  for (const auto& p : planes) s.push_back(detail::plane_noise_sigma(p, shape));
+  return s;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0 : sum / static_cast<double>(v.size());
+}
+
+Array run_improved(const Array& in, const Options& o, const std::vector<int>& window,
+                   Summary& summary) {
+  auto planes = detail::split_channels(in);
+  const bool known_sigma = !std::isnan(o.noise_sigma);
+  if (o.outlier_stage) {
+    const auto sigma = known_sigma ? std::vector<double>(planes.size(), o.noise_sigma)
+                                   : channel_sigmas(planes, in.shape);
+    summary.outliers = replace_outliers(planes, in.shape, sigma, o);
+  }
+  // Re-estimated on the cleaned data: the remaining noise is what tau must
+  // separate from structure.
+  summary.noise_sigma = known_sigma ? o.noise_sigma : mean_of(channel_sigmas(planes, in.shape));
+  const double tau =
+      std::isnan(o.tau) ? o.tau_k * summary.noise_sigma * std::sqrt(static_cast<double>(in.channels))
+                        : o.tau;
+  summary.tau = tau;
+  summary.windows = in.samples();
+  if (tau <= 0) {  // nothing is noise at tau 0: the cleaned data are the result
+    summary.edge_windows = in.samples();
+    return detail::merge_channels(planes, in.shape);
+  }
+  const Grid g(in.shape, window);
+  const WindowState ws(g, planes, o.threads);
+  std::vector<Plane> out(planes.size(), Plane(in.samples()));
+  const auto self_ptr = const_ptrs(planes);
+  const auto out_ptr = ptrs(out);
+  const auto ftau = static_cast<float>(tau);
+  const auto self_weight = static_cast<float>(o.self_weight * tau * tau);
+  Blocks{g, (g.line + kBlock - 1) / kBlock}.run(
+      o.threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
+        detail::gather_improved(g, ws.planes, self_ptr.data(), out_ptr.data(), ftau, o.soft_edges,
+                                self_weight, q, j0, j1);
+      });
+  summary.edge_windows = ws.count_edges(g, ftau);
+  return detail::merge_channels(out, in.shape);
+}
+
+}  // namespace
+
+std::string Summary::brief() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "tau %.3g, noise sigma %.3g, edge windows %zu/%zu, outliers %zu, %.2f ms",
+                tau, noise_sigma, edge_windows, windows, outliers, milliseconds);
+  return buf;
+}
+
+Array filter(const Array& in, const Options& options, Summary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  if (in.channels < 1 || in.channels > detail::kMaxChannels) {
+    throw Error("data: " + std::to_string(in.channels) + " channels (1.." +
+                std::to_string(detail::kMaxChannels) + " supported)");
+  }
+  if (in.data.size() != in.samples() * static_cast<std::size_t>(in.channels)) {
+    throw Error("data: " + std::to_string(in.data.size()) + " values do not fit " + in.describe());
+  }
+  if (const auto message = options.validate(in.shape); !message.empty()) throw Error(message);
+  detail::require_finite(in);
+  Summary local;
+  const auto window = options.resolved_window(in.dims());
+  Array out = options.mode == Mode::kReference ? run_reference(in, options, window, local)
+                                               : run_improved(in, options, window, local);
+  local.milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (summary) *summary = local;
+  return out;
+}
+
+double estimate_noise_sigma(const Array& in) {
+  detail::require_finite(in);
+  // Impulses next to each other contaminate up to 3^dims residuals each and
+  // bias the median upward; remove them first, as the improved mode does.
+  auto planes = detail::split_channels(in);
+  replace_outliers(planes, in.shape, channel_sigmas(planes, in.shape), Options{});
+  return mean_of(channel_sigmas(planes, in.shape));
+}
+
+}  // namespace aploop::epf

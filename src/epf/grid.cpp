@@ -1,0 +1,109 @@
+#include "grid.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
+namespace aploop::epf::detail {
+
+Grid::Grid(const std::vector<std::size_t>& shape_, const std::vector<int>& window)
+    : shape(shape_), k(window) {
+  const std::size_t dims = shape.size();
+  lo.resize(dims);
+  hi.resize(dims);
+  pext.resize(dims);
+  stride.resize(dims);
+  for (std::size_t d = 0; d < dims; ++d) {
+    lo[d] = k[d] / 2;
+    hi[d] = k[d] - 1 - lo[d];
+    pext[d] = shape[d] + static_cast<std::size_t>(k[d]) - 1 + (d + 1 == dims ? kTail : 0);
+    window_size *= static_cast<std::size_t>(k[d]);
+  }
+  stride[dims - 1] = 1;
+  for (std::size_t d = dims - 1; d-- > 0;) stride[d] = stride[d + 1] * pext[d + 1];
+  plane = stride[0] * pext[0];
+  line = shape[dims - 1];
+  for (std::size_t d = 0; d + 1 < dims; ++d) outer *= shape[d];
+
+  // Window sample offsets in row-major order of the window, outermost first.
+  std::vector<int> o(dims);
+  for (std::size_t d = 0; d < dims; ++d) o[d] = -lo[d];
+  for (std::size_t n = 0; n < window_size; ++n) {
+    std::ptrdiff_t off = 0;
+    bool on_border = false;
+    for (std::size_t d = 0; d < dims; ++d) {
+      off += static_cast<std::ptrdiff_t>(o[d]) * static_cast<std::ptrdiff_t>(stride[d]);
+      // An axis of window size 1 has no border (its only sample is the centre line).
+      if (k[d] > 1 && (o[d] == -lo[d] || o[d] == hi[d])) on_border = true;
+    }
+    offset.push_back(off);
+    border.push_back(on_border ? 1 : 0);
+    for (std::size_t d = dims; d-- > 0;) {
+      if (++o[d] <= hi[d]) break;
+      o[d] = -lo[d];
+    }
+  }
+}
+
+std::size_t Grid::line_base(std::size_t q, const std::vector<int>& shift) const {
+  const std::size_t dims = shape.size();
+  std::size_t base = static_cast<std::size_t>(shift[dims - 1]);
+  for (std::size_t d = dims - 1; d-- > 0;) {
+    const std::size_t i = q % shape[d];
+    q /= shape[d];
+    base += (i + static_cast<std::size_t>(shift[d])) * stride[d];
+  }
+  return base;
+}
+
+void Grid::fill_mirrored(const float* data, float* padded) const {
+  const std::size_t dims = shape.size();
+  // Data strides (unpadded).
+  std::vector<std::size_t> dstride(dims, 1);
+  for (std::size_t d = dims - 1; d-- > 0;) dstride[d] = dstride[d + 1] * shape[d + 1];
+  // Walk all padded lines (outer axes), mirror each outer index, then the last axis.
+  std::size_t lines = 1;
+  for (std::size_t d = 0; d + 1 < dims; ++d) lines *= pext[d];
+  const auto n_last = static_cast<std::ptrdiff_t>(line);
+  const std::size_t last_ext = line + static_cast<std::size_t>(k[dims - 1]) - 1;
+  for (std::size_t l = 0; l < lines; ++l) {
+    std::size_t rem = l;
+    std::size_t src = 0;
+    std::size_t dst = 0;
+    for (std::size_t d = dims - 1; d-- > 0;) {
+      const std::size_t pi = rem % pext[d];
+      rem /= pext[d];
+      const auto i = mirror(static_cast<std::ptrdiff_t>(pi) - lo[d], static_cast<std::ptrdiff_t>(shape[d]));
+      src += static_cast<std::size_t>(i) * dstride[d];
+      dst += pi * stride[d];
+    }
+    float* out = padded + dst;
+    const float* in = data + src;
+    const int l0 = lo[dims - 1];
+    for (std::size_t j = 0; j < last_ext; ++j) {
+      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(j) - l0;
+      out[j] = (i >= 0 && i < n_last) ? in[i] : in[mirror(i, n_last)];
+    }
+    std::fill(out + last_ext, out + pext[dims - 1], 0.0f);
+  }
+}
+
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads)
+                                    : std::max(1u, std::thread::hardware_concurrency());
+  workers = std::min(workers, n);
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto run = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) fn(i);
+  };
+  std::vector<std::jthread> pool;
+  pool.reserve(workers - 1);
+  for (std::size_t t = 0; t + 1 < workers; ++t) pool.emplace_back(run);
+  run();
+}
+
+}  // namespace aploop::epf::detail

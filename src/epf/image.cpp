@@ -1,0 +1,64 @@
+#include "aploop/epf/image.hpp"
+
+#include <opencv2/core.hpp>
+
+#include "aploop/core/error.hpp"
+
+namespace aploop::epf {
+namespace {
+
+std::string depth_name(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit unsigned";
+    case CV_8S: return "8-bit signed";
+    case CV_16U: return "16-bit unsigned";
+    case CV_16S: return "16-bit signed";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    default: return "depth " + std::to_string(depth);
+  }
+}
+
+}  // namespace
+
+Array array_from_mat(const cv::Mat& image) {
+  if (image.empty()) throw Error("image: empty");
+  if (image.dims != 2 && image.dims != 3) {
+    throw Error("image: " + std::to_string(image.dims) + " dimensions (2-D images and 3-D volumes supported)");
+  }
+  const int depth = image.depth();
+  if (depth != CV_8U && depth != CV_16U && depth != CV_32F) {
+    throw Error("image: unsupported depth " + depth_name(depth) + " (8-bit, 16-bit unsigned and float supported)");
+  }
+  if (image.dims == 2 && image.channels() > 4) {
+    throw Error("image: " + std::to_string(image.channels()) + " channels (1-4 supported)");
+  }
+  std::vector<std::size_t> shape;
+  for (int d = 0; d < image.dims; ++d) shape.push_back(static_cast<std::size_t>(image.size[d]));
+  Array a(shape, image.channels());
+  cv::Mat f;
+  image.convertTo(f, CV_MAKETYPE(CV_32F, image.channels()));
+  if (!f.isContinuous()) f = f.clone();
+  std::copy(f.ptr<float>(), f.ptr<float>() + a.data.size(), a.data.begin());
+  return a;
+}
+
+cv::Mat mat_from_array(const Array& array, int depth) {
+  std::vector<int> sizes;
+  for (auto s : array.shape) sizes.push_back(static_cast<int>(s));
+  if (sizes.size() == 1) sizes.insert(sizes.begin(), 1);  // a signal becomes a 1-row image
+  cv::Mat f(static_cast<int>(sizes.size()), sizes.data(), CV_MAKETYPE(CV_32F, array.channels),
+            const_cast<float*>(array.data.data()));
+  cv::Mat out;
+  f.convertTo(out, CV_MAKETYPE(depth, array.channels));  // rounds and saturates integers
+  return out;
+}
+
+cv::Mat denoise_image(const cv::Mat& image, const Options& options, Summary* summary) {
+  const Array in = array_from_mat(image);
+  const Array out = filter(in, options, summary);
+  return mat_from_array(out, image.depth());
+}
+
+}  // namespace aploop::epf
