@@ -28,6 +28,7 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kUsage =
     "usage: epf_probe [--mode improved|reference] [--window K[xL]] [--tau T]\n"
     "                 [--no-outlier] [--no-robust] [--no-soft] [--outlier-k X] [--tau-k X]\n"
+    "                 [--self-weight X] [--outlier-floor X] [--noise-sigma S]\n"
     "                 [--smooth-kernel K] [--smooth-sigma S] [--update both|noise]\n"
     "                 [--threads N] [--image NAME] [--peers]\n"
     "Runs the EPF on the 8 noisy 480x320 protocol photos and prints PSNR and time.\n"
@@ -111,6 +112,12 @@ int main(int argc, char** argv) try {
       opt.outlier_k = parse_double(a, value());
     } else if (a == "--tau-k") {
       opt.tau_k = parse_double(a, value());
+    } else if (a == "--self-weight") {
+      opt.self_weight = parse_double(a, value());
+    } else if (a == "--outlier-floor") {
+      opt.outlier_floor = parse_double(a, value());
+    } else if (a == "--noise-sigma") {
+      opt.noise_sigma = parse_double(a, value());
     } else if (a == "--smooth-kernel") {
       opt.smooth_kernel = parse_int(a, value());
     } else if (a == "--smooth-sigma") {

@@ -299,7 +299,10 @@ int main(int argc, char** argv) try {
         o.window = {11};
         o.tau = 30;
       }
-      aploop::epf::StreamFilter filter(6, o, noise_sigma);
+      // The stream cannot estimate its noise from unseen data: the sensor's
+      // sigma (datasheet) is given, as a robot would.
+      o.noise_sigma = noise_sigma;
+      aploop::epf::StreamFilter filter(6, o);
       std::vector<double> push_us;
       push_us.reserve(n);
       std::size_t outputs = 0;

@@ -186,8 +186,10 @@ int main(int argc, char** argv) try {
   std::printf(
       "Noise: Gaussian sigma 10 on every sample; s&p: exactly 5 %% of the samples (50, "
       "distinct, random) set to the signal's min or max; both: Gaussian, then s&p. "
-      "Borders mirrored (reflect-101). Means of per-trial RMSE and PSNR; PSNR = "
-      "20 log10(max(clean)/RMSE).\n\nAmplitudes (chosen so the 'none' rows match the "
+      "Borders mirrored (reflect-101). RMSE = mean of the per-trial RMSEs; PSNR = "
+      "20 log10(max(clean) / mean RMSE) (a per-trial PSNR is +inf when a median restores a "
+      "trial exactly). Bilateral window: OpenCV's rule, radius round(1.5 ss) = 45 samples."
+      "\n\nAmplitudes (chosen so the 'none' rows match the "
       "thesis; see below):\n\n");
   for (int s = 0; s < 3; ++s) {
     const auto& sp = ab::signal_spec(kSignals[s]);
