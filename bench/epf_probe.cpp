@@ -158,10 +158,11 @@ int main(int argc, char** argv) try {
   const std::string tau_text = std::isnan(opt.tau) ? "auto" : tau_buf;
   std::printf(
       "EPF probe: mode=%s window=%s tau=%s outlier=%d(k=%.2f) robust=%d soft=%d tau_k=%.2f "
-      "smooth=%d/%.2f threads=%d\n",
+      "smooth=%d/%.2f self_w=%.3g floor=%.3g threads=%d\n",
       opt.mode == aploop::epf::Mode::kImproved ? "improved" : "reference", wtext.c_str(),
       tau_text.c_str(), opt.outlier_stage, opt.outlier_k, opt.robust_stats, opt.soft_edges,
-      opt.tau_k, opt.smooth_kernel, opt.smooth_sigma, opt.threads);
+      opt.tau_k, opt.smooth_kernel, opt.smooth_sigma, opt.self_weight, opt.outlier_floor,
+      opt.threads);
 
   Row noisy{"noisy", {}, {}}, epf{"EPF", {}, {}};
   std::printf("%-10s %8s %8s %9s %9s %7s %9s\n", "image", "noisy", "EPF", "EPF ms", "tau", "edge%",
