@@ -30,9 +30,11 @@ constexpr const char* kUsage =
     "                 [--no-outlier] [--no-robust] [--no-soft] [--outlier-k X] [--tau-k X]\n"
     "                 [--self-weight X] [--outlier-floor X] [--noise-sigma S]\n"
     "                 [--smooth-kernel K] [--smooth-sigma S] [--update both|noise]\n"
-    "                 [--threads N] [--image NAME] [--peers]\n"
+    "                 [--threads N] [--image NAME] [--peers] [--ablation]\n"
     "Runs the EPF on the 8 noisy 480x320 protocol photos and prints PSNR and time.\n"
     "Unset options keep the library defaults (aploop::epf::Options).\n"
+    "--ablation: the given options, then each improved-mode part switched off in turn,\n"
+    "as a Markdown table (mean PSNR, ms).\n"
     "example: epf_probe --mode reference --window 10 --tau 10 --peers\n";
 
 double parse_double(std::string_view flag, const char* text) {
@@ -79,6 +81,7 @@ double mean(const std::vector<double>& v) {
 int main(int argc, char** argv) try {
   aploop::epf::Options opt;
   bool peers = false;
+  bool ablation = false;
   std::string only_image;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
@@ -137,6 +140,8 @@ int main(int argc, char** argv) try {
       only_image = value();
     } else if (a == "--peers") {
       peers = true;
+    } else if (a == "--ablation") {
+      ablation = true;
     } else {
       std::fprintf(stderr, "epf_probe: unknown argument %s\n%s", argv[i], kUsage);
       return 2;
@@ -183,6 +188,48 @@ int main(int argc, char** argv) try {
                 s.outliers);
   }
   std::printf("%-10s %8.2f %8.2f %9.1f\n", "MEAN", mean(noisy.psnr), mean(epf.psnr), mean(epf.ms));
+
+  if (ablation) {
+    // Each part of the improved mode switched off in turn, from the given
+    // options (normally the defaults): what each part contributes.
+    struct Variant {
+      std::string name;
+      aploop::epf::Options options;
+    };
+    std::vector<Variant> variants = {{"as given", opt}};
+    auto with = [&](const std::string& name, auto change) {
+      aploop::epf::Options o = opt;
+      change(o);
+      variants.push_back({name, o});
+    };
+    with("no outlier stage", [](auto& o) { o.outlier_stage = false; });
+    with("no robust window statistics", [](auto& o) { o.robust_stats = false; });
+    with("no soft edges (binary edge decision)", [](auto& o) { o.soft_edges = false; });
+    with("none of the three", [](auto& o) {
+      o.outlier_stage = false;
+      o.robust_stats = false;
+      o.soft_edges = false;
+    });
+    with("reference mode, same window, tau 10", [](auto& o) {
+      o.window = o.resolved_window(2);  // keep the improved window, not the reference default
+      o.mode = aploop::epf::Mode::kReference;
+      o.tau = 10;
+    });
+    std::printf("\n| variant | mean PSNR [dB] | vs as given | mean ms |\n|---|---|---|---|\n");
+    double base = 0;
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      std::vector<double> ps, ms;
+      for (const auto& p : photos) {
+        const auto t0 = Clock::now();
+        const cv::Mat out = aploop::epf::denoise_image(p.noisy, variants[v].options);
+        ms.push_back(ms_since(t0));
+        ps.push_back(aploop::bench::psnr(p.original, out));
+      }
+      if (v == 0) base = mean(ps);
+      std::printf("| %s | %.2f | %+.2f | %.1f |\n", variants[v].name.c_str(), mean(ps),
+                  mean(ps) - base, mean(ms));
+    }
+  }
 
   if (peers) {
     using aploop::bench::peer_bilateral;
