@@ -9,8 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const auto table = aploop::parse_csv(
-        std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
+    const auto table =
+        aploop::parse_csv(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
     for (const auto& column : table.columns) {
       if (column.size() != table.rows()) __builtin_trap();
     }

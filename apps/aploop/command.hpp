@@ -34,6 +34,6 @@ void setup_all(CLI::App& app, Context& ctx);
 #define APLOOP_CLI_CONCAT_(a, b) a##b
 #define APLOOP_CLI_CONCAT(a, b) APLOOP_CLI_CONCAT_(a, b)
 /// Registers `setup_fn` (void(CLI::App&, Context&)) under `name` at start-up.
-#define APLOOP_COMMAND(name, setup_fn)                                  \
+#define APLOOP_COMMAND(name, setup_fn)                                    \
   static const bool APLOOP_CLI_CONCAT(aploop_cmd_registered_, __LINE__) = \
       ::aploop::cli::register_command(name, setup_fn)

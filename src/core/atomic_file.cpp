@@ -15,8 +15,8 @@ void write_atomically(const fs::path& target, const std::function<void(const fs:
     throw Error(target.string() + ": output directory '" + dir.string() + "' does not exist");
   }
   std::random_device rd;
-  const fs::path tmp = dir / ("." + target.stem().string() + ".tmp" + std::to_string(rd() % 1000000) +
-                              target.extension().string());
+  const fs::path tmp = dir / ("." + target.stem().string() + ".tmp" +
+                              std::to_string(rd() % 1000000) + target.extension().string());
   try {
     write(tmp);
     if (!fs::exists(tmp, ec)) throw Error(target.string() + ": writer produced no file");

@@ -12,7 +12,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -55,9 +56,12 @@ double parse_csv_number(std::string_view cell, const std::string& where) {
   double v = 0;
   const auto* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(s.data(), end, v);
-  if (ec == std::errc::result_out_of_range) throw Error(where + ": number out of range '" + printable(cell) + "'");
-  if (ec != std::errc() || ptr != end) throw Error(where + ": not a number '" + printable(cell) + "'");
-  if (!std::isfinite(v)) throw Error(where + ": value is " + printable(cell) + " (NaN/Inf not allowed)");
+  if (ec == std::errc::result_out_of_range)
+    throw Error(where + ": number out of range '" + printable(cell) + "'");
+  if (ec != std::errc() || ptr != end)
+    throw Error(where + ": not a number '" + printable(cell) + "'");
+  if (!std::isfinite(v))
+    throw Error(where + ": value is " + printable(cell) + " (NaN/Inf not allowed)");
   return v;
 }
 
@@ -90,7 +94,8 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
     pos = nl + 1;
     ++line_no;
     if (line.find('\0') != std::string_view::npos) {
-      throw Error(source + ":" + std::to_string(line_no) + ": binary data (NUL byte), not a CSV file");
+      throw Error(source + ":" + std::to_string(line_no) +
+                  ": binary data (NUL byte), not a CSV file");
     }
     if (line.empty()) {
       if (nl == text.size()) break;

@@ -10,7 +10,8 @@ namespace aploop {
 namespace {
 
 TEST(Csv, ParsesHeaderAndKeepsRawTimestamps) {
-  const auto t = parse_csv("#timestamp [ns],gx,gy\n1403636579758555392,0.5,-1e-3\n1403636579763555584,1,2\n", "imu.csv");
+  const auto t = parse_csv(
+      "#timestamp [ns],gx,gy\n1403636579758555392,0.5,-1e-3\n1403636579763555584,1,2\n", "imu.csv");
   ASSERT_EQ(t.header.size(), 3u);
   EXPECT_EQ(t.header[0], "timestamp [ns]");
   ASSERT_EQ(t.rows(), 2u);

@@ -35,17 +35,20 @@ void Progress::draw(bool force) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const int percent = static_cast<int>(100.0 * static_cast<double>(done_) / static_cast<double>(total_));
+  const int percent =
+      static_cast<int>(100.0 * static_cast<double>(done_) / static_cast<double>(total_));
   if (tty_) {
     if (!force && now - last_draw_ < std::chrono::milliseconds(100) && done_ != total_) return;
     last_draw_ = now;
-    std::fprintf(out_, "\r%s: %zu/%zu (%d %%) %.1f s", label_.c_str(), done_, total_, percent, elapsed);
+    std::fprintf(out_, "\r%s: %zu/%zu (%d %%) %.1f s", label_.c_str(), done_, total_, percent,
+                 elapsed);
   } else {
     const int decile = percent / 10;
     if (!force && decile == last_decile_) return;
     if (force && finished_ && decile == last_decile_) return;
     last_decile_ = decile;
-    std::fprintf(out_, "%s: %zu/%zu (%d %%) %.1f s\n", label_.c_str(), done_, total_, percent, elapsed);
+    std::fprintf(out_, "%s: %zu/%zu (%d %%) %.1f s\n", label_.c_str(), done_, total_, percent,
+                 elapsed);
   }
   std::fflush(out_);
 }

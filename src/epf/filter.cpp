@@ -120,6 +120,9 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
     if (box[d] % 2 == 0) box[d] -= 1;
   }
   const Grid g(shape, box);
+  // Images hold texture whose deviations from a 3x3 median are far larger
+  // than the sensor noise; smooth signals do not (docs/epf.md, ablation).
+  const double k = std::isnan(o.outlier_k) ? (long_axes <= 1 ? 4.0 : 10.0) : o.outlier_k;
   std::size_t replaced = 0;
   Plane padded(g.plane);
   Plane median(planes.empty() ? 0 : planes[0].size());
@@ -130,9 +133,29 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
         o.threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
           detail::box_median(g, padded.data(), median.data(), q, j0, j1);
         });
+    // Without a known sigma, take it from the same medians: for Gaussian
+    // noise, median|x - box median| = c(n) * sigma, c from a 2e6-sample
+    // simulation (n = 3, 5, 9, 27). Each impulse disturbs one residual only,
+    // unlike a Laplacian whose support spreads it over 3^dims.
+    double channel_sigma = sigma.empty() ? 0.0 : sigma[c];
+    if (sigma.empty()) {
+      const std::size_t n = g.window_size;
+      const double c_n = n == 3    ? 0.31396
+                         : n == 5  ? 0.48978
+                         : n == 9  ? 0.58260
+                         : n == 27 ? 0.64660
+                                   : 0.0;
+      if (c_n > 0) {
+        std::vector<float> dev(plane.size());
+        for (std::size_t i = 0; i < plane.size(); ++i) dev[i] = std::abs(plane[i] - median[i]);
+        auto mid = dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2);
+        std::nth_element(dev.begin(), mid, dev.end());
+        channel_sigma = static_cast<double>(*mid) / c_n;
+      }
+    }
     const auto [lo, hi] = std::minmax_element(plane.begin(), plane.end());
     const double range = std::isnan(o.value_range) ? *hi - *lo : o.value_range;
-    const auto threshold = static_cast<float>(std::max(o.outlier_k * sigma[c], o.outlier_floor * range));
+    const auto threshold = static_cast<float>(std::max(k * channel_sigma, o.outlier_floor * range));
     // Pass 1: candidates against the plain box median.
     Plane flags(plane.size(), 0.0f);
     std::vector<std::size_t> candidates;
@@ -159,12 +182,22 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
         if (padded_flags[at] == 0.0f) values.push_back(padded[at]);
       }
       float replacement = median[i];
+      float farthest = std::abs(plane[i] - replacement);
       if (!values.empty()) {
-        auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-        std::nth_element(values.begin(), mid, values.end());
-        replacement = *mid;
+        // With an even count the median is any value between the two middle
+        // ones: the sample is an outlier only if it is far from both (an
+        // impulse beside an edge must not move the edge). It takes their
+        // mean where they agree (smooth data: exact on a ramp), else the
+        // nearer one (they straddle an edge).
+        std::sort(values.begin(), values.end());
+        const float low = values[(values.size() - 1) / 2];
+        const float high = values[values.size() / 2];
+        const float dl = std::abs(plane[i] - low);
+        const float dh = std::abs(plane[i] - high);
+        replacement = high - low <= threshold ? 0.5f * (low + high) : (dl <= dh ? low : high);
+        farthest = std::min(dl, dh);
       }
-      if (std::abs(plane[i] - replacement) > threshold) {
+      if (farthest > threshold) {
         plane[i] = replacement;
         ++replaced;
       }
@@ -192,15 +225,13 @@ Array run_improved(const Array& in, const Options& o, const std::vector<int>& wi
   const bool known_sigma = !std::isnan(o.noise_sigma);
   if (o.outlier_stage) {
     const auto sigma = known_sigma ? std::vector<double>(planes.size(), o.noise_sigma)
-                                   : channel_sigmas(planes, in.shape);
+                                   : std::vector<double>{};  // empty: estimate from the medians
     summary.outliers = replace_outliers(planes, in.shape, sigma, o);
   }
   // Re-estimated on the cleaned data: the remaining noise is what tau must
   // separate from structure.
   summary.noise_sigma = known_sigma ? o.noise_sigma : mean_of(channel_sigmas(planes, in.shape));
-  const double tau =
-      std::isnan(o.tau) ? o.tau_k * summary.noise_sigma * std::sqrt(static_cast<double>(in.channels))
-                        : o.tau;
+  const double tau = std::isnan(o.tau) ? o.tau_k * summary.noise_sigma : o.tau;
   summary.tau = tau;
   summary.windows = in.samples();
   if (tau <= 0) {  // nothing is noise at tau 0: the cleaned data are the result
@@ -227,8 +258,9 @@ Array run_improved(const Array& in, const Options& o, const std::vector<int>& wi
 
 std::string Summary::brief() const {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "tau %.3g, noise sigma %.3g, edge windows %zu/%zu, outliers %zu, %.2f ms",
-                tau, noise_sigma, edge_windows, windows, outliers, milliseconds);
+  std::snprintf(buf, sizeof buf,
+                "tau %.3g, noise sigma %.3g, edge windows %zu/%zu, outliers %zu, %.2f ms", tau,
+                noise_sigma, edge_windows, windows, outliers, milliseconds);
   return buf;
 }
 
@@ -258,7 +290,7 @@ double estimate_noise_sigma(const Array& in) {
   // Impulses next to each other contaminate up to 3^dims residuals each and
   // bias the median upward; remove them first, as the improved mode does.
   auto planes = detail::split_channels(in);
-  replace_outliers(planes, in.shape, channel_sigmas(planes, in.shape), Options{});
+  replace_outliers(planes, in.shape, {}, Options{});
   return mean_of(channel_sigmas(planes, in.shape));
 }
 

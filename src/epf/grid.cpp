@@ -73,7 +73,8 @@ void Grid::fill_mirrored(const float* data, float* padded) const {
     for (std::size_t d = dims - 1; d-- > 0;) {
       const std::size_t pi = rem % pext[d];
       rem /= pext[d];
-      const auto i = mirror(static_cast<std::ptrdiff_t>(pi) - lo[d], static_cast<std::ptrdiff_t>(shape[d]));
+      const auto i =
+          mirror(static_cast<std::ptrdiff_t>(pi) - lo[d], static_cast<std::ptrdiff_t>(shape[d]));
       src += static_cast<std::size_t>(i) * dstride[d];
       dst += pi * stride[d];
     }

@@ -32,14 +32,14 @@ inline std::ptrdiff_t mirror(std::ptrdiff_t i, std::ptrdiff_t n) {
 }
 
 struct Grid {
-  std::vector<std::size_t> shape;  ///< data extent per axis
-  std::vector<int> k, lo, hi;      ///< window size and reach per axis
-  std::vector<std::size_t> pext;   ///< padded extent per axis (last axis includes kTail)
-  std::vector<std::size_t> stride; ///< padded strides (last axis stride 1)
-  std::size_t plane = 0;           ///< floats per padded plane
-  std::size_t outer = 1;           ///< number of last-axis lines in the data
-  std::size_t line = 0;            ///< data extent of the last axis
-  std::size_t window_size = 1;     ///< N = prod k
+  std::vector<std::size_t> shape;      ///< data extent per axis
+  std::vector<int> k, lo, hi;          ///< window size and reach per axis
+  std::vector<std::size_t> pext;       ///< padded extent per axis (last axis includes kTail)
+  std::vector<std::size_t> stride;     ///< padded strides (last axis stride 1)
+  std::size_t plane = 0;               ///< floats per padded plane
+  std::size_t outer = 1;               ///< number of last-axis lines in the data
+  std::size_t line = 0;                ///< data extent of the last axis
+  std::size_t window_size = 1;         ///< N = prod k
   std::vector<std::ptrdiff_t> offset;  ///< flat offset of each window sample o (S planes)
   std::vector<std::uint8_t> border;    ///< whether window sample o is on the window border
 

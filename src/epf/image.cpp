@@ -9,14 +9,22 @@ namespace {
 
 std::string depth_name(int depth) {
   switch (depth) {
-    case CV_8U: return "8-bit unsigned";
-    case CV_8S: return "8-bit signed";
-    case CV_16U: return "16-bit unsigned";
-    case CV_16S: return "16-bit signed";
-    case CV_32S: return "32-bit integer";
-    case CV_32F: return "32-bit float";
-    case CV_64F: return "64-bit float";
-    default: return "depth " + std::to_string(depth);
+    case CV_8U:
+      return "8-bit unsigned";
+    case CV_8S:
+      return "8-bit signed";
+    case CV_16U:
+      return "16-bit unsigned";
+    case CV_16S:
+      return "16-bit signed";
+    case CV_32S:
+      return "32-bit integer";
+    case CV_32F:
+      return "32-bit float";
+    case CV_64F:
+      return "64-bit float";
+    default:
+      return "depth " + std::to_string(depth);
   }
 }
 
@@ -25,11 +33,13 @@ std::string depth_name(int depth) {
 Array array_from_mat(const cv::Mat& image) {
   if (image.empty()) throw Error("image: empty");
   if (image.dims != 2 && image.dims != 3) {
-    throw Error("image: " + std::to_string(image.dims) + " dimensions (2-D images and 3-D volumes supported)");
+    throw Error("image: " + std::to_string(image.dims) +
+                " dimensions (2-D images and 3-D volumes supported)");
   }
   const int depth = image.depth();
   if (depth != CV_8U && depth != CV_16U && depth != CV_32F) {
-    throw Error("image: unsupported depth " + depth_name(depth) + " (8-bit, 16-bit unsigned and float supported)");
+    throw Error("image: unsupported depth " + depth_name(depth) +
+                " (8-bit, 16-bit unsigned and float supported)");
   }
   if (image.dims == 2 && image.channels() > 4) {
     throw Error("image: " + std::to_string(image.channels()) + " channels (1-4 supported)");

@@ -1,11 +1,12 @@
 // cv::Mat front end: depths, channel counts, volumes, and refusals.
+#include "aploop/epf/image.hpp"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
-#include "aploop/epf/image.hpp"
 
 namespace aploop::epf {
 namespace {

@@ -45,7 +45,8 @@ TEST(Improved, NoiseFreeDataWithImpulsesKeepsItsDetail) {
   // is tiny, tau follows it, and only the impulses are replaced.
   Array a({64, 64}, 1);
   for (std::size_t r = 0; r < 64; ++r)
-    for (std::size_t c = 0; c < 64; ++c) a.data[r * 64 + c] = ((r / 4 + c / 4) % 2) ? 200.0f : 50.0f;
+    for (std::size_t c = 0; c < 64; ++c)
+      a.data[r * 64 + c] = ((r / 4 + c / 4) % 2) ? 200.0f : 50.0f;
   Array noisy = a;
   noisy.data[33 * 64 + 10] = 0.0f;
   noisy.data[12 * 64 + 50] = 255.0f;
@@ -59,7 +60,8 @@ TEST(Improved, AblationSwitchesChangeTheResult) {
   Options full;
   Options no_outlier;
   no_outlier.outlier_stage = false;
-  EXPECT_LT(testing::rmse(filter(noisy, full), clean), 0.5 * testing::rmse(filter(noisy, no_outlier), clean));
+  EXPECT_LT(testing::rmse(filter(noisy, full), clean),
+            0.5 * testing::rmse(filter(noisy, no_outlier), clean));
 }
 
 }  // namespace

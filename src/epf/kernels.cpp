@@ -57,12 +57,14 @@ void WindowStats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, 
     for (std::size_t o = 0; o < n; ++o) {
       auto ss = hn::Zero(d);
       for (int c = 0; c < C; ++c) {
-        const auto diff = hn::Sub(hn::LoadU(d, p.s[c] + sb + j + off[o]), hn::Load(d, mean + c * lanes));
+        const auto diff =
+            hn::Sub(hn::LoadU(d, p.s[c] + sb + j + off[o]), hn::Load(d, mean + c * lanes));
         ss = hn::MulAdd(diff, diff, ss);
       }
       dsum = hn::Add(dsum, hn::Sqrt(ss));
     }
-    for (int c = 0; c < C; ++c) store_valid(d, hn::Load(d, mean + c * lanes), p.m[c] + mb + j, count);
+    for (int c = 0; c < C; ++c)
+      store_valid(d, hn::Load(d, mean + c * lanes), p.m[c] + mb + j, count);
     store_valid(d, hn::Mul(dsum, inv_n), p.d + mb + j, count);
   }
 }
@@ -191,7 +193,8 @@ void BoxMedian(const Grid& g, const float* padded, float* out, std::size_t q, st
   hwy::AlignedFreeUniquePtr<float[]> v = hwy::AllocateAligned<float>(n * lanes);
   for (std::size_t j = j0; j < j1; j += lanes) {
     const std::size_t count = std::min(lanes, j1 - j);
-    for (std::size_t o = 0; o < n; ++o) hn::Store(hn::LoadU(d, padded + sb + j + off[o]), d, &v[o * lanes]);
+    for (std::size_t o = 0; o < n; ++o)
+      hn::Store(hn::LoadU(d, padded + sb + j + off[o]), d, &v[o * lanes]);
     for (std::size_t round = 0; round < n; ++round) {
       for (std::size_t i = round & 1; i + 1 < n; i += 2) {
         const auto a = hn::Load(d, &v[i * lanes]);

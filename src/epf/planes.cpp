@@ -32,8 +32,8 @@ void require_finite(const Array& in) {
   for (std::size_t i = 0; i < in.data.size(); ++i) {
     if (!std::isfinite(in.data[i])) {
       throw Error("data: sample " + std::to_string(i / static_cast<std::size_t>(in.channels)) +
-                  " channel " + std::to_string(i % static_cast<std::size_t>(in.channels)) +
-                  " is " + (std::isnan(in.data[i]) ? "NaN" : "Inf"));
+                  " channel " + std::to_string(i % static_cast<std::size_t>(in.channels)) + " is " +
+                  (std::isnan(in.data[i]) ? "NaN" : "Inf"));
     }
   }
 }
@@ -71,7 +71,8 @@ std::vector<float> gaussian_kernel(int size, double sigma) {
   }
   double sum = 0;
   std::vector<double> w(static_cast<std::size_t>(size));
-  for (int i = -r; i <= r; ++i) sum += w[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (int i = -r; i <= r; ++i)
+    sum += w[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * i * i / (sigma * sigma));
   for (std::size_t i = 0; i < w.size(); ++i) k[i] = static_cast<float>(w[i] / sum);
   return k;
 }

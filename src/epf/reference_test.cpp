@@ -27,7 +27,9 @@ Array naive_reference(const Array& in, const std::vector<int>& k, double tau, bo
   // Gaussian pre-smoothing, separable, mirrored.
   std::vector<double> g(static_cast<std::size_t>(kernel));
   double gs = 0;
-  for (int i = 0; i < kernel; ++i) gs += g[static_cast<std::size_t>(i)] = std::exp(-0.5 * (i - kernel / 2) * (i - kernel / 2) / (sigma * sigma));
+  for (int i = 0; i < kernel; ++i)
+    gs += g[static_cast<std::size_t>(i)] =
+        std::exp(-0.5 * (i - kernel / 2) * (i - kernel / 2) / (sigma * sigma));
   for (auto& w : g) w /= gs;
   std::vector<double> raw(in.data.begin(), in.data.end());
   std::vector<double> tmp(raw.size()), s(raw.size());
@@ -35,14 +37,17 @@ Array naive_reference(const Array& in, const std::vector<int>& k, double tau, bo
     for (std::ptrdiff_t c = 0; c < cols; ++c)
       for (int ch = 0; ch < C; ++ch) {
         double acc = 0;
-        for (int t = 0; t < kernel; ++t) acc += g[static_cast<std::size_t>(t)] * at(raw, r, c + t - kernel / 2, ch);
+        for (int t = 0; t < kernel; ++t)
+          acc += g[static_cast<std::size_t>(t)] * at(raw, r, c + t - kernel / 2, ch);
         tmp[static_cast<std::size_t>((r * cols + c) * C + ch)] = acc;
       }
   for (std::ptrdiff_t r = 0; r < rows; ++r)
     for (std::ptrdiff_t c = 0; c < cols; ++c)
       for (int ch = 0; ch < C; ++ch) {
         double acc = 0;
-        for (int t = 0; t < kernel; ++t) acc += g[static_cast<std::size_t>(t)] * (rows > 1 ? at(tmp, r + t - kernel / 2, c, ch) : at(tmp, r, c, ch));
+        for (int t = 0; t < kernel; ++t)
+          acc += g[static_cast<std::size_t>(t)] *
+                 (rows > 1 ? at(tmp, r + t - kernel / 2, c, ch) : at(tmp, r, c, ch));
         s[static_cast<std::size_t>((r * cols + c) * C + ch)] = acc;
       }
   std::vector<double> theta = raw, omega(raw.size() / static_cast<std::size_t>(C), 1.0);
@@ -53,7 +58,8 @@ Array naive_reference(const Array& in, const std::vector<int>& k, double tau, bo
       std::vector<double> mean(static_cast<std::size_t>(C), 0.0);
       for (int a = -lr; a < kr - lr; ++a)
         for (int b = -lc; b < kc - lc; ++b)
-          for (int ch = 0; ch < C; ++ch) mean[static_cast<std::size_t>(ch)] += at(s, r + a, c + b, ch) / static_cast<double>(n);
+          for (int ch = 0; ch < C; ++ch)
+            mean[static_cast<std::size_t>(ch)] += at(s, r + a, c + b, ch) / static_cast<double>(n);
       std::vector<double> delta;
       double dm = 0;
       for (int a = -lr; a < kr - lr; ++a)
@@ -72,19 +78,23 @@ Array naive_reference(const Array& in, const std::vector<int>& k, double tau, bo
         for (int b = -lc; b < kc - lc; ++b, ++idx) {
           const std::ptrdiff_t pr = r + a, pc = c + b;
           if (pr < 0 || pr >= rows || pc < 0 || pc >= cols) continue;
-          const bool border = (kr > 1 && (a == -lr || a == kr - lr - 1)) || (kc > 1 && (b == -lc || b == kc - lc - 1));
+          const bool border = (kr > 1 && (a == -lr || a == kr - lr - 1)) ||
+                              (kc > 1 && (b == -lc || b == kc - lc - 1));
           const bool noise = delta[idx] > tau;
           if (noise_only && !noise) continue;
           if (noise && border) continue;
           const double w = (tau - delta[idx]) * (tau - delta[idx]);
           const auto p = static_cast<std::size_t>(pr * cols + pc);
           omega[p] += w;
-          for (int ch = 0; ch < C; ++ch) theta[p * static_cast<std::size_t>(C) + static_cast<std::size_t>(ch)] += w * mean[static_cast<std::size_t>(ch)];
+          for (int ch = 0; ch < C; ++ch)
+            theta[p * static_cast<std::size_t>(C) + static_cast<std::size_t>(ch)] +=
+                w * mean[static_cast<std::size_t>(ch)];
         }
     }
   }
   Array out = in;
-  for (std::size_t i = 0; i < out.data.size(); ++i) out.data[i] = static_cast<float>(theta[i] / omega[i / static_cast<std::size_t>(C)]);
+  for (std::size_t i = 0; i < out.data.size(); ++i)
+    out.data[i] = static_cast<float>(theta[i] / omega[i / static_cast<std::size_t>(C)]);
   return out;
 }
 
@@ -102,7 +112,8 @@ TEST_P(ReferenceMatchesSpec, SampleBySample) {
   const Case& c = GetParam();
   // Smooth data with small noise so that windows fall into all three classes.
   Array in = testing::noisy_step(c.shape.size() == 2 ? c.shape[0] : 1,
-                                 c.shape.size() == 2 ? c.shape[1] : c.shape[0], c.channels, 6.0f, 0.05, 11);
+                                 c.shape.size() == 2 ? c.shape[1] : c.shape[0], c.channels, 6.0f,
+                                 0.05, 11);
   in.shape = c.shape;
   Options o;
   o.mode = Mode::kReference;
@@ -112,7 +123,8 @@ TEST_P(ReferenceMatchesSpec, SampleBySample) {
   o.smooth_sigma = 0.8;  // a visible smoothing so the pre-smoothing is tested too
   Summary summary;
   const Array fast = filter(in, o, &summary);
-  const Array slow = naive_reference(in, o.resolved_window(in.dims()), c.tau, c.noise_only, o.smooth_kernel, o.smooth_sigma);
+  const Array slow = naive_reference(in, o.resolved_window(in.dims()), c.tau, c.noise_only,
+                                     o.smooth_kernel, o.smooth_sigma);
   EXPECT_GT(summary.edge_windows, 0u);
   EXPECT_LT(summary.edge_windows, summary.windows);  // both classes present
   double worst = 0;
@@ -130,9 +142,9 @@ TEST_P(ReferenceMatchesSpec, SampleBySample) {
 INSTANTIATE_TEST_SUITE_P(
     Windows, ReferenceMatchesSpec,
     ::testing::Values(Case{{24, 31}, 3, {10}, 30.0, false}, Case{{24, 31}, 3, {10}, 30.0, true},
-                      Case{{17, 23}, 1, {3, 5}, 12.0, false}, Case{{20, 20}, 4, {4, 7}, 40.0, false},
-                      Case{{301}, 6, {11}, 45.0, false}, Case{{301}, 1, {11}, 25.0, true},
-                      Case{{64, 40}, 3, {9, 8}, 25.0, false}),
+                      Case{{17, 23}, 1, {3, 5}, 12.0, false},
+                      Case{{20, 20}, 4, {4, 7}, 40.0, false}, Case{{301}, 6, {11}, 45.0, false},
+                      Case{{301}, 1, {11}, 25.0, true}, Case{{64, 40}, 3, {9, 8}, 25.0, false}),
     [](const auto& info) {
       std::string name = "d" + std::to_string(info.param.shape.size()) + "_c" +
                          std::to_string(info.param.channels) + "_w";

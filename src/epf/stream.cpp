@@ -7,17 +7,21 @@
 
 namespace aploop::epf {
 
-StreamFilter::StreamFilter(int channels, const Options& options) : channels_(channels), options_(options) {
-  if (channels < 1 || channels > 16) throw Error("stream: " + std::to_string(channels) + " channels (1..16 supported)");
+StreamFilter::StreamFilter(int channels, const Options& options)
+    : channels_(channels), options_(options) {
+  if (channels < 1 || channels > 16)
+    throw Error("stream: " + std::to_string(channels) + " channels (1..16 supported)");
   options_.threads = 1;  // one short segment per sample: threads would only add latency
   const auto window = options_.resolved_window(1);
-  if (window.size() != 1) throw Error("window: a stream is 1-D, got " + std::to_string(window.size()) + " sizes");
+  if (window.size() != 1)
+    throw Error("window: a stream is 1-D, got " + std::to_string(window.size()) + " sizes");
   if (window[0] < 1) throw Error("window: size " + std::to_string(window[0]) + " < 1");
   window_ = static_cast<std::size_t>(window[0]);
   std::size_t radius = 0;
   if (options_.mode == Mode::kImproved) {
     if (std::isnan(options_.tau) && std::isnan(options_.noise_sigma)) {
-      throw Error("stream: automatic tau needs the sensor noise sigma (noise_sigma) or a fixed tau");
+      throw Error(
+          "stream: automatic tau needs the sensor noise sigma (noise_sigma) or a fixed tau");
     }
     if (std::isnan(options_.value_range)) options_.outlier_floor = 0;
     // The outlier decision at i reads flags of neighbours up to 2 samples
@@ -45,20 +49,23 @@ std::vector<float> StreamFilter::evaluate(std::size_t p) const {
   Array segment({b - a}, channels_);
   for (std::size_t i = a; i < b; ++i) {
     const auto& s = history_[i - first_index_];
-    std::copy(s.begin(), s.end(), segment.data.begin() + static_cast<std::ptrdiff_t>((i - a) * s.size()));
+    std::copy(s.begin(), s.end(),
+              segment.data.begin() + static_cast<std::ptrdiff_t>((i - a) * s.size()));
   }
   const Array out = filter(segment, options_);
-  const auto begin = out.data.begin() + static_cast<std::ptrdiff_t>((p - a) * static_cast<std::size_t>(channels_));
+  const auto begin =
+      out.data.begin() + static_cast<std::ptrdiff_t>((p - a) * static_cast<std::size_t>(channels_));
   return {begin, begin + channels_};
 }
 
 std::optional<std::vector<float>> StreamFilter::push(std::span<const float> sample) {
   if (sample.size() != static_cast<std::size_t>(channels_)) {
-    throw Error("stream: sample " + std::to_string(pushed_) + " has " + std::to_string(sample.size()) +
-                " values, expected " + std::to_string(channels_));
+    throw Error("stream: sample " + std::to_string(pushed_) + " has " +
+                std::to_string(sample.size()) + " values, expected " + std::to_string(channels_));
   }
   for (float v : sample) {
-    if (!std::isfinite(v)) throw Error("stream: sample " + std::to_string(pushed_) + " holds NaN/Inf");
+    if (!std::isfinite(v))
+      throw Error("stream: sample " + std::to_string(pushed_) + " holds NaN/Inf");
   }
   history_.emplace_back(sample.begin(), sample.end());
   ++pushed_;

@@ -1,9 +1,10 @@
 // The streaming filter gives the batch result sample for sample.
+#include "aploop/epf/stream.hpp"
+
 #include <gtest/gtest.h>
 
 #include "aploop/core/error.hpp"
 #include "aploop/epf/filter.hpp"
-#include "aploop/epf/stream.hpp"
 #include "test_util.hpp"
 
 namespace aploop::epf {
@@ -16,15 +17,17 @@ void expect_stream_equals_batch(const Options& o, std::size_t n, int channels) {
   StreamFilter stream(channels, o);
   std::vector<float> streamed;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto out = stream.push(std::span<const float>(in.data.data() + i * static_cast<std::size_t>(channels),
-                                                        static_cast<std::size_t>(channels)));
+    const auto out =
+        stream.push(std::span<const float>(in.data.data() + i * static_cast<std::size_t>(channels),
+                                           static_cast<std::size_t>(channels)));
     // Output i - latency appears exactly when sample i arrives.
     ASSERT_EQ(out.has_value(), i >= stream.latency()) << i;
     if (out) streamed.insert(streamed.end(), out->begin(), out->end());
   }
   for (const auto& s : stream.flush()) streamed.insert(streamed.end(), s.begin(), s.end());
   ASSERT_EQ(streamed.size(), batch.data.size());
-  for (std::size_t i = 0; i < streamed.size(); ++i) ASSERT_NEAR(streamed[i], batch.data[i], 1e-4) << i;
+  for (std::size_t i = 0; i < streamed.size(); ++i)
+    ASSERT_NEAR(streamed[i], batch.data[i], 1e-4) << i;
 }
 
 TEST(Stream, ReferenceEqualsBatch) {

@@ -8,8 +8,8 @@
 
 namespace aploop::epf::testing {
 
-inline Array random_array(std::vector<std::size_t> shape, int channels, unsigned seed,
-                          float lo = 0, float hi = 255) {
+inline Array random_array(std::vector<std::size_t> shape, int channels, unsigned seed, float lo = 0,
+                          float hi = 255) {
   Array a(std::move(shape), channels);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(lo, hi);
@@ -29,7 +29,8 @@ inline Array noisy_step(std::size_t rows, std::size_t cols, int channels, float 
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t x = 0; x < cols; ++x) {
       for (int ch = 0; ch < channels; ++ch) {
-        const std::size_t i = (r * cols + x) * static_cast<std::size_t>(channels) + static_cast<std::size_t>(ch);
+        const std::size_t i =
+            (r * cols + x) * static_cast<std::size_t>(channels) + static_cast<std::size_t>(ch);
         const float v = x < cols / 2 ? 60.0f + 10.0f * static_cast<float>(ch) : 180.0f;
         c.data[i] = v;
         float noisy = v + n(rng);

@@ -15,10 +15,10 @@
 namespace aploop {
 
 struct CsvTable {
-  std::vector<std::string> header;           ///< Column names; empty if the file has none.
-  std::vector<std::vector<double>> columns;  ///< columns[c][r]: the value of row r.
-  std::vector<std::vector<std::string>> raw; ///< raw[r][c]: the cell's original text.
-  std::vector<std::size_t> line_of_row;      ///< 1-based source line of each data row.
+  std::vector<std::string> header;            ///< Column names; empty if the file has none.
+  std::vector<std::vector<double>> columns;   ///< columns[c][r]: the value of row r.
+  std::vector<std::vector<std::string>> raw;  ///< raw[r][c]: the cell's original text.
+  std::vector<std::size_t> line_of_row;       ///< 1-based source line of each data row.
 
   [[nodiscard]] std::size_t rows() const { return raw.size(); }
   [[nodiscard]] std::size_t cols() const { return columns.size(); }

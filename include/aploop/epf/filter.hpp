@@ -12,12 +12,12 @@ namespace aploop::epf {
 
 /// What a filter run did (Ceres-style summary).
 struct Summary {
-  double tau = 0;                   ///< Threshold actually used.
-  double noise_sigma = 0;           ///< Estimated per-channel noise sigma (improved mode; 0 otherwise).
-  std::size_t windows = 0;          ///< Number of windows (= samples).
-  std::size_t edge_windows = 0;     ///< Windows classified as colour edge (delta_m > tau).
-  std::size_t outliers = 0;         ///< Channel values replaced by the outlier stage (improved mode).
-  double milliseconds = 0;          ///< Wall time of the call.
+  double tau = 0;           ///< Threshold actually used.
+  double noise_sigma = 0;   ///< Estimated per-channel noise sigma (improved mode; 0 otherwise).
+  std::size_t windows = 0;  ///< Number of windows (= samples).
+  std::size_t edge_windows = 0;  ///< Windows classified as colour edge (delta_m > tau).
+  std::size_t outliers = 0;      ///< Channel values replaced by the outlier stage (improved mode).
+  double milliseconds = 0;       ///< Wall time of the call.
   [[nodiscard]] std::string brief() const;  ///< One line for logs.
 };
 

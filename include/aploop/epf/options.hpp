@@ -53,10 +53,12 @@ struct Options {
   /// Stage 1: detect impulses per channel against the robust window median
   /// and replace them before smoothing.
   bool outlier_stage = true;
-  /// Outlier threshold in units of the estimated noise sigma.
-  double outlier_k = 4.0;
-  /// Automatic tau = tau_k * sigma_noise * sqrt(channels).
-  double tau_k = 2.0;
+  /// Outlier threshold in units of the estimated noise sigma. NaN =
+  /// automatic: 4 for signals (one axis longer than 1), 10 for images and
+  /// volumes, whose texture deviates from a 3x3 median far more than noise.
+  double outlier_k = std::numeric_limits<double>::quiet_NaN();
+  /// Automatic tau = tau_k * sigma_noise (sigma per channel).
+  double tau_k = 4.5;
   /// Stage 2 window statistics are robust (outliers excluded) instead of plain means.
   bool robust_stats = true;
   /// Soft weights instead of the binary edge decision per window.

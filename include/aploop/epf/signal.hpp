@@ -12,7 +12,6 @@ namespace aploop::epf {
 /// Returns the filtered channels. Throws aploop::Error on ragged channels,
 /// NaN/Inf, or a window larger than the signal.
 std::vector<std::vector<double>> denoise_signal(const std::vector<std::vector<double>>& channels,
-                                                const Options& options,
-                                                Summary* summary = nullptr);
+                                                const Options& options, Summary* summary = nullptr);
 
 }  // namespace aploop::epf
