@@ -161,11 +161,13 @@ int main(int argc, char** argv) try {
   char tau_buf[32];
   std::snprintf(tau_buf, sizeof tau_buf, "%g", opt.tau);
   const std::string tau_text = std::isnan(opt.tau) ? "auto" : tau_buf;
+  std::snprintf(tau_buf, sizeof tau_buf, "%g", opt.outlier_k);
+  const std::string outlier_k_text = std::isnan(opt.outlier_k) ? "auto" : tau_buf;
   std::printf(
-      "EPF probe: mode=%s window=%s tau=%s outlier=%d(k=%.2f) robust=%d soft=%d tau_k=%.2f "
+      "EPF probe: mode=%s window=%s tau=%s outlier=%d(k=%s) robust=%d soft=%d tau_k=%.2f "
       "smooth=%d/%.2f self_w=%.3g floor=%.3g threads=%d\n",
       opt.mode == aploop::epf::Mode::kImproved ? "improved" : "reference", wtext.c_str(),
-      tau_text.c_str(), opt.outlier_stage, opt.outlier_k, opt.robust_stats, opt.soft_edges,
+      tau_text.c_str(), opt.outlier_stage, outlier_k_text.c_str(), opt.robust_stats, opt.soft_edges,
       opt.tau_k, opt.smooth_kernel, opt.smooth_sigma, opt.self_weight, opt.outlier_floor,
       opt.threads);
 
