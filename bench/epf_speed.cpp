@@ -200,7 +200,7 @@ int main(int argc, char** argv) try {
   const double min_ms = quick ? 300 : 2000;  // per measurement of our filters
   const int min_reps = quick ? 5 : 20;
 
-  std::printf("# EPF speed (one run, side by side)\n\nhardware threads: %u, OpenCV %s\n\n",
+  std::printf("EPF speed, one run, side by side. Hardware threads: %u, OpenCV %s.\n\n",
               std::thread::hardware_concurrency(), CV_VERSION);
 
   // ---- 1. 480x320, one thread, vs ximgproc ----
