@@ -10,10 +10,13 @@
 //  4. Time against frame size (the thesis's six sizes) and window size
 //     (3, 5, 10, 15, 20) at one thread: a table and docs/img/epf_scaling.png.
 // The last lines are machine-readable (issue 2):
+//   [speedup_vs_ximgproc_480x320_1thread_default_own_window <ratio>]
 //   speedup_vs_ximgproc_480x320_1thread_reference <ratio>
-//   speedup_vs_ximgproc_480x320_1thread <ratio>      (default mode)
-//   fps_640x480_2threads <fps>                      (default mode)
-//   fps_640x480_1thread <fps>                       (default mode)
+//   speedup_vs_ximgproc_480x320_1thread <ratio>      (default mode, window 10x10)
+//   fps_640x480_2threads <fps>                      (default mode, window 10x10)
+//   fps_640x480_1thread <fps>                       (default mode, window 10x10)
+// Window 10x10 for both modes is the issue's stated target; the default
+// mode's own default window is measured too (first line, tables).
 //
 //   build/bench/epf_speed [--rounds N] [--quick] [--img-dir docs/img] [--no-images]
 
@@ -245,6 +248,7 @@ int main(int argc, char** argv) try {
   row("cv::ximgproc::edgePreservingFilter d=10 tau=10", t_x, mx);
   row("aploop reference EPF k=10 tau=10", t_ref, mref);
   row("aploop default EPF (improved) k=10", t_def, mdef);
+  double speedup_own_window = 0;
   {
     // What a user gets without setting a window, if that differs from 10x10.
     const Options own = make_options(Mode::kImproved, 1, 0);
@@ -256,27 +260,37 @@ int main(int argc, char** argv) try {
       const std::string name = "aploop default EPF, its default window " + std::to_string(w[0]) +
                                "x" + std::to_string(w[1]) + " (timed after the rounds)";
       row(name.c_str(), t, ab::median_of(t));
+      speedup_own_window = mx / ab::median_of(t);
     }
   }
 
   // ---- 2. 640x480, 2 and 1 threads ----
   const auto frames640 = noisy_frames({640, 480});
   std::printf(
-      "\n## 640x480 RGB, window 10x10\n\n| mode | threads | median ms/frame | "
-      "p90 ms | fps (1000/median) |\n|---|---|---|---|---|\n");
+      "\n## 640x480 RGB\n\n| mode | window | threads | median ms/frame | p90 ms | fps "
+      "(1000/median) |\n|---|---|---|---|---|---|\n");
   double fps_def[3] = {0, 0, 0};
-  for (Mode mode : {Mode::kReference, Mode::kImproved}) {
+  struct Config640 {
+    Mode mode;
+    int window;  // 0 = the mode's default
+  };
+  for (const Config640 c : {Config640{Mode::kReference, 10}, Config640{Mode::kImproved, 10},
+                            Config640{Mode::kImproved, 0}}) {
+    const Options probe = make_options(c.mode, 1, c.window);
+    const auto w = probe.resolved_window(2);
+    if (c.window == 0 && w == std::vector<int>{10, 10}) continue;  // already measured
     for (int threads : {2, 1}) {
       cv::setNumThreads(threads);
-      const Options o = make_options(mode, threads);
+      const Options o = make_options(c.mode, threads, c.window);
       const auto t = time_calls(
           frames640, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); }, min_reps,
           min_ms);
       const double med = ab::median_of(t);
-      std::printf("| %s | %d | %.2f | %.2f | %.1f |\n",
-                  mode == Mode::kReference ? "reference" : "default", threads, med,
-                  percentile(t, 0.9), 1000.0 / med);
-      if (mode == Mode::kImproved) fps_def[threads] = 1000.0 / med;
+      std::printf("| %s | %dx%d%s | %d | %.2f | %.2f | %.1f |\n",
+                  c.mode == Mode::kReference ? "reference" : "default", w[0], w[1],
+                  c.window == 0 ? " (its default)" : "", threads, med, percentile(t, 0.9),
+                  1000.0 / med);
+      if (c.mode == Mode::kImproved && c.window == 10) fps_def[threads] = 1000.0 / med;
     }
   }
   cv::setNumThreads(1);
@@ -392,7 +406,12 @@ int main(int argc, char** argv) try {
   }
 
   // ---- machine-readable summary (last lines) ----
-  std::printf("\nspeedup_vs_ximgproc_480x320_1thread_reference %.1f\n", mx / mref);
+  std::printf("\n");
+  if (speedup_own_window > 0) {
+    std::printf("speedup_vs_ximgproc_480x320_1thread_default_own_window %.1f\n",
+                speedup_own_window);
+  }
+  std::printf("speedup_vs_ximgproc_480x320_1thread_reference %.1f\n", mx / mref);
   std::printf("speedup_vs_ximgproc_480x320_1thread %.1f\n", mx / mdef);
   std::printf("fps_640x480_2threads %.1f\n", fps_def[2]);
   std::printf("fps_640x480_1thread %.1f\n", fps_def[1]);
