@@ -146,15 +146,21 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
                          : n == 27 ? 0.64660
                                    : 0.0;
       if (c_n > 0) {
-        std::vector<float> dev(plane.size());
-        for (std::size_t i = 0; i < plane.size(); ++i) dev[i] = std::abs(plane[i] - median[i]);
+        // 2^14 residuals on a fixed stride suffice (standard error ~1 %).
+        const std::size_t step = std::max<std::size_t>(1, plane.size() >> 14);
+        std::vector<float> dev;
+        dev.reserve(plane.size() / step + 1);
+        for (std::size_t i = 0; i < plane.size(); i += step)
+          dev.push_back(std::abs(plane[i] - median[i]));
         auto mid = dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2);
         std::nth_element(dev.begin(), mid, dev.end());
         channel_sigma = static_cast<double>(*mid) / c_n;
       }
     }
-    const auto [lo, hi] = std::minmax_element(plane.begin(), plane.end());
-    const double range = std::isnan(o.value_range) ? *hi - *lo : o.value_range;
+    float lo = 0;
+    float hi = 0;
+    detail::min_max(plane.data(), plane.size(), &lo, &hi);
+    const double range = std::isnan(o.value_range) ? hi - lo : o.value_range;
     const auto threshold = static_cast<float>(std::max(k * channel_sigma, o.outlier_floor * range));
     // Pass 1: candidates against the plain box median.
     Plane flags(plane.size(), 0.0f);

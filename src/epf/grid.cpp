@@ -80,10 +80,12 @@ void Grid::fill_mirrored(const float* data, float* padded) const {
     }
     float* out = padded + dst;
     const float* in = data + src;
-    const int l0 = lo[dims - 1];
-    for (std::size_t j = 0; j < last_ext; ++j) {
-      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(j) - l0;
-      out[j] = (i >= 0 && i < n_last) ? in[i] : in[mirror(i, n_last)];
+    const auto l0 = static_cast<std::ptrdiff_t>(lo[dims - 1]);
+    std::copy(in, in + n_last, out + l0);  // the line itself, then its mirrored margins
+    for (std::ptrdiff_t j = 0; j < l0; ++j) out[j] = in[mirror(j - l0, n_last)];
+    for (auto j = static_cast<std::ptrdiff_t>(l0 + n_last);
+         j < static_cast<std::ptrdiff_t>(last_ext); ++j) {
+      out[j] = in[mirror(j - l0, n_last)];
     }
     std::fill(out + last_ext, out + pext[dims - 1], 0.0f);
   }

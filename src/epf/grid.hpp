@@ -24,7 +24,11 @@ inline constexpr std::size_t kTail = 64;
 
 /// Reflect-101 index into [0, n): ..., 2, 1, 0, 1, 2, ..., n-2, n-1, n-2, ...
 inline std::ptrdiff_t mirror(std::ptrdiff_t i, std::ptrdiff_t n) {
+  // Fast paths without a division: inside, or one reflection away.
+  if (i >= 0 && i < n) return i;
   if (n == 1) return 0;
+  if (i < 0 && -i < n) return -i;
+  if (i >= n && i < 2 * n - 1) return 2 * (n - 1) - i;
   const std::ptrdiff_t period = 2 * (n - 1);
   i %= period;
   if (i < 0) i += period;

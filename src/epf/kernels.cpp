@@ -35,7 +35,149 @@ void store_valid(DF d, V v, float* dst, std::size_t count) {
   }
 }
 
+#if !HWY_HAVE_SCALABLE
+// Fixed channel counts (1-4, nearly all images) keep every per-channel value
+// in registers, and the long sums use several accumulators so the loops are
+// bound by throughput, not by the latency of one addition chain. Scalable
+// targets (SVE, RVV) cannot hold vectors in arrays and use the generic code.
+template <int kC>
+void WindowStatsFixed(const Grid& g, const Planes& p, std::size_t q, std::size_t j0,
+                      std::size_t j1) {
+  using V = hn::Vec<DF>;
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  const std::size_t sb = g.s_base(q);
+  const std::size_t mb = g.md_base(q);
+  const std::size_t n = g.window_size;
+  const std::ptrdiff_t* off = g.offset.data();
+  const auto inv_n = hn::Set(d, 1.0f / static_cast<float>(n));
+  const float* s[kC];
+  for (int c = 0; c < kC; ++c) s[c] = p.s[c] + sb;
+  for (std::size_t j = j0; j < j1; j += lanes) {
+    const std::size_t count = std::min(lanes, j1 - j);
+    V mean[kC];
+    for (int c = 0; c < kC; ++c) {
+      V a0 = hn::Zero(d), a1 = hn::Zero(d), a2 = hn::Zero(d), a3 = hn::Zero(d);
+      std::size_t o = 0;
+      for (; o + 4 <= n; o += 4) {
+        a0 = hn::Add(a0, hn::LoadU(d, s[c] + j + off[o]));
+        a1 = hn::Add(a1, hn::LoadU(d, s[c] + j + off[o + 1]));
+        a2 = hn::Add(a2, hn::LoadU(d, s[c] + j + off[o + 2]));
+        a3 = hn::Add(a3, hn::LoadU(d, s[c] + j + off[o + 3]));
+      }
+      for (; o < n; ++o) a0 = hn::Add(a0, hn::LoadU(d, s[c] + j + off[o]));
+      mean[c] = hn::Mul(hn::Add(hn::Add(a0, a1), hn::Add(a2, a3)), inv_n);
+    }
+    V d0 = hn::Zero(d), d1 = hn::Zero(d);
+    std::size_t o = 0;
+    auto distance = [&](std::size_t oo) {
+      V ss = hn::Zero(d);
+      for (int c = 0; c < kC; ++c) {
+        const V diff = hn::Sub(hn::LoadU(d, s[c] + j + off[oo]), mean[c]);
+        ss = hn::MulAdd(diff, diff, ss);
+      }
+      return hn::Sqrt(ss);
+    };
+    for (; o + 2 <= n; o += 2) {
+      d0 = hn::Add(d0, distance(o));
+      d1 = hn::Add(d1, distance(o + 1));
+    }
+    for (; o < n; ++o) d0 = hn::Add(d0, distance(o));
+    for (int c = 0; c < kC; ++c) store_valid(d, mean[c], p.m[c] + mb + j, count);
+    store_valid(d, hn::Mul(hn::Add(d0, d1), inv_n), p.d + mb + j, count);
+  }
+}
+
+// One accumulation kernel for both modes; Improved selects the weights.
+template <int kC, bool kImproved>
+void GatherFixed(const Grid& g, const Planes& p, const float* const* init, float* const* out,
+                 float tau, bool noise_only, bool soft, float self_weight, std::size_t q,
+                 std::size_t j0, std::size_t j1) {
+  using V = hn::Vec<DF>;
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  const std::size_t sb = g.s_base(q);
+  const std::size_t mb = g.md_base(q);
+  const std::size_t rb = q * g.line;
+  const std::size_t n = g.window_size;
+  const std::ptrdiff_t* off = g.offset.data();
+  const std::uint8_t* border = g.border.data();
+  const V vtau = hn::Set(d, tau);
+  const V inv_tau = hn::Set(d, tau > 0 ? 1.0f / tau : 0.0f);
+  const V one = hn::Set(d, 1.0f);
+  const V zero = hn::Zero(d);
+  const float* m[kC];
+  for (int c = 0; c < kC; ++c) m[c] = p.m[c] + mb;
+  const float* dm_plane = p.d + mb;
+  for (std::size_t j = j0; j < j1; j += lanes) {
+    const std::size_t count = std::min(lanes, j1 - j);
+    V sample[kC];
+    V theta[kC];
+    for (int c = 0; c < kC; ++c) {
+      sample[c] = hn::LoadU(d, p.s[c] + sb + j);
+      HWY_ALIGN float first[kMaxLanesF] = {};
+      std::memcpy(first, init[c] + rb + j, count * sizeof(float));
+      // Reference: Theta starts at the raw value, Omega at 1.
+      theta[c] =
+          kImproved ? hn::Mul(hn::Set(d, self_weight), hn::Load(d, first)) : hn::Load(d, first);
+    }
+    V omega = kImproved ? hn::Set(d, self_weight) : one;
+    for (std::size_t o = 0; o < n; ++o) {
+      if (!kImproved && noise_only && border[o]) continue;
+      // The window that has this sample at offset o is centred at x = p - o.
+      const std::ptrdiff_t x = static_cast<std::ptrdiff_t>(j) - off[o];
+      const V dm = hn::LoadU(d, dm_plane + x);
+      const auto edge = hn::Gt(dm, vtau);
+      if (hn::AllTrue(d, edge)) continue;
+      V mean[kC];
+      V ss = zero;
+      for (int c = 0; c < kC; ++c) {
+        mean[c] = hn::LoadU(d, m[c] + x);
+        const V diff = hn::Sub(sample[c], mean[c]);
+        ss = hn::MulAdd(diff, diff, ss);
+      }
+      const V delta = hn::Sqrt(ss);
+      V w;
+      if constexpr (kImproved) {
+        V gw = hn::IfThenZeroElse(edge, one);
+        if (soft) {
+          const V r = hn::Mul(dm, inv_tau);
+          const V u = hn::Max(hn::NegMulAdd(r, r, one), zero);  // (1 - r^2)_+
+          gw = hn::IfThenZeroElse(edge, hn::Mul(u, u));
+        }
+        const V t = hn::Max(hn::Sub(vtau, delta), zero);
+        w = hn::Mul(hn::Mul(t, t), gw);
+      } else {
+        const auto noise = hn::Gt(delta, vtau);
+        auto update = hn::Not(edge);
+        if (noise_only) update = hn::And(update, noise);
+        if (border[o]) update = hn::AndNot(noise, update);  // window-border rule
+        const V t = hn::Sub(vtau, delta);
+        w = hn::IfThenElseZero(update, hn::Mul(t, t));
+      }
+      omega = hn::Add(omega, w);
+      for (int c = 0; c < kC; ++c) theta[c] = hn::MulAdd(w, mean[c], theta[c]);
+    }
+    for (int c = 0; c < kC; ++c) store_valid(d, hn::Div(theta[c], omega), out[c] + rb + j, count);
+  }
+}
+#endif  // !HWY_HAVE_SCALABLE
+
 void WindowStats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, std::size_t j1) {
+#if !HWY_HAVE_SCALABLE
+  switch (p.channels) {
+    case 1:
+      return WindowStatsFixed<1>(g, p, q, j0, j1);
+    case 2:
+      return WindowStatsFixed<2>(g, p, q, j0, j1);
+    case 3:
+      return WindowStatsFixed<3>(g, p, q, j0, j1);
+    case 4:
+      return WindowStatsFixed<4>(g, p, q, j0, j1);
+    default:
+      break;
+  }
+#endif
   const DF d;
   const std::size_t lanes = hn::Lanes(d);
   const int C = p.channels;
@@ -71,6 +213,20 @@ void WindowStats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, 
 
 void GatherReference(const Grid& g, const Planes& p, const float* const* raw, float* const* out,
                      float tau, bool noise_only, std::size_t q, std::size_t j0, std::size_t j1) {
+#if !HWY_HAVE_SCALABLE
+  switch (p.channels) {
+    case 1:
+      return GatherFixed<1, false>(g, p, raw, out, tau, noise_only, false, 0, q, j0, j1);
+    case 2:
+      return GatherFixed<2, false>(g, p, raw, out, tau, noise_only, false, 0, q, j0, j1);
+    case 3:
+      return GatherFixed<3, false>(g, p, raw, out, tau, noise_only, false, 0, q, j0, j1);
+    case 4:
+      return GatherFixed<4, false>(g, p, raw, out, tau, noise_only, false, 0, q, j0, j1);
+    default:
+      break;
+  }
+#endif
   const DF d;
   const std::size_t lanes = hn::Lanes(d);
   const int C = p.channels;
@@ -126,6 +282,20 @@ void GatherReference(const Grid& g, const Planes& p, const float* const* raw, fl
 void GatherImproved(const Grid& g, const Planes& p, const float* const* self, float* const* out,
                     float tau, bool soft, float self_weight, std::size_t q, std::size_t j0,
                     std::size_t j1) {
+#if !HWY_HAVE_SCALABLE
+  switch (p.channels) {
+    case 1:
+      return GatherFixed<1, true>(g, p, self, out, tau, false, soft, self_weight, q, j0, j1);
+    case 2:
+      return GatherFixed<2, true>(g, p, self, out, tau, false, soft, self_weight, q, j0, j1);
+    case 3:
+      return GatherFixed<3, true>(g, p, self, out, tau, false, soft, self_weight, q, j0, j1);
+    case 4:
+      return GatherFixed<4, true>(g, p, self, out, tau, false, soft, self_weight, q, j0, j1);
+    default:
+      break;
+  }
+#endif
   const DF d;
   const std::size_t lanes = hn::Lanes(d);
   const int C = p.channels;
@@ -180,8 +350,72 @@ void GatherImproved(const Grid& g, const Planes& p, const float* const* self, fl
   }
 }
 
+// Median of 9 (Devillard's opt_med9 network, 19 compare-exchanges) and of 5
+// (7), in registers; other box sizes use the generic transposition sort.
+template <class V>
+HWY_INLINE void Sort2(V& a, V& b) {
+  const V lo = hn::Min(a, b);
+  b = hn::Max(a, b);
+  a = lo;
+}
+
+void BoxMedianSmall(const Grid& g, const float* padded, float* out, std::size_t q, std::size_t j0,
+                    std::size_t j1) {
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  const std::size_t sb = g.s_base(q);
+  const std::size_t rb = q * g.line;
+  const std::ptrdiff_t* off = g.offset.data();
+  const float* base = padded + sb;
+  for (std::size_t j = j0; j < j1; j += lanes) {
+    const std::size_t count = std::min(lanes, j1 - j);
+    const float* b = base + j;
+    if (g.window_size == 9) {
+      auto p0 = hn::LoadU(d, b + off[0]), p1 = hn::LoadU(d, b + off[1]),
+           p2 = hn::LoadU(d, b + off[2]);
+      auto p3 = hn::LoadU(d, b + off[3]), p4 = hn::LoadU(d, b + off[4]),
+           p5 = hn::LoadU(d, b + off[5]);
+      auto p6 = hn::LoadU(d, b + off[6]), p7 = hn::LoadU(d, b + off[7]),
+           p8 = hn::LoadU(d, b + off[8]);
+      Sort2(p1, p2);
+      Sort2(p4, p5);
+      Sort2(p7, p8);
+      Sort2(p0, p1);
+      Sort2(p3, p4);
+      Sort2(p6, p7);
+      Sort2(p1, p2);
+      Sort2(p4, p5);
+      Sort2(p7, p8);
+      Sort2(p0, p3);
+      Sort2(p5, p8);
+      Sort2(p4, p7);
+      Sort2(p3, p6);
+      Sort2(p1, p4);
+      Sort2(p2, p5);
+      Sort2(p4, p7);
+      Sort2(p4, p2);
+      Sort2(p6, p4);
+      Sort2(p4, p2);
+      store_valid(d, p4, out + rb + j, count);
+    } else {  // 5
+      auto p0 = hn::LoadU(d, b + off[0]), p1 = hn::LoadU(d, b + off[1]),
+           p2 = hn::LoadU(d, b + off[2]);
+      auto p3 = hn::LoadU(d, b + off[3]), p4 = hn::LoadU(d, b + off[4]);
+      Sort2(p0, p1);
+      Sort2(p3, p4);
+      Sort2(p0, p3);
+      Sort2(p1, p4);
+      Sort2(p1, p2);
+      Sort2(p2, p3);
+      Sort2(p1, p2);
+      store_valid(d, p2, out + rb + j, count);
+    }
+  }
+}
+
 void BoxMedian(const Grid& g, const float* padded, float* out, std::size_t q, std::size_t j0,
                std::size_t j1) {
+  if (g.window_size == 9 || g.window_size == 5) return BoxMedianSmall(g, padded, out, q, j0, j1);
   const DF d;
   const std::size_t lanes = hn::Lanes(d);
   const std::size_t sb = g.s_base(q);
@@ -207,6 +441,68 @@ void BoxMedian(const Grid& g, const float* padded, float* out, std::size_t q, st
   }
 }
 
+void MinMax(const float* data, std::size_t n, float* lo, float* hi) {
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  auto vlo = hn::Set(d, data[0]);
+  auto vhi = vlo;
+  std::size_t i = 0;
+  for (; i + lanes <= n; i += lanes) {
+    const auto v = hn::LoadU(d, data + i);
+    vlo = hn::Min(vlo, v);
+    vhi = hn::Max(vhi, v);
+  }
+  float l = hn::GetLane(hn::MinOfLanes(d, vlo));
+  float h = hn::GetLane(hn::MaxOfLanes(d, vhi));
+  for (; i < n; ++i) {
+    l = std::min(l, data[i]);
+    h = std::max(h, data[i]);
+  }
+  *lo = l;
+  *hi = h;
+}
+
+void Deinterleave(const float* in, std::size_t n, int channels, float* const* planes) {
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  std::size_t i = 0;
+  if (channels == 3) {
+    for (; i + lanes <= n; i += lanes) {
+      hn::Vec<DF> a, b, c;
+      hn::LoadInterleaved3(d, in + 3 * i, a, b, c);
+      hn::StoreU(a, d, planes[0] + i);
+      hn::StoreU(b, d, planes[1] + i);
+      hn::StoreU(c, d, planes[2] + i);
+    }
+  } else if (channels == 1) {
+    std::memcpy(planes[0], in, n * sizeof(float));
+    return;
+  }
+  const auto C = static_cast<std::size_t>(channels);
+  for (; i < n; ++i) {
+    for (std::size_t c = 0; c < C; ++c) planes[c][i] = in[i * C + c];
+  }
+}
+
+void Interleave(const float* const* planes, std::size_t n, int channels, float* out) {
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  std::size_t i = 0;
+  if (channels == 3) {
+    for (; i + lanes <= n; i += lanes) {
+      hn::StoreInterleaved3(hn::LoadU(d, planes[0] + i), hn::LoadU(d, planes[1] + i),
+                            hn::LoadU(d, planes[2] + i), d, out + 3 * i);
+    }
+  } else if (channels == 1) {
+    std::memcpy(out, planes[0], n * sizeof(float));
+    return;
+  }
+  const auto C = static_cast<std::size_t>(channels);
+  for (; i < n; ++i) {
+    for (std::size_t c = 0; c < C; ++c) out[i * C + c] = planes[c][i];
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace aploop::epf::detail
 HWY_AFTER_NAMESPACE();
@@ -218,6 +514,19 @@ HWY_EXPORT(WindowStats);
 HWY_EXPORT(GatherReference);
 HWY_EXPORT(GatherImproved);
 HWY_EXPORT(BoxMedian);
+HWY_EXPORT(MinMax);
+HWY_EXPORT(Deinterleave);
+HWY_EXPORT(Interleave);
+
+void min_max(const float* data, std::size_t n, float* lo, float* hi) {
+  HWY_DYNAMIC_DISPATCH(MinMax)(data, n, lo, hi);
+}
+void deinterleave(const float* in, std::size_t n, int channels, float* const* planes) {
+  HWY_DYNAMIC_DISPATCH(Deinterleave)(in, n, channels, planes);
+}
+void interleave(const float* const* planes, std::size_t n, int channels, float* out) {
+  HWY_DYNAMIC_DISPATCH(Interleave)(planes, n, channels, out);
+}
 
 void window_stats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, std::size_t j1) {
   HWY_DYNAMIC_DISPATCH(WindowStats)(g, p, q, j0, j1);

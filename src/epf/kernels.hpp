@@ -46,4 +46,10 @@ void gather_improved(const Grid& g, const Planes& p, const float* const* self, f
 void box_median(const Grid& g, const float* padded, float* out, std::size_t q, std::size_t j0,
                 std::size_t j1);
 
+/// Smallest and largest of n >= 1 values.
+void min_max(const float* data, std::size_t n, float* lo, float* hi);
+/// n interleaved samples of `channels` values <-> one plane per channel.
+void deinterleave(const float* in, std::size_t n, int channels, float* const* planes);
+void interleave(const float* const* planes, std::size_t n, int channels, float* out);
+
 }  // namespace aploop::epf::detail

@@ -6,10 +6,11 @@
 #include <vector>
 
 #include "aploop/epf/array.hpp"
+#include "recycling_allocator.hpp"
 
 namespace aploop::epf::detail {
 
-using Plane = std::vector<float>;
+using Plane = std::vector<float, RecyclingAllocator<float>>;
 
 /// Interleaved samples -> one unpadded plane per channel.
 std::vector<Plane> split_channels(const Array& in);
@@ -34,7 +35,7 @@ Plane gaussian_smooth(const Plane& plane, const std::vector<std::size_t>& shape,
 /// along every axis (for images this is Immerkaer's 1996 mask) cancels
 /// linear structure; sigma = 1.4826 * median|r| / sqrt(6^dims). The median
 /// makes it insensitive to impulses and sparse edges. Planes with more than
-/// 2^18 samples are subsampled with a fixed stride.
+/// 2^14 samples are evaluated on a fixed stride.
 double plane_noise_sigma(const Plane& plane, const std::vector<std::size_t>& shape);
 
 }  // namespace aploop::epf::detail
