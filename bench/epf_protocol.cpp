@@ -340,7 +340,9 @@ Score score_photos(const std::vector<Photo>& photos,
 void write_png(const std::filesystem::path& path, const cv::Mat& image) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   write_atomically(path, [&](const std::filesystem::path& tmp) {
-    require(cv::imwrite(tmp.string(), image), path.string() + ": cannot write PNG");
+    // Level 9: the figures are committed to docs/img, size matters more than time.
+    require(cv::imwrite(tmp.string(), image, {cv::IMWRITE_PNG_COMPRESSION, 9}),
+            path.string() + ": cannot write PNG");
   });
 }
 
