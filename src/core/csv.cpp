@@ -71,6 +71,12 @@ std::string format_number(double value) {
   return {buf, ptr};
 }
 
+std::string format_number(float value) {
+  char buf[32];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  return {buf, ptr};
+}
+
 std::size_t CsvTable::column_index(std::string_view name, const std::string& source) const {
   for (std::size_t c = 0; c < header.size(); ++c) {
     if (header[c] == name) return c;
@@ -104,6 +110,7 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
     const std::string where = source + ":" + std::to_string(line_no);
     if (line.front() == '#') {
       if (first) {
+        table.header_line = std::string(line);
         line.remove_prefix(1);
         for (auto cell : split_csv_line(line)) table.header.emplace_back(cell);
         first = false;
@@ -116,6 +123,7 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
       bool all_numbers = true;
       for (auto cell : cells) all_numbers = all_numbers && is_number(cell);
       if (!all_numbers) {
+        table.header_line = std::string(line);
         for (auto cell : cells) table.header.emplace_back(cell);
         continue;
       }

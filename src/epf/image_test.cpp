@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/epf/noise_model.hpp"
 
 namespace aploop::epf {
 namespace {
@@ -56,6 +58,27 @@ TEST(Image, RefusesEmptyUnsupportedAndTooSmall) {
   Options o;
   o.window = {20};
   EXPECT_THROW(denoise_image(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)), o), Error);
+}
+
+}  // namespace
+}  // namespace aploop::epf
+
+namespace aploop::epf {
+namespace {
+
+TEST(NoiseModel, MatchesTheProtocolAndIsDeterministic) {
+  cv::Mat clean(200, 300, CV_8UC3, cv::Scalar(100, 120, 140));
+  NoiseModel m;
+  const cv::Mat a = add_noise(clean, m);
+  const cv::Mat b = add_noise(clean, m);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  // sigma 5 plus 4 % of pixels with one of three channels at 0 or 255: the
+  // mean squared impulse error over channels and both values is 16579, so
+  // RMSE = sqrt(25 + 0.04 / 3 * 16579) = 15.7.
+  EXPECT_NEAR(rmse(clean, a), 15.7, 0.5);
+  m.seed = 2;
+  EXPECT_GT(cv::norm(a, add_noise(clean, m), cv::NORM_INF), 0.0);
+  EXPECT_NEAR(psnr(clean, clean + cv::Scalar::all(1)), 20 * std::log10(140.0), 1e-9);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ namespace aploop {
 
 struct CsvTable {
   std::vector<std::string> header;            ///< Column names; empty if the file has none.
+  std::string header_line;                    ///< The header line as written (with its #).
   std::vector<std::vector<double>> columns;   ///< columns[c][r]: the value of row r.
   std::vector<std::vector<std::string>> raw;  ///< raw[r][c]: the cell's original text.
   std::vector<std::size_t> line_of_row;       ///< 1-based source line of each data row.
@@ -41,5 +42,7 @@ double parse_csv_number(std::string_view cell, const std::string& where);
 
 /// Shortest text that reads back as the same double ("%.17g" is too noisy).
 std::string format_number(double value);
+/// Shortest text that reads back as the same float (for float results).
+std::string format_number(float value);
 
 }  // namespace aploop
