@@ -9,6 +9,7 @@
 #include "aploop/core/error.hpp"
 #include "grid.hpp"
 #include "kernels.hpp"
+#include "planar.hpp"
 #include "planes.hpp"
 
 namespace aploop::epf {
@@ -45,8 +46,9 @@ struct WindowState {
       : s(source.size(), Plane(g.plane)),
         m(source.size(), Plane(g.plane, 0.0f)),
         d(g.plane, std::numeric_limits<float>::infinity()) {
+    detail::parallel_for(source.size(), threads,
+                         [&](std::size_t c) { g.fill_mirrored(source[c].data(), s[c].data()); });
     for (std::size_t c = 0; c < source.size(); ++c) {
-      g.fill_mirrored(source[c].data(), s[c].data());
       s_ptr.push_back(s[c].data());
       m_ptr.push_back(m[c].data());
     }
@@ -78,17 +80,18 @@ std::vector<float*> ptrs(std::vector<Plane>& planes) {
   return p;
 }
 
-Array run_reference(const Array& in, const Options& o, const std::vector<int>& window,
-                    Summary& summary) {
-  const auto raw = detail::split_channels(in);
+std::vector<Plane> run_reference(const std::vector<Plane>& raw,
+                                 const std::vector<std::size_t>& shape, const Options& o,
+                                 const std::vector<int>& window, Summary& summary) {
+  const std::size_t samples = raw.empty() ? 0 : raw[0].size();
   std::vector<Plane> smoothed;
   for (const auto& plane : raw) {
-    smoothed.push_back(detail::gaussian_smooth(plane, in.shape, o.smooth_kernel, o.smooth_sigma));
+    smoothed.push_back(detail::gaussian_smooth(plane, shape, o.smooth_kernel, o.smooth_sigma));
   }
-  const Grid g(in.shape, window);
+  const Grid g(shape, window);
   const auto tau = static_cast<float>(std::isnan(o.tau) ? 10.0 : o.tau);
   const WindowState ws(g, smoothed, o.threads);
-  std::vector<Plane> out(raw.size(), Plane(in.samples()));
+  std::vector<Plane> out(raw.size(), Plane(samples));
   const auto raw_ptr = const_ptrs(raw);
   const auto out_ptr = ptrs(out);
   const bool noise_only = o.update == ReferenceUpdate::kNoiseOnly;
@@ -98,9 +101,9 @@ Array run_reference(const Array& in, const Options& o, const std::vector<int>& w
                                  j0, j1);
       });
   summary.tau = tau;
-  summary.windows = in.samples();
+  summary.windows = samples;
   summary.edge_windows = ws.count_edges(g, tau);
-  return detail::merge_channels(out, in.shape);
+  return out;
 }
 
 /// Outlier stage of the improved mode: a channel value is an outlier when it
@@ -123,14 +126,20 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
   // Images hold texture whose deviations from a 3x3 median are far larger
   // than the sensor noise; smooth signals do not (docs/epf.md, ablation).
   const double k = std::isnan(o.outlier_k) ? (long_axes <= 1 ? 4.0 : 10.0) : o.outlier_k;
-  std::size_t replaced = 0;
-  Plane padded(g.plane);
-  Plane median(planes.empty() ? 0 : planes[0].size());
-  for (std::size_t c = 0; c < planes.size(); ++c) {
+  // Channels are independent: with several, each worker takes whole
+  // channels (the serial parts then run in parallel too); with one, the
+  // median runs block-parallel.
+  const bool by_channel = planes.size() > 1;
+  const int inner_threads = by_channel ? 1 : o.threads;
+  std::vector<std::size_t> counts(planes.size(), 0);
+  detail::parallel_for(planes.size(), by_channel ? o.threads : 1, [&](std::size_t c) {
+    std::size_t& replaced = counts[c];
+    Plane padded(g.plane);
+    Plane median(planes[c].size());
     auto& plane = planes[c];
     g.fill_mirrored(plane.data(), padded.data());
     Blocks{g, (g.line + kBlock - 1) / kBlock}.run(
-        o.threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
+        inner_threads, [&](std::size_t q, std::size_t j0, std::size_t j1) {
           detail::box_median(g, padded.data(), median.data(), q, j0, j1);
         });
     // Without a known sigma, take it from the same medians: for Gaussian
@@ -208,14 +217,17 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
         ++replaced;
       }
     }
-  }
+  });
+  std::size_t replaced = 0;
+  for (auto n : counts) replaced += n;
   return replaced;
 }
 
 std::vector<double> channel_sigmas(const std::vector<Plane>& planes,
-                                   const std::vector<std::size_t>& shape) {
-  std::vector<double> s;
-  for (const auto& p : planes) s.push_back(detail::plane_noise_sigma(p, shape));
+                                   const std::vector<std::size_t>& shape, int threads = 1) {
+  std::vector<double> s(planes.size());
+  detail::parallel_for(planes.size(), threads,
+                       [&](std::size_t c) { s[c] = detail::plane_noise_sigma(planes[c], shape); });
   return s;
 }
 
@@ -225,28 +237,33 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0 : sum / static_cast<double>(v.size());
 }
 
-Array run_improved(const Array& in, const Options& o, const std::vector<int>& window,
-                   Summary& summary) {
-  auto planes = detail::split_channels(in);
+std::vector<Plane> run_improved(std::vector<Plane> planes, const std::vector<std::size_t>& shape,
+                                const Options& o, const std::vector<int>& window,
+                                Summary& summary) {
+  const std::size_t samples = planes.empty() ? 0 : planes[0].size();
+  // Ablation only (robust_stats = false): window statistics from the raw data.
+  std::vector<Plane> raw;
+  if (!o.robust_stats) raw = planes;
   const bool known_sigma = !std::isnan(o.noise_sigma);
   if (o.outlier_stage) {
     const auto sigma = known_sigma ? std::vector<double>(planes.size(), o.noise_sigma)
                                    : std::vector<double>{};  // empty: estimate from the medians
-    summary.outliers = replace_outliers(planes, in.shape, sigma, o);
+    summary.outliers = replace_outliers(planes, shape, sigma, o);
   }
   // Re-estimated on the cleaned data: the remaining noise is what tau must
   // separate from structure.
-  summary.noise_sigma = known_sigma ? o.noise_sigma : mean_of(channel_sigmas(planes, in.shape));
+  summary.noise_sigma =
+      known_sigma ? o.noise_sigma : mean_of(channel_sigmas(planes, shape, o.threads));
   const double tau = std::isnan(o.tau) ? o.tau_k * summary.noise_sigma : o.tau;
   summary.tau = tau;
-  summary.windows = in.samples();
+  summary.windows = samples;
   if (tau <= 0) {  // nothing is noise at tau 0: the cleaned data are the result
-    summary.edge_windows = in.samples();
-    return detail::merge_channels(planes, in.shape);
+    summary.edge_windows = samples;
+    return planes;
   }
-  const Grid g(in.shape, window);
-  const WindowState ws(g, planes, o.threads);
-  std::vector<Plane> out(planes.size(), Plane(in.samples()));
+  const Grid g(shape, window);
+  const WindowState ws(g, o.robust_stats ? planes : raw, o.threads);
+  std::vector<Plane> out(planes.size(), Plane(samples));
   const auto self_ptr = const_ptrs(planes);
   const auto out_ptr = ptrs(out);
   const auto ftau = static_cast<float>(tau);
@@ -257,7 +274,7 @@ Array run_improved(const Array& in, const Options& o, const std::vector<int>& wi
                                 self_weight, q, j0, j1);
       });
   summary.edge_windows = ws.count_edges(g, ftau);
-  return detail::merge_channels(out, in.shape);
+  return out;
 }
 
 }  // namespace
@@ -270,8 +287,30 @@ std::string Summary::brief() const {
   return buf;
 }
 
-Array filter(const Array& in, const Options& options, Summary* summary) {
+namespace detail {
+
+std::vector<Plane> filter_planes(std::vector<Plane> planes, const std::vector<std::size_t>& shape,
+                                 const Options& options, Summary* summary) {
   const auto start = std::chrono::steady_clock::now();
+  if (planes.empty() || planes.size() > static_cast<std::size_t>(kMaxChannels)) {
+    throw Error("data: " + std::to_string(planes.size()) + " channels (1.." +
+                std::to_string(kMaxChannels) + " supported)");
+  }
+  if (const auto message = options.validate(shape); !message.empty()) throw Error(message);
+  Summary local;
+  const auto window = options.resolved_window(shape.size());
+  auto out = options.mode == Mode::kReference
+                 ? run_reference(planes, shape, options, window, local)
+                 : run_improved(std::move(planes), shape, options, window, local);
+  local.milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (summary) *summary = local;
+  return out;
+}
+
+}  // namespace detail
+
+Array filter(const Array& in, const Options& options, Summary* summary) {
   if (in.channels < 1 || in.channels > detail::kMaxChannels) {
     throw Error("data: " + std::to_string(in.channels) + " channels (1.." +
                 std::to_string(detail::kMaxChannels) + " supported)");
@@ -281,14 +320,8 @@ Array filter(const Array& in, const Options& options, Summary* summary) {
   }
   if (const auto message = options.validate(in.shape); !message.empty()) throw Error(message);
   detail::require_finite(in);
-  Summary local;
-  const auto window = options.resolved_window(in.dims());
-  Array out = options.mode == Mode::kReference ? run_reference(in, options, window, local)
-                                               : run_improved(in, options, window, local);
-  local.milliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (summary) *summary = local;
-  return out;
+  return detail::merge_channels(
+      detail::filter_planes(detail::split_channels(in), in.shape, options, summary), in.shape);
 }
 
 double estimate_noise_sigma(const Array& in) {

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include "aploop/core/error.hpp"
+#include "planar.hpp"
 
 namespace aploop::epf {
 namespace {
@@ -30,7 +31,9 @@ std::string depth_name(int depth) {
 
 }  // namespace
 
-Array array_from_mat(const cv::Mat& image) {
+namespace {
+/// Throws on images the EPF does not take; returns the channel count.
+int array_shape_check(const cv::Mat& image) {
   if (image.empty()) throw Error("image: empty");
   if (image.dims != 2 && image.dims != 3) {
     throw Error("image: " + std::to_string(image.dims) +
@@ -44,6 +47,12 @@ Array array_from_mat(const cv::Mat& image) {
   if (image.dims == 2 && image.channels() > 4) {
     throw Error("image: " + std::to_string(image.channels()) + " channels (1-4 supported)");
   }
+  return image.channels();
+}
+}  // namespace
+
+Array array_from_mat(const cv::Mat& image) {
+  (void)array_shape_check(image);
   std::vector<std::size_t> shape;
   for (int d = 0; d < image.dims; ++d) shape.push_back(static_cast<std::size_t>(image.size[d]));
   Array a(shape, image.channels());
@@ -66,9 +75,34 @@ cv::Mat mat_from_array(const Array& array, int depth) {
 }
 
 cv::Mat denoise_image(const cv::Mat& image, const Options& options, Summary* summary) {
-  const Array in = array_from_mat(image);
-  const Array out = filter(in, options, summary);
-  return mat_from_array(out, image.depth());
+  if (image.dims != 2 || image.empty()) {
+    return mat_from_array(filter(array_from_mat(image), options, summary), image.depth());
+  }
+  (void)array_shape_check(image);
+  // 2-D images go straight to channel planes and back (no interleaved float
+  // copy); integer images cannot hold NaN, float ones are checked.
+  const auto rows = static_cast<std::size_t>(image.rows);
+  const auto cols = static_cast<std::size_t>(image.cols);
+  std::vector<cv::Mat> channels;
+  cv::split(image, channels);
+  std::vector<detail::Plane> planes;
+  for (const auto& ch : channels) {
+    detail::Plane plane(rows * cols);
+    cv::Mat view(image.rows, image.cols, CV_32F, plane.data());
+    ch.convertTo(view, CV_32F);
+    if (image.depth() == CV_32F && !cv::checkRange(view))
+      throw Error("image: holds NaN or Inf values");
+    planes.push_back(std::move(plane));
+  }
+  const auto out = detail::filter_planes(std::move(planes), {rows, cols}, options, summary);
+  std::vector<cv::Mat> result(out.size());
+  for (std::size_t c = 0; c < out.size(); ++c) {
+    cv::Mat view(image.rows, image.cols, CV_32F, const_cast<float*>(out[c].data()));
+    view.convertTo(result[c], image.depth());  // rounds and saturates integers
+  }
+  cv::Mat merged;
+  cv::merge(result, merged);
+  return merged;
 }
 
 }  // namespace aploop::epf

@@ -59,7 +59,8 @@ struct Options {
   double outlier_k = std::numeric_limits<double>::quiet_NaN();
   /// Automatic tau = tau_k * sigma_noise (sigma per channel).
   double tau_k = 4.5;
-  /// Stage 2 window statistics are robust (outliers excluded) instead of plain means.
+  /// Window means and distances are taken over the cleaned data (impulses
+  /// replaced); false takes them over the raw data (for the ablation).
   bool robust_stats = true;
   /// Soft weights instead of the binary edge decision per window.
   bool soft_edges = true;
