@@ -1,0 +1,103 @@
+#pragma once
+// One scene: the Semantic Event Matrix (SEM) of the spec (sec.md) plus the
+// support information (which object rests on which), hidden contents (the
+// sauce inside the bottle) and optional ESEC pose vectors.
+//
+// Invariants (checked by validate(), enforced by every loader):
+//  - the relation matrix is symmetric; ids and names are unique;
+//  - an absent object has A towards every other object, no support and no
+//    content; two present objects are T or N, never A;
+//  - every present object except a global support rests on exactly one
+//    support it touches (hanging structures are out of scope, spec "Setting");
+//    a global support rests on nothing; support chains have no cycles;
+//  - a content (hidden object) is absent and belongs to one present object;
+//  - ESEC vectors exist only between present objects, at most kMaxEsecVectors
+//    per ordered pair, each of length 1.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "aploop/sec/object.hpp"
+#include "aploop/sec/relation.hpp"
+
+namespace aploop::sec {
+
+/// "No object" for support and content slots.
+inline constexpr int kNone = -1;
+/// k ≤ 8 in the thesis's experiments (spec "Enriched SEC").
+inline constexpr std::size_t kMaxEsecVectors = 8;
+
+class Scene {
+ public:
+  Scene() = default;
+
+  /// Appends an object; a present object starts N towards every present
+  /// object, an absent one A towards all. Returns its index.
+  std::size_t add_object(ObjectInfo info, bool present = true);
+
+  [[nodiscard]] std::size_t size() const { return support_.size(); }
+  [[nodiscard]] const ObjectInfo& object(std::size_t i) const { return (*objects_)[i]; }
+  [[nodiscard]] const std::string& name(std::size_t i) const { return object(i).name; }
+  /// Index of the object with this name.
+  [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const;
+  /// Index of the object with this id.
+  [[nodiscard]] std::optional<std::size_t> find_id(int id) const;
+
+  [[nodiscard]] Rel rel(std::size_t i, std::size_t j) const { return rel_[i * size() + j]; }
+  [[nodiscard]] bool touching(std::size_t i, std::size_t j) const { return rel(i, j) == Rel::kT; }
+  /// Sets (i, j) and (j, i). Callers keep the invariants (validate() checks).
+  void set_rel(std::size_t i, std::size_t j, Rel r);
+
+  [[nodiscard]] bool present(std::size_t i) const { return present_[i] != 0; }
+  /// Making an object absent sets A towards all and clears its support;
+  /// making it present sets N towards every present object.
+  void set_present(std::size_t i, bool present);
+
+  [[nodiscard]] int support(std::size_t i) const { return support_[i]; }
+  void set_support(std::size_t i, int s) { support_[i] = s; }
+  [[nodiscard]] int content(std::size_t i) const { return content_[i]; }
+  void set_content(std::size_t i, int c) { content_[i] = c; }
+  [[nodiscard]] bool is_global_support(std::size_t i) const {
+    return object(i).is_global_support();
+  }
+
+  /// Present objects touching i, in index order.
+  [[nodiscard]] std::vector<std::size_t> touching_objects(std::size_t i) const;
+  /// Is `above` resting, directly or through a chain of supports, on `below`?
+  [[nodiscard]] bool rests_on(std::size_t above, std::size_t below) const;
+  /// The object whose content is i, if any.
+  [[nodiscard]] std::optional<std::size_t> container_of(std::size_t i) const;
+
+  /// ESEC vectors: directions from i toward j in which i is blocked by j.
+  [[nodiscard]] const std::vector<Eigen::Vector3d>* vectors(std::size_t i, std::size_t j) const;
+  void set_vectors(std::size_t i, std::size_t j, std::vector<Eigen::Vector3d> v);
+  [[nodiscard]] bool has_vectors() const { return !esec_.empty(); }
+  void clear_vectors() { esec_.clear(); }
+
+  /// Checks every invariant above; throws aploop::Error "<where>: <object>: <problem>".
+  void validate(const std::string& where) const;
+
+  /// Hash and equality of the symbolic state (relations, supports, contents,
+  /// presence, object count); names and ESEC vectors are not part of it.
+  [[nodiscard]] std::uint64_t state_hash() const;
+  [[nodiscard]] bool same_state(const Scene& other) const;
+
+ private:
+  std::shared_ptr<std::vector<ObjectInfo>> objects_ = std::make_shared<std::vector<ObjectInfo>>();
+  std::vector<Rel>
+      rel_;  ///< Row-major size()×size(); the diagonal is unused (ids live in objects).
+  std::vector<int> support_;
+  std::vector<int> content_;
+  std::vector<std::uint8_t> present_;
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<Eigen::Vector3d>> esec_;
+};
+
+}  // namespace aploop::sec
