@@ -1,0 +1,51 @@
+#include "aploop/eval/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "eval_test_util.hpp"
+
+namespace aploop::eval {
+namespace {
+
+TEST(Report, WritesJsonMarkdownAndPlots) {
+  namespace fs = std::filesystem;
+  const Trajectory gt = testing::wavy_flight();
+  Trajectory est = gt;
+  for (std::size_t k = 0; k < est.size(); ++k) est.poses[k].translation().y() += 0.002 * k;
+  const EvalResult r = evaluate(gt, est, {});
+  const fs::path dir = fs::temp_directory_path() / ("aploop_report_" + std::to_string(::getpid()));
+  write_report(r, dir);
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const char* key :
+       {"ate_rmse_m", "final_displacement_m", "path_length_m", "drift_percent", "scale"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(j["ate_rmse_m"].get<double>(), r.ate_rmse_m);
+  EXPECT_DOUBLE_EQ(j["path_length_m"].get<double>(), r.path_length_m);
+  EXPECT_EQ(j["rpe"].size(), r.rpe.size());
+  for (const char* png : {"top_view.png", "error_over_distance.png"}) {
+    const cv::Mat img = cv::imread((dir / png).string());
+    ASSERT_FALSE(img.empty()) << png;
+    // Both curves were drawn: red (estimate) pixels exist.
+    int red = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const auto p = img.at<cv::Vec3b>(y, x);
+        red += p[2] > 180 && p[1] < 90 && p[0] < 90;
+      }
+    EXPECT_GT(red, 100) << png;
+  }
+  std::ifstream md(dir / "summary.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("| ATE RMSE [m] |"), std::string::npos);
+  EXPECT_NE(format_summary(r).find("ATE RMSE"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace aploop::eval
