@@ -1,0 +1,114 @@
+// aploop sim: render a synthetic flight into an EuRoC dataset folder.
+#include <iostream>
+#include <memory>
+
+#include "aploop/camera/calibration_io.hpp"
+#include "aploop/camera/catalog.hpp"
+#include "aploop/core/error.hpp"
+#include "aploop/sim/euroc_writer.hpp"
+#include "aploop/sim/scene_catalog.hpp"
+#include "command.hpp"
+
+namespace {
+
+struct SimArgs {
+  std::string scene = "indoor", camera = "cata480", preset = "short", out, noise = "none";
+  unsigned seed = 1;
+  double duration = 0.0, gaussian = -1.0, salt_pepper = -1.0, blur = 0.0, exposure = 0.0;
+  int supersampling = 2, threads = 0;
+  bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
+};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
+  auto a = std::make_shared<SimArgs>();
+  auto* cmd =
+      app.add_subcommand("sim", "Render a synthetic catadioptric flight as an EuRoC dataset");
+  cmd->footer(
+      "Scenes: " + join(aploop::sim::scene_names()) +
+      "\nCameras: " + join(aploop::camera::camera_names()) +
+      "\nNoise presets: none, low (sigma 2, no s&p), epf (sigma 5 + 4 % salt and pepper)\n"
+      "Example: aploop sim --scene indoor --camera cata480 --preset short --out out/indoor");
+  cmd->add_option("--scene", a->scene, "Scene name")->capture_default_str();
+  cmd->add_option("--camera", a->camera, "Camera name")->capture_default_str();
+  cmd->add_option("--preset", a->preset, "short (a few seconds) or full")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of IMU noise, image noise and flight wobble")
+      ->capture_default_str();
+  cmd->add_option("--noise", a->noise, "Image noise preset: none, low, epf")->capture_default_str();
+  cmd->add_option("--gaussian", a->gaussian,
+                  "Gaussian image noise sigma [grey levels] (overrides --noise)");
+  cmd->add_option("--salt-pepper", a->salt_pepper, "Salt-and-pepper fraction (overrides --noise)");
+  cmd->add_option("--motion-blur", a->blur, "Shutter time for motion blur [s] (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--exposure", a->exposure, "Exposure change amplitude (gain 1 +- A)")
+      ->capture_default_str();
+  cmd->add_option("--duration", a->duration, "Flight time [s] (default: the preset's)");
+  cmd->add_option("--supersampling", a->supersampling, "n x n samples per pixel")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Render threads (0 = all cores)")->capture_default_str();
+  cmd->add_flag("--depth", a->depth, "Also write depth images (mav0/depth0, float TIFF, metres)");
+  cmd->add_flag("--ideal-imu", a->ideal_imu, "No IMU noise and no biases");
+  cmd->add_flag("--overwrite", a->overwrite, "Replace an existing output folder");
+  cmd->add_flag("--quiet", a->quiet, "No progress output");
+  cmd->add_flag("--list", a->list, "List scenes and cameras and exit");
+  cmd->add_option("--out", a->out, "Output dataset folder");
+  cmd->callback([a]() {
+    if (a->list) {
+      for (const auto& n : aploop::sim::scene_names()) {
+        const auto s = aploop::sim::make_scene(n, aploop::sim::Preset::kFull);
+        std::cout << "scene  " << n << ": " << s.description << " (" << s.design_duration << " s, "
+                  << s.design_length_m << " m)\n";
+      }
+      for (const auto& n : aploop::camera::camera_names()) {
+        std::cout << "camera " << n << ": " << aploop::camera::make_camera(n).description << "\n";
+      }
+      return;
+    }
+    aploop::require(!a->out.empty(), "sim: --out is required");
+    const auto preset = aploop::sim::parse_preset(a->preset);
+    const auto camera = aploop::camera::make_camera(a->camera);
+    // Validate the cheap options before building the scene.
+    aploop::sim::DatasetOptions o;
+    o.seed = a->seed;
+    o.overwrite = a->overwrite;
+    o.quiet = a->quiet;
+    if (a->duration > 0) o.duration = a->duration;
+    if (a->noise == "low") {
+      o.render.gaussian_sigma = 2.0;
+    } else if (a->noise == "epf") {
+      o.render.gaussian_sigma = 5.0;
+      o.render.salt_pepper = 0.04;
+    } else {
+      aploop::require(a->noise == "none",
+                      "sim: unknown --noise '" + a->noise + "' (none, low, epf)");
+    }
+    if (a->gaussian >= 0) o.render.gaussian_sigma = a->gaussian;
+    if (a->salt_pepper >= 0) o.render.salt_pepper = a->salt_pepper;
+    o.render.exposure_time = a->blur;
+    o.render.exposure_amplitude = a->exposure;
+    o.render.supersampling = a->supersampling;
+    o.render.threads = a->threads;
+    o.render.depth = a->depth;
+    if (a->ideal_imu) o.imu = aploop::sim::ImuNoise::none();
+    const std::string problem = o.validate();
+    aploop::require(problem.empty(), "sim: " + problem);
+    const auto spec = aploop::sim::make_scene(a->scene, preset, a->seed);
+    if (spec.used_procedural_fallback) {
+      std::cerr
+          << "aploop sim: note: opencv-doc sample images missing, using procedural textures\n";
+    }
+    const auto summary = aploop::sim::write_euroc_dataset(spec, camera, o, a->out);
+    std::cout << "wrote " << a->out << ": " << summary.frames << " frames, " << summary.imu_samples
+              << " IMU samples, " << summary.duration_s << " s, " << summary.path_length_m << " m, "
+              << summary.frames_per_second << " frames/s rendered\n";
+  });
+}
+
+}  // namespace
+
+APLOOP_COMMAND("sim", setup_sim);

@@ -1,0 +1,7 @@
+aploop_module(sim
+  SOURCES flight_trajectory.cpp texture.cpp scene.cpp scene_catalog.cpp imu.cpp renderer.cpp
+          euroc_writer.cpp
+  TESTS flight_trajectory_test.cpp imu_test.cpp scene_test.cpp renderer_test.cpp
+        euroc_writer_test.cpp
+  DEPS aploop::core aploop::camera Eigen3::Eigen aploop::opencv Threads::Threads
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,157 @@
+#include "aploop/sim/renderer.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include "aploop/core/error.hpp"
+
+namespace aploop::sim {
+
+std::string RenderOptions::validate() const {
+  if (supersampling < 1 || supersampling > 8) return "render.supersampling must be in 1..8";
+  if (threads < 0) return "render.threads must be >= 0";
+  if (!(exposure_time >= 0.0) || exposure_time > 0.1)
+    return "render.exposure_time must be in [0, 0.1] s";
+  if (!(exposure_amplitude >= 0.0) || exposure_amplitude >= 1.0)
+    return "render.exposure_amplitude must be in [0, 1)";
+  if (!(exposure_period > 0.0)) return "render.exposure_period must be > 0";
+  if (!(gaussian_sigma >= 0.0) || gaussian_sigma > 255)
+    return "render.gaussian_sigma must be in [0, 255]";
+  if (!(salt_pepper >= 0.0) || salt_pepper > 1.0) return "render.salt_pepper must be in [0, 1]";
+  return {};
+}
+
+Renderer::Renderer(const Scene& scene, const camera::MountedCamera& camera, RenderOptions options)
+    : scene_(scene), camera_(camera), options_(options) {
+  const std::string problem = options_.validate();
+  require(problem.empty(), "render: " + problem);
+  require(camera.model != nullptr, "render: camera has no model");
+  width_ = camera.model->width();
+  height_ = camera.model->height();
+  const int n = options_.supersampling;
+  samples_ = n * n;
+  const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+  bearings_.assign(pixels * samples_, Eigen::Vector3f::Zero());
+  centres_.assign(pixels, Eigen::Vector3f::Zero());
+  pixel_angle_.assign(pixels, 0.0f);
+  valid_.assign(pixels, 0);
+  // The camera model is fixed: unproject every sample once (a LUT).
+  for (int v = 0; v < height_; ++v) {
+    for (int u = 0; u < width_; ++u) {
+      const std::size_t p = static_cast<std::size_t>(v) * width_ + u;
+      const auto c = camera.model->unproject({u, v});
+      if (!c.valid) continue;
+      valid_[p] = 1;
+      centres_[p] = c.bearing.cast<float>();
+      // Angular size from the neighbouring pixel's bearing.
+      const auto nb = camera.model->unproject({u + 0.5, v});
+      const auto nb2 = camera.model->unproject({u, v + 0.5});
+      double angle = 0.0;
+      if (nb.valid)
+        angle = std::max(angle, 2.0 * std::acos(std::clamp(nb.bearing.dot(c.bearing), -1.0, 1.0)));
+      if (nb2.valid)
+        angle = std::max(angle, 2.0 * std::acos(std::clamp(nb2.bearing.dot(c.bearing), -1.0, 1.0)));
+      pixel_angle_[p] = static_cast<float>(angle / n);
+      for (int sy = 0; sy < n; ++sy) {
+        for (int sx = 0; sx < n; ++sx) {
+          const Eigen::Vector2d q(u - 0.5 + (sx + 0.5) / n, v - 0.5 + (sy + 0.5) / n);
+          const auto b = camera.model->unproject(q);
+          // Samples beyond the rim take the centre ray (edge pixels stay defined).
+          bearings_[p * samples_ + sy * n + sx] = (b.valid ? b.bearing : c.bearing).cast<float>();
+        }
+      }
+    }
+  }
+}
+
+Frame Renderer::render(const FlightTrajectory& trajectory, double t,
+                       std::size_t frame_index) const {
+  std::vector<Eigen::Isometry3d> poses;
+  for (int s = 0; s < samples_; ++s) {
+    // Motion blur: sample s at its own time inside the shutter interval.
+    const double ts = options_.exposure_time > 0.0
+                          ? t + options_.exposure_time * ((s + 0.5) / samples_ - 0.5)
+                          : t;
+    poses.push_back(trajectory.state(std::clamp(ts, 0.0, trajectory.duration())).T_world_body *
+                    camera_.T_body_cam);
+  }
+  const Eigen::Isometry3d centre = trajectory.state(t).T_world_body * camera_.T_body_cam;
+  return render_poses(poses, centre, t, frame_index);
+}
+
+Frame Renderer::render(const Eigen::Isometry3d& T_world_body, std::size_t frame_index,
+                       double t) const {
+  const Eigen::Isometry3d T = T_world_body * camera_.T_body_cam;
+  return render_poses(std::vector<Eigen::Isometry3d>(samples_, T), T, t, frame_index);
+}
+
+Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
+                             const Eigen::Isometry3d& T_world_cam_centre, double t,
+                             std::size_t frame_index) const {
+  Frame frame;
+  cv::Mat radiance(height_, width_, CV_32F, cv::Scalar(0));
+  if (options_.depth) frame.depth = cv::Mat(height_, width_, CV_32F, cv::Scalar(0));
+  std::vector<Eigen::Matrix3f> R;
+  std::vector<Eigen::Vector3d> origin;
+  for (const auto& T : T_world_cam) {
+    R.push_back(T.linear().cast<float>());
+    origin.push_back(T.translation());
+  }
+  const Eigen::Matrix3f Rc = T_world_cam_centre.linear().cast<float>();
+  const Eigen::Vector3d oc = T_world_cam_centre.translation();
+  int threads = options_.threads > 0
+                    ? options_.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, height_);
+  auto work = [&](int first) {
+    for (int v = first; v < height_; v += threads) {
+      float* out = radiance.ptr<float>(v);
+      float* dep = options_.depth ? frame.depth.ptr<float>(v) : nullptr;
+      for (int u = 0; u < width_; ++u) {
+        const std::size_t p = static_cast<std::size_t>(v) * width_ + u;
+        if (!valid_[p]) continue;
+        float sum = 0.0f;
+        for (int s = 0; s < samples_; ++s) {
+          const Eigen::Vector3d d =
+              (R[s] * bearings_[p * samples_ + s]).cast<double>().normalized();
+          sum += scene_.shade(origin[s], d, pixel_angle_[p]);
+        }
+        out[u] = sum / samples_;
+        if (dep) {
+          const Eigen::Vector3d d = (Rc * centres_[p]).cast<double>().normalized();
+          const auto hit = scene_.intersect(oc, d);
+          dep[u] = hit ? static_cast<float>(hit->t) : 0.0f;
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
+  work(0);
+  for (auto& th : pool) th.join();
+  // Exposure, noise and quantisation (single-threaded: deterministic).
+  const double gain = 1.0 + options_.exposure_amplitude *
+                                std::sin(2.0 * std::numbers::pi * t / options_.exposure_period);
+  std::mt19937_64 rng(options_.seed * 0x9E3779B97F4A7C15ull + frame_index * 0xBF58476D1CE4E5B9ull +
+                      7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  frame.image = cv::Mat(height_, width_, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < height_; ++v) {
+    const float* in = radiance.ptr<float>(v);
+    std::uint8_t* out = frame.image.ptr<std::uint8_t>(v);
+    for (int u = 0; u < width_; ++u) {
+      if (!valid_[static_cast<std::size_t>(v) * width_ + u]) continue;
+      double value = 255.0 * gain * in[u];
+      if (options_.gaussian_sigma > 0) value += options_.gaussian_sigma * gauss(rng);
+      if (options_.salt_pepper > 0 && uni(rng) < options_.salt_pepper)
+        value = uni(rng) < 0.5 ? 0 : 255;
+      out[u] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0l, 255l));
+    }
+  }
+  return frame;
+}
+
+}  // namespace aploop::sim
