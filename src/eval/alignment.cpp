@@ -74,7 +74,13 @@ Similarity align(const Points& src, const Points& dst, Alignment alignment) {
   }
   sigma /= n;
   var_s /= n;
-  require(var_s > 1e-18, "align: the estimate's positions are all the same point");
+  if (var_s <= 1e-18) {
+    // A hovering estimate: rotation and scale are unobservable. SE(3) keeps
+    // the identity rotation and matches the means; Sim(3) cannot proceed.
+    require(alignment != Alignment::sim3, "align: the estimate's positions are all the same point");
+    s.translation = mu_d - mu_s;
+    return s;
+  }
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) S(2, 2) = -1;

@@ -68,6 +68,11 @@ TEST(Align, RejectsTooFewOrDegeneratePoints) {
   EXPECT_THROW(align(random_points(2, 5), random_points(2, 6), Alignment::se3), Error);
   const Points same(10, Eigen::Vector3d(1, 2, 3));
   EXPECT_THROW(align(same, random_points(10, 7), Alignment::sim3), Error);
+  // SE(3) of a hovering estimate: identity rotation, means matched.
+  const Points there(10, Eigen::Vector3d(4, 5, 6));
+  const Similarity h = align(same, there, Alignment::se3);
+  EXPECT_TRUE(h.rotation.isIdentity());
+  EXPECT_EQ(h.translation, Eigen::Vector3d(3, 3, 3));
   EXPECT_THROW(parse_alignment("affine"), Error);
   EXPECT_EQ(parse_alignment("posyaw"), Alignment::posyaw);
 }
