@@ -46,8 +46,10 @@ struct WindowState {
       : s(source.size(), Plane(g.plane)),
         m(source.size(), Plane(g.plane, 0.0f)),
         d(g.plane, std::numeric_limits<float>::infinity()) {
-    detail::parallel_for(source.size(), threads,
-                         [&](std::size_t c) { g.fill_mirrored(source[c].data(), s[c].data()); });
+    detail::parallel_for(source.size(), threads, [&](std::size_t c) {
+      g.fill_mirrored(source[c].data(), s[c].data());
+      g.window_means(s[c].data(), m[c].data());
+    });
     for (std::size_t c = 0; c < source.size(); ++c) {
       s_ptr.push_back(s[c].data());
       m_ptr.push_back(m[c].data());

@@ -91,6 +91,50 @@ void Grid::fill_mirrored(const float* data, float* padded) const {
   }
 }
 
+void Grid::window_means(const float* s_padded, float* m_padded) const {
+  const std::size_t dims = shape.size();
+  std::vector<float> t(s_padded, s_padded + plane);
+  // Last axis: each padded line, sums of k consecutive samples.
+  {
+    const std::size_t lines = plane / pext[dims - 1];
+    const auto k_last = static_cast<std::size_t>(k[dims - 1]);
+    std::vector<float> buf(pext[dims - 1]);
+    for (std::size_t l = 0; l < lines; ++l) {
+      float* row = t.data() + l * pext[dims - 1];
+      std::copy(row, row + pext[dims - 1], buf.begin());
+      std::fill(row, row + line, 0.0f);
+      for (std::size_t o = 0; o < k_last; ++o) {
+        const float* src = buf.data() + o;
+        for (std::size_t j = 0; j < line; ++j) row[j] += src[j];  // contiguous: vectorises
+      }
+    }
+  }
+  // Outer axes, innermost first: block i (all of the faster axes) becomes
+  // the sum of blocks i .. i+k-1, in place in ascending order.
+  for (std::size_t a = dims - 1; a-- > 0;) {
+    std::size_t outer_blocks = 1;
+    for (std::size_t d = 0; d < a; ++d) outer_blocks *= pext[d];
+    const std::size_t block = stride[a];
+    const auto ka = static_cast<std::size_t>(k[a]);
+    for (std::size_t ob = 0; ob < outer_blocks; ++ob) {
+      float* base = t.data() + ob * pext[a] * block;
+      for (std::size_t i = 0; i < shape[a]; ++i) {
+        float* dst = base + i * block;
+        for (std::size_t o = 1; o < ka; ++o) {
+          const float* src = base + (i + o) * block;
+          for (std::size_t x = 0; x < block; ++x) dst[x] += src[x];
+        }
+      }
+    }
+  }
+  const float inv_n = 1.0f / static_cast<float>(window_size);
+  for (std::size_t q = 0; q < outer; ++q) {
+    const float* src = t.data() + line_base(q, std::vector<int>(dims, 0));
+    float* dst = m_padded + md_base(q);
+    for (std::size_t j = 0; j < line; ++j) dst[j] = src[j] * inv_n;
+  }
+}
+
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
   std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads)
                                     : std::max(1u, std::thread::hardware_concurrency());

@@ -54,6 +54,11 @@ struct Grid {
   [[nodiscard]] std::size_t s_base(std::size_t q) const { return line_base(q, lo); }
   [[nodiscard]] std::size_t md_base(std::size_t q) const { return line_base(q, hi); }
 
+  /// Window means of an S plane, written into an M plane (the M/D layout):
+  /// separable sums of k samples per axis, k·dims additions per sample
+  /// instead of prod(k).
+  void window_means(const float* s_padded, float* m_padded) const;
+
   /// Copies one unpadded channel plane (data layout, last axis fastest) into
   /// an S plane with mirrored margins.
   void fill_mirrored(const float* data, float* padded) const;

@@ -56,18 +56,7 @@ void WindowStatsFixed(const Grid& g, const Planes& p, std::size_t q, std::size_t
   for (std::size_t j = j0; j < j1; j += lanes) {
     const std::size_t count = std::min(lanes, j1 - j);
     V mean[kC];
-    for (int c = 0; c < kC; ++c) {
-      V a0 = hn::Zero(d), a1 = hn::Zero(d), a2 = hn::Zero(d), a3 = hn::Zero(d);
-      std::size_t o = 0;
-      for (; o + 4 <= n; o += 4) {
-        a0 = hn::Add(a0, hn::LoadU(d, s[c] + j + off[o]));
-        a1 = hn::Add(a1, hn::LoadU(d, s[c] + j + off[o + 1]));
-        a2 = hn::Add(a2, hn::LoadU(d, s[c] + j + off[o + 2]));
-        a3 = hn::Add(a3, hn::LoadU(d, s[c] + j + off[o + 3]));
-      }
-      for (; o < n; ++o) a0 = hn::Add(a0, hn::LoadU(d, s[c] + j + off[o]));
-      mean[c] = hn::Mul(hn::Add(hn::Add(a0, a1), hn::Add(a2, a3)), inv_n);
-    }
+    for (int c = 0; c < kC; ++c) mean[c] = hn::LoadU(d, p.m[c] + mb + j);
     V d0 = hn::Zero(d), d1 = hn::Zero(d);
     std::size_t o = 0;
     auto distance = [&](std::size_t oo) {
@@ -83,7 +72,6 @@ void WindowStatsFixed(const Grid& g, const Planes& p, std::size_t q, std::size_t
       d1 = hn::Add(d1, distance(o + 1));
     }
     for (; o < n; ++o) d0 = hn::Add(d0, distance(o));
-    for (int c = 0; c < kC; ++c) store_valid(d, mean[c], p.m[c] + mb + j, count);
     store_valid(d, hn::Mul(hn::Add(d0, d1), inv_n), p.d + mb + j, count);
   }
 }
@@ -189,12 +177,7 @@ void WindowStats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, 
   HWY_ALIGN float mean[kMaxChannels * kMaxLanesF];
   for (std::size_t j = j0; j < j1; j += lanes) {
     const std::size_t count = std::min(lanes, j1 - j);
-    for (int c = 0; c < C; ++c) {
-      const float* s = p.s[c] + sb + j;
-      auto acc = hn::Zero(d);
-      for (std::size_t o = 0; o < n; ++o) acc = hn::Add(acc, hn::LoadU(d, s + off[o]));
-      hn::Store(hn::Mul(acc, inv_n), d, mean + c * lanes);
-    }
+    for (int c = 0; c < C; ++c) hn::Store(hn::LoadU(d, p.m[c] + mb + j), d, mean + c * lanes);
     auto dsum = hn::Zero(d);
     for (std::size_t o = 0; o < n; ++o) {
       auto ss = hn::Zero(d);

@@ -21,8 +21,8 @@ struct Planes {
   int channels;
 };
 
-/// Window statistics for centres of block (q, [j0, j1)):
-/// M_c(x) = mean of S_c over the window, D(x) = mean over the window of
+/// Mean distance for centres of block (q, [j0, j1)), given the window means
+/// M_c (Grid::window_means): D(x) = mean over the window of
 /// ||S(x+o) - M(x)||_2 (epf.md step 3).
 void window_stats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, std::size_t j1);
 
