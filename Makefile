@@ -24,8 +24,8 @@ bench: build
 
 fuzz: deps
 	@cmake --preset fuzz >/dev/null
-	@cmake --build build-fuzz -j $(JOBS) --target csv_fuzz
-	@build-fuzz/bin/csv_fuzz -max_total_time=$${FUZZ_SECONDS:-60} -print_final_stats=1
+	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
+	@for f in build-fuzz/bin/*_fuzz; do echo "== $$f"; "$$f" -max_total_time=$${FUZZ_SECONDS:-60} -print_final_stats=1 || exit 1; done
 
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

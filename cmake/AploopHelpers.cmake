@@ -2,7 +2,11 @@
 # headers in include/aploop/<name>/ and one test binary aploop_<name>_tests.
 
 add_library(aploop_warnings INTERFACE)
-target_compile_options(aploop_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
+target_compile_options(aploop_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string.
+  target_compile_options(aploop_warnings INTERFACE -Wno-restrict)
+endif()
 if(APLOOP_SANITIZE)
   target_compile_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE} -fno-omit-frame-pointer)
   target_link_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE})

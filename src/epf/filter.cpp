@@ -195,7 +195,7 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
       const std::size_t centre = g.s_base(q) + i % g.line;
       values.clear();
       for (const std::ptrdiff_t off : g.offset) {
-        const std::size_t at = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(centre) + off);
+        const auto at = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(centre) + off);
         if (padded_flags[at] == 0.0f) values.push_back(padded[at]);
       }
       float replacement = median[i];

@@ -47,7 +47,7 @@ Grid::Grid(const std::vector<std::size_t>& shape_, const std::vector<int>& windo
 
 std::size_t Grid::line_base(std::size_t q, const std::vector<int>& shift) const {
   const std::size_t dims = shape.size();
-  std::size_t base = static_cast<std::size_t>(shift[dims - 1]);
+  auto base = static_cast<std::size_t>(shift[dims - 1]);
   for (std::size_t d = dims - 1; d-- > 0;) {
     const std::size_t i = q % shape[d];
     q /= shape[d];

@@ -86,8 +86,10 @@ std::vector<float> gaussian_kernel(int size, double sigma) {
   }
   double sum = 0;
   std::vector<double> w(static_cast<std::size_t>(size));
-  for (int i = -r; i <= r; ++i)
-    sum += w[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double x = static_cast<double>(i) - r;
+    sum += w[i] = std::exp(-0.5 * x * x / (sigma * sigma));
+  }
   for (std::size_t i = 0; i < w.size(); ++i) k[i] = static_cast<float>(w[i] / sum);
   return k;
 }

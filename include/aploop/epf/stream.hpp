@@ -42,7 +42,7 @@ class StreamFilter {
   [[nodiscard]] std::size_t latency() const { return latency_; }
 
  private:
-  std::vector<float> evaluate(std::size_t p) const;
+  [[nodiscard]] std::vector<float> evaluate(std::size_t p) const;
   int channels_;
   Options options_;
   std::size_t window_;
