@@ -1,4 +1,5 @@
 #include "grid.hpp"
+#include "recycling_allocator.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -93,7 +94,7 @@ void Grid::fill_mirrored(const float* data, float* padded) const {
 
 void Grid::window_means(const float* s_padded, float* m_padded) const {
   const std::size_t dims = shape.size();
-  std::vector<float> t(s_padded, s_padded + plane);
+  std::vector<float, RecyclingAllocator<float>> t(s_padded, s_padded + plane);
   // Last axis: each padded line, sums of k consecutive samples.
   {
     const std::size_t lines = plane / pext[dims - 1];
