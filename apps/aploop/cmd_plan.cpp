@@ -16,7 +16,7 @@ struct PlanArgs {
   std::string scene, action, main, primary, secondary, rules, recipe, data, output, pddl_dir;
   int max_length = 6;
   std::size_t max_plans = 20;
-  std::size_t max_expansions = 2'000'000;
+  std::size_t max_expansions = 200'000;
   bool all = false;
   bool json = false;
 };
@@ -88,7 +88,7 @@ void setup(CLI::App& app, Context& ctx) {
   cmd->add_option("--max-plans", args->max_plans,
                   "With --all: how many plans to keep (default 20)");
   cmd->add_option("--max-expansions", args->max_expansions,
-                  "Search budget in expanded scenes (default 2000000)");
+                  "Search budget in expanded scenes (default 200000)");
   cmd->add_flag("--json", args->json, "Print aploop.plan/1 JSON instead of text");
   cmd->add_option("--output", args->output, "Write the output to this file (atomically)");
   cmd->add_option("--data", args->data, "Ontology directory (default: the shipped data/sec)");

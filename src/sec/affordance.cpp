@@ -92,12 +92,12 @@ bool start_holds(const Scene& scene, const ActionDef& action, const Binding& b,
 }
 
 bool action_allowed(const Scene& scene, const ActionDef& a, const Binding& b,
-                    const std::vector<ShapeSummary>& summaries) {
+                    const ShapeSummary& main, const ShapeSummary* second_summary) {
   if (!role_check(scene, a, b, nullptr)) return false;
-  if (!shapes_allowed(summaries[b.main], a.pre_main)) return false;
+  if (!shapes_allowed(main, a.pre_main)) return false;
   const int second = b.second();
   if (a.checks_second() && second != kNone && !scene.is_global_support(second) &&
-      !shapes_allowed(summaries[second], a.pre_second))
+      (second_summary == nullptr || !shapes_allowed(*second_summary, a.pre_second)))
     return false;
   return start_holds(scene, a, b, nullptr);
 }

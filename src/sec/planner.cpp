@@ -44,8 +44,7 @@ bool cost_less(int a1, int s1, const Seq& q1, int a2, int s2, const Seq& q2) {
   return q1 < q2;
 }
 
-constexpr int kBlockerSec = 4;  // grasp + release + leave the old support + touch the new one
-constexpr int kStepSec = 3;     // grasp + release + at least one relation between objects
+constexpr int kStepSec = 3;  // grasp + release + at least one relation between objects
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -147,7 +146,9 @@ std::vector<Planner::Successor> Planner::successors(const Scene& s) const {
       Binding b;
       b.main = m;
       auto consider = [&](const Binding& bb) {
-        if (!action_allowed(s, a, bb, summaries)) return;
+        const int second = bb.second();
+        if (!action_allowed(s, a, bb, summaries[m], second == kNone ? nullptr : &summaries[second]))
+          return;
         auto sim = simulate(s, a, bb);
         out.push_back({k, bb, std::move(sim.after), sim.sec_length});
       };
@@ -167,33 +168,32 @@ std::vector<Planner::Successor> Planner::successors(const Scene& s) const {
 }
 
 bool Planner::goal_holds(const Scene& s, const Goal& g) const {
-  // action_allowed reads the summaries of main and the second object only.
-  std::vector<ShapeSummary> summaries(s.size());
-  summaries[g.binding.main] = summarize(s, g.binding.main);
-  if (const int second = g.binding.second(); second != kNone)
-    summaries[static_cast<std::size_t>(second)] = summarize(s, static_cast<std::size_t>(second));
-  return action_allowed(s, *g.action, g.binding, summaries);
+  const int second = g.binding.second();
+  const ShapeSummary main = summarize(s, g.binding.main);
+  if (second == kNone) return action_allowed(s, *g.action, g.binding, main, nullptr);
+  const ShapeSummary other = summarize(s, static_cast<std::size_t>(second));
+  return action_allowed(s, *g.action, g.binding, main, &other);
 }
 
 void Planner::lower_bound(const Scene& s, const Goal& g, int& actions, int& sec) const {
-  const int target_sec = g.action->effect.min_sec_length();
+  const auto& a = *g.action;
+  const int target_min = a.effect.min_sec_length();
   if (goal_holds(s, g)) {
     actions = 1;
-    sec = target_sec;
+    sec = target_min;
     return;
   }
-  // Every object in a tower the target forbids has to be the main of its own
-  // action (no structure-changing action moves an object that carries a
-  // tower, so the tower cannot leave with its base), and moving an object off
-  // its support costs a SEC length of at least kBlockerSec.
-  const auto& a = *g.action;
+  // Every object in a tower the target forbids (around main or the second
+  // object) has to be the main of an action of its own: no structure-changing
+  // action moves an object that carries a tower, so a tower cannot leave with
+  // its base, and one action moves one object.
   std::vector<char> blocker(s.size(), 0);
-  int count = 0;
+  std::vector<std::size_t> blockers;
   auto add_tower = [&](std::size_t center) {
     for (const auto j : tower_above(s, center)) {
       if (!blocker[j]) {
         blocker[j] = 1;
-        ++count;
+        blockers.push_back(j);
       }
     }
   };
@@ -202,8 +202,48 @@ void Planner::lower_bound(const Scene& s, const Goal& g, int& actions, int& sec)
   if (a.checks_second() && second != kNone && !s.is_global_support(second) &&
       a.pre_second[2] != Cell::kAllowed)
     add_tower(static_cast<std::size_t>(second));
-  actions = 1 + std::max(count, 1);
-  sec = target_sec + std::max(kBlockerSec * count, kStepSec);
+  if (blockers.empty()) {
+    // Something else is missing (a start relation, a neighbour): at least one
+    // action, which touches with the hand twice and changes one relation.
+    actions = 2;
+    sec = target_min + kStepSec;
+    return;
+  }
+  actions = 1 + static_cast<int>(blockers.size());
+  // The SEC part only matters among plans of exactly `actions` actions (the
+  // cost is lexicographic), i.e. plans that move each blocker once and nothing
+  // else. Moving b off its support breaks every contact b has then and makes
+  // one new one, plus grasp and release: >= 3 + contacts(b), where a contact
+  // between two blockers is broken only once. Relations between non-blockers
+  // do not change before the target, so the target changes at least those of
+  // its simulation here that involve no blocker.
+  int total = 0;
+  int shared = 0;
+  for (const auto b : blockers) {
+    for (std::size_t j = 0; j < s.size(); ++j) {
+      if (j == b || !s.touching(b, j)) continue;
+      ++total;
+      if (blocker[j]) ++shared;
+    }
+    total += 3;
+  }
+  total -= shared / 2;
+  int target = target_min;
+  if (start_holds(s, a, g.binding)) {
+    const auto sim = simulate(s, a, g.binding);
+    int changes = sim.sec_length;
+    for (const auto b : blockers) {
+      for (std::size_t j = 0; j < sim.after.size(); ++j) {
+        const Rel before = j < s.size() ? s.rel(b, j) : Rel::kA;
+        // Pairs of two blockers are met twice; count them once.
+        if (j != b && touching_changed(before, sim.after.rel(b, j)) &&
+            !(j < s.size() && blocker[j] && j < b))
+          --changes;
+      }
+    }
+    target = std::max(target_min, changes);
+  }
+  sec = total + target;
 }
 
 Plan Planner::build_plan(const Scene& start,
@@ -277,6 +317,7 @@ PlanResult Planner::best(const Scene& start, const Goal& goal, const PlannerOpti
     std::size_t action = 0;
     Binding binding;
     Seq seq;
+    std::uint64_t hash = 0;
     bool terminal = false;
   };
   std::vector<Node> nodes;
@@ -291,8 +332,8 @@ PlanResult Planner::best(const Scene& start, const Goal& goal, const PlannerOpti
   PlanResult r;
   const std::size_t target_index = ontology_->index_of(*goal.action);
 
-  auto lookup = [&](const Scene& sc) -> int* {
-    auto it = best_of.find(sc.state_hash());
+  auto lookup = [&](const Scene& sc, std::uint64_t hash) -> int* {
+    auto it = best_of.find(hash);
     if (it == best_of.end()) return nullptr;
     for (int& idx : it->second) {
       if (nodes[idx].scene.same_state(sc)) return &idx;
@@ -304,6 +345,7 @@ PlanResult Planner::best(const Scene& start, const Goal& goal, const PlannerOpti
   auto push = [&](Node n) {
     int h_a = 0, h_s = 0;
     lower_bound(n.scene, goal, h_a, h_s);
+    const bool at_goal = h_a == 1;  // the bound is 1 exactly where the target holds
     if (!o.use_bound) {
       h_a = 1;
       h_s = goal.action->effect.min_sec_length();
@@ -311,20 +353,21 @@ PlanResult Planner::best(const Scene& start, const Goal& goal, const PlannerOpti
     if (n.g_a + h_a > o.max_length) return;
     n.f_a = n.g_a + h_a;
     n.f_s = n.g_s + h_s;
-    if (int* slot = lookup(n.scene)) {
+    n.hash = n.scene.state_hash();
+    if (int* slot = lookup(n.scene, n.hash)) {
       const auto& old = nodes[*slot];
       if (!cost_less(n.g_a, n.g_s, n.seq, old.g_a, old.g_s, old.seq)) return;
       nodes.push_back(std::move(n));
       *slot = static_cast<int>(nodes.size() - 1);
     } else {
-      const auto h = n.scene.state_hash();
+      const auto h = n.hash;
       nodes.push_back(std::move(n));
       best_of[h].push_back(static_cast<int>(nodes.size() - 1));
     }
     const int idx = static_cast<int>(nodes.size() - 1);
     ++r.generated;
     open.push(idx);
-    if (goal_holds(nodes[idx].scene, goal)) {
+    if (at_goal) {
       // The branch ends here with the target as its last action.
       Node t;
       t.parent = idx;
@@ -359,7 +402,9 @@ PlanResult Planner::best(const Scene& start, const Goal& goal, const PlannerOpti
       return r;
     }
     // Stale entry: a better prefix reached this scene after it was queued.
-    if (const int* slot = lookup(nodes[idx].scene); slot == nullptr || *slot != idx) continue;
+    if (const int* slot = lookup(nodes[idx].scene, nodes[idx].hash);
+        slot == nullptr || *slot != idx)
+      continue;
     if (goal_holds(nodes[idx].scene, goal)) continue;  // a branch ends at its first success
     if (r.expanded >= o.max_expansions) {
       r.status = PlanStatus::kLimit;

@@ -1,6 +1,7 @@
 #include "aploop/sec/scene.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include "aploop/core/error.hpp"
@@ -8,19 +9,20 @@
 namespace aploop::sec {
 
 std::size_t Scene::add_object(ObjectInfo info, bool present) {
-  // Copy-on-write: scenes copied by the planner share the object table until
-  // one of them grows (a cut piece appears).
-  if (objects_.use_count() > 1) objects_ = std::make_shared<std::vector<ObjectInfo>>(*objects_);
   const std::size_t n = size();
   std::vector<Rel> rel((n + 1) * (n + 1), Rel::kA);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) rel[i * (n + 1) + j] = rel_[i * n + j];
   }
   rel_ = std::move(rel);
-  objects_->push_back(std::move(info));
-  support_.push_back(kNone);
-  content_.push_back(kNone);
-  present_.push_back(0);
+  Slot slot;
+  slot.global = info.is_global_support() ? 1 : 0;
+  if (objects_.use_count() == 1 && extra_.empty()) {
+    objects_->push_back(std::move(info));  // still building: nobody shares the table
+  } else {
+    extra_.push_back(std::move(info));
+  }
+  slots_.push_back(slot);
   rel_[n * (n + 1) + n] = Rel::kN;
   if (present) set_present(n, true);
   return n;
@@ -46,13 +48,13 @@ void Scene::set_rel(std::size_t i, std::size_t j, Rel r) {
 }
 
 void Scene::set_present(std::size_t i, bool present) {
-  present_[i] = present ? 1 : 0;
+  slots_[i].present = present ? 1 : 0;
   for (std::size_t j = 0; j < size(); ++j) {
     if (j == i) continue;
-    set_rel(i, j, present && present_[j] ? Rel::kN : Rel::kA);
+    set_rel(i, j, present && slots_[j].present ? Rel::kN : Rel::kA);
   }
   if (!present) {
-    support_[i] = kNone;
+    slots_[i].support = kNone;
     for (auto it = esec_.begin(); it != esec_.end();) {
       it = (it->first.first == i || it->first.second == i) ? esec_.erase(it) : std::next(it);
     }
@@ -69,17 +71,17 @@ std::vector<std::size_t> Scene::touching_objects(std::size_t i) const {
 
 bool Scene::rests_on(std::size_t above, std::size_t below) const {
   // Bounded walk: validate() rules out cycles, the bound keeps a bug from hanging.
-  int s = support_[above];
+  int s = slots_[above].support;
   for (std::size_t steps = 0; s != kNone && steps <= size(); ++steps) {
     if (static_cast<std::size_t>(s) == below) return true;
-    s = support_[static_cast<std::size_t>(s)];
+    s = slots_[static_cast<std::size_t>(s)].support;
   }
   return false;
 }
 
 std::optional<std::size_t> Scene::container_of(std::size_t i) const {
   for (std::size_t j = 0; j < size(); ++j) {
-    if (content_[j] == static_cast<int>(i)) return j;
+    if (slots_[j].content == static_cast<int>(i)) return j;
   }
   return std::nullopt;
 }
@@ -171,23 +173,31 @@ void Scene::validate(const std::string& where) const {
 }
 
 std::uint64_t Scene::state_hash() const {
-  // FNV-1a over the symbolic state; the planner keys its closed set with it.
-  std::uint64_t h = 1469598103934665603ull;
+  // Word-wise multiply-xorshift over the symbolic state (the relation matrix
+  // dominates: n² bytes, hashed 8 at a time); the planner keys its closed set
+  // with it and compares with same_state() on collisions.
+  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ size();
   auto mix = [&h](std::uint64_t v) {
-    h ^= v;
-    h *= 1099511628211ull;
+    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    h *= 0xff51afd7ed558ccdull;
   };
-  mix(size());
-  for (const Rel r : rel_) mix(static_cast<std::uint64_t>(r));
-  for (const int s : support_) mix(static_cast<std::uint64_t>(s + 1));
-  for (const int c : content_) mix(static_cast<std::uint64_t>(c + 1) << 20);
-  for (const auto p : present_) mix(p);
-  return h;
+  auto bytes = [&mix](const void* data, std::size_t len) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::size_t k = 0;
+    for (; k + 8 <= len; k += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, p + k, 8);
+      mix(w);
+    }
+    std::uint64_t tail = 0;
+    std::memcpy(&tail, p + k, len - k);
+    mix(tail ^ (static_cast<std::uint64_t>(len) << 56));
+  };
+  bytes(rel_.data(), rel_.size());
+  bytes(slots_.data(), slots_.size() * sizeof(Slot));
+  return h ^ (h >> 31);
 }
 
-bool Scene::same_state(const Scene& o) const {
-  return rel_ == o.rel_ && support_ == o.support_ && content_ == o.content_ &&
-         present_ == o.present_;
-}
+bool Scene::same_state(const Scene& o) const { return slots_ == o.slots_ && rel_ == o.rel_; }
 
 }  // namespace aploop::sec

@@ -38,8 +38,10 @@ Simulation simulate(const Scene& scene, const ActionDef& action, const Binding& 
 
   auto need = [&](RoleRef r) -> std::size_t {
     const int v = roles.get(r);
-    require(v != kNone, "action '" + action.name + "': role '" + to_string(r) +
-                            "' has no object in this scene");
+    // Build the message only on failure: this runs for every simulated step.
+    if (v == kNone)
+      throw Error("action '" + action.name + "': role '" + to_string(r) +
+                  "' has no object in this scene");
     return static_cast<std::size_t>(v);
   };
   auto set_rel = [&](std::size_t i, std::size_t j, Rel r) {

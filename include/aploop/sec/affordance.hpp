@@ -30,10 +30,11 @@ struct CheckResult {
 /// Layers 0–2 for one action on given objects, with a reason on failure.
 CheckResult check_action(const Scene& scene, const ActionDef& action, const Binding& b);
 
-/// The same decision without building messages; `summaries` (one per object,
-/// from summarize()) lets the planner share them across all candidate actions.
+/// The same decision without building messages; `main` and `second` are the
+/// summarize() results of main and of the second object (nullptr if none),
+/// which the planner shares across all candidate actions.
 bool action_allowed(const Scene& scene, const ActionDef& action, const Binding& b,
-                    const std::vector<ShapeSummary>& summaries);
+                    const ShapeSummary& main, const ShapeSummary* second);
 
 /// Layer 1 alone: does every start constraint hold?
 bool start_holds(const Scene& scene, const ActionDef& action, const Binding& b,

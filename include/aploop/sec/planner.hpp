@@ -49,7 +49,7 @@ struct PlannerOptions {
   int max_length = 6;           ///< Most actions in a plan, the target included; >= 1.
   bool all = false;             ///< Enumerate every solution of the tree instead of the best one.
   std::size_t max_plans = 100;  ///< all: keep at most this many plans (best first); >= 1.
-  std::size_t max_expansions = 2'000'000;  ///< Search budget (expanded scenes); >= 1.
+  std::size_t max_expansions = 200'000;  ///< Search budget (expanded scenes); >= 1.
   bool use_bound = true;  ///< Use the admissible bound (off: plain uniform-cost / full tree).
   /// "" when valid, else "<field>: <constraint>, got <value>".
   [[nodiscard]] std::string validate() const;

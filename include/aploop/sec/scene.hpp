@@ -43,8 +43,10 @@ class Scene {
   /// object, an absent one A towards all. Returns its index.
   std::size_t add_object(ObjectInfo info, bool present = true);
 
-  [[nodiscard]] std::size_t size() const { return support_.size(); }
-  [[nodiscard]] const ObjectInfo& object(std::size_t i) const { return (*objects_)[i]; }
+  [[nodiscard]] std::size_t size() const { return slots_.size(); }
+  [[nodiscard]] const ObjectInfo& object(std::size_t i) const {
+    return i < objects_->size() ? (*objects_)[i] : extra_[i - objects_->size()];
+  }
   [[nodiscard]] const std::string& name(std::size_t i) const { return object(i).name; }
   /// Index of the object with this name.
   [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const;
@@ -56,18 +58,17 @@ class Scene {
   /// Sets (i, j) and (j, i). Callers keep the invariants (validate() checks).
   void set_rel(std::size_t i, std::size_t j, Rel r);
 
-  [[nodiscard]] bool present(std::size_t i) const { return present_[i] != 0; }
+  [[nodiscard]] bool present(std::size_t i) const { return slots_[i].present != 0; }
   /// Making an object absent sets A towards all and clears its support;
   /// making it present sets N towards every present object.
   void set_present(std::size_t i, bool present);
 
-  [[nodiscard]] int support(std::size_t i) const { return support_[i]; }
-  void set_support(std::size_t i, int s) { support_[i] = s; }
-  [[nodiscard]] int content(std::size_t i) const { return content_[i]; }
-  void set_content(std::size_t i, int c) { content_[i] = c; }
-  [[nodiscard]] bool is_global_support(std::size_t i) const {
-    return object(i).is_global_support();
-  }
+  [[nodiscard]] int support(std::size_t i) const { return slots_[i].support; }
+  void set_support(std::size_t i, int s) { slots_[i].support = s; }
+  [[nodiscard]] int content(std::size_t i) const { return slots_[i].content; }
+  void set_content(std::size_t i, int c) { slots_[i].content = c; }
+  /// Cached at add_object: the planner asks this millions of times.
+  [[nodiscard]] bool is_global_support(std::size_t i) const { return slots_[i].global != 0; }
 
   /// Present objects touching i, in index order.
   [[nodiscard]] std::vector<std::size_t> touching_objects(std::size_t i) const;
@@ -91,12 +92,25 @@ class Scene {
   [[nodiscard]] bool same_state(const Scene& other) const;
 
  private:
+  /// Objects shared by all copies of a scene (the planner copies scenes for
+  /// every successor); objects added once the table is shared (cut pieces)
+  /// live in extra_, so a spawn never copies the whole table.
   std::shared_ptr<std::vector<ObjectInfo>> objects_ = std::make_shared<std::vector<ObjectInfo>>();
+  std::vector<ObjectInfo> extra_;
   std::vector<Rel>
       rel_;  ///< Row-major size()×size(); the diagonal is unused (ids live in objects).
-  std::vector<int> support_;
-  std::vector<int> content_;
-  std::vector<std::uint8_t> present_;
+  /// Per-object state in one array (one allocation per scene copy; no
+  /// implicit padding, so it can be hashed and compared as bytes).
+  struct Slot {
+    std::int32_t support = kNone;
+    std::int32_t content = kNone;
+    std::uint8_t present = 0;
+    std::uint8_t global = 0;  ///< object(i).is_global_support(), cached.
+    std::uint16_t unused = 0;
+    bool operator==(const Slot&) const = default;
+  };
+  static_assert(sizeof(Slot) == 12);
+  std::vector<Slot> slots_;
   std::map<std::pair<std::size_t, std::size_t>, std::vector<Eigen::Vector3d>> esec_;
 };
 
