@@ -4,6 +4,7 @@
 
 #include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/sec/pddl.hpp"
 #include "aploop/sec/plan_format.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/task.hpp"
@@ -67,6 +68,17 @@ void run(const PlanArgs& a, Context& ctx) {
   } else {
     write_text_atomically(a.output, text);
   }
+  if (!a.pddl_dir.empty()) {
+    require(targets.size() == 1 && result.atomic.size() == 1,
+            "--emit-pddl exports one SEC planning problem; it cannot be combined with recipes or "
+            "with rules that add preparations");
+    const sec::Goal goal =
+        sec::make_goal(scene, ontology, result.atomic[0].action, result.atomic[0].main,
+                       result.atomic[0].primary, result.atomic[0].secondary, a.scene);
+    const auto files = sec::write_pddl(a.pddl_dir, scene, goal, ontology,
+                                       result.plans.empty() ? nullptr : &result.plans.front());
+    for (const auto& f : files) std::cerr << "aploop: wrote " << f << "\n";
+  }
   if (result.status != sec::PlanStatus::kSolved) ctx.exit_code = kExitNegative;
 }
 
@@ -91,6 +103,8 @@ void setup(CLI::App& app, Context& ctx) {
                   "Search budget in expanded scenes (default 200000)");
   cmd->add_flag("--json", args->json, "Print aploop.plan/1 JSON instead of text");
   cmd->add_option("--output", args->output, "Write the output to this file (atomically)");
+  cmd->add_option("--emit-pddl", args->pddl_dir,
+                  "Also write domain.pddl, problem.pddl and plan.txt (IPC plan format) to DIR");
   cmd->add_option("--data", args->data, "Ontology directory (default: the shipped data/sec)");
   cmd->footer(
       "Exit codes: 0 solved, 1 no plan within --max-length, 2 bad input.\n"

@@ -45,6 +45,14 @@ out=$("$bin" plan "$sc/scenario2.json" --action "put on top" --main "cutting boa
   --output "$tmp/plan.txt"
 grep -q "1. put on top: red apple -> table" "$tmp/plan.txt" || fail "text plan"
 
+# PDDL export: domain, problem and our plan in the IPC format with its cost.
+"$bin" plan "$sc/scenario2.json" --action "put on top" --main "cutting board" --secondary plate \
+  --emit-pddl "$tmp/pddl" >/dev/null 2>&1
+grep -q "(:requirements .*" "$tmp/pddl/domain.pddl" || fail "domain.pddl"
+grep -q "(:goal (done))" "$tmp/pddl/problem.pddl" || fail "problem.pddl"
+[ "$(tail -1 "$tmp/pddl/plan.txt")" = "; cost = 3012 (general cost)" ] || fail "plan.txt cost"
+[ "$(grep -c '^(' "$tmp/pddl/plan.txt")" = 3 ] || fail "plan.txt steps"
+
 # Unsolvable within the limit: exit 1, status unsolvable, no plans.
 set +e
 out=$("$bin" plan "$sc/scenario2.json" --action "put on top" --main "cutting board" --secondary plate \
