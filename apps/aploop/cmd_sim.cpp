@@ -4,6 +4,12 @@
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/catalog.hpp"
+#include <opencv2/imgcodecs.hpp>
+
+#include "aploop/core/atomic_file.hpp"
+#include <opencv2/imgcodecs.hpp>
+
+#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
@@ -17,6 +23,7 @@ struct SimArgs {
   double duration = 0.0, gaussian = -1.0, salt_pepper = -1.0, blur = 0.0, exposure = 0.0;
   int supersampling = 2, threads = 0;
   bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
+  double snapshot = -1.0;
 };
 
 std::string join(const std::vector<std::string>& v) {
@@ -56,6 +63,8 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->add_flag("--overwrite", a->overwrite, "Replace an existing output folder");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_flag("--list", a->list, "List scenes and cameras and exit");
+  cmd->add_option("--snapshot", a->snapshot,
+                  "Render only the frame at this flight time [s] and write it to --out (a .png file)");
   cmd->add_option("--out", a->out, "Output dataset folder");
   cmd->callback([a]() {
     if (a->list) {
@@ -101,6 +110,20 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     if (spec.used_procedural_fallback) {
       std::cerr
           << "aploop sim: note: opencv-doc sample images missing, using procedural textures\n";
+    }
+    if (a->snapshot >= 0) {
+      aploop::require(a->snapshot <= spec.duration, "sim: --snapshot must lie within the flight (0.." +
+                                                        std::to_string(spec.duration) + " s)");
+      aploop::require(std::filesystem::path(a->out).extension() == ".png",
+                      "sim: --snapshot writes a .png file");
+      const aploop::sim::FlightTrajectory traj(spec.design, spec.duration);
+      const aploop::sim::Renderer renderer(spec.scene, camera, o.render);
+      const auto frame = renderer.render(traj, a->snapshot, 0);
+      aploop::write_atomically(a->out, [&](const std::filesystem::path& tmp) {
+        aploop::require(cv::imwrite(tmp.string(), frame.image), a->out + ": cannot write");
+      });
+      std::cout << "wrote " << a->out << "\n";
+      return;
     }
     const auto summary = aploop::sim::write_euroc_dataset(spec, camera, o, a->out);
     std::cout << "wrote " << a->out << ": " << summary.frames << " frames, " << summary.imu_samples
