@@ -24,6 +24,7 @@ struct SimArgs {
   int supersampling = 2, threads = 0;
   bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
   double snapshot = -1.0;
+  bool no_images = false;
 };
 
 std::string join(const std::vector<std::string>& v) {
@@ -60,6 +61,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->add_option("--threads", a->threads, "Render threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--depth", a->depth, "Also write depth images (mav0/depth0, float TIFF, metres)");
   cmd->add_flag("--ideal-imu", a->ideal_imu, "No IMU noise and no biases");
+  cmd->add_flag("--no-images", a->no_images, "Write only the ground truth and the IMU (no rendering)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace an existing output folder");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_flag("--list", a->list, "List scenes and cameras and exit");
@@ -85,6 +87,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     aploop::sim::DatasetOptions o;
     o.seed = a->seed;
     o.overwrite = a->overwrite;
+    o.images = !a->no_images;
     o.quiet = a->quiet;
     if (a->duration > 0) o.duration = a->duration;
     if (a->noise == "low") {

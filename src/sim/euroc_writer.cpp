@@ -215,12 +215,15 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
     for (std::size_t k = 0; k < frames; ++k) {
       const double t = static_cast<double>(k) / options.camera_rate_hz;
       const std::int64_t ns = frame_stamp_ns(options, k);
-      const Frame frame = renderer.render(trajectory, t, k);
       const std::string name = ns_string(ns) + ".png";
-      require(cv::imwrite((mav / "cam0" / "data" / name).string(), frame.image),
-              "sim: cannot write " + name);
-      cam_csv << ns << "," << name << "\n";
-      if (ro.depth) {
+      Frame frame;
+      if (options.images) {
+        frame = renderer.render(trajectory, t, k);
+        require(cv::imwrite((mav / "cam0" / "data" / name).string(), frame.image),
+                "sim: cannot write " + name);
+        cam_csv << ns << "," << name << "\n";
+      }
+      if (options.images && ro.depth) {
         const std::string dname = ns_string(ns) + ".tiff";
         require(cv::imwrite((mav / "depth0" / "data" / dname).string(), frame.depth),
                 "sim: cannot write " + dname);
@@ -243,10 +246,11 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
     require(cam_csv.good(), "sim: cannot write cam0/data.csv");
     cam_csv.close();
     write_text(tmp / "groundtruth.tum", tum);
-    summary.frames = frames;
+    summary.frames = options.images ? frames : 0;
     summary.duration_s = duration;
     summary.path_length_m = trajectory.path_length();
-    summary.frames_per_second = summary.render_seconds > 0 ? frames / summary.render_seconds : 0;
+    summary.frames_per_second =
+        options.images && summary.render_seconds > 0 ? frames / summary.render_seconds : 0;
     nlohmann::json j;
     j["format"] = "aploop-sim-1";
     j["scene"] = spec.name;

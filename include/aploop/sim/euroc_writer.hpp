@@ -33,6 +33,7 @@ struct DatasetOptions {
   unsigned seed = 1;  ///< IMU and image noise (the scene's wobble is set in make_scene).
   std::int64_t start_ns = 1'700'000'000'000'000'000;  ///< Stamp of t = 0.
   bool overwrite = false;                             ///< Replace an existing output folder.
+  bool images = true;  ///< false: ground truth and IMU only (no rendering).
   bool quiet = false;                                 ///< No progress output.
   [[nodiscard]] std::string validate() const;
 };
