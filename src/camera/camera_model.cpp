@@ -76,11 +76,10 @@ Bearing CameraModel::unproject(const Eigen::Vector2d& pixel, JacobianBearingPixe
         Eigen::Matrix3d A;
         A.topRows<2>() = Jp;
         A.row(2) = out.bearing.transpose();
-        Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
-        rhs(0, 0) = 1.0;
-        rhs(1, 1) = 1.0;
-        Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
-        if (lu.isInvertible()) *J = lu.solve(rhs);
+        // [J; b^T] X = [I; 0]: X is the first two columns of the inverse
+        // (closed-form 3x3 inverse, non-singular since J b = 0 and rank J = 2).
+        const double det = A.determinant();
+        if (std::abs(det) > 1e-300) *J = A.inverse().leftCols<2>();
       }
     }
   }

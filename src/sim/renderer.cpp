@@ -1,6 +1,7 @@
 #include "aploop/sim/renderer.hpp"
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -20,6 +21,8 @@ std::string RenderOptions::validate() const {
   if (!(gaussian_sigma >= 0.0) || gaussian_sigma > 255)
     return "render.gaussian_sigma must be in [0, 255]";
   if (!(salt_pepper >= 0.0) || salt_pepper > 1.0) return "render.salt_pepper must be in [0, 1]";
+  if (!(adaptive_threshold >= 0.0) || adaptive_threshold > 1.0)
+    return "render.adaptive_threshold must be in [0, 1]";
   return {};
 }
 
@@ -105,20 +108,67 @@ Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
                     ? options_.threads
                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, height_);
-  auto work = [&](int first) {
+  // Adaptive anti-aliasing (no motion blur): shade the pixel-centre ray with
+  // the whole pixel's texture footprint first, then supersample only pixels
+  // whose value differs from a neighbour's by more than the threshold (edges
+  // and fine detail; mip-mapping already filters smooth texture areas).
+  const bool adaptive =
+      options_.adaptive_threshold > 0.0 && samples_ > 1 && options_.exposure_time == 0.0;
+  cv::Mat centre;
+  if (adaptive) centre = cv::Mat(height_, width_, CV_32F, cv::Scalar(0));
+  auto run = [&](const std::function<void(int)>& rows) {
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back([&rows, i] { rows(i); });
+    rows(0);
+    for (auto& th : pool) th.join();
+  };
+  auto supersample = [&](std::size_t p) {
+    float sum = 0.0f;
+    for (int s = 0; s < samples_; ++s) {
+      const Eigen::Vector3d d = (R[s] * bearings_[p * samples_ + s]).cast<double>().normalized();
+      sum += scene_.shade(origin[s], d, pixel_angle_[p]);
+    }
+    return sum / samples_;
+  };
+  if (adaptive) {
+    run([&](int first) {
+      for (int v = first; v < height_; v += threads) {
+        float* c = centre.ptr<float>(v);
+        float* dep = options_.depth ? frame.depth.ptr<float>(v) : nullptr;
+        for (int u = 0; u < width_; ++u) {
+          const std::size_t p = static_cast<std::size_t>(v) * width_ + u;
+          if (!valid_[p]) continue;
+          const Eigen::Vector3d d = (Rc * centres_[p]).cast<double>().normalized();
+          double depth = 0.0;
+          c[u] = scene_.shade(oc, d, pixel_angle_[p] * options_.supersampling, &depth);
+          if (dep) dep[u] = static_cast<float>(depth);
+        }
+      }
+    });
+  }
+  const float threshold = static_cast<float>(options_.adaptive_threshold);
+  run([&](int first) {
     for (int v = first; v < height_; v += threads) {
       float* out = radiance.ptr<float>(v);
-      float* dep = options_.depth ? frame.depth.ptr<float>(v) : nullptr;
+      float* dep = options_.depth && !adaptive ? frame.depth.ptr<float>(v) : nullptr;
       for (int u = 0; u < width_; ++u) {
         const std::size_t p = static_cast<std::size_t>(v) * width_ + u;
         if (!valid_[p]) continue;
-        float sum = 0.0f;
-        for (int s = 0; s < samples_; ++s) {
-          const Eigen::Vector3d d =
-              (R[s] * bearings_[p * samples_ + s]).cast<double>().normalized();
-          sum += scene_.shade(origin[s], d, pixel_angle_[p]);
+        if (adaptive) {
+          const float c = centre.at<float>(v, u);
+          float contrast = 0.0f;
+          for (int dv = -1; dv <= 1; ++dv) {
+            for (int du = -1; du <= 1; ++du) {
+              const int uu = u + du, vv = v + dv;
+              if (uu < 0 || vv < 0 || uu >= width_ || vv >= height_) continue;
+              if (!valid_[static_cast<std::size_t>(vv) * width_ + uu]) continue;
+              contrast = std::max(contrast, std::abs(centre.at<float>(vv, uu) - c));
+            }
+          }
+          out[u] = contrast > threshold ? supersample(p) : c;
+          continue;
         }
-        out[u] = sum / samples_;
+        out[u] = supersample(p);
         if (dep) {
           const Eigen::Vector3d d = (Rc * centres_[p]).cast<double>().normalized();
           const auto hit = scene_.intersect(oc, d);
@@ -126,11 +176,7 @@ Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
         }
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
-  work(0);
-  for (auto& th : pool) th.join();
+  });
   // Exposure, noise and quantisation (single-threaded: deterministic).
   const double gain = 1.0 + options_.exposure_amplitude *
                                 std::sin(2.0 * std::numbers::pi * t / options_.exposure_period);

@@ -172,3 +172,31 @@ TEST(Renderer, EveryCameraSeesTheIndoorScene) {
 
 }  // namespace
 }  // namespace aploop::sim
+
+namespace aploop::sim {
+namespace {
+
+TEST(Renderer, AdaptiveAntiAliasingMatchesFullSupersampling) {
+  const auto spec = make_scene("urban-canyon", Preset::kShort, 1);
+  const FlightTrajectory traj(spec.design, spec.duration);
+  const auto cam = camera::make_camera("cata480");
+  RenderOptions full, adaptive;
+  full.adaptive_threshold = 0.0;
+  const Frame a = Renderer(spec.scene, cam, full).render(traj, 2.0, 0);
+  const Frame b = Renderer(spec.scene, cam, adaptive).render(traj, 2.0, 0);
+  const cv::Mat mask = cam.model->mask();
+  cv::Mat diff;
+  cv::absdiff(a.image, b.image, diff);
+  EXPECT_LT(cv::mean(diff, mask)[0], 1.0);  // grey levels
+  const int big = cv::countNonZero((diff > 12) & mask);
+  EXPECT_LT(big, 0.005 * cv::countNonZero(mask));
+  // Without supersampling at all the edges alias: clearly further away.
+  RenderOptions none;
+  none.supersampling = 1;
+  const Frame c = Renderer(spec.scene, cam, none).render(traj, 2.0, 0);
+  cv::absdiff(a.image, c.image, diff);
+  EXPECT_GT(cv::countNonZero((diff > 12) & mask), 2 * big);
+}
+
+}  // namespace
+}  // namespace aploop::sim

@@ -34,7 +34,7 @@ struct DatasetOptions {
   std::int64_t start_ns = 1'700'000'000'000'000'000;  ///< Stamp of t = 0.
   bool overwrite = false;                             ///< Replace an existing output folder.
   bool images = true;  ///< false: ground truth and IMU only (no rendering).
-  bool quiet = false;                                 ///< No progress output.
+  bool quiet = false;  ///< No progress output.
   [[nodiscard]] std::string validate() const;
 };
 
