@@ -35,7 +35,8 @@ BENCHMARK(BM_Project)->DenseRange(0, 5);
 void BM_Unproject(benchmark::State& state) {
   const auto cam = aploop::camera::make_camera(names()[state.range(0)]);
   std::mt19937 rng(2);
-  std::uniform_real_distribution<double> u(0, cam.model->width() - 1), v(0, cam.model->height() - 1);
+  std::uniform_real_distribution<double> u(0, cam.model->width() - 1),
+      v(0, cam.model->height() - 1);
   std::vector<Eigen::Vector2d> px(4096);
   for (auto& p : px) p = {u(rng), v(rng)};
   aploop::camera::JacobianBearingPixel J;
@@ -63,9 +64,11 @@ void BM_RenderCata480(benchmark::State& state) {
     const double t = std::fmod(0.1 * k, spec.duration);
     benchmark::DoNotOptimize(renderer.render(traj, t, k++));
   }
-  state.SetLabel(std::string(scenes[state.range(0)]) + " 480x480 threads=" + std::to_string(state.range(1)) +
+  state.SetLabel(std::string(scenes[state.range(0)]) +
+                 " 480x480 threads=" + std::to_string(state.range(1)) +
                  " ss=" + std::to_string(state.range(2)) + "x" + std::to_string(state.range(2)));
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderCata480)
     ->ArgsProduct({{0, 1, 2}, {1, 2}, {1, 2}})

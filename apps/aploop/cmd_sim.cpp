@@ -1,14 +1,10 @@
 // aploop sim: render a synthetic flight into an EuRoC dataset folder.
 #include <iostream>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/catalog.hpp"
-#include <opencv2/imgcodecs.hpp>
-
-#include "aploop/core/atomic_file.hpp"
-#include <opencv2/imgcodecs.hpp>
-
 #include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/sim/euroc_writer.hpp"
@@ -25,6 +21,7 @@ struct SimArgs {
   bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
   double snapshot = -1.0;
   bool no_images = false;
+  double aa_threshold = aploop::sim::RenderOptions{}.adaptive_threshold;
 };
 
 std::string join(const std::vector<std::string>& v) {
@@ -56,17 +53,23 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->add_option("--exposure", a->exposure, "Exposure change amplitude (gain 1 +- A)")
       ->capture_default_str();
   cmd->add_option("--duration", a->duration, "Flight time [s] (default: the preset's)");
+  cmd->add_option("--aa-threshold", a->aa_threshold,
+                  "Adaptive anti-aliasing: supersample where neighbours differ by more than this "
+                  "(0..1 radiance; 0 = every pixel)")
+      ->capture_default_str();
   cmd->add_option("--supersampling", a->supersampling, "n x n samples per pixel")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Render threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--depth", a->depth, "Also write depth images (mav0/depth0, float TIFF, metres)");
   cmd->add_flag("--ideal-imu", a->ideal_imu, "No IMU noise and no biases");
-  cmd->add_flag("--no-images", a->no_images, "Write only the ground truth and the IMU (no rendering)");
+  cmd->add_flag("--no-images", a->no_images,
+                "Write only the ground truth and the IMU (no rendering)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace an existing output folder");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_flag("--list", a->list, "List scenes and cameras and exit");
-  cmd->add_option("--snapshot", a->snapshot,
-                  "Render only the frame at this flight time [s] and write it to --out (a .png file)");
+  cmd->add_option(
+      "--snapshot", a->snapshot,
+      "Render only the frame at this flight time [s] and write it to --out (a .png file)");
   cmd->add_option("--out", a->out, "Output dataset folder");
   cmd->callback([a]() {
     if (a->list) {
@@ -104,6 +107,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     o.render.exposure_time = a->blur;
     o.render.exposure_amplitude = a->exposure;
     o.render.supersampling = a->supersampling;
+    o.render.adaptive_threshold = a->aa_threshold;
     o.render.threads = a->threads;
     o.render.depth = a->depth;
     if (a->ideal_imu) o.imu = aploop::sim::ImuNoise::none();
@@ -115,8 +119,9 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
           << "aploop sim: note: opencv-doc sample images missing, using procedural textures\n";
     }
     if (a->snapshot >= 0) {
-      aploop::require(a->snapshot <= spec.duration, "sim: --snapshot must lie within the flight (0.." +
-                                                        std::to_string(spec.duration) + " s)");
+      aploop::require(a->snapshot <= spec.duration,
+                      "sim: --snapshot must lie within the flight (0.." +
+                          std::to_string(spec.duration) + " s)");
       aploop::require(std::filesystem::path(a->out).extension() == ".png",
                       "sim: --snapshot writes a .png file");
       const aploop::sim::FlightTrajectory traj(spec.design, spec.duration);

@@ -26,7 +26,7 @@ struct RenderOptions {
   /// Adaptive anti-aliasing: supersample only pixels whose centre sample
   /// differs from a neighbour's by more than this (radiance in [0, 1]; 0 =
   /// supersample every pixel). Ignored with motion blur.
-  double adaptive_threshold = 0.02;
+  double adaptive_threshold = 0.03;
   int threads = 0;                  ///< 0: std::thread::hardware_concurrency().
   double exposure_time = 0.0;       ///< Motion blur: shutter time [s] (0 = off).
   double exposure_amplitude = 0.0;  ///< Brightness gain varies as 1 + A sin(2 pi t / period).
