@@ -50,4 +50,12 @@ for args in "--scene moon" "--camera potato" "--preset long" "--noise loud" "--s
   test ! -e "$tmp/bad"
 done
 "$bin" sim --list | grep -q "scene  urban-canyon"
+
+# One frame only, and ground truth + IMU only.
+"$bin" sim --scene office --camera poly640 --preset full --snapshot 12 --supersampling 1 --out "$tmp/office.png" >/dev/null
+test -s "$tmp/office.png"
+"$bin" sim --scene urban-canyon --preset full --no-images --quiet --out "$tmp/gt" >"$tmp/gt.txt"
+grep -q "0 frames, 17205 IMU samples" "$tmp/gt.txt"
+test "$(ls "$tmp/gt/mav0/cam0/data" | wc -l)" -eq 0
+test "$(grep -vc '^#' "$tmp/gt/groundtruth.tum")" -eq 2581
 echo "sim CLI OK"
