@@ -76,6 +76,29 @@ BENCHMARK(BM_RenderCata480)
     ->UseRealTime()
     ->MinTime(2.0);
 
+// Adaptive vs full anti-aliasing, 2x2, one thread. Args: scene, threshold in %.
+void BM_RenderAdaptiveAA(benchmark::State& state) {
+  static const char* scenes[] = {"indoor", "office", "urban-canyon"};
+  const auto spec = aploop::sim::make_scene(scenes[state.range(0)], aploop::sim::Preset::kShort, 1);
+  const aploop::sim::FlightTrajectory traj(spec.design, spec.duration);
+  const auto cam = aploop::camera::make_camera("cata480");
+  aploop::sim::RenderOptions o;
+  o.threads = 1;
+  o.adaptive_threshold = state.range(1) / 100.0;
+  const aploop::sim::Renderer renderer(spec.scene, cam, o);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(renderer.render(traj, std::fmod(0.1 * k, spec.duration), k));
+    ++k;
+  }
+  state.SetLabel(std::string(scenes[state.range(0)]) +
+                 " aa-threshold=" + std::to_string(o.adaptive_threshold));
+}
+BENCHMARK(BM_RenderAdaptiveAA)
+    ->ArgsProduct({{0, 1, 2}, {0, 3}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
 }  // namespace
 
 BENCHMARK_MAIN();
