@@ -21,6 +21,7 @@ struct SimArgs {
   bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
   double snapshot = -1.0;
   bool no_images = false;
+  aploop::sim::ImuNoise imu;
   double aa_threshold = aploop::sim::RenderOptions{}.adaptive_threshold;
 };
 
@@ -61,6 +62,17 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Render threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--depth", a->depth, "Also write depth images (mav0/depth0, float TIFF, metres)");
+  cmd->add_option("--gyro-noise", a->imu.gyro_noise_density, "Gyro noise density [rad/s/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--gyro-walk", a->imu.gyro_random_walk,
+                  "Gyro bias random walk [rad/s^2/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--accel-noise", a->imu.accel_noise_density,
+                  "Accelerometer noise density [m/s^2/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--accel-walk", a->imu.accel_random_walk,
+                  "Accelerometer bias random walk [m/s^3/sqrt(Hz)]")
+      ->capture_default_str();
   cmd->add_flag("--ideal-imu", a->ideal_imu, "No IMU noise and no biases");
   cmd->add_flag("--no-images", a->no_images,
                 "Write only the ground truth and the IMU (no rendering)");
@@ -110,7 +122,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     o.render.adaptive_threshold = a->aa_threshold;
     o.render.threads = a->threads;
     o.render.depth = a->depth;
-    if (a->ideal_imu) o.imu = aploop::sim::ImuNoise::none();
+    o.imu = a->ideal_imu ? aploop::sim::ImuNoise::none() : a->imu;
     const std::string problem = o.validate();
     aploop::require(problem.empty(), "sim: " + problem);
     const auto spec = aploop::sim::make_scene(a->scene, preset, a->seed);
