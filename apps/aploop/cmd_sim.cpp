@@ -1,9 +1,11 @@
 // aploop sim: render a synthetic flight into an EuRoC dataset folder.
 #include <iostream>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/catalog.hpp"
+#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
@@ -17,6 +19,10 @@ struct SimArgs {
   double duration = 0.0, gaussian = -1.0, salt_pepper = -1.0, blur = 0.0, exposure = 0.0;
   int supersampling = 2, threads = 0;
   bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
+  double snapshot = -1.0;
+  bool no_images = false;
+  aploop::sim::ImuNoise imu;
+  double aa_threshold = aploop::sim::RenderOptions{}.adaptive_threshold;
 };
 
 std::string join(const std::vector<std::string>& v) {
@@ -48,14 +54,34 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->add_option("--exposure", a->exposure, "Exposure change amplitude (gain 1 +- A)")
       ->capture_default_str();
   cmd->add_option("--duration", a->duration, "Flight time [s] (default: the preset's)");
+  cmd->add_option("--aa-threshold", a->aa_threshold,
+                  "Adaptive anti-aliasing: supersample where neighbours differ by more than this "
+                  "(0..1 radiance; 0 = every pixel)")
+      ->capture_default_str();
   cmd->add_option("--supersampling", a->supersampling, "n x n samples per pixel")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Render threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--depth", a->depth, "Also write depth images (mav0/depth0, float TIFF, metres)");
+  cmd->add_option("--gyro-noise", a->imu.gyro_noise_density, "Gyro noise density [rad/s/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--gyro-walk", a->imu.gyro_random_walk,
+                  "Gyro bias random walk [rad/s^2/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--accel-noise", a->imu.accel_noise_density,
+                  "Accelerometer noise density [m/s^2/sqrt(Hz)]")
+      ->capture_default_str();
+  cmd->add_option("--accel-walk", a->imu.accel_random_walk,
+                  "Accelerometer bias random walk [m/s^3/sqrt(Hz)]")
+      ->capture_default_str();
   cmd->add_flag("--ideal-imu", a->ideal_imu, "No IMU noise and no biases");
+  cmd->add_flag("--no-images", a->no_images,
+                "Write only the ground truth and the IMU (no rendering)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace an existing output folder");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_flag("--list", a->list, "List scenes and cameras and exit");
+  cmd->add_option(
+      "--snapshot", a->snapshot,
+      "Render only the frame at this flight time [s] and write it to --out (a .png file)");
   cmd->add_option("--out", a->out, "Output dataset folder");
   cmd->callback([a]() {
     if (a->list) {
@@ -76,6 +102,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     aploop::sim::DatasetOptions o;
     o.seed = a->seed;
     o.overwrite = a->overwrite;
+    o.images = !a->no_images;
     o.quiet = a->quiet;
     if (a->duration > 0) o.duration = a->duration;
     if (a->noise == "low") {
@@ -92,15 +119,31 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     o.render.exposure_time = a->blur;
     o.render.exposure_amplitude = a->exposure;
     o.render.supersampling = a->supersampling;
+    o.render.adaptive_threshold = a->aa_threshold;
     o.render.threads = a->threads;
     o.render.depth = a->depth;
-    if (a->ideal_imu) o.imu = aploop::sim::ImuNoise::none();
+    o.imu = a->ideal_imu ? aploop::sim::ImuNoise::none() : a->imu;
     const std::string problem = o.validate();
     aploop::require(problem.empty(), "sim: " + problem);
     const auto spec = aploop::sim::make_scene(a->scene, preset, a->seed);
     if (spec.used_procedural_fallback) {
       std::cerr
           << "aploop sim: note: opencv-doc sample images missing, using procedural textures\n";
+    }
+    if (a->snapshot >= 0) {
+      aploop::require(a->snapshot <= spec.duration,
+                      "sim: --snapshot must lie within the flight (0.." +
+                          std::to_string(spec.duration) + " s)");
+      aploop::require(std::filesystem::path(a->out).extension() == ".png",
+                      "sim: --snapshot writes a .png file");
+      const aploop::sim::FlightTrajectory traj(spec.design, spec.duration);
+      const aploop::sim::Renderer renderer(spec.scene, camera, o.render);
+      const auto frame = renderer.render(traj, a->snapshot, 0);
+      aploop::write_atomically(a->out, [&](const std::filesystem::path& tmp) {
+        aploop::require(cv::imwrite(tmp.string(), frame.image), a->out + ": cannot write");
+      });
+      std::cout << "wrote " << a->out << "\n";
+      return;
     }
     const auto summary = aploop::sim::write_euroc_dataset(spec, camera, o, a->out);
     std::cout << "wrote " << a->out << ": " << summary.frames << " frames, " << summary.imu_samples

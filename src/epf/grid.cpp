@@ -1,4 +1,5 @@
 #include "grid.hpp"
+#include "recycling_allocator.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -47,7 +48,7 @@ Grid::Grid(const std::vector<std::size_t>& shape_, const std::vector<int>& windo
 
 std::size_t Grid::line_base(std::size_t q, const std::vector<int>& shift) const {
   const std::size_t dims = shape.size();
-  std::size_t base = static_cast<std::size_t>(shift[dims - 1]);
+  auto base = static_cast<std::size_t>(shift[dims - 1]);
   for (std::size_t d = dims - 1; d-- > 0;) {
     const std::size_t i = q % shape[d];
     q /= shape[d];
@@ -93,7 +94,7 @@ void Grid::fill_mirrored(const float* data, float* padded) const {
 
 void Grid::window_means(const float* s_padded, float* m_padded) const {
   const std::size_t dims = shape.size();
-  std::vector<float> t(s_padded, s_padded + plane);
+  std::vector<float, RecyclingAllocator<float>> t(s_padded, s_padded + plane);
   // Last axis: each padded line, sums of k consecutive samples.
   {
     const std::size_t lines = plane / pext[dims - 1];
