@@ -6,6 +6,8 @@
 //
 //   build/bench/epf_framerate [--frames N]
 
+#include <time.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <opencv2/core.hpp>
@@ -30,6 +32,14 @@ struct ThesisRate {
 constexpr ThesisRate kThesis[] = {{240, 180, 2.0, 80.4, -1},  {320, 240, 1.1, 48.0, -1},
                                   {480, 320, 0.5, 23.8, 0.4}, {640, 480, 0.3, 12.4, -1},
                                   {800, 600, 0.2, 7.7, 0.1},  {1024, 768, 0.1, 4.2, 0.1}};
+
+/// Process CPU time in ms (all threads): on the shared machine wall time
+/// includes waiting for a core, CPU time does not.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 }  // namespace
 
@@ -58,6 +68,7 @@ int main(int argc, char** argv) try {
 
   std::vector<std::vector<double>> hz(std::size(kThesis));
   std::vector<std::vector<double>> mean_ms(std::size(kThesis));
+  std::vector<std::vector<double>> cpu_per_frame(std::size(kThesis));
   for (std::size_t s = 0; s < std::size(kThesis); ++s) {
     std::vector<cv::Mat> input;
     for (auto& p : ab::load_protocol_photos({kThesis[s].w, kThesis[s].h})) input.push_back(p.noisy);
@@ -70,8 +81,10 @@ int main(int argc, char** argv) try {
       cv::setNumThreads(c.threads);
       cv::Mat out = aploop::epf::denoise_image(input[0], o);  // warm-up, untimed
       const auto t0 = std::chrono::steady_clock::now();
+      const double cpu0 = cpu_ms();
       for (int f = 0; f < frames; ++f) out = aploop::epf::denoise_image(input[f % input.size()], o);
       const double ms = ab::ms_since(t0) / frames;
+      cpu_per_frame[s].push_back((cpu_ms() - cpu0) / frames);
       mean_ms[s].push_back(ms);
       hz[s].push_back(1000.0 / ms);
       progress.advance();
@@ -107,6 +120,16 @@ int main(int argc, char** argv) try {
   for (std::size_t s = 0; s < std::size(kThesis); ++s) {
     std::printf("| %dx%d | %.2f | %.2f | %.2f | %.2f |\n", kThesis[s].w, kThesis[s].h,
                 mean_ms[s][0], mean_ms[s][1], mean_ms[s][2], mean_ms[s][3]);
+  }
+  std::printf(
+      "\nCPU ms per frame (process CPU time, all threads; same runs). With 1 thread, "
+      "1000 / CPU ms is the rate an unloaded core would give:\n\n| size | reference 1 "
+      "thr | reference 2 thr | default 1 thr | default 2 thr | reference 1 thr [Hz by CPU] "
+      "| default 1 thr [Hz by CPU] |\n|---|---|---|---|---|---|---|\n");
+  for (std::size_t s = 0; s < std::size(kThesis); ++s) {
+    const auto& c = cpu_per_frame[s];
+    std::printf("| %dx%d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f |\n", kThesis[s].w, kThesis[s].h,
+                c[0], c[1], c[2], c[3], 1000.0 / c[0], 1000.0 / c[2]);
   }
   return 0;
 } catch (const std::exception& e) {

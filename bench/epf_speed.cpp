@@ -20,6 +20,8 @@
 //
 //   build/bench/epf_speed [--rounds N] [--quick] [--img-dir docs/img] [--no-images]
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -74,6 +76,14 @@ std::vector<double> time_calls(const std::vector<cv::Mat>& frames,
     total += ms.back();
   }
   return ms;
+}
+
+/// Process CPU time in ms (all threads). On the shared machine, wall time
+/// includes waiting for a core; CPU time does not, so both are reported.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -211,7 +221,8 @@ int main(int argc, char** argv) try {
   const auto frames480 = noisy_frames({480, 320});
   const Options ref1 = make_options(Mode::kReference, 1);
   const Options def1 = make_options(Mode::kImproved, 1);
-  std::vector<double> t_x, t_ref, t_def;
+  std::vector<double> t_x, t_ref, t_def;  // wall ms
+  std::vector<double> c_x, c_ref, c_def;  // process CPU ms (all threads)
   cv::Mat out;
   // Warm-ups (first-touch allocations, lazy initialisation).
   cv::ximgproc::edgePreservingFilter(frames480[0], out, 10, 10);
@@ -221,45 +232,65 @@ int main(int argc, char** argv) try {
   for (int r = 0; r < rounds; ++r) {
     const cv::Mat& f = frames480[r % frames480.size()];
     auto t0 = Clock::now();
+    double cpu0 = cpu_ms();
     cv::ximgproc::edgePreservingFilter(f, out, 10, 10);
     t_x.push_back(ab::ms_since(t0));
+    c_x.push_back(cpu_ms() - cpu0);
     // Several of ours per ximgproc frame, so each median rests on many calls.
     const double budget = std::max(200.0, min_ms / rounds);
-    for (auto [opt, times] : {std::pair{&ref1, &t_ref}, std::pair{&def1, &t_def}}) {
+    struct Target {
+      const Options* opt;
+      std::vector<double>* wall;
+      std::vector<double>* cpu;
+    };
+    for (const Target& g : {Target{&ref1, &t_ref, &c_ref}, Target{&def1, &t_def, &c_def}}) {
       double spent = 0;
       for (int k = 0; k < 3 || spent < budget; ++k) {
         t0 = Clock::now();
-        out = aploop::epf::denoise_image(frames480[(r + k) % frames480.size()], *opt);
-        times->push_back(ab::ms_since(t0));
-        spent += times->back();
+        cpu0 = cpu_ms();
+        out = aploop::epf::denoise_image(frames480[(r + k) % frames480.size()], *g.opt);
+        g.wall->push_back(ab::ms_since(t0));
+        g.cpu->push_back(cpu_ms() - cpu0);
+        spent += g.wall->back();
       }
     }
     std::fprintf(stderr, "  round %d: ximgproc %.0f ms\n", r + 1, t_x.back());
   }
   const double mx = ab::median_of(t_x), mref = ab::median_of(t_ref), mdef = ab::median_of(t_def);
+  const double cx = ab::median_of(c_x);
   std::printf("## 480x320 RGB, window 10x10, 1 thread\n\n");
-  std::printf("| filter | median ms/frame | min | max | calls | speedup vs ximgproc |\n");
-  std::printf("|---|---|---|---|---|---|\n");
-  auto row = [&](const char* name, const std::vector<double>& t, double med) {
-    std::printf("| %s | %.2f | %.2f | %.2f | %zu | %.1fx |\n", name, med,
+  std::printf(
+      "| filter | median wall ms/frame | min | max | calls | speedup vs ximgproc (wall) | "
+      "median CPU ms/frame | speedup (CPU time) |\n|---|---|---|---|---|---|---|---|\n");
+  auto row = [&](const char* name, const std::vector<double>& t, double med,
+                 const std::vector<double>& cpu) {
+    const double cmed = ab::median_of(cpu);
+    std::printf("| %s | %.2f | %.2f | %.2f | %zu | %.1fx | %.2f | %.1fx |\n", name, med,
                 *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end()),
-                t.size(), mx / med);
+                t.size(), mx / med, cmed, cx / cmed);
   };
-  row("cv::ximgproc::edgePreservingFilter d=10 tau=10", t_x, mx);
-  row("aploop reference EPF k=10 tau=10", t_ref, mref);
-  row("aploop default EPF (improved) k=10", t_def, mdef);
+  row("cv::ximgproc::edgePreservingFilter d=10 tau=10", t_x, mx, c_x);
+  row("aploop reference EPF k=10 tau=10", t_ref, mref, c_ref);
+  row("aploop default EPF (improved) k=10", t_def, mdef, c_def);
   double speedup_own_window = 0;
   {
     // What a user gets without setting a window, if that differs from 10x10.
     const Options own = make_options(Mode::kImproved, 1, 0);
     const auto w = own.resolved_window(2);
     if (w != std::vector<int>{10, 10}) {
+      std::vector<double> cpu;
       const auto t = time_calls(
-          frames480, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, own); }, min_reps,
-          min_ms / 2);
+          frames480,
+          [&](const cv::Mat& f) {
+            const double cpu0 = cpu_ms();
+            out = aploop::epf::denoise_image(f, own);
+            cpu.push_back(cpu_ms() - cpu0);
+          },
+          min_reps, min_ms / 2);
+      cpu.erase(cpu.begin());  // the untimed warm-up call
       const std::string name = "aploop default EPF, its default window " + std::to_string(w[0]) +
                                "x" + std::to_string(w[1]) + " (timed after the rounds)";
-      row(name.c_str(), t, ab::median_of(t));
+      row(name.c_str(), t, ab::median_of(t), cpu);
       speedup_own_window = mx / ab::median_of(t);
     }
   }
@@ -411,6 +442,9 @@ int main(int argc, char** argv) try {
     std::printf("speedup_vs_ximgproc_480x320_1thread_default_own_window %.1f\n",
                 speedup_own_window);
   }
+  std::printf("speedup_vs_ximgproc_480x320_1thread_cputime_reference %.1f\n",
+              cx / ab::median_of(c_ref));
+  std::printf("speedup_vs_ximgproc_480x320_1thread_cputime %.1f\n", cx / ab::median_of(c_def));
   std::printf("speedup_vs_ximgproc_480x320_1thread_reference %.1f\n", mx / mref);
   std::printf("speedup_vs_ximgproc_480x320_1thread %.1f\n", mx / mdef);
   std::printf("fps_640x480_2threads %.1f\n", fps_def[2]);
