@@ -122,8 +122,9 @@ int main(int argc, char** argv) try {
                 mean_ms[s][0], mean_ms[s][1], mean_ms[s][2], mean_ms[s][3]);
   }
   std::printf(
-      "\nCPU ms per frame (process CPU time, all threads; same runs). With 1 thread, "
-      "1000 / CPU ms is the rate an unloaded core would give:\n\n| size | reference 1 "
+      "\nCPU ms per frame (process CPU time, all threads; same runs). CPU time "
+      "excludes waiting for a core but not cache or memory contention, so 1000 / CPU ms (1 "
+      "thread) only approximates the rate of an unloaded core:\n\n| size | reference 1 "
       "thr | reference 2 thr | default 1 thr | default 2 thr | reference 1 thr [Hz by CPU] "
       "| default 1 thr [Hz by CPU] |\n|---|---|---|---|---|---|---|\n");
   for (std::size_t s = 0; s < std::size(kThesis); ++s) {
