@@ -86,7 +86,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->callback([a]() {
     if (a->list) {
       for (const auto& n : aploop::sim::scene_names()) {
-        const auto s = aploop::sim::make_scene(n, aploop::sim::Preset::kFull);
+        const auto s = aploop::sim::make_scene(n, aploop::sim::Preset::kFull, 1, false);
         std::cout << "scene  " << n << ": " << s.description << " (" << s.design_duration << " s, "
                   << s.design_length_m << " m)\n";
       }
@@ -125,7 +125,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     o.imu = a->ideal_imu ? aploop::sim::ImuNoise::none() : a->imu;
     const std::string problem = o.validate();
     aploop::require(problem.empty(), "sim: " + problem);
-    const auto spec = aploop::sim::make_scene(a->scene, preset, a->seed);
+    const auto spec = aploop::sim::make_scene(a->scene, preset, a->seed, !a->no_images);
     if (spec.used_procedural_fallback) {
       std::cerr
           << "aploop sim: note: opencv-doc sample images missing, using procedural textures\n";

@@ -199,7 +199,8 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
     // Frames.
     RenderOptions ro = options.render;
     ro.seed = options.seed * 3u + 17u;
-    const Renderer renderer(spec.scene, cam, ro);
+    std::optional<Renderer> renderer;  // the look-up table is only built when rendering
+    if (options.images) renderer.emplace(spec.scene, cam, ro);
     const auto frames =
         static_cast<std::size_t>(std::floor(duration * options.camera_rate_hz + 1e-9)) + 1;
     std::ofstream cam_csv(mav / "cam0" / "data.csv"), depth_csv;
@@ -218,7 +219,7 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
       const std::string name = ns_string(ns) + ".png";
       Frame frame;
       if (options.images) {
-        frame = renderer.render(trajectory, t, k);
+        frame = renderer->render(trajectory, t, k);
         require(cv::imwrite((mav / "cam0" / "data" / name).string(), frame.image),
                 "sim: cannot write " + name);
         cam_csv << ns << "," << name << "\n";

@@ -38,7 +38,7 @@ TEST(FlightTrajectory, ReproducesConstantAndLinearDesigns) {
 }
 
 TEST(FlightTrajectory, AnalyticDerivativesMatchNumericOnes) {
-  const auto spec = make_scene("office", Preset::kFull, 3);
+  const auto spec = make_scene("office", Preset::kFull, 3, false);
   const FlightTrajectory traj(spec.design, spec.duration);
   const double h = 1e-4;
   for (double t = 0.5; t < traj.duration() - 0.5; t += 1.37) {
@@ -54,7 +54,7 @@ TEST(FlightTrajectory, AnalyticDerivativesMatchNumericOnes) {
 }
 
 TEST(FlightTrajectory, AttitudeFollowsThrustAndBodyRatesAreConsistent) {
-  const auto spec = make_scene("circle-heading", Preset::kFull, 1);
+  const auto spec = make_scene("circle-heading", Preset::kFull, 1, false);
   const FlightTrajectory traj(spec.design, spec.duration);
   for (double t = 0.3; t < traj.duration(); t += 0.71) {
     const FlightState s = traj.state(t);
@@ -75,23 +75,23 @@ TEST(FlightTrajectory, ScenesHaveTheirDesignedShapes) {
   // indoor: a 3 m circle flown 3 times, ending where it started (with the
   // wobble of a real flight too: it fades out before the end).
   {
-    const auto wobbly = make_scene("indoor", Preset::kFull, 5);
+    const auto wobbly = make_scene("indoor", Preset::kFull, 5, false);
     const FlightTrajectory tw(wobbly.design, wobbly.duration);
     EXPECT_LT((tw.position(0) - tw.position(tw.duration())).norm(), 1e-9);
   }
-  const auto indoor = make_scene("indoor", Preset::kFull, 0);
+  const auto indoor = make_scene("indoor", Preset::kFull, 0, false);
   const FlightTrajectory ti(indoor.design, indoor.duration);
   EXPECT_NEAR(ti.path_length(), 3 * std::numbers::pi * 3.0, 0.1);
   EXPECT_LT((ti.position(0) - ti.position(ti.duration())).norm(), 1e-9);
   // office: 19.4 m in 38.4 s, landing at the start.
-  const auto office = make_scene("office", Preset::kFull, 0);
+  const auto office = make_scene("office", Preset::kFull, 0, false);
   const FlightTrajectory to(office.design, office.duration);
   EXPECT_NEAR(to.duration(), 38.4, 1e-9);
   EXPECT_NEAR(to.path_length(), 19.4, 0.25);
   EXPECT_LT((to.position(0) - to.position(to.duration())).norm(), 1e-9);
   EXPECT_LT(to.position(0).z(), 0.1);
   // urban canyon: about 400 m with height changes.
-  const auto urban = make_scene("urban-canyon", Preset::kFull, 1);
+  const auto urban = make_scene("urban-canyon", Preset::kFull, 1, false);
   const FlightTrajectory tu(urban.design, urban.duration);
   EXPECT_NEAR(tu.path_length(), 400.0, 10.0);
   double zmin = 1e9, zmax = -1e9;
@@ -108,14 +108,14 @@ TEST(FlightTrajectory, ScenesHaveTheirDesignedShapes) {
                                                     {"circle-heading", 2 * std::numbers::pi},
                                                     {"circle-fixed", 2 * std::numbers::pi}};
   for (const auto& [name, length] : lengths) {
-    const auto s = make_scene(name, Preset::kFull, 0);  // seed 0: no wobble
+    const auto s = make_scene(name, Preset::kFull, 0, false);  // seed 0: no wobble
     const FlightTrajectory t(s.design, s.duration);
     EXPECT_NEAR(t.path_length(), length, 0.01 * length) << name;
   }
   // Heading along the path turns; fixed heading does not.
-  const auto sq = make_scene("square-fixed", Preset::kFull, 1);
+  const auto sq = make_scene("square-fixed", Preset::kFull, 1, false);
   const FlightTrajectory tf(sq.design, sq.duration);
-  const auto sqh = make_scene("square-heading", Preset::kFull, 1);
+  const auto sqh = make_scene("square-heading", Preset::kFull, 1, false);
   const FlightTrajectory th(sqh.design, sqh.duration);
   EXPECT_LT(std::abs(tf.yaw(tf.duration()) - tf.yaw(0)), 0.05);
   EXPECT_NEAR(th.yaw(th.duration()) - th.yaw(0), 1.5 * std::numbers::pi, 0.05);
@@ -123,7 +123,7 @@ TEST(FlightTrajectory, ScenesHaveTheirDesignedShapes) {
 
 TEST(FlightTrajectory, DynamicsAreThoseOfASmallQuadcopter) {
   for (const auto& name : scene_names()) {
-    const auto s = make_scene(name, Preset::kFull, 2);
+    const auto s = make_scene(name, Preset::kFull, 2, false);
     const FlightTrajectory t(s.design, s.duration);
     double amax = 0, wmax = 0, vmax = 0;
     for (double x = 0; x < t.duration(); x += 0.02) {
@@ -145,7 +145,7 @@ TEST(FlightTrajectory, DynamicsAreThoseOfASmallQuadcopter) {
 
 TEST(FlightTrajectory, ShortPresetIsAFewSeconds) {
   for (const auto& name : scene_names()) {
-    const auto s = make_scene(name, Preset::kShort, 1);
+    const auto s = make_scene(name, Preset::kShort, 1, false);
     EXPECT_LE(s.duration, 3.2) << name;
     EXPECT_GE(s.duration, 2.0) << name;
   }

@@ -21,7 +21,7 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
 // Returns the worst position error [m].
 double integrate_and_compare(const std::string& scene, Preset preset, double rate, double max_pos,
                              double max_rot_deg) {
-  const auto spec = make_scene(scene, preset, 4);
+  const auto spec = make_scene(scene, preset, 4, false);
   const FlightTrajectory traj(spec.design, spec.duration);
   const auto imu = synthesize_imu(traj, rate, ImuNoise::none(), 9);
   EXPECT_GT(imu.size(), 100u);

@@ -388,7 +388,7 @@ std::vector<std::string> scene_names() {
           "square-heading", "square-fixed", "circle-heading", "circle-fixed"};
 }
 
-SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed) {
+SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed, bool with_world) {
   SceneSpec spec;
   spec.name = name;
   Builder b{spec.scene};
@@ -398,7 +398,7 @@ SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed) {
   PathDesign design;
   double T = 0, length = 0;
   if (name == "indoor" || name == "circle-heading" || name == "circle-fixed") {
-    furnished_room(b);
+    if (with_world) furnished_room(b);
     const bool indoor = name == "indoor";
     const double r = indoor ? 1.5 : 1.0, z = indoor ? 1.2 : 1.0, laps = indoor ? 3 : 1;
     const double move = indoor ? 40.0 : 12.0;
@@ -414,7 +414,7 @@ SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed) {
                                     (heading ? "along the path" : "fixed");
   } else if (name == "line" || name == "liftoff" || name == "square-heading" ||
              name == "square-fixed") {
-    furnished_room(b);
+    if (with_world) furnished_room(b);
     MoveSequence seq;
     if (name == "line") {
       seq.start = {{-std::sqrt(0.5), -std::sqrt(0.5), 1.0}, 0.0};
@@ -449,7 +449,7 @@ SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed) {
     length = name == "line" ? 2.0 : name == "liftoff" ? 1.5 : 8.0;
     design = seq;
   } else if (name == "office") {
-    office_room(b);
+    if (with_world) office_room(b);
     // Take-off 1.15 m, figure-of-eight 17.1 m, landing 1.15 m: 19.4 m.
     const double A = 17.1 / gerono_length(), z0 = 0.05, z1 = 1.2;
     const double rest = 0.5, takeoff = 3.5, eight = 29.4, landing = 4.5;
@@ -496,7 +496,7 @@ SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed) {
         "the start";
   } else if (name == "urban-canyon") {
     const std::vector<Eigen::Vector2d> route = {{0, 0}, {130, 0}, {130, 90}, {250, 90}, {250, 163}};
-    urban_city(b, route, 9.0);
+    if (with_world) urban_city(b, route, 9.0);
     const RoundedRoute path(route, 10.0);
     const double move = path.length / 5.0 + 4.0;
     T = hover + move + 1.0;

@@ -6,16 +6,16 @@ set -euo pipefail
 bin="$1"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-run() { "$bin" sim --scene indoor --camera cata480 --duration 0.4 --supersampling 1 --quiet "$@"; }
+run() { "$bin" sim --scene indoor --camera cata480 --duration 0.3 --supersampling 1 --quiet "$@"; }
 
 run --seed 3 --out "$tmp/a" >"$tmp/a.txt"
-grep -q "wrote $tmp/a: 13 frames, 81 IMU samples" "$tmp/a.txt"
+grep -q "wrote $tmp/a: 10 frames, 61 IMU samples" "$tmp/a.txt"
 for f in mav0/cam0/data.csv mav0/cam0/sensor.yaml mav0/cam0/camera.yaml mav0/imu0/data.csv \
          mav0/imu0/sensor.yaml mav0/state_groundtruth_estimate0/data.csv groundtruth.tum sim.json; do
   test -s "$tmp/a/$f" || { echo "missing $f"; exit 1; }
 done
-test "$(ls "$tmp/a/mav0/cam0/data" | wc -l)" -eq 13
-test "$(tail -n +2 "$tmp/a/mav0/cam0/data.csv" | wc -l)" -eq 13
+test "$(ls "$tmp/a/mav0/cam0/data" | wc -l)" -eq 10
+test "$(tail -n +2 "$tmp/a/mav0/cam0/data.csv" | wc -l)" -eq 10
 grep -q '"scene": "indoor"' "$tmp/a/sim.json"
 
 # Same seed: identical bytes; another seed: different IMU noise.

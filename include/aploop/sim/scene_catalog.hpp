@@ -40,7 +40,10 @@ struct SceneSpec {
 std::vector<std::string> scene_names();
 
 /// Builds a named scene. `seed` drives the small flight perturbations (the
-/// wobble of a real quadcopter); the scene geometry itself is fixed.
-SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed = 1);
+/// wobble of a real quadcopter; 0 = the exact design); the scene geometry
+/// itself is fixed. With `with_world` false only the flight is built (no
+/// objects, no textures): for trajectory and IMU work.
+SceneSpec make_scene(const std::string& name, Preset preset, unsigned seed = 1,
+                     bool with_world = true);
 
 }  // namespace aploop::sim
