@@ -21,7 +21,7 @@ using nlohmann::json;
 json parse_json(std::string_view text, const std::string& source) {
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for number overflow
     throw Error(source + ": malformed JSON: " + std::string(e.what()));
   }
 }

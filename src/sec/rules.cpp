@@ -38,7 +38,7 @@ RuleSet RuleSet::parse(std::string_view text, const std::string& source, const O
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for number overflow
     throw Error(source + ": malformed JSON: " + std::string(e.what()));
   }
   check_keys(doc, {"format", "comment", "rules", "recipes"}, source);

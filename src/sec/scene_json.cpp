@@ -87,7 +87,7 @@ Scene parse_scene(std::string_view text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for number overflow
     // nlohmann's message names the byte; keep it on one line.
     throw Error(source + ": malformed JSON: " + std::string(e.what()));
   }

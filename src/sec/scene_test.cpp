@@ -67,6 +67,9 @@ TEST(Scene, RejectsBadInputWithOneLineNamingTheProblem) {
   const std::string head = R"({"format": "aploop.scene/1", "objects": [
       {"id": 0, "name": "table", "kinds": ["support"]}, {"id": 1, "name": "cup", "on": "table"}],)";
   EXPECT_NE(error_of("{").find("bad.json: malformed JSON"), std::string::npos);
+  // Found by the fuzzer: a number literal that overflows a double.
+  EXPECT_NE(error_of("111111111111111111E11111111111111111111").find("malformed JSON"),
+            std::string::npos);
   EXPECT_NE(error_of(head + R"("sem": ["0 T", "N 1"]})").find("not symmetric at 'cup'-'table'"),
             std::string::npos);
   EXPECT_NE(error_of(head + R"("sem": ["0 T", "T 7"]})").find("diagonal must hold"),
