@@ -83,7 +83,21 @@ void read_sem(Scene& scene, const json& sem, const std::string& where) {
 
 }  // namespace
 
+namespace {
+Scene parse_scene_checked(std::string_view text, const std::string& source);
+}  // namespace
+
 Scene parse_scene(std::string_view text, const std::string& source) {
+  try {
+    return parse_scene_checked(text, source);
+  } catch (const json::exception& e) {
+    // A value of an unexpected JSON type that a check above missed: still one line.
+    throw Error(source + ": " + std::string(e.what()));
+  }
+}
+
+namespace {
+Scene parse_scene_checked(std::string_view text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text);
@@ -189,6 +203,7 @@ Scene parse_scene(std::string_view text, const std::string& source) {
   scene.validate(source);
   return scene;
 }
+}  // namespace
 
 Scene load_scene(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
