@@ -13,10 +13,9 @@
 //  - best (default): A* over hashed scenes with the lexicographic cost
 //    (actions, SEC length, step keys) and an admissible lower bound (every
 //    object stacked on an object whose tower the target forbids must be moved
-//    once, at a SEC length of at least 4). Duplicate scenes keep only their
-//    best prefix, which is sound because two prefixes reaching the same scene
-//    compare like the full plans built from them. The first plan popped is the
-//    top-ranked one of the tree.
+//    once, breaking all its contacts; lower_bound() gives the details). Duplicate scenes keep only
+//    their best prefix, which is sound because two prefixes reaching the same scene compare like
+//    the full plans built from them. The first plan popped is the top-ranked one of the tree.
 //  - all: the thesis's tree itself, depth-first with loop detection along the
 //    branch and the same bound to cut branches that cannot finish within the
 //    maximum length; every solution is collected and ranked.
