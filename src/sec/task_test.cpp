@@ -79,8 +79,9 @@ TEST_F(Task, Scenario4ReplansAfterTheMissedCutAndTheDroppedKnife) {
 }
 
 TEST_F(Task, ReplanReportsWhenNoPlanExists) {
-  // The cucumber is now under the apple, which is on the board: with at most
-  // one action nothing can be done.
+  // The observation is a different scene (scenario 2's board under two
+  // apples): re-planning "board onto plate" from it with at most one action
+  // finds nothing, which is reported for escalation.
   PlannerOptions o;
   o.max_length = 1;
   const auto r = replan(planner, s4, load_scene(kData + "scenarios/scenario2.json"),
