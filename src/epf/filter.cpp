@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -43,9 +44,11 @@ struct WindowState {
   detail::Planes planes{};
 
   WindowState(const Grid& g, const std::vector<Plane>& source, int threads)
-      : s(source.size(), Plane(g.plane)),
-        m(source.size(), Plane(g.plane, 0.0f)),
-        d(g.plane, std::numeric_limits<float>::infinity()) {
+      : d(g.plane, std::numeric_limits<float>::infinity()) {
+    for (std::size_t c = 0; c < source.size(); ++c) {
+      s.emplace_back(g.plane);  // written in full by fill_mirrored
+      m.emplace_back(g.plane, 0.0f);
+    }
     detail::parallel_for(source.size(), threads, [&](std::size_t c) {
       g.fill_mirrored(source[c].data(), s[c].data());
       g.window_means(s[c].data(), m[c].data());
@@ -93,7 +96,8 @@ std::vector<Plane> run_reference(const std::vector<Plane>& raw,
   const Grid g(shape, window);
   const auto tau = static_cast<float>(std::isnan(o.tau) ? 10.0 : o.tau);
   const WindowState ws(g, smoothed, o.threads);
-  std::vector<Plane> out(raw.size(), Plane(samples));
+  std::vector<Plane> out;
+  for (std::size_t c = 0; c < raw.size(); ++c) out.emplace_back(samples);
   const auto raw_ptr = const_ptrs(raw);
   const auto out_ptr = ptrs(out);
   const bool noise_only = o.update == ReferenceUpdate::kNoiseOnly;
@@ -265,7 +269,8 @@ std::vector<Plane> run_improved(std::vector<Plane> planes, const std::vector<std
   }
   const Grid g(shape, window);
   const WindowState ws(g, o.robust_stats ? planes : raw, o.threads);
-  std::vector<Plane> out(planes.size(), Plane(samples));
+  std::vector<Plane> out;
+  for (std::size_t c = 0; c < planes.size(); ++c) out.emplace_back(samples);
   const auto self_ptr = const_ptrs(planes);
   const auto out_ptr = ptrs(out);
   const auto ftau = static_cast<float>(tau);

@@ -11,7 +11,8 @@ namespace aploop::epf::detail {
 
 std::vector<Plane> split_channels(const Array& in) {
   const std::size_t n = in.samples();
-  std::vector<Plane> planes(static_cast<std::size_t>(in.channels), Plane(n));
+  std::vector<Plane> planes;
+  for (int c = 0; c < in.channels; ++c) planes.emplace_back(n);
   std::vector<float*> ptr;
   for (auto& p : planes) ptr.push_back(p.data());
   deinterleave(in.data.data(), n, in.channels, ptr.data());

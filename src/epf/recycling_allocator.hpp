@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace aploop::epf::detail {
@@ -72,6 +73,16 @@ struct RecyclingAllocator {
   explicit RecyclingAllocator(const RecyclingAllocator<U>& /*other*/) {}
   T* allocate(std::size_t n) { return static_cast<T*>(BlockCache::local().take(n * sizeof(T))); }
   void deallocate(T* p, std::size_t /*n*/) { BlockCache::local().give(p); }
+  /// Default-initialises (no zero fill): every buffer is written in full
+  /// before it is read; Plane(n, value) still fills explicitly.
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   friend bool operator==(const RecyclingAllocator&, const RecyclingAllocator&) { return true; }
 };
 
