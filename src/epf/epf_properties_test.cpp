@@ -106,3 +106,32 @@ TEST(NoiseEstimate, RecoversSigmaOnStructuredDataWithImpulses) {
 
 }  // namespace
 }  // namespace aploop::epf
+
+namespace aploop::epf {
+namespace {
+
+TEST_P(EveryMode, GenericChannelPathMatchesFixedOne) {
+  // 3 channels run the register kernels, 6 the generic ones. Constant extra
+  // channels add nothing to any distance, so the first three must agree.
+  const Array rgb = testing::noisy_step(40, 50, 3, 5.0f, 0.04, 8);
+  Array six({40, 50}, 6);
+  for (std::size_t i = 0; i < rgb.samples(); ++i) {
+    for (int c = 0; c < 6; ++c)
+      six.data[i * 6 + static_cast<std::size_t>(c)] =
+          c < 3 ? rgb.data[i * 3 + static_cast<std::size_t>(c)] : 42.0f;
+  }
+  Options o = with_mode(GetParam());
+  o.tau = 25;
+  o.noise_sigma = 5;
+  o.value_range = 255;
+  const Array a = filter(rgb, o);
+  const Array b = filter(six, o);
+  for (std::size_t i = 0; i < rgb.samples(); ++i) {
+    for (std::size_t c = 0; c < 3; ++c)
+      ASSERT_NEAR(a.data[i * 3 + c], b.data[i * 6 + c], 1e-3) << i;
+    ASSERT_NEAR(b.data[i * 6 + 4], 42.0f, 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace aploop::epf

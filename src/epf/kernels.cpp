@@ -194,6 +194,82 @@ void WindowStats(const Grid& g, const Planes& p, std::size_t q, std::size_t j0, 
   }
 }
 
+// Any channel count (and scalable targets): per-channel vectors live in
+// aligned scratch memory; the weights are those of GatherFixed.
+template <bool kImproved>
+void GatherGeneric(const Grid& g, const Planes& p, const float* const* init, float* const* out,
+                   float tau, bool noise_only, bool soft, float self_weight, std::size_t q,
+                   std::size_t j0, std::size_t j1) {
+  const DF d;
+  const std::size_t lanes = hn::Lanes(d);
+  const int C = p.channels;
+  const std::size_t sb = g.s_base(q);
+  const std::size_t mb = g.md_base(q);
+  const std::size_t rb = q * g.line;
+  const std::size_t n = g.window_size;
+  const std::ptrdiff_t* off = g.offset.data();
+  const std::uint8_t* border = g.border.data();
+  const auto vtau = hn::Set(d, tau);
+  const auto inv_tau = hn::Set(d, tau > 0 ? 1.0f / tau : 0.0f);
+  const auto one = hn::Set(d, 1.0f);
+  const auto zero = hn::Zero(d);
+  const auto start_weight = hn::Set(d, kImproved ? self_weight : 1.0f);
+  HWY_ALIGN float sample[kMaxChannels * kMaxLanesF];
+  HWY_ALIGN float theta[kMaxChannels * kMaxLanesF];
+  for (std::size_t j = j0; j < j1; j += lanes) {
+    const std::size_t count = std::min(lanes, j1 - j);
+    for (int c = 0; c < C; ++c) {
+      hn::Store(hn::LoadU(d, p.s[c] + sb + j), d, sample + c * lanes);
+      // Reference: Theta starts at the raw value, Omega at 1; improved: the
+      // self weight on the cleaned value.
+      HWY_ALIGN float first[kMaxLanesF] = {};
+      std::memcpy(first, init[c] + rb + j, count * sizeof(float));
+      hn::Store(hn::Mul(start_weight, hn::Load(d, first)), d, theta + c * lanes);
+    }
+    auto omega = start_weight;
+    for (std::size_t o = 0; o < n; ++o) {
+      if (!kImproved && noise_only && border[o]) continue;
+      // The window that has this sample at offset o is centred at x = p - o.
+      const std::size_t xm = mb + j - off[o];
+      const auto dm = hn::LoadU(d, p.d + xm);
+      const auto edge = hn::Gt(dm, vtau);
+      if (hn::AllTrue(d, edge)) continue;
+      auto ss = hn::Zero(d);
+      for (int c = 0; c < C; ++c) {
+        const auto diff = hn::Sub(hn::Load(d, sample + c * lanes), hn::LoadU(d, p.m[c] + xm));
+        ss = hn::MulAdd(diff, diff, ss);
+      }
+      const auto delta = hn::Sqrt(ss);
+      auto w = zero;
+      if constexpr (kImproved) {
+        auto gw = hn::IfThenZeroElse(edge, one);
+        if (soft) {
+          const auto r = hn::Mul(dm, inv_tau);
+          const auto u = hn::Max(hn::NegMulAdd(r, r, one), zero);  // (1 - r^2)_+
+          gw = hn::IfThenZeroElse(edge, hn::Mul(u, u));
+        }
+        const auto t = hn::Max(hn::Sub(vtau, delta), zero);
+        w = hn::Mul(hn::Mul(t, t), gw);
+      } else {
+        const auto noise = hn::Gt(delta, vtau);
+        auto update = hn::Not(edge);
+        if (noise_only) update = hn::And(update, noise);
+        if (border[o]) update = hn::AndNot(noise, update);  // window-border rule
+        const auto t = hn::Sub(vtau, delta);
+        w = hn::IfThenElseZero(update, hn::Mul(t, t));
+      }
+      omega = hn::Add(omega, w);
+      for (int c = 0; c < C; ++c) {
+        float* th = theta + c * lanes;
+        hn::Store(hn::MulAdd(w, hn::LoadU(d, p.m[c] + xm), hn::Load(d, th)), d, th);
+      }
+    }
+    for (int c = 0; c < C; ++c) {
+      store_valid(d, hn::Div(hn::Load(d, theta + c * lanes), omega), out[c] + rb + j, count);
+    }
+  }
+}
+
 void GatherReference(const Grid& g, const Planes& p, const float* const* raw, float* const* out,
                      float tau, bool noise_only, std::size_t q, std::size_t j0, std::size_t j1) {
 #if !HWY_HAVE_SCALABLE
@@ -210,56 +286,7 @@ void GatherReference(const Grid& g, const Planes& p, const float* const* raw, fl
       break;
   }
 #endif
-  const DF d;
-  const std::size_t lanes = hn::Lanes(d);
-  const int C = p.channels;
-  const std::size_t sb = g.s_base(q);
-  const std::size_t mb = g.md_base(q);
-  const std::size_t rb = q * g.line;
-  const std::size_t n = g.window_size;
-  const std::ptrdiff_t* off = g.offset.data();
-  const std::uint8_t* border = g.border.data();
-  const auto vtau = hn::Set(d, tau);
-  HWY_ALIGN float sample[kMaxChannels * kMaxLanesF];
-  HWY_ALIGN float theta[kMaxChannels * kMaxLanesF];
-  for (std::size_t j = j0; j < j1; j += lanes) {
-    const std::size_t count = std::min(lanes, j1 - j);
-    for (int c = 0; c < C; ++c) {
-      hn::Store(hn::LoadU(d, p.s[c] + sb + j), d, sample + c * lanes);
-      // Theta starts at the sample's own (unsmoothed) value, Omega at 1.
-      HWY_ALIGN float init[kMaxLanesF] = {};
-      std::memcpy(init, raw[c] + rb + j, count * sizeof(float));
-      hn::Store(hn::Load(d, init), d, theta + c * lanes);
-    }
-    auto omega = hn::Set(d, 1.0f);
-    for (std::size_t o = 0; o < n; ++o) {
-      if (noise_only && border[o]) continue;  // border samples may only be updated as "neither"
-      // The window that has this sample at offset o is centred at x = p - o.
-      const std::size_t xm = mb + j - off[o];
-      const auto edge = hn::Gt(hn::LoadU(d, p.d + xm), vtau);
-      if (hn::AllTrue(d, edge)) continue;
-      auto ss = hn::Zero(d);
-      for (int c = 0; c < C; ++c) {
-        const auto diff = hn::Sub(hn::Load(d, sample + c * lanes), hn::LoadU(d, p.m[c] + xm));
-        ss = hn::MulAdd(diff, diff, ss);
-      }
-      const auto delta = hn::Sqrt(ss);
-      const auto noise = hn::Gt(delta, vtau);
-      auto update = hn::Not(edge);
-      if (noise_only) update = hn::And(update, noise);
-      if (border[o]) update = hn::AndNot(noise, update);  // window-border rule
-      const auto t = hn::Sub(vtau, delta);
-      const auto w = hn::IfThenElseZero(update, hn::Mul(t, t));
-      omega = hn::Add(omega, w);
-      for (int c = 0; c < C; ++c) {
-        float* th = theta + c * lanes;
-        hn::Store(hn::MulAdd(w, hn::LoadU(d, p.m[c] + xm), hn::Load(d, th)), d, th);
-      }
-    }
-    for (int c = 0; c < C; ++c) {
-      store_valid(d, hn::Div(hn::Load(d, theta + c * lanes), omega), out[c] + rb + j, count);
-    }
-  }
+  GatherGeneric<false>(g, p, raw, out, tau, noise_only, false, 0, q, j0, j1);
 }
 
 void GatherImproved(const Grid& g, const Planes& p, const float* const* self, float* const* out,
@@ -279,58 +306,7 @@ void GatherImproved(const Grid& g, const Planes& p, const float* const* self, fl
       break;
   }
 #endif
-  const DF d;
-  const std::size_t lanes = hn::Lanes(d);
-  const int C = p.channels;
-  const std::size_t sb = g.s_base(q);
-  const std::size_t mb = g.md_base(q);
-  const std::size_t rb = q * g.line;
-  const std::size_t n = g.window_size;
-  const std::ptrdiff_t* off = g.offset.data();
-  const auto vtau = hn::Set(d, tau);
-  const auto inv_tau = hn::Set(d, tau > 0 ? 1.0f / tau : 0.0f);
-  const auto one = hn::Set(d, 1.0f);
-  const auto zero = hn::Zero(d);
-  const auto vself = hn::Set(d, self_weight);
-  HWY_ALIGN float sample[kMaxChannels * kMaxLanesF];
-  HWY_ALIGN float theta[kMaxChannels * kMaxLanesF];
-  for (std::size_t j = j0; j < j1; j += lanes) {
-    const std::size_t count = std::min(lanes, j1 - j);
-    for (int c = 0; c < C; ++c) {
-      hn::Store(hn::LoadU(d, p.s[c] + sb + j), d, sample + c * lanes);
-      HWY_ALIGN float init[kMaxLanesF] = {};
-      std::memcpy(init, self[c] + rb + j, count * sizeof(float));
-      hn::Store(hn::Mul(vself, hn::Load(d, init)), d, theta + c * lanes);
-    }
-    auto omega = vself;
-    for (std::size_t o = 0; o < n; ++o) {
-      const std::size_t xm = mb + j - off[o];
-      const auto dm = hn::LoadU(d, p.d + xm);
-      const auto edge = hn::Gt(dm, vtau);
-      if (hn::AllTrue(d, edge)) continue;
-      auto gw = hn::IfThenZeroElse(edge, one);
-      if (soft) {
-        const auto r = hn::Mul(dm, inv_tau);
-        const auto u = hn::Max(hn::NegMulAdd(r, r, one), zero);  // (1 - r^2)_+
-        gw = hn::IfThenZeroElse(edge, hn::Mul(u, u));
-      }
-      auto ss = hn::Zero(d);
-      for (int c = 0; c < C; ++c) {
-        const auto diff = hn::Sub(hn::Load(d, sample + c * lanes), hn::LoadU(d, p.m[c] + xm));
-        ss = hn::MulAdd(diff, diff, ss);
-      }
-      const auto t = hn::Max(hn::Sub(vtau, hn::Sqrt(ss)), zero);
-      const auto w = hn::Mul(hn::Mul(t, t), gw);
-      omega = hn::Add(omega, w);
-      for (int c = 0; c < C; ++c) {
-        float* th = theta + c * lanes;
-        hn::Store(hn::MulAdd(w, hn::LoadU(d, p.m[c] + xm), hn::Load(d, th)), d, th);
-      }
-    }
-    for (int c = 0; c < C; ++c) {
-      store_valid(d, hn::Div(hn::Load(d, theta + c * lanes), omega), out[c] + rb + j, count);
-    }
-  }
+  GatherGeneric<true>(g, p, self, out, tau, false, soft, self_weight, q, j0, j1);
 }
 
 // Median of 9 (Devillard's opt_med9 network, 19 compare-exchanges) and of 5
