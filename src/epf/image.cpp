@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include "aploop/core/error.hpp"
+#include "grid.hpp"
 #include "planar.hpp"
 
 namespace aploop::epf {
@@ -85,21 +86,26 @@ cv::Mat denoise_image(const cv::Mat& image, const Options& options, Summary* sum
   const auto cols = static_cast<std::size_t>(image.cols);
   std::vector<cv::Mat> channels;
   cv::split(image, channels);
+  const auto C = channels.size();
   std::vector<detail::Plane> planes;
-  for (const auto& ch : channels) {
-    detail::Plane plane(rows * cols);
-    cv::Mat view(image.rows, image.cols, CV_32F, plane.data());
-    ch.convertTo(view, CV_32F);
-    if (image.depth() == CV_32F && !cv::checkRange(view))
-      throw Error("image: holds NaN or Inf values");
-    planes.push_back(std::move(plane));
+  for (std::size_t c = 0; c < C; ++c) planes.emplace_back(rows * cols);
+  // Conversions run per channel on the filter's threads: at the default 3x3
+  // window they are a fixed share of a frame's time.
+  std::vector<char> finite(C, 1);
+  detail::parallel_for(C, options.threads, [&](std::size_t c) {
+    cv::Mat view(image.rows, image.cols, CV_32F, planes[c].data());
+    channels[c].convertTo(view, CV_32F);
+    if (image.depth() == CV_32F && !cv::checkRange(view)) finite[c] = 0;
+  });
+  for (const char f : finite) {
+    if (f == 0) throw Error("image: holds NaN or Inf values");
   }
   const auto out = detail::filter_planes(std::move(planes), {rows, cols}, options, summary);
   std::vector<cv::Mat> result(out.size());
-  for (std::size_t c = 0; c < out.size(); ++c) {
+  detail::parallel_for(out.size(), options.threads, [&](std::size_t c) {
     cv::Mat view(image.rows, image.cols, CV_32F, const_cast<float*>(out[c].data()));
     view.convertTo(result[c], image.depth());  // rounds and saturates integers
-  }
+  });
   cv::Mat merged;
   cv::merge(result, merged);
   return merged;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -53,6 +54,9 @@ TEST(Image, VolumeIsFiltered) {
 
 TEST(Image, RefusesEmptyUnsupportedAndTooSmall) {
   EXPECT_THROW(denoise_image(cv::Mat(), Options{}), Error);
+  cv::Mat nan(10, 10, CV_32FC3, cv::Scalar::all(1.0));
+  nan.at<cv::Vec3f>(4, 5)[2] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(denoise_image(nan, Options{}), Error);
   EXPECT_THROW(denoise_image(cv::Mat(10, 10, CV_64FC1, 0.0), Options{}), Error);
   EXPECT_THROW(denoise_image(cv::Mat(10, 10, CV_8UC(5), cv::Scalar::all(0)), Options{}), Error);
   Options o;
