@@ -129,8 +129,9 @@ void Grid::window_means(const float* s_padded, float* m_padded) const {
     }
   }
   const float inv_n = 1.0f / static_cast<float>(window_size);
+  const std::vector<int> no_shift(dims, 0);
   for (std::size_t q = 0; q < outer; ++q) {
-    const float* src = t.data() + line_base(q, std::vector<int>(dims, 0));
+    const float* src = t.data() + line_base(q, no_shift);
     float* dst = m_padded + md_base(q);
     for (std::size_t j = 0; j < line; ++j) dst[j] = src[j] * inv_n;
   }
