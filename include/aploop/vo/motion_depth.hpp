@@ -1,0 +1,64 @@
+#pragma once
+// Motion and depth estimation (spec vo.md, step 5; issue 4): the 6-DoF
+// motion of the current frame plus one inverse depth per feature, N + 6
+// unknowns, by robust non-linear least squares (Ceres) on the image-space
+// error over the last L frames. Older frame poses are fixed (they were
+// solved when they were current), so the problem is a star: every depth
+// couples only with the current pose, which Ceres' Schur solver eliminates
+// cheaply. The motion covariance is the inverse of the Schur complement of
+// the Gauss-Newton Hessian at the solution (depths marginalised).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "aploop/camera/camera_model.hpp"
+#include "aploop/vo/reprojection_cost.hpp"
+
+namespace aploop::vo {
+
+struct MotionDepthOptions {
+  double sigma_px = 0.7;        ///< Pixel noise of a tracked feature.
+  double huber_sigmas = 1.5;    ///< Huber loss threshold in sigmas.
+  int max_iterations = 8;       ///< Levenberg-Marquardt iterations.
+  int min_features = 12;        ///< Fewer usable features: the solve fails.
+  double outlier_px = 3.0;      ///< Final current-frame error above this: outlier.
+  bool optimise_depths = true;  ///< false: motion only (depths held).
+  [[nodiscard]] std::string validate() const;
+};
+
+/// One observation of a feature in a frame of the window.
+struct WindowObservation {
+  const CameraPose* pose = nullptr;  ///< nullptr = the current frame.
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+};
+
+struct WindowFeature {
+  CameraPose anchor;                                          ///< Pose of the anchor frame (fixed).
+  Eigen::Vector3d anchor_bearing = Eigen::Vector3d::UnitZ();  ///< Unit, anchor camera frame.
+  std::vector<WindowObservation> observations;                ///< In the window, anchor excluded.
+  double inverse_depth = 1.0;                                 ///< Initial value.
+};
+
+struct MotionDepthResult {
+  bool ok = false;
+  std::string failure;  ///< Why, when !ok.
+  CameraPose pose;      ///< Solved current pose.
+  /// Covariance of [dt (world); w (right rotation increment)].
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+  std::vector<double> inverse_depth;           ///< Per input feature.
+  std::vector<double> inverse_depth_variance;  ///< Marginal, per input feature.
+  std::vector<char> inlier;                    ///< Per input feature.
+  std::vector<double> current_error_px;        ///< Final error in the current frame.
+  int iterations = 0;
+  int used_features = 0;
+  double initial_rms_px = 0, final_rms_px = 0;
+};
+
+/// Solves for the current pose starting at `predicted`. Features without an
+/// observation in the current frame are ignored.
+MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const CameraPose& predicted,
+                                     const std::vector<WindowFeature>& features,
+                                     const MotionDepthOptions& options);
+
+}  // namespace aploop::vo

@@ -1,0 +1,233 @@
+#include "aploop/vo/motion_depth.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "aploop/camera/catalog.hpp"
+#include "so3.hpp"
+
+namespace aploop::vo {
+namespace {
+
+// Central differences of a cost function's residual with respect to one
+// parameter block.
+Eigen::MatrixXd numeric_jacobian(const ceres::CostFunction& cost, std::vector<double*> params,
+                                 int block, int size) {
+  Eigen::MatrixXd J(2, size);
+  for (int k = 0; k < size; ++k) {
+    const double h = 1e-6;
+    const double old = params[block][k];
+    double rp[2], rm[2];
+    params[block][k] = old + h;
+    cost.Evaluate(params.data(), rp, nullptr);
+    params[block][k] = old - h;
+    cost.Evaluate(params.data(), rm, nullptr);
+    params[block][k] = old;
+    J(0, k) = (rp[0] - rm[0]) / (2 * h);
+    J(1, k) = (rp[1] - rm[1]) / (2 * h);
+  }
+  return J;
+}
+
+CameraPose pose_of(const Eigen::Vector3d& rotation_vector, const Eigen::Vector3d& translation) {
+  return {so3::exp(rotation_vector), translation};
+}
+
+TEST(So3, RightJacobianMatchesDefinition) {
+  const Eigen::Vector3d w(0.3, -0.5, 0.2), d(1e-6, -2e-6, 1.5e-6);
+  const Eigen::Matrix3d lhs = so3::exp(w + d);
+  const Eigen::Matrix3d rhs = so3::exp(w) * so3::exp(so3::right_jacobian(w) * d);
+  EXPECT_LT((lhs - rhs).norm(), 1e-11);
+  EXPECT_LT((so3::exp(so3::log(so3::exp(w))) - so3::exp(w)).norm(), 1e-12);
+}
+
+TEST(ReprojectionCost, AnalyticJacobiansMatchNumeric) {
+  const auto cam = camera::make_camera("cata480");
+  const CameraPose anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
+  const CameraPose older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
+  const CameraPose predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
+  // A bearing the camera sees: unproject a pixel in the annulus.
+  const auto bearing = cam.model->unproject({330.0, 200.0});
+  ASSERT_TRUE(bearing.valid);
+  const Eigen::Vector2d obs(320.0, 210.0);
+  double rho = 0.4;
+  {
+    FixedFrameCost cost(*cam.model, anchor, bearing.bearing, older, obs, 0.7);
+    double r[2], jr[2];
+    double* jac[1] = {jr};
+    std::vector<double*> params = {&rho};
+    cost.Evaluate(params.data(), r, jac);
+    const auto num = numeric_jacobian(cost, params, 0, 1);
+    EXPECT_NEAR(jr[0], num(0, 0), 1e-5 * (1 + std::abs(num(0, 0))));
+    EXPECT_NEAR(jr[1], num(1, 0), 1e-5 * (1 + std::abs(num(1, 0))));
+  }
+  {
+    CurrentFrameCost cost(*cam.model, anchor, bearing.bearing, predicted, obs, 0.7);
+    // At a non-zero increment, where the right Jacobian matters.
+    double w[3] = {0.1, -0.2, 0.15}, dt[3] = {0.03, -0.02, 0.01};
+    double r[2], jw[6], jt[6], jr[2];
+    double* jac[3] = {jw, jt, jr};
+    std::vector<double*> params = {w, dt, &rho};
+    ASSERT_TRUE(cost.Evaluate(params.data(), r, jac));
+    ASSERT_LT(std::abs(r[0]), kInvalidResidual);
+    const double* analytic[3] = {jw, jt, jr};
+    const int sizes[3] = {3, 3, 1};
+    for (int b = 0; b < 3; ++b) {
+      const auto num = numeric_jacobian(cost, params, b, sizes[b]);
+      for (int row = 0; row < 2; ++row) {
+        for (int c = 0; c < sizes[b]; ++c) {
+          const double a = analytic[b][row * sizes[b] + c];
+          EXPECT_NEAR(a, num(row, c), 1e-5 * (1 + std::abs(num(row, c))))
+              << "block " << b << " row " << row << " col " << c;
+        }
+      }
+    }
+  }
+}
+
+TEST(ReprojectionCost, InvalidProjectionIsFiniteWithZeroJacobian) {
+  const auto cam = camera::make_camera("cata480");
+  // A bearing straight along the mirror axis: outside the annulus (the camera's own reflection).
+  const CameraPose identity;
+  FixedFrameCost cost(*cam.model, identity, Eigen::Vector3d::UnitZ(), identity, {240, 240}, 1.0);
+  double rho = 1.0, r[2], jr[2];
+  double* jac[1] = {jr};
+  const double* params[1] = {&rho};
+  cost.Evaluate(params, r, jac);
+  EXPECT_EQ(r[0], kInvalidResidual);
+  EXPECT_EQ(jr[0], 0.0);
+  EXPECT_EQ(jr[1], 0.0);
+}
+
+// A synthetic window: points seen by the anchor frame, observed in two fixed
+// older frames and the current frame, with pixel noise.
+struct Window {
+  std::vector<CameraPose> fixed;  // frames 0 (anchor), 1, 2
+  CameraPose current;
+  std::vector<WindowFeature> features;
+  std::vector<double> true_rho;
+};
+
+Window make_window(const camera::CameraModel& cam, const CameraPose& current, double noise_px,
+                   unsigned seed, int count = 120) {
+  Window win;
+  win.fixed = {CameraPose{}, pose_of({0.0, 0.0, 0.02}, {0.05, 0.0, 0.0}),
+               pose_of({0.0, 0.0, 0.04}, {0.1, 0.01, 0.0})};
+  win.current = current;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 480.0), depth(1.0, 6.0);
+  std::normal_distribution<double> noise(0.0, noise_px);
+  win.features.reserve(count);
+  while (static_cast<int>(win.features.size()) < count) {
+    const Eigen::Vector2d px(u(rng), u(rng));
+    const auto b = cam.unproject(px);
+    if (!b.valid) continue;
+    const double d = depth(rng);
+    const Eigen::Vector3d p_world = win.fixed[0].to_world(b.bearing * d);
+    WindowFeature f;
+    f.anchor = win.fixed[0];
+    f.anchor_bearing = b.bearing;
+    bool seen = true;
+    std::vector<Eigen::Vector2d> pixels;
+    for (int j = 1; j < 4 && seen; ++j) {
+      const CameraPose& pose = j < 3 ? win.fixed[j] : win.current;
+      const auto pr = cam.project(pose.to_camera(p_world));
+      seen = pr.valid;
+      pixels.push_back(pr.pixel + Eigen::Vector2d(noise(rng), noise(rng)));
+    }
+    if (!seen) continue;
+    for (int j = 1; j < 4; ++j) {
+      f.observations.push_back({j < 3 ? &win.fixed[j] : nullptr, pixels[j - 1]});
+    }
+    win.true_rho.push_back(1.0 / d);
+    f.inverse_depth = 1.0 / d;
+    win.features.push_back(f);
+  }
+  return win;
+}
+
+struct Case {
+  const char* name;
+  Eigen::Vector3d rotation, translation;
+};
+
+class MotionDepthKnownMotion : public ::testing::TestWithParam<Case> {};
+
+TEST_P(MotionDepthKnownMotion, RecoversMotionAndDepths) {
+  const auto cam = camera::make_camera("cata480");
+  const Case c = GetParam();
+  const CameraPose truth = pose_of(c.rotation, c.translation);
+  Window win = make_window(*cam.model, truth, 0.5, 7);
+  // Rebind the fixed-pose pointers (the vector moved when returned).
+  for (auto& f : win.features) {
+    f.anchor = win.fixed[0];
+    f.observations[0].pose = &win.fixed[1];
+    f.observations[1].pose = &win.fixed[2];
+  }
+  // Depths start 30 % off, the motion at the previous frame (constant position).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> off(0.7, 1.3);
+  for (auto& f : win.features) f.inverse_depth *= off(rng);
+  MotionDepthOptions options;
+  options.max_iterations = 20;
+  const auto r = solve_motion_depth(*cam.model, win.fixed[2], win.features, options);
+  ASSERT_TRUE(r.ok) << r.failure;
+  const double t_err = (r.pose.translation - truth.translation).norm();
+  const double r_err = so3::log(r.pose.rotation.transpose() * truth.rotation).norm();
+  EXPECT_LT(t_err, 0.01) << c.name;
+  EXPECT_LT(r_err, 0.002) << c.name;
+  EXPECT_LT(r.final_rms_px, 0.8);
+  double rel = 0;
+  for (std::size_t i = 0; i < win.features.size(); ++i) {
+    rel += std::abs(r.inverse_depth[i] - win.true_rho[i]) / win.true_rho[i];
+  }
+  EXPECT_LT(rel / static_cast<double>(win.features.size()), 0.1) << c.name;
+  // The reported covariance is consistent with the error: within 5 sigma.
+  EXPECT_LT(t_err, 5 * std::sqrt(r.covariance.topLeftCorner<3, 3>().trace()) + 1e-4);
+  EXPECT_GT(r.covariance.diagonal().minCoeff(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Motions, MotionDepthKnownMotion,
+    ::testing::Values(Case{"zero motion (current = previous)", {0, 0, 0.04}, {0.1, 0.01, 0}},
+                      Case{"pure rotation", {0.05, -0.03, 0.3}, {0.1, 0.01, 0}},
+                      Case{"pure translation", {0, 0, 0.04}, {0.2, 0.08, 0.05}},
+                      Case{"general", {0.02, 0.04, 0.2}, {0.17, -0.05, 0.03}}),
+    [](const auto& info) { return std::to_string(info.index); });
+
+TEST(MotionDepth, OutliersAreFlaggedAndDoNotBiasTheMotion) {
+  const auto cam = camera::make_camera("cata480");
+  const CameraPose truth = pose_of({0.01, 0.0, 0.1}, {0.16, 0.02, 0.0});
+  Window win = make_window(*cam.model, truth, 0.5, 11);
+  for (auto& f : win.features) {
+    f.anchor = win.fixed[0];
+    f.observations[0].pose = &win.fixed[1];
+    f.observations[1].pose = &win.fixed[2];
+  }
+  // 15 % gross tracking errors in the current frame.
+  for (std::size_t i = 0; i < win.features.size(); i += 7) {
+    win.features[i].observations[2].pixel += Eigen::Vector2d(12.0, -9.0);
+  }
+  const auto r = solve_motion_depth(*cam.model, win.fixed[2], win.features, {});
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_LT((r.pose.translation - truth.translation).norm(), 0.015);
+  int flagged = 0;
+  for (std::size_t i = 0; i < win.features.size(); i += 7) flagged += r.inlier[i] ? 0 : 1;
+  EXPECT_GE(flagged, static_cast<int>((win.features.size() + 6) / 7) - 1);
+}
+
+TEST(MotionDepth, TooFewFeaturesFailsWithAReason) {
+  const auto cam = camera::make_camera("cata480");
+  Window win = make_window(*cam.model, pose_of({0, 0, 0.05}, {0.15, 0, 0}), 0.5, 5, 5);
+  for (auto& f : win.features) {
+    f.observations[0].pose = &win.fixed[1];
+    f.observations[1].pose = &win.fixed[2];
+  }
+  const auto r = solve_motion_depth(*cam.model, win.fixed[2], win.features, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("features"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aploop::vo
