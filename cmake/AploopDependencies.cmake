@@ -1,7 +1,7 @@
 # All third-party packages come from Debian 12 (scripts/install-deps).
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs photo ximgproc videoio)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs photo ximgproc videoio video features2d)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -10,8 +10,9 @@ set(VO_EKF_SOURCES)
 set(VO_EKF_TESTS)
 
 # Front end, initialisation, motion and depth, depth filter, pipeline.
-set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp)
-set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp)
+set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
+    feature_detector.cpp feature_tracker.cpp)
+set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp)
 
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}
