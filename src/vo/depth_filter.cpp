@@ -1,0 +1,82 @@
+#include "aploop/vo/depth_filter.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "aploop/core/error.hpp"
+
+namespace aploop::vo {
+
+std::string DepthFilterOptions::validate() const {
+  if (!(angle_sigma_rad > 0)) return "angle_sigma_rad must be positive";
+  if (!(min_parallax_deg >= 0)) return "min_parallax_deg must not be negative";
+  if (!(outlier_sigmas > 0)) return "outlier_sigmas must be positive";
+  if (max_outlier_votes < 1) return "max_outlier_votes must be at least 1";
+  if (!(converged_ratio > 0)) return "converged_ratio must be positive";
+  if (!(window_correlation >= 1)) return "window_correlation must be at least 1";
+  return {};
+}
+
+DepthFilter::DepthFilter(const DepthFilterOptions& options) : options_(options) {
+  const std::string problem = options.validate();
+  require(problem.empty(), "depth filter: " + problem);
+}
+
+std::optional<InverseDepth> DepthFilter::triangulate(const CameraPose& anchor,
+                                                     const Eigen::Vector3d& anchor_bearing,
+                                                     const CameraPose& other,
+                                                     const Eigen::Vector3d& bearing) const {
+  // Closest points of the rays t_a + d a and t_o + e f (least squares in d, e).
+  const Eigen::Vector3d a = anchor.rotation * anchor_bearing;
+  const Eigen::Vector3d f = other.rotation * bearing;
+  const Eigen::Vector3d c = other.translation - anchor.translation;
+  const double cos_beta = std::clamp(a.dot(f), -1.0, 1.0);
+  const double beta = std::acos(cos_beta);
+  InverseDepth out;
+  out.parallax_deg = beta * 180.0 / std::numbers::pi;
+  if (out.parallax_deg < options_.min_parallax_deg || c.norm() < 1e-12) return std::nullopt;
+  const double denom = 1.0 - cos_beta * cos_beta;
+  const double d = (a.dot(c) - cos_beta * f.dot(c)) / denom;
+  const double e = (cos_beta * a.dot(c) - f.dot(c)) / denom;
+  if (!(d > 0) || !(e > 0) || !std::isfinite(d)) return std::nullopt;
+  const Eigen::Vector3d point = anchor.translation + d * a;
+  const double range = (point - other.translation).norm();
+  const double sigma_d = range * options_.angle_sigma_rad / std::sin(beta);
+  out.rho = 1.0 / d;
+  const double sigma_rho = sigma_d / (d * d);
+  out.variance = sigma_rho * sigma_rho;
+  return out;
+}
+
+DepthUpdate DepthFilter::fuse(DepthEstimate& estimate, double rho, double variance) const {
+  if (!std::isfinite(rho) || !(variance > 0) || !std::isfinite(variance)) {
+    ++estimate.outlier_votes;
+  } else if (!estimate.initialised()) {
+    estimate.rho = rho;
+    estimate.variance = variance;
+    estimate.updates = 1;
+    estimate.outlier_votes = 0;
+    return DepthUpdate::fused;
+  } else {
+    const double innovation = rho - estimate.rho;
+    const double s = estimate.variance + variance;
+    if (innovation * innovation <= options_.outlier_sigmas * options_.outlier_sigmas * s) {
+      const double k = estimate.variance / s;
+      estimate.rho += k * innovation;
+      estimate.variance *= (1.0 - k);
+      ++estimate.updates;
+      estimate.outlier_votes = 0;
+      return DepthUpdate::fused;
+    }
+    ++estimate.outlier_votes;
+  }
+  return estimate.outlier_votes >= options_.max_outlier_votes ? DepthUpdate::outlier
+                                                              : DepthUpdate::gated;
+}
+
+bool DepthFilter::converged(const DepthEstimate& estimate) const {
+  return estimate.initialised() && estimate.rho > 0 &&
+         std::sqrt(estimate.variance) < options_.converged_ratio * estimate.rho;
+}
+
+}  // namespace aploop::vo

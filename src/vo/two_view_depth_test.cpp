@@ -1,0 +1,124 @@
+// Two-view initialisation and the depth filter on synthetic geometry.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "aploop/vo/depth_filter.hpp"
+#include "aploop/vo/two_view_init.hpp"
+#include "so3.hpp"
+
+namespace aploop::vo {
+namespace {
+
+struct Scene {
+  std::vector<Eigen::Vector3d> first, second;
+  std::vector<double> depth;  // along the first bearing
+};
+
+// Points all around the camera (an omnidirectional view), 1..6 m away.
+Scene make_scene(const CameraPose& second_pose, double noise_rad, unsigned seed, int n = 200) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(1.0, 6.0);
+  Scene s;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d dir(g(rng), g(rng), 0.5 * g(rng));
+    dir.normalize();
+    const double d = u(rng);
+    const Eigen::Vector3d p = d * dir;
+    const auto noisy = [&](Eigen::Vector3d b) {
+      b += noise_rad * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      return b.normalized();
+    };
+    s.first.push_back(noisy(dir));
+    s.second.push_back(noisy(second_pose.to_camera(p).normalized()));
+    s.depth.push_back(d);
+  }
+  return s;
+}
+
+TEST(TwoView, RecoversRelativePoseAndDepthsDespiteOutliers) {
+  const CameraPose truth{so3::exp({0.02, -0.05, 0.3}), {0.25, 0.1, -0.05}};
+  Scene s = make_scene(truth, 0.001, 1);
+  // 20 % outliers: random second bearings.
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (std::size_t i = 0; i < s.second.size(); i += 5) {
+    s.second[i] = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+  }
+  const auto r = solve_two_view(s.first, s.second, {});
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_LT(so3::log(r.relative.rotation.transpose() * truth.rotation).norm(), 0.005);
+  const double angle = std::acos(r.relative.translation.dot(truth.translation.normalized()));
+  EXPECT_LT(angle, 0.03);
+  // Depths in baseline units: times |t| they are metric.
+  const double scale = truth.translation.norm();
+  double rel = 0;
+  int count = 0, outliers_accepted = 0;
+  for (std::size_t i = 0; i < s.first.size(); ++i) {
+    if (!r.inlier[i]) continue;
+    if (i % 5 == 0)
+      ++outliers_accepted;
+    else {
+      rel += std::abs(r.depth[i] * scale - s.depth[i]) / s.depth[i];
+      ++count;
+    }
+  }
+  EXPECT_GT(count, 140);
+  EXPECT_LT(rel / count, 0.05);
+  EXPECT_LE(outliers_accepted, 2);
+}
+
+TEST(TwoView, PureRotationIsRefusedForLackOfParallax) {
+  const CameraPose rotation_only{so3::exp({0.0, 0.0, 0.4}), Eigen::Vector3d::Zero()};
+  const Scene s = make_scene(rotation_only, 0.0005, 3);
+  const auto r = solve_two_view(s.first, s.second, {});
+  EXPECT_FALSE(r.ok);
+}
+
+TEST(TwoView, TooFewCorrespondences) {
+  const Scene s = make_scene({Eigen::Matrix3d::Identity(), {0.3, 0, 0}}, 0.0, 4, 10);
+  const auto r = solve_two_view(s.first, s.second, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("correspondences"), std::string::npos);
+}
+
+TEST(DepthFilter, TriangulatesAKnownPointWithSensibleUncertainty) {
+  DepthFilter filter({});
+  const CameraPose a, b{so3::exp({0, 0, 0.1}), {0.3, 0.0, 0.0}};
+  const Eigen::Vector3d p(1.0, 2.0, 0.5);
+  const auto tri = filter.triangulate(a, p.normalized(), b, b.to_camera(p).normalized());
+  ASSERT_TRUE(tri);
+  EXPECT_NEAR(1.0 / tri->rho, p.norm(), 1e-9);
+  EXPECT_GT(tri->variance, 0.0);
+  EXPECT_LT(std::sqrt(tri->variance), 0.1 * tri->rho);
+  // Rays that meet behind the camera or are parallel give nothing.
+  EXPECT_FALSE(filter.triangulate(a, p.normalized(), b, -b.to_camera(p).normalized()));
+  EXPECT_FALSE(filter.triangulate(a, p.normalized(), {Eigen::Matrix3d::Identity(), {0, 0, 0}},
+                                  p.normalized()));
+}
+
+TEST(DepthFilter, FusesConsistentMeasurementsAndDropsPersistentOutliers) {
+  DepthFilter filter({});
+  DepthEstimate e;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 0.02);
+  int fused = 0;
+  for (int i = 0; i < 30; ++i) {
+    fused += filter.fuse(e, 0.5 + g(rng), 0.02 * 0.02) == DepthUpdate::fused ? 1 : 0;
+  }
+  // A 3-sigma gate passes 99.7 % of consistent measurements.
+  EXPECT_GE(fused, 29);
+  EXPECT_NEAR(e.rho, 0.5, 0.015);
+  EXPECT_NEAR(std::sqrt(e.variance), 0.02 / std::sqrt(static_cast<double>(fused)), 1e-3);
+  EXPECT_TRUE(filter.converged(e));
+  EXPECT_EQ(filter.fuse(e, 2.0, 1e-4), DepthUpdate::gated);
+  EXPECT_EQ(filter.fuse(e, 2.0, 1e-4), DepthUpdate::gated);
+  EXPECT_EQ(filter.fuse(e, 2.0, 1e-4), DepthUpdate::outlier);
+  DepthEstimate fresh;
+  EXPECT_NE(filter.fuse(fresh, std::nan(""), 1.0), DepthUpdate::fused);
+  EXPECT_FALSE(fresh.initialised());
+}
+
+}  // namespace
+}  // namespace aploop::vo
