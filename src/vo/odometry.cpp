@@ -1,0 +1,555 @@
+#include "aploop/vo/odometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "aploop/core/error.hpp"
+#include "aploop/epf/image.hpp"
+#include "so3.hpp"
+
+namespace aploop::vo {
+
+std::string OdometryOptions::validate() const {
+  for (const auto& problem : {detector.validate(), tracker.validate(), init.validate(),
+                              motion.validate(), depth.validate()}) {
+    if (!problem.empty()) return problem;
+  }
+  if (window < 2) return "window must be at least 2 frames";
+  if (min_tracks < motion.min_features) return "min_tracks must be at least motion.min_features";
+  if (max_init_frames < 3) return "max_init_frames must be at least 3";
+  if (!(initial_median_depth > 0) || !std::isfinite(initial_median_depth)) {
+    return "initial_median_depth must be positive";
+  }
+  if (max_bad_frames < 0) return "max_bad_frames must not be negative";
+  return {};
+}
+
+namespace {
+
+struct Observation {
+  int frame = 0;
+  Eigen::Vector2d pixel;
+};
+
+struct Track {
+  int id = 0;
+  int anchor = 0;  ///< Frame index of the first observation.
+  Eigen::Vector3d anchor_bearing;
+  std::uint8_t grey = 0;
+  std::vector<Observation> obs;  ///< After the anchor, pruned to the window.
+  int seen = 1;                  ///< Frames tracked in, anchor included.
+  DepthEstimate depth;
+  Eigen::Vector2d pixel;    ///< Latest.
+  Eigen::Vector3d bearing;  ///< Latest, unit, camera frame.
+};
+
+CameraPose compose(const CameraPose& a, const CameraPose& b) {
+  return {a.rotation * b.rotation, a.rotation * b.translation + a.translation};
+}
+CameraPose inverse(const CameraPose& a) {
+  return {a.rotation.transpose(), -(a.rotation.transpose() * a.translation)};
+}
+CameraPose from_isometry(const Eigen::Isometry3d& t) { return {t.linear(), t.translation()}; }
+Eigen::Isometry3d to_isometry(const CameraPose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = p.rotation;
+  t.translation() = p.translation;
+  return t;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+struct Odometry::Impl {
+  std::unique_ptr<camera::CameraModel> camera;
+  CameraPose T_bc, T_cb;
+  OdometryOptions options;
+  FeatureDetector detector;
+  FeatureTracker tracker;
+  DepthFilter depth_filter;
+  StageTimer timer;
+  OdometryCounters counters;
+
+  TrackingState state = TrackingState::initialising;
+  std::vector<CameraPose> poses;  ///< World <- camera, per used frame.
+  std::vector<double> stamps;
+  int frame = -1;
+  double last_t = -std::numeric_limits<double>::infinity();
+  Pyramid prev_pyramid;
+  std::vector<Track> tracks;
+  int next_id = 0;
+  std::vector<MapPoint> retired;
+
+  // Initialisation.
+  int init_ref = -1;
+  CameraPose init_base;
+  double target_median_depth;
+  // Motion model: camera motion of the last frame and its duration.
+  CameraPose last_rel;
+  double last_dt = 0;
+  bool have_velocity = false;
+  int bad_frames = 0;
+  Eigen::Quaterniond pending_gyro = Eigen::Quaterniond::Identity();
+  bool pending_gyro_valid = true;
+
+  Impl(const camera::CameraModel& cam, const Eigen::Isometry3d& T_body_cam,
+       const OdometryOptions& opts)
+      : camera(cam.clone()),
+        T_bc(from_isometry(T_body_cam)),
+        T_cb(inverse(T_bc)),
+        options(opts),
+        detector(*camera, opts.detector),
+        tracker(detector.mask(), opts.tracker),
+        depth_filter(opts.depth),
+        init_base(T_bc),
+        target_median_depth(opts.initial_median_depth) {}
+
+  void retire(const Track& t) {
+    if (!depth_filter.converged(t.depth)) return;
+    MapPoint p;
+    p.position = poses[t.anchor].to_world(t.anchor_bearing / t.depth.rho);
+    p.depth_sigma = std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho);
+    p.grey = t.grey;
+    p.track_id = t.id;
+    p.observations = t.seen;
+    retired.push_back(p);
+  }
+
+  void clear_tracks() {
+    for (const auto& t : tracks) retire(t);
+    tracks.clear();
+  }
+
+  bool usable(const cv::Mat& grey) const {
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(grey, mean, stddev, detector.mask());
+    return stddev[0] >= options.min_frame_stddev && mean[0] >= 8 && mean[0] <= 247;
+  }
+
+  // Rotation camera_prev <- camera_cur expected for this frame.
+  Eigen::Matrix3d predicted_rotation(const std::optional<Eigen::Quaterniond>& gyro) const {
+    if (gyro) return T_cb.rotation * gyro->toRotationMatrix() * T_bc.rotation;
+    if (have_velocity) return last_rel.rotation;
+    return Eigen::Matrix3d::Identity();
+  }
+
+  void track_features(const Pyramid& pyramid, const Eigen::Matrix3d& r_prev_cur) {
+    if (prev_pyramid.empty() || tracks.empty()) {
+      clear_tracks();
+      return;
+    }
+    std::vector<cv::Point2f> from, to;
+    from.reserve(tracks.size());
+    to.reserve(tracks.size());
+    for (const auto& t : tracks) {
+      from.emplace_back(static_cast<float>(t.pixel.x()), static_cast<float>(t.pixel.y()));
+      const auto pr = camera->project(r_prev_cur.transpose() * t.bearing);
+      to.push_back(
+          pr.valid ? cv::Point2f(static_cast<float>(pr.pixel.x()), static_cast<float>(pr.pixel.y()))
+                   : from.back());
+    }
+    const auto keep = tracker.track(prev_pyramid, pyramid, from, to);
+    std::vector<Track> kept;
+    kept.reserve(tracks.size());
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      Track& t = tracks[i];
+      const Eigen::Vector2d px(to[i].x, to[i].y);
+      const auto b = keep[i] ? camera->unproject(px) : camera::Bearing{};
+      if (!b.valid) {
+        retire(t);
+        continue;
+      }
+      t.pixel = px;
+      t.bearing = b.bearing;
+      t.obs.push_back({frame, px});
+      ++t.seen;
+      // Only the window's observations are used once tracking (during the
+      // initialisation all are kept, to solve the frames in between).
+      const int oldest = frame - options.window + 1;
+      if (state == TrackingState::tracking && !t.obs.empty() && t.obs.front().frame < oldest) {
+        t.obs.erase(std::remove_if(t.obs.begin(), t.obs.end(),
+                                   [&](const Observation& o) { return o.frame < oldest; }),
+                    t.obs.end());
+      }
+      kept.push_back(std::move(t));
+    }
+    tracks = std::move(kept);
+  }
+
+  int add_features(const cv::Mat& grey, double rho_guess) {
+    std::vector<cv::Point2f> existing;
+    existing.reserve(tracks.size());
+    for (const auto& t : tracks) {
+      existing.emplace_back(static_cast<float>(t.pixel.x()), static_cast<float>(t.pixel.y()));
+    }
+    int added = 0;
+    for (const auto& p : detector.detect(grey, existing)) {
+      const Eigen::Vector2d px(p.x, p.y);
+      const auto b = camera->unproject(px);
+      if (!b.valid) continue;
+      Track t;
+      t.id = next_id++;
+      t.anchor = frame;
+      t.anchor_bearing = b.bearing;
+      t.grey = grey.at<std::uint8_t>(static_cast<int>(std::lround(p.y)),
+                                     static_cast<int>(std::lround(p.x)));
+      t.pixel = px;
+      t.bearing = b.bearing;
+      t.depth.rho = rho_guess;
+      tracks.push_back(std::move(t));
+      ++added;
+    }
+    return added;
+  }
+
+  void start_init(const CameraPose& base, FrameResult& result) {
+    clear_tracks();
+    state = TrackingState::initialising;
+    init_ref = frame;
+    init_base = base;
+    poses[frame] = base;
+    have_velocity = false;
+    result.pose_valid = true;
+    result.segment_start = true;
+    result.pose = to_isometry(compose(base, T_cb));
+  }
+
+  void try_init(FrameResult& result) {
+    const int since = frame - init_ref;
+    if (static_cast<int>(tracks.size()) < options.init.min_inliers ||
+        since > options.max_init_frames) {
+      // Too few features survived (or no parallax in time): restart here.
+      result.event = "initialisation restarted (" + std::to_string(tracks.size()) + " tracks)";
+      start_init(init_base, result);
+      result.segment_start = false;
+      result.pose_valid = false;
+      return;
+    }
+    if (since < 3) return;
+    std::vector<Eigen::Vector3d> first, second;
+    first.reserve(tracks.size());
+    second.reserve(tracks.size());
+    for (const auto& t : tracks) {
+      first.push_back(t.anchor_bearing);
+      second.push_back(t.bearing);
+    }
+    const auto tv = solve_two_view(first, second, options.init);
+    if (!tv.ok) return;
+    std::vector<double> depths;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      if (tv.inlier[i]) depths.push_back(tv.depth[i]);
+    }
+    const double s = target_median_depth / median_of(depths);
+    const CameraPose rel{tv.relative.rotation, tv.relative.translation * s};
+    // The motion since the reference with its covariance, depths held; the
+    // frames in between are solved the same way for the trajectory.
+    MotionDepthOptions motion = options.motion;
+    motion.optimise_depths = false;
+    const auto solve_frame = [&](int f, const CameraPose& guess) {
+      std::vector<WindowFeature> features;
+      for (std::size_t i = 0; i < tracks.size(); ++i) {
+        if (!tv.inlier[i]) continue;
+        const Track& t = tracks[i];
+        const auto o = std::find_if(t.obs.begin(), t.obs.end(),
+                                    [&](const Observation& x) { return x.frame == f; });
+        if (o == t.obs.end()) continue;
+        WindowFeature wf;
+        wf.anchor = init_base;
+        wf.anchor_bearing = t.anchor_bearing;
+        wf.observations.push_back({nullptr, o->pixel});
+        wf.inverse_depth = 1.0 / (s * tv.depth[i]);
+        features.push_back(std::move(wf));
+      }
+      return solve_motion_depth(*camera, guess, features, motion);
+    };
+    const auto solved = solve_frame(frame, compose(init_base, rel));
+    if (!solved.ok) return;  // keep initialising
+    poses[frame] = solved.pose;
+    for (int f = init_ref + 1; f < frame; ++f) {
+      // Start from the interpolation between the reference and now.
+      const double a = static_cast<double>(f - init_ref) / since;
+      const CameraPose guess =
+          compose(init_base, {so3::exp(a * so3::log(rel.rotation)), a * rel.translation});
+      const auto mid = solve_frame(f, guess);
+      if (!mid.ok) continue;
+      poses[f] = mid.pose;
+      result.backfill.emplace_back(stamps[f], to_isometry(compose(mid.pose, T_cb)));
+    }
+    // Keep the inliers with their triangulated depths; the intermediate
+    // frames' observations go (they are outside the window from now on).
+    std::vector<Track> kept;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      if (!tv.inlier[i]) continue;
+      Track t = std::move(tracks[i]);
+      t.obs.erase(std::remove_if(t.obs.begin(), t.obs.end(),
+                                 [&](const Observation& o) { return o.frame != frame; }),
+                  t.obs.end());
+      t.seen = 2;
+      const auto tri =
+          depth_filter.triangulate(init_base, t.anchor_bearing, solved.pose, t.bearing);
+      const double rho = 1.0 / (s * tv.depth[i]);
+      depth_filter.fuse(t.depth, rho, tri ? tri->variance : rho * rho);
+      kept.push_back(std::move(t));
+    }
+    tracks = std::move(kept);
+    state = TrackingState::tracking;
+    ++counters.initialisations;
+    const CameraPose step = compose(inverse(init_base), solved.pose);
+    // Constant-velocity model: the average motion per frame since the reference.
+    const double k = 1.0 / since;
+    last_rel = {so3::exp(k * so3::log(step.rotation)), k * step.translation};
+    last_dt = (stamps[frame] - stamps[init_ref]) * k;
+    have_velocity = true;
+    result.pose_valid = true;
+    result.pose = to_isometry(compose(solved.pose, T_cb));
+    result.motion = body_motion(init_base, solved.pose, solved.covariance, stamps[init_ref]);
+    result.solved = solved.used_features;
+    result.rms_px = solved.final_rms_px;
+    result.event = "initialised after " + std::to_string(since) + " frames (" +
+                   std::to_string(tv.inliers) + " inliers, parallax " +
+                   std::to_string(tv.median_parallax_deg).substr(0, 4) + " deg)";
+  }
+
+  // The body motion prev -> cur for the EKF, with the covariance of the
+  // current camera pose ([dt world; w right]) mapped through the Jacobian of
+  // T_b_prev_b_cur = T_bc * (T_w_cprev^-1 * T_w_ccur) * T_cb.
+  VoMotion body_motion(const CameraPose& prev, const CameraPose& cur,
+                       const Eigen::Matrix<double, 6, 6>& covariance, double t_prev) const {
+    const CameraPose rel_c = compose(inverse(prev), cur);
+    const CameraPose rel_b = compose(compose(T_bc, rel_c), T_cb);
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+    J.topLeftCorner<3, 3>() = T_bc.rotation * prev.rotation.transpose();
+    J.topRightCorner<3, 3>() = rel_b.rotation * so3::skew(T_bc.translation) * T_bc.rotation;
+    J.bottomRightCorner<3, 3>() = T_bc.rotation;
+    VoMotion m;
+    m.t_prev = t_prev;
+    m.t = stamps[frame];
+    m.rotation = Eigen::Quaterniond(rel_b.rotation).normalized();
+    m.translation = rel_b.translation;
+    m.covariance = J * covariance * J.transpose();
+    return m;
+  }
+
+  void lose(const std::string& why, const CameraPose& guess, FrameResult& result) {
+    ++counters.losses;
+    result.event = "tracking lost: " + why + "; re-initialising";
+    start_init(guess, result);
+    // The guess is not a measurement: only the segment start is reported.
+    result.pose_valid = false;
+  }
+
+  void track_pose(const std::optional<Eigen::Quaterniond>& gyro, FrameResult& result) {
+    const CameraPose& prev = poses[frame - 1];
+    const double dt = stamps[frame] - stamps[frame - 1];
+    CameraPose rel_pred;
+    rel_pred.rotation = predicted_rotation(gyro);
+    if (have_velocity && last_dt > 0) {
+      rel_pred.translation = last_rel.translation * std::min(dt / last_dt, 5.0);
+    }
+    const CameraPose predicted = compose(prev, rel_pred);
+    std::vector<WindowFeature> features;
+    std::vector<int> index;
+    features.reserve(tracks.size());
+    for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
+      const Track& t = tracks[i];
+      if (t.seen < 3) continue;
+      WindowFeature f;
+      f.anchor = poses[t.anchor];
+      f.anchor_bearing = t.anchor_bearing;
+      for (const auto& o : t.obs) {
+        if (o.frame == t.anchor) continue;
+        f.observations.push_back({o.frame == frame ? nullptr : &poses[o.frame], o.pixel});
+      }
+      f.inverse_depth = t.depth.rho;
+      features.push_back(std::move(f));
+      index.push_back(i);
+    }
+    MotionDepthResult solved;
+    {
+      ScopedStage stage(timer, "motion");
+      solved = solve_motion_depth(*camera, predicted, features, options.motion);
+    }
+    int inliers = 0;
+    for (char c : solved.inlier) inliers += c;
+    if (!solved.ok || inliers < options.min_tracks) {
+      ++counters.failed_solves;
+      lose(solved.ok ? std::to_string(inliers) + " inlier features" : solved.failure, predicted,
+           result);
+      return;
+    }
+    poses[frame] = solved.pose;
+    ScopedStage stage(timer, "depth");
+    std::vector<char> drop(tracks.size(), 0);
+    std::vector<char> solved_track(tracks.size(), 0);
+    std::vector<double> depths;
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const int i = index[k];
+      solved_track[i] = 1;
+      if (!solved.inlier[k]) {
+        drop[i] = 1;
+        continue;
+      }
+      const auto outcome =
+          depth_filter.fuse(tracks[i].depth, solved.inverse_depth[k],
+                            solved.inverse_depth_variance[k] * options.depth.window_correlation);
+      if (outcome == DepthUpdate::outlier)
+        drop[i] = 1;
+      else
+        depths.push_back(1.0 / tracks[i].depth.rho);
+    }
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      Track& t = tracks[i];
+      if (solved_track[i] || t.seen < 2) continue;
+      // Young features: triangulate anchor vs. now with the solved pose.
+      if (const auto tri =
+              depth_filter.triangulate(poses[t.anchor], t.anchor_bearing, solved.pose, t.bearing)) {
+        if (depth_filter.fuse(t.depth, tri->rho, tri->variance) == DepthUpdate::outlier) {
+          drop[i] = 1;
+        }
+      }
+    }
+    std::vector<Track> kept;
+    kept.reserve(tracks.size());
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      if (drop[i]) continue;
+      kept.push_back(std::move(tracks[i]));
+    }
+    tracks = std::move(kept);
+    if (!depths.empty()) target_median_depth = median_of(depths);
+    const CameraPose step = compose(inverse(prev), solved.pose);
+    last_rel = step;
+    last_dt = dt;
+    have_velocity = true;
+    result.pose_valid = true;
+    result.pose = to_isometry(compose(solved.pose, T_cb));
+    result.motion = body_motion(prev, solved.pose, solved.covariance, stamps[frame - 1]);
+    result.solved = inliers;
+    result.rms_px = solved.final_rms_px;
+  }
+
+  FrameResult process(double t, const cv::Mat& grey_in,
+                      const std::optional<Eigen::Quaterniond>& gyro_in) {
+    require(grey_in.type() == CV_8UC1 && grey_in.cols == camera->width() &&
+                grey_in.rows == camera->height(),
+            "vo: frame at t=" + std::to_string(t) + " is not an 8-bit grey " +
+                std::to_string(camera->width()) + "x" + std::to_string(camera->height()) +
+                " image");
+    FrameResult result;
+    result.t = t;
+    result.state = state;
+    if (!(t > last_t) || !std::isfinite(t)) {
+      ++counters.skipped_stamp;
+      result.skipped = true;
+      result.event = "frame skipped: stamp not after the previous frame";
+      return result;
+    }
+    // The rotation since the last used frame, across skipped frames too.
+    Eigen::Quaterniond gyro_total = pending_gyro;
+    if (gyro_in)
+      gyro_total = gyro_total * *gyro_in;
+    else
+      pending_gyro_valid = false;
+    ScopedStage total(timer, "total");
+    if (!usable(grey_in)) {
+      ++counters.skipped_image;
+      result.skipped = true;
+      pending_gyro = gyro_total;
+      result.event = "frame skipped: black, saturated or featureless";
+      if (++bad_frames == options.max_bad_frames + 1 && state == TrackingState::tracking) {
+        result.event += "; tracking lost after " + std::to_string(bad_frames) + " such frames";
+        ++counters.losses;
+        clear_tracks();
+        prev_pyramid = {};
+      }
+      return result;
+    }
+    std::optional<Eigen::Quaterniond> gyro;
+    if (pending_gyro_valid) gyro = gyro_total;
+    pending_gyro = Eigen::Quaterniond::Identity();
+    pending_gyro_valid = true;
+    const bool long_gap = bad_frames > options.max_bad_frames;
+    bad_frames = 0;
+    last_t = t;
+    ++counters.frames;
+    ++frame;
+    stamps.push_back(t);
+    poses.push_back(frame > 0 ? poses[frame - 1] : init_base);
+
+    cv::Mat grey = grey_in;
+    if (options.denoise) {
+      ScopedStage stage(timer, "epf");
+      grey = epf::denoise_image(grey_in, options.epf);
+    }
+    Pyramid pyramid;
+    {
+      ScopedStage stage(timer, "flow");
+      pyramid = tracker.build(grey);
+      if (!long_gap)
+        track_features(pyramid, predicted_rotation(gyro));
+      else
+        clear_tracks();
+    }
+    prev_pyramid = pyramid;
+
+    if (frame == 0 || long_gap) {
+      start_init(poses[frame], result);
+    } else if (state == TrackingState::initialising) {
+      try_init(result);
+    } else {
+      track_pose(gyro, result);
+    }
+    {
+      ScopedStage stage(timer, "features");
+      // New features: all over at an initialisation reference, else where
+      // tracks were lost. During initialisation every feature must share the
+      // reference frame as anchor, so none are added in between.
+      if (state == TrackingState::tracking || frame == init_ref) {
+        result.new_features = add_features(grey, 1.0 / target_median_depth);
+      }
+    }
+    result.state = state;
+    result.tracks = static_cast<int>(tracks.size());
+    return result;
+  }
+};
+
+Odometry::Odometry(const camera::CameraModel& camera, const Eigen::Isometry3d& T_body_cam,
+                   const OdometryOptions& options) {
+  const std::string problem = options.validate();
+  require(problem.empty(), "vo options: " + problem);
+  impl_ = std::make_unique<Impl>(camera, T_body_cam, options);
+}
+
+Odometry::~Odometry() = default;
+
+FrameResult Odometry::process(double t, const cv::Mat& grey,
+                              const std::optional<Eigen::Quaterniond>& gyro_rotation) {
+  return impl_->process(t, grey, gyro_rotation);
+}
+
+const StageTimer& Odometry::timer() const { return impl_->timer; }
+const OdometryCounters& Odometry::counters() const { return impl_->counters; }
+
+std::vector<MapPoint> Odometry::map_points() const {
+  std::vector<MapPoint> points = impl_->retired;
+  for (const auto& t : impl_->tracks) {
+    if (!impl_->depth_filter.converged(t.depth)) continue;
+    MapPoint p;
+    p.position = impl_->poses[t.anchor].to_world(t.anchor_bearing / t.depth.rho);
+    p.depth_sigma = std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho);
+    p.grey = t.grey;
+    p.track_id = t.id;
+    p.observations = t.seen;
+    points.push_back(p);
+  }
+  return points;
+}
+
+}  // namespace aploop::vo
