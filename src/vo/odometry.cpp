@@ -380,8 +380,11 @@ struct Odometry::Impl {
     for (char c : solved.inlier) inliers += c;
     if (!solved.ok || inliers < options.min_tracks) {
       ++counters.failed_solves;
-      lose(solved.ok ? std::to_string(inliers) + " inlier features" : solved.failure, predicted,
-           result);
+      lose(solved.ok ? std::to_string(inliers) + " inlier features of " +
+                           std::to_string(solved.used_features) + " (rms " +
+                           std::to_string(solved.final_rms_px) + " px)"
+                     : solved.failure,
+           predicted, result);
       return;
     }
     poses[frame] = solved.pose;
@@ -491,10 +494,12 @@ struct Odometry::Impl {
     {
       ScopedStage stage(timer, "flow");
       pyramid = tracker.build(grey);
-      if (!long_gap)
-        track_features(pyramid, predicted_rotation(gyro));
-      else
+      if (long_gap) {
         clear_tracks();
+      } else {
+        track_features(pyramid, predicted_rotation(gyro));
+      }
+      result.tracked = static_cast<int>(tracks.size());
     }
     prev_pyramid = pyramid;
 

@@ -71,6 +71,7 @@ struct FrameResult {
   /// reference frame and this one, solved now that depths are known.
   std::vector<std::pair<double, Eigen::Isometry3d>> backfill;
   bool skipped = false;  ///< Frame not used (bad image or stamp).
+  int tracked = 0;       ///< Features followed from the previous frame (LK survivors).
   int tracks = 0, solved = 0, new_features = 0;
   double rms_px = 0;
   std::string event;  ///< Human-readable, empty when nothing special happened.
