@@ -2,7 +2,7 @@
 # parts can grow independently.
 
 # Frame sources (EuRoC folders, image folders, live cameras) and outputs (PLY).
-set(VO_IO_SOURCES)
+set(VO_IO_SOURCES dataset.cpp frame_source.cpp point_cloud.cpp)
 set(VO_IO_TESTS)
 
 # EKF fusion of the VO motion with the IMU.

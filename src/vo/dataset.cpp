@@ -1,0 +1,366 @@
+#include "aploop/vo/dataset.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+#include "aploop/camera/calibration_io.hpp"
+#include "aploop/core/csv.hpp"
+#include "aploop/core/error.hpp"
+
+namespace aploop::vo {
+namespace fs = std::filesystem;
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+// Cells are echoed in messages; keep them short and printable so a binary file
+// still gives a one-line message.
+std::string printable(std::string_view cell) {
+  std::string out;
+  for (char c : cell.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';
+  if (cell.size() > 40) out += "...";
+  return out;
+}
+
+std::string at_line(const std::string& source, std::size_t line) {
+  return source + ":" + std::to_string(line);
+}
+
+// Calls fn(line, line_no) for every line, refusing binary data up front.
+template <typename Fn>
+void for_each_line(std::string_view text, const std::string& source, const char* kind, Fn fn) {
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    const std::string_view line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    require(line.find('\0') == std::string_view::npos,
+            at_line(source, line_no) + ": binary data (NUL byte), not " + kind);
+    fn(line, line_no);
+  }
+}
+
+// Kalibr's "data: [...]" of a 4x4 matrix, row-major.
+Eigen::Isometry3d to_isometry(const std::vector<double>& v, const std::string& where) {
+  require(v.size() == 16,
+          where + ": a 4x4 matrix needs 16 numbers, found " + std::to_string(v.size()));
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = v[static_cast<std::size_t>(i)];
+  const bool last_row = std::abs(M(3, 0)) < 1e-9 && std::abs(M(3, 1)) < 1e-9 &&
+                        std::abs(M(3, 2)) < 1e-9 && std::abs(M(3, 3) - 1.0) < 1e-9;
+  require(last_row, where + ": last row of a rigid transform must be 0 0 0 1");
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  // Files carry ~10 significant digits; anything worse is not a rotation.
+  const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  require(err < 1e-5 && R.determinant() > 0,
+          where + ": rotation part is not a proper rotation (|R^T R - I| = " + format_number(err) +
+              ")");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.matrix() = M;
+  return T;
+}
+
+std::vector<double> parse_number_list(std::string_view text, const std::string& where) {
+  std::vector<double> out;
+  std::size_t i = 0;
+  auto sep = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\n'; };
+  while (i < text.size()) {
+    while (i < text.size() && sep(text[i])) ++i;
+    std::size_t j = i;
+    while (j < text.size() && !sep(text[j])) ++j;
+    if (j > i) out.push_back(parse_csv_number(text.substr(i, j - i), where));
+    i = j;
+  }
+  return out;
+}
+
+std::string unquote(std::string_view v) {
+  if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) {
+    v = v.substr(1, v.size() - 2);
+  }
+  return std::string(v);
+}
+
+// cv::Exception::what() spans several lines; the project's messages are one.
+std::string one_line(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+}  // namespace
+
+double ns_to_seconds(std::int64_t ns) {
+  const std::int64_t whole = ns / 1'000'000'000;
+  const std::int64_t rest = ns % 1'000'000'000;
+  return static_cast<double>(whole) + static_cast<double>(rest) / 1e9;
+}
+
+std::int64_t parse_stamp_ns(std::string_view cell, const std::string& where) {
+  const std::string_view s = trim(cell);
+  require(!s.empty(), where + ": empty timestamp");
+  require(s.find_first_not_of("0123456789") == std::string_view::npos,
+          where + ": timestamp '" + printable(s) + "' is not an integer number of nanoseconds");
+  std::int64_t v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  require(ec == std::errc() && ptr == s.data() + s.size(),
+          where + ": timestamp '" + printable(s) + "' does not fit in 64 bits");
+  return v;
+}
+
+void StampOrder::add(std::int64_t previous, std::int64_t current, std::size_t line) {
+  if (current > previous) return;
+  (current == previous ? duplicates : decreasing) += 1;
+  if (first_bad_line == 0) first_bad_line = line;
+}
+
+ImageList parse_euroc_image_list(std::string_view text, const std::string& source) {
+  ImageList list;
+  for_each_line(text, source, "an EuRoC image list", [&](std::string_view raw, std::size_t n) {
+    const std::string_view line = trim(raw);
+    if (line.empty() || line.front() == '#') return;
+    const std::string where = at_line(source, n);
+    const auto cells = split_csv_line(line);
+    require(cells.size() == 2, where + ": expected 2 columns (timestamp [ns],filename), found " +
+                                   std::to_string(cells.size()));
+    ImageEntry e;
+    e.stamp_ns = parse_stamp_ns(cells[0], where);
+    e.t = ns_to_seconds(e.stamp_ns);
+    require(!cells[1].empty(), where + ": empty file name");
+    e.filename = std::string(cells[1]);
+    e.line = n;
+    if (!list.entries.empty()) list.order.add(list.entries.back().stamp_ns, e.stamp_ns, n);
+    list.entries.push_back(std::move(e));
+  });
+  return list;
+}
+
+ImuLog parse_euroc_imu(std::string_view text, const std::string& source) {
+  const CsvTable table = parse_csv(text, source);
+  ImuLog log;
+  if (table.rows() == 0) return log;
+  require(table.cols() == 7,
+          at_line(source, table.line_of_row[0]) +
+              ": EuRoC IMU rows need 7 columns (timestamp [ns], w_xyz [rad/s], a_xyz [m/s^2]), "
+              "found " +
+              std::to_string(table.cols()));
+  log.samples.reserve(table.rows());
+  log.stamps_ns.reserve(table.rows());
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    const std::string where = at_line(source, table.line_of_row[r]);
+    const std::int64_t ns = parse_stamp_ns(table.raw[r][0], where);
+    ImuSample s;
+    s.t = ns_to_seconds(ns);
+    s.gyro = {table.columns[1][r], table.columns[2][r], table.columns[3][r]};
+    s.accel = {table.columns[4][r], table.columns[5][r], table.columns[6][r]};
+    if (!log.stamps_ns.empty()) log.order.add(log.stamps_ns.back(), ns, table.line_of_row[r]);
+    log.samples.push_back(s);
+    log.stamps_ns.push_back(ns);
+  }
+  return log;
+}
+
+CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::string& source) {
+  CameraSensorYaml out;
+  // The Kalibr matrix block being read ("T_BS:" then indented rows, cols, data).
+  struct Block {
+    std::string key;
+    std::size_t line = 0, data_line = 0;
+    std::string data;                     // text between '[' and ']'
+    bool has_data = false, open = false;  // open: inside "[..." awaiting ']'
+  };
+  std::optional<Block> block;
+  auto take_data = [&](std::string_view piece, const std::string& where) {
+    const std::size_t close = piece.find(']');
+    if (close == std::string_view::npos) {
+      block->data += ' ';
+      block->data += piece;
+      block->open = true;
+      return;
+    }
+    require(close + 1 == piece.size(), where + ": text after ']' in matrix data");
+    block->data += ' ';
+    block->data += piece.substr(0, close);
+    block->open = false;
+  };
+  auto finish = [&]() {
+    if (!block) return;
+    require(block->has_data,
+            at_line(source, block->line) + ": matrix '" + block->key + "' has no data");
+    require(!block->open, at_line(source, block->data_line) + ": matrix data without closing ']'");
+    const std::string where = at_line(source, block->data_line);
+    auto& slot = block->key == "T_BS" ? out.T_BS : out.aploop_T_BS;
+    slot = to_isometry(parse_number_list(block->data, where), where);
+    block.reset();
+  };
+  for_each_line(text, source, "a YAML file", [&](std::string_view raw, std::size_t n) {
+    // Strip a comment: '#' at the start or after white space (YAML's rule).
+    std::string_view line = raw;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+        line = line.substr(0, i);
+        break;
+      }
+    }
+    line = trim(line);
+    if (line.empty() || line.front() == '%' || line == "---") return;
+    const std::string where = at_line(source, n);
+    if (block && block->open) {  // "data: [" continued over several lines
+      take_data(line, where);
+      return;
+    }
+    const bool indented = raw.front() == ' ' || raw.front() == '\t';
+    const std::size_t colon = line.find(':');
+    if (indented) {
+      if (!block || colon == std::string_view::npos) return;  // nested keys we do not use
+      const std::string_view key = trim(line.substr(0, colon));
+      const std::string_view value = trim(line.substr(colon + 1));
+      if (key == "rows" || key == "cols") {
+        require(value == "4", where + ": '" + block->key + "' must be 4x4 (" + std::string(key) +
+                                  ": " + printable(value) + ")");
+      } else if (key == "data") {
+        require(!block->has_data, where + ": duplicate matrix data");
+        require(!value.empty() && value.front() == '[',
+                where + ": matrix data must start with '['");
+        block->has_data = true;
+        block->data_line = n;
+        take_data(value.substr(1), where);
+      }
+      return;
+    }
+    finish();  // a top-level key ends any matrix block
+    require(colon != std::string_view::npos,
+            where + ": expected 'key: value', found '" + printable(line) + "'");
+    const std::string key(trim(line.substr(0, colon)));
+    const std::string_view value = trim(line.substr(colon + 1));
+    if (key == "T_BS" || key == "aploop_T_BS") {
+      const bool seen = key == "T_BS" ? out.T_BS.has_value() : out.aploop_T_BS.has_value();
+      require(!seen, where + ": duplicate key '" + key + "'");
+      require(value.empty(), where + ": '" + key + "' must be a block with rows, cols and data");
+      block = Block{};
+      block->key = key;
+      block->line = n;
+    } else if (key == "aploop_calibration") {
+      require(out.aploop_calibration_line == 0, where + ": duplicate key 'aploop_calibration'");
+      out.aploop_calibration = unquote(value);
+      require(!out.aploop_calibration.empty(), where + ": empty aploop_calibration");
+      out.aploop_calibration_line = n;
+    } else if (key == "aploop_model") {
+      out.aploop_model = unquote(value);
+    }
+  });
+  finish();
+  return out;
+}
+
+std::string read_text_file(const fs::path& path, const std::string& what) {
+  std::error_code ec;
+  require(fs::is_regular_file(path, ec), path.string() + ": " + what + " is missing");
+  std::ifstream in(path, std::ios::binary);
+  require(in.good(), path.string() + ": cannot open " + what);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  require(!in.bad(), path.string() + ": cannot read " + what);
+  return ss.str();
+}
+
+EurocDataset open_euroc(const fs::path& dir, const EurocOptions& options) {
+  std::error_code ec;
+  require(!dir.empty(), "dataset: no folder given");
+  require(fs::exists(dir, ec), dir.string() + ": no such dataset folder");
+  require(fs::is_directory(dir, ec), dir.string() + ": not a folder (expected an EuRoC dataset)");
+  const fs::path mav = dir / "mav0";
+  require(fs::is_directory(mav, ec),
+          dir.string() + ": not an EuRoC dataset (missing folder mav0/)");
+  const fs::path cam = mav / "cam0";
+  require(fs::is_directory(cam, ec), mav.string() + ": missing camera folder cam0/");
+
+  EurocDataset d;
+  d.root = dir;
+  d.image_list_path = cam / "data.csv";
+  d.image_dir = cam / "data";
+  d.images = parse_euroc_image_list(
+      read_text_file(d.image_list_path, "camera image list (mav0/cam0/data.csv)"),
+      d.image_list_path.string());
+  require(!d.images.entries.empty(), d.image_list_path.string() + ": no images listed");
+  require(fs::is_directory(d.image_dir, ec),
+          d.image_dir.string() + ": missing image folder (mav0/cam0/data/)");
+  if (options.check_images_exist) {
+    for (const auto& e : d.images.entries) {
+      const fs::path p = d.image_dir / e.filename;
+      require(fs::is_regular_file(p, ec), at_line(d.image_list_path.string(), e.line) +
+                                              ": image file " + p.string() + " does not exist");
+    }
+  }
+
+  // Calibration and extrinsics.
+  const fs::path sensor_path = cam / "sensor.yaml";
+  std::optional<CameraSensorYaml> sensor;
+  if (fs::exists(sensor_path, ec)) {
+    sensor = parse_camera_sensor_yaml(read_text_file(sensor_path, "camera sensor file"),
+                                      sensor_path.string());
+  }
+  if (options.camera) {
+    require(fs::is_regular_file(*options.camera, ec),
+            options.camera->string() + ": no such calibration file (given as the camera)");
+    d.calibration_path = *options.camera;
+  } else {
+    require(sensor.has_value(), sensor_path.string() +
+                                    ": missing, so the calibration is unknown (give a "
+                                    "calibration file)");
+    require(!sensor->aploop_calibration.empty(),
+            sensor_path.string() +
+                ": no aploop_calibration key, so the calibration is unknown (give a calibration "
+                "file)");
+    d.calibration_path = cam / sensor->aploop_calibration;
+    require(fs::is_regular_file(d.calibration_path, ec),
+            at_line(sensor_path.string(), sensor->aploop_calibration_line) + ": calibration file " +
+                d.calibration_path.string() + " does not exist");
+  }
+  try {
+    d.camera = camera::load_camera(d.calibration_path);
+  } catch (const cv::Exception& e) {
+    // load_camera reports what it understands; OpenCV's YAML parser may still
+    // throw on a corrupt file.
+    throw Error(d.calibration_path.string() + ": corrupt calibration file (" + one_line(e.err) +
+                ")");
+  }
+  if (options.T_body_cam) {
+    d.T_body_cam = *options.T_body_cam;
+    d.extrinsics_source = "options";
+  } else if (sensor && sensor->aploop_T_BS) {
+    d.T_body_cam = *sensor->aploop_T_BS;
+    d.extrinsics_source = "aploop_T_BS";
+  } else if (sensor && sensor->T_BS) {
+    d.T_body_cam = *sensor->T_BS;
+    d.extrinsics_source = "T_BS";
+  } else {
+    throw Error((sensor ? sensor_path.string() + ": no T_BS extrinsics"
+                        : sensor_path.string() + ": missing, so the extrinsics are unknown") +
+                " (give the body <- camera transform)");
+  }
+
+  const fs::path imu_path = mav / "imu0" / "data.csv";
+  if (options.imu && fs::exists(imu_path, ec)) {
+    d.imu = parse_euroc_imu(read_text_file(imu_path, "IMU log"), imu_path.string());
+    d.has_imu = true;
+  }
+
+  if (fs::is_regular_file(dir / "groundtruth.tum", ec)) d.groundtruth_tum = dir / "groundtruth.tum";
+  const fs::path gt_csv = mav / "state_groundtruth_estimate0" / "data.csv";
+  if (fs::is_regular_file(gt_csv, ec)) d.groundtruth_csv = gt_csv;
+  return d;
+}
+
+}  // namespace aploop::vo
