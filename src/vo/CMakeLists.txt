@@ -3,7 +3,7 @@
 
 # Frame sources (EuRoC folders, image folders, live cameras) and outputs (PLY).
 set(VO_IO_SOURCES dataset.cpp frame_source.cpp point_cloud.cpp)
-set(VO_IO_TESTS)
+set(VO_IO_TESTS dataset_test.cpp frame_source_test.cpp point_cloud_test.cpp)
 
 # EKF fusion of the VO motion with the IMU.
 set(VO_EKF_SOURCES)
