@@ -148,6 +148,27 @@ ImageList parse_euroc_image_list(std::string_view text, const std::string& sourc
 
 ImuLog parse_euroc_imu(std::string_view text, const std::string& source) {
   const CsvTable table = parse_csv(text, source);
+  // parse_csv takes a first line with a non-number for a header. EuRoC headers
+  // start with '#', so a first line without it that has numbers in it is a
+  // broken data row, not a header (else a typo would drop the first sample).
+  if (!table.header.empty() && table.header_line.front() != '#') {
+    bool numeric = false;
+    for (const auto& cell : table.header) {
+      numeric = numeric || cell.find_first_not_of("0123456789.+-eE") == std::string::npos;
+    }
+    if (numeric) {
+      std::size_t line = 1;
+      for (std::size_t i = 0;
+           i < text.size() && trim(text.substr(i, text.find('\n', i) - i)).empty();
+           i = text.find('\n', i) + 1) {
+        if (text.find('\n', i) == std::string_view::npos) break;
+        ++line;
+      }
+      for (const auto& cell : table.header) {
+        parse_csv_number(cell, at_line(source, line));  // throws for the first bad cell
+      }
+    }
+  }
   ImuLog log;
   if (table.rows() == 0) return log;
   require(table.cols() == 7,

@@ -88,7 +88,9 @@ fs::path tiny_dataset(const std::string& name) {
 }
 
 // Runs `fn`, expects an aploop::Error whose one-line message holds every part.
-void expect_error(const std::function<void()>& fn, const std::vector<std::string>& parts) {
+void expect_error(const std::function<void()>& fn, const std::vector<std::string>& parts,
+                  int line = __builtin_LINE()) {
+  SCOPED_TRACE("expect_error called from line " + std::to_string(line));
   try {
     fn();
   } catch (const Error& e) {
