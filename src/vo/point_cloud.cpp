@@ -316,9 +316,10 @@ PointCloud parse_ply(std::string_view bytes, const std::string& source) {
                integer_field<std::uint8_t>(values[ib], here, "blue")};
     }
     if (isigma >= 0) {
-      p.depth_sigma = static_cast<float>(values[isigma]);
-      require(std::isfinite(p.depth_sigma) && p.depth_sigma >= 0,
+      const double sigma = values[isigma];  // may come from a double property
+      require(std::isfinite(sigma) && sigma >= 0 && sigma <= std::numeric_limits<float>::max(),
               here + ": depth_sigma must be finite and >= 0");
+      p.depth_sigma = static_cast<float>(sigma);
     }
     if (itrack >= 0) p.track_id = integer_field<std::int32_t>(values[itrack], here, "track_id");
     if (iobs >= 0)

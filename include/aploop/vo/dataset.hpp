@@ -38,9 +38,11 @@ std::int64_t parse_stamp_ns(std::string_view cell, const std::string& where);
 /// How a list of stamps deviates from strictly increasing. Counted against the
 /// previous row, so one step back counts once.
 struct StampOrder {
-  std::size_t duplicates = 0;      ///< Rows whose stamp equals the previous one.
-  std::size_t decreasing = 0;      ///< Rows whose stamp is below the previous one.
-  std::size_t first_bad_line = 0;  ///< 1-based line of the first such row (0: none).
+  std::size_t duplicates = 0;  ///< Rows whose stamp equals the previous one.
+  std::size_t decreasing = 0;  ///< Rows whose stamp is below the previous one.
+  /// 1-based line of the first such row in its list file (0: none); for
+  /// image folders stamped by times.txt, file names or rate: the image index.
+  std::size_t first_bad_line = 0;
   [[nodiscard]] bool increasing() const { return duplicates == 0 && decreasing == 0; }
   void add(std::int64_t previous, std::int64_t current, std::size_t line);
 };
