@@ -59,7 +59,9 @@ TEST(OdometryRobustness, DuplicatedStampsAreSkippedAndCounted) {
 TEST(OdometryRobustness, FewBlackOrSaturatedFramesAreSkippedWithoutLoss) {
   const auto& s = indoor();
   std::vector<cv::Mat> frames = s.frames;
-  for (std::size_t k : {60u, 61u, 75u}) frames[k] = cv::Mat::zeros(frames[k].size(), CV_8UC1);
+  for (std::size_t k : {60u, 61u, 75u})
+    frames[k] =
+        cv::Mat(frames[k].size(), CV_8UC1, cv::Scalar(0));  // new buffer: s.frames is shared
   for (std::size_t k : {66u, 80u}) frames[k] = cv::Mat(frames[k].size(), CV_8UC1, cv::Scalar(255));
   const auto r = run(s, frames, s.stamps);
   EXPECT_EQ(r.counters.skipped_image, 5u);
@@ -72,7 +74,9 @@ TEST(OdometryRobustness, FewBlackOrSaturatedFramesAreSkippedWithoutLoss) {
 TEST(OdometryRobustness, BlackoutLosesTrackingAndReinitialises) {
   const auto& s = indoor();
   std::vector<cv::Mat> frames = s.frames;
-  for (std::size_t k = 58; k < 72; ++k) frames[k] = cv::Mat::zeros(frames[k].size(), CV_8UC1);
+  for (std::size_t k = 58; k < 72; ++k)
+    frames[k] =
+        cv::Mat(frames[k].size(), CV_8UC1, cv::Scalar(0));  // new buffer: s.frames is shared
   const auto r = run(s, frames, s.stamps);
   EXPECT_GE(r.counters.losses, 1u);
   bool reported = false;
@@ -90,15 +94,18 @@ TEST(OdometryRobustness, BlackoutLosesTrackingAndReinitialises) {
 // camera (axis vertical, rotationally symmetric) that is a rotation of the
 // image about its centre, so later frames are the rendered ones, rotated.
 std::vector<cv::Mat> with_sudden_yaw(const testing::Sequence& s, std::size_t from, double angle) {
-  std::vector<cv::Mat> frames = s.frames;
+  std::vector<cv::Mat> frames(s.frames.size());  // fresh buffers: s.frames is shared
   const double c = 239.5;
   // A bearing seen at pixel p before is seen at R(angle) (p - c) + c after
   // (the mirror flips the image, so a yaw turns it the same way).
   const double co = std::cos(angle), si = std::sin(angle);
   const cv::Mat M =
       (cv::Mat_<double>(2, 3) << co, -si, c - co * c + si * c, si, co, c - si * c - co * c);
-  for (std::size_t k = from; k < frames.size(); ++k) {
-    cv::warpAffine(s.frames[k], frames[k], M, frames[k].size(), cv::INTER_LINEAR);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (k < from)
+      frames[k] = s.frames[k];
+    else
+      cv::warpAffine(s.frames[k], frames[k], M, s.frames[k].size(), cv::INTER_LINEAR);
   }
   return frames;
 }

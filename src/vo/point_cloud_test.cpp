@@ -161,8 +161,9 @@ TEST(Ply, ReaderRejectsBrokenFiles) {
     return "no error";
   };
   EXPECT_NE(error_of("PLY\n").find("p.ply: not a PLY file"), std::string::npos);
-  EXPECT_NE(error_of(good.substr(0, good.size() - 3)).find("vertex count 4 exceeds the file's data"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(good.substr(0, good.size() - 3)).find("vertex count 4 exceeds the file's data"),
+      std::string::npos);
   EXPECT_NE(
       error_of("ply\nformat binary_big_endian 1.0\nend_header\n").find("p.ply:2: unsupported"),
       std::string::npos);

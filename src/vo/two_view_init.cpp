@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <numbers>
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
@@ -38,6 +39,9 @@ TwoViewResult solve_two_view(const std::vector<Eigen::Vector3d>& first,
         std::to_string(n) + " correspondences, need " + std::to_string(options.min_inliers);
     return result;
   }
+  // OpenGV draws some of its random numbers from the C library's rand(); a
+  // fixed seed keeps runs reproducible whatever ran before.
+  std::srand(1);
   opengv::bearingVectors_t b1(first.begin(), first.end()), b2(second.begin(), second.end());
   opengv::relative_pose::CentralRelativeAdapter adapter(b1, b2);
   using Problem = opengv::sac_problems::relative_pose::CentralRelativePoseSacProblem;
