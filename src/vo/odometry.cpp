@@ -85,7 +85,7 @@ struct Odometry::Impl {
   Pyramid prev_pyramid;
   std::vector<Track> tracks;
   int next_id = 0;
-  std::vector<MapPoint> retired;
+  std::vector<CloudPoint> retired;
 
   // Initialisation.
   int init_ref = -1;
@@ -111,15 +111,18 @@ struct Odometry::Impl {
         init_base(T_bc),
         target_median_depth(opts.initial_median_depth) {}
 
-  void retire(const Track& t) {
-    if (!depth_filter.converged(t.depth)) return;
-    MapPoint p;
+  [[nodiscard]] CloudPoint cloud_point(const Track& t) const {
+    CloudPoint p;
     p.position = poses[t.anchor].to_world(t.anchor_bearing / t.depth.rho);
-    p.depth_sigma = std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho);
-    p.grey = t.grey;
+    p.depth_sigma = static_cast<float>(std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho));
+    p.rgb = {t.grey, t.grey, t.grey};
     p.track_id = t.id;
-    p.observations = t.seen;
-    retired.push_back(p);
+    p.observations = static_cast<std::uint32_t>(t.seen);
+    return p;
+  }
+
+  void retire(const Track& t) {
+    if (depth_filter.converged(t.depth)) retired.push_back(cloud_point(t));
   }
 
   void clear_tracks() {
@@ -542,19 +545,14 @@ FrameResult Odometry::process(double t, const cv::Mat& grey,
 const StageTimer& Odometry::timer() const { return impl_->timer; }
 const OdometryCounters& Odometry::counters() const { return impl_->counters; }
 
-std::vector<MapPoint> Odometry::map_points() const {
-  std::vector<MapPoint> points = impl_->retired;
+PointCloud Odometry::map_points() const {
+  PointCloud cloud;
+  cloud.colour = PointColour::grey;
+  cloud.points = impl_->retired;
   for (const auto& t : impl_->tracks) {
-    if (!impl_->depth_filter.converged(t.depth)) continue;
-    MapPoint p;
-    p.position = impl_->poses[t.anchor].to_world(t.anchor_bearing / t.depth.rho);
-    p.depth_sigma = std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho);
-    p.grey = t.grey;
-    p.track_id = t.id;
-    p.observations = t.seen;
-    points.push_back(p);
+    if (impl_->depth_filter.converged(t.depth)) cloud.points.push_back(impl_->cloud_point(t));
   }
-  return points;
+  return cloud;
 }
 
 }  // namespace aploop::vo

@@ -42,6 +42,11 @@ std::vector<std::string> StageTimer::stages() const {
   return names;
 }
 
+std::vector<double> StageTimer::samples(const std::string& stage) const {
+  const auto it = samples_.find(stage);
+  return it == samples_.end() ? std::vector<double>{} : it->second;
+}
+
 std::string StageTimer::to_json() const {
   nlohmann::ordered_json j;
   for (const auto& name : stages()) {

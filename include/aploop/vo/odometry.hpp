@@ -25,6 +25,7 @@
 #include "aploop/vo/feature_detector.hpp"
 #include "aploop/vo/feature_tracker.hpp"
 #include "aploop/vo/motion_depth.hpp"
+#include "aploop/vo/point_cloud.hpp"
 #include "aploop/vo/stage_timer.hpp"
 #include "aploop/vo/two_view_init.hpp"
 #include "aploop/vo/vo_motion.hpp"
@@ -77,15 +78,6 @@ struct FrameResult {
   std::string event;  ///< Human-readable, empty when nothing special happened.
 };
 
-/// A triangulated feature for the point cloud (VO world, VO units).
-struct MapPoint {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  double depth_sigma = 0;  ///< Along the anchor ray.
-  std::uint8_t grey = 0;   ///< Image value at the anchor pixel.
-  int track_id = 0;
-  int observations = 0;
-};
-
 struct OdometryCounters {
   std::size_t frames = 0, skipped_stamp = 0, skipped_image = 0;
   std::size_t initialisations = 0, losses = 0, failed_solves = 0;
@@ -109,8 +101,9 @@ class Odometry {
 
   [[nodiscard]] const StageTimer& timer() const;
   [[nodiscard]] const OdometryCounters& counters() const;
-  /// Converged features (still tracked and retired), in the VO world.
-  [[nodiscard]] std::vector<MapPoint> map_points() const;
+  /// Converged features (still tracked and retired), in the VO world, grey
+  /// from the anchor pixel; depth_sigma along the anchor ray, VO units.
+  [[nodiscard]] PointCloud map_points() const;
 
  private:
   struct Impl;

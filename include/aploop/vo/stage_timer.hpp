@@ -20,6 +20,8 @@ class StageTimer {
   void add(const std::string& stage, double ms);
   [[nodiscard]] StageStats stats(const std::string& stage) const;
   [[nodiscard]] std::vector<std::string> stages() const;
+  /// The raw samples of `stage` [ms] (empty if none).
+  [[nodiscard]] std::vector<double> samples(const std::string& stage) const;
   /// {"stage": {"median_ms": .., "mean_ms": .., ...}, ...}.
   [[nodiscard]] std::string to_json() const;
 
