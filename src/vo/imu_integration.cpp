@@ -1,0 +1,117 @@
+#include "aploop/vo/imu_integration.hpp"
+
+#include <cmath>
+
+#include "aploop/core/error.hpp"
+
+namespace aploop::vo {
+
+namespace {
+
+bool finite_sample(const ImuSample& s) {
+  return std::isfinite(s.t) && s.gyro.allFinite() && s.accel.allFinite();
+}
+
+}  // namespace
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& w) {
+  Eigen::Matrix3d m;
+  m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return m;
+}
+
+Eigen::Quaterniond so3_exp(const Eigen::Vector3d& phi) {
+  const double theta = phi.norm();
+  const double half = 0.5 * theta;
+  // sin(x/2)/x by its Taylor series where the division would lose digits.
+  const double k = theta < 1e-6 ? 0.5 - theta * theta / 48.0 : std::sin(half) / theta;
+  Eigen::Quaterniond q(std::cos(half), k * phi.x(), k * phi.y(), k * phi.z());
+  return q.normalized();
+}
+
+Eigen::Vector3d so3_log(const Eigen::Quaterniond& q_in) {
+  Eigen::Quaterniond q = q_in.normalized();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();  // same rotation, angle <= pi
+  const double n = q.vec().norm();
+  if (n < 1e-9) return (2.0 / q.w()) * q.vec();  // theta/sin(theta/2) -> 2/cos
+  const double theta = 2.0 * std::atan2(n, q.w());
+  return (theta / n) * q.vec();
+}
+
+Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& phi) {
+  const double t2 = phi.squaredNorm();
+  const Eigen::Matrix3d W = skew(phi);
+  if (t2 < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
+  const double t = std::sqrt(t2);
+  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(t)) / t2 * W +
+         (t - std::sin(t)) / (t2 * t) * W * W;
+}
+
+Eigen::Quaterniond integrate_rotation(std::span<const ImuSample> samples, double t0, double t1,
+                                      const Eigen::Vector3d& gyro_bias) {
+  require(std::isfinite(t0) && std::isfinite(t1) && t1 >= t0,
+          "integrate_rotation: needs finite t0 <= t1");
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  // Integrates the rate that is linear from (ta, wa) to (tb, wb) over the
+  // part of [ta, tb] inside [t0, t1]: the midpoint rate of a linear profile
+  // is exact for the integral of the rate, and the rotation of one short
+  // piece is its exponential.
+  auto piece = [&](double ta, const Eigen::Vector3d& wa, double tb, const Eigen::Vector3d& wb) {
+    const double lo = std::max(ta, t0), hi = std::min(tb, t1);
+    if (!(hi > lo)) return;
+    const double span = tb - ta;
+    auto rate = [&](double t) -> Eigen::Vector3d {
+      if (!(span > 0)) return wa;
+      return wa + (t - ta) / span * (wb - wa);
+    };
+    q = q * so3_exp((rate(0.5 * (lo + hi)) - gyro_bias) * (hi - lo));
+  };
+  const ImuSample* prev = nullptr;
+  for (const ImuSample& s : samples) {
+    if (!finite_sample(s)) continue;
+    if (prev == nullptr) {
+      piece(t0, s.gyro, s.t, s.gyro);  // held before the first sample
+    } else {
+      if (!(s.t > prev->t)) continue;
+      piece(prev->t, prev->gyro, s.t, s.gyro);
+    }
+    prev = &s;
+    if (s.t >= t1) break;
+  }
+  require(prev != nullptr, "integrate_rotation: no finite IMU sample");
+  piece(prev->t, prev->gyro, t1, prev->gyro);  // held after the last sample
+  return q.normalized();
+}
+
+StaticAlignment align_static(std::span<const ImuSample> samples) {
+  StaticAlignment out;
+  Eigen::Vector3d sum_a = Eigen::Vector3d::Zero(), sum_g = Eigen::Vector3d::Zero();
+  for (const ImuSample& s : samples) {
+    if (!finite_sample(s)) continue;
+    sum_a += s.accel;
+    sum_g += s.gyro;
+    ++out.used;
+  }
+  require(out.used > 0, "align_static: no finite IMU sample");
+  const double n = static_cast<double>(out.used);
+  out.mean_accel = sum_a / n;
+  out.gyro_bias = sum_g / n;
+  const double f = out.mean_accel.norm();
+  require(f > 1.0, "align_static: mean specific force below 1 m/s^2, no gravity direction");
+  double spread = 0;
+  for (const ImuSample& s : samples) {
+    if (finite_sample(s)) spread += std::pow(s.accel.norm() - f, 2);
+  }
+  out.accel_spread = std::sqrt(spread / n);
+  // At rest the accelerometer measures R^T (0, 0, g): the world's up axis in
+  // the body. With R = Rz(0) Ry(pitch) Rx(roll), R^T e_z = (-sin pitch,
+  // cos pitch sin roll, cos pitch cos roll).
+  const Eigen::Vector3d u = out.mean_accel / f;
+  const double roll = std::atan2(u.y(), u.z());
+  const double pitch = std::atan2(-u.x(), std::hypot(u.y(), u.z()));
+  out.q_world_body = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  return out;
+}
+
+}  // namespace aploop::vo
