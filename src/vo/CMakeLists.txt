@@ -6,8 +6,8 @@ set(VO_IO_SOURCES)
 set(VO_IO_TESTS)
 
 # EKF fusion of the VO motion with the IMU.
-set(VO_EKF_SOURCES)
-set(VO_EKF_TESTS)
+set(VO_EKF_SOURCES imu_integration.cpp ekf.cpp)
+set(VO_EKF_TESTS imu_integration_test.cpp ekf_test.cpp)
 
 # Front end, initialisation, motion and depth, depth filter, pipeline.
 set(VO_CORE_SOURCES stage_timer.cpp)
