@@ -409,11 +409,14 @@ VoUpdateResult Ekf::update(const VoMotion& z) {
 
   // A VO translation within its noise says next to nothing about lambda,
   // while linearising d / lambda there with lambda still uncertain lets the
-  // update explain noise by moving lambda (and v along with it): the scale
-  // column is used only for a significant motion.
-  const Eigen::Matrix3d Rtt = Rn.topLeftCorner<3, 3>();
-  const bool scale_observed = z.translation.dot(Rtt.llt().solve(z.translation)) >=
-                              options_.scale_min_snr * options_.scale_min_snr;
+  // update explain noise by moving lambda (and v along with it). The scale
+  // column is used only when both the measured and the predicted motion
+  // (the linearisation point, -h being the column) are significant.
+  const Eigen::LLT<Eigen::Matrix3d> Rtt(Rn.topLeftCorner<3, 3>());
+  const Eigen::Vector3d h = predict_vo(x_).translation;
+  const double min_chi2 = options_.scale_min_snr * options_.scale_min_snr;
+  const bool scale_observed =
+      z.translation.dot(Rtt.solve(z.translation)) >= min_chi2 && h.dot(Rtt.solve(h)) >= min_chi2;
   const Vector6 r = vo_residual(x_, z);
   EkfVoJacobian H = vo_jacobian(x_);
   if (!scale_observed) H.col(idx::kLogScale).setZero();

@@ -175,6 +175,25 @@ TEST(EkfPropagation, IdealImuReproducesTheFlight) {
   }
 }
 
+TEST(EkfPropagation, AtRestWithSettableGravityStaysPut) {
+  // A tilted IMU at rest under a gravity of 9.80665: the filter with that
+  // gravity stays put; with the default 9.81 it sinks by g_err t^2 / 2.
+  const Eigen::Quaterniond q = so3_exp(Eigen::Vector3d(0.2, -0.1, 0.5));
+  const double g = 9.80665;
+  auto run = [&](const EkfOptions& options) {
+    Ekf ekf(options);
+    ekf.initialise(0.0, q, Eigen::Vector3d(1, 2, 3), Eigen::Vector3d::Zero(), 1.0);
+    for (int k = 0; k <= 2000; ++k) {
+      ekf.propagate({0.005 * k, Eigen::Vector3d::Zero(), q.conjugate() * Eigen::Vector3d(0, 0, g)});
+    }
+    return Eigen::Vector3d(ekf.position() - Eigen::Vector3d(1, 2, 3));
+  };
+  EkfOptions options;
+  options.gravity = Eigen::Vector3d(0, 0, -g);
+  EXPECT_LT(run(options).norm(), 1e-9);
+  EXPECT_NEAR(run(EkfOptions{}).z(), -0.5 * (9.81 - g) * 100.0, 1e-6);
+}
+
 // The VO measurement made from the ground truth: relative motion divided by
 // the true scale, with noise drawn from its covariance.
 class VoSource {
@@ -309,7 +328,8 @@ TEST(EkfFusion, NoiseFreeInputsGiveTheTruth) {
   // Ideal IMU and exact VO motions (still claiming their covariance). From
   // the true lambda the filter follows the flight to the integrator's error;
   // from a 2x wrong lambda it finds lambda, and what the transient leaves in
-  // the (unobservable) position stays: a few centimetres.
+  // the (unobservable) position stays: a few centimetres (more while the
+  // scale_min_snr guard waits for motions it can trust).
   RunConfig cfg;
   cfg.ideal = true;
   cfg.lambda_init = cfg.lambda_true;
@@ -322,9 +342,9 @@ TEST(EkfFusion, NoiseFreeInputsGiveTheTruth) {
   cfg.lambda_init = 2 * cfg.lambda_true;
   const RunResult off = run_fused(cfg);
   print("office, noise-free inputs, lambda 2x off", off);
-  EXPECT_LT(std::abs(off.lambda_rel_error), 1e-3);
-  EXPECT_LT(off.position_rmse, 0.03);
-  EXPECT_LT(off.worst_position, 0.10);
+  EXPECT_LT(std::abs(off.lambda_rel_error), 3e-3);
+  EXPECT_LT(off.position_rmse, 0.05);
+  EXPECT_LT(off.worst_position, 0.20);
   EXPECT_LT(off.gyro_bias_error, 1e-4);
   EXPECT_LT(off.accel_bias_error, 1e-3);
   EXPECT_EQ(off.counters.vo_gated, 0);
@@ -502,6 +522,32 @@ TEST(EkfRobustness, HalfSecondImuGapIsBridged) {
   EXPECT_LT(ekf.position().norm(), 1e-9);
   EXPECT_TRUE(ekf.covariance().allFinite());
   EXPECT_FALSE(ekf.propagate_to(0.2));  // the past
+}
+
+TEST(EkfScale, InsignificantVoTranslationsLeaveTheScaleAlone) {
+  // Hovering: every VO translation is noise, which says nothing about
+  // lambda; the filter keeps its guess (and its uncertainty only grows by
+  // the scale random walk) instead of explaining the noise by lambda.
+  const sim::FlightTrajectory hover([](double) { return sim::Waypoint{{0, 0, 1}, 0.3}; }, 10.0);
+  const auto imu = sim::synthesize_imu(hover, 200.0, sim::ImuNoise{}, 3);
+  VoSource vo(0.37, 9);
+  Ekf ekf;
+  ekf.initialise(0.0, Eigen::Quaterniond(hover.attitude(0)), hover.position(0),
+                 Eigen::Vector3d::Zero(), 0.74);
+  std::size_t i = 0;
+  double t_prev = 0;
+  for (double t = 0.05; t <= 10.0; t += 0.05) {
+    for (; i < imu.size() && imu[i].t <= t; ++i)
+      ekf.propagate({imu[i].t, imu[i].gyro, imu[i].accel});
+    ekf.propagate_to(t);
+    EXPECT_TRUE(ekf.update(vo.make(hover, t_prev, t)).accepted);
+    t_prev = t;
+  }
+  EXPECT_DOUBLE_EQ(ekf.scale(), 0.74);
+  const double walk = ekf.options().log_scale_random_walk;
+  EXPECT_NEAR(ekf.log_scale_sigma(), std::sqrt(1.0 + walk * walk * ekf.time()), 1e-9);
+  EXPECT_LT(ekf.position().norm() - 1.0, 0.05);  // still hovering at 1 m
+  EXPECT_LT(ekf.velocity().norm(), 0.05);
 }
 
 TEST(EkfScale, ResetScaleFollowsAVoRestartWithANewScale) {
