@@ -16,6 +16,17 @@
 // the VoMotion covariance is. Propagation integrates the nominal state with
 // the midpoint rule between consecutive samples and propagates the
 // covariance with the exact Jacobian of that discrete step.
+//
+// Use per camera frame: propagate() every IMU sample up to the frame stamp,
+// propagate_to(stamp), then update() with the VO motion from the previous
+// frame (or reclone() when the VO has none). After a VO re-initialisation
+// (new arbitrary scale), reset_scale() before the first new motion.
+//
+// Known limits: a plain (not observability-constrained) EKF, so like every
+// such VIO filter it is somewhat overconfident in the unobservable
+// directions (yaw, position) and, after a large initial scale error, in
+// lambda; what the scale transient leaves in the position stays. Lambda is
+// learnt only from VO translations well above their noise (scale_min_snr).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
