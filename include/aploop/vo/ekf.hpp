@@ -196,7 +196,7 @@ class Ekf {
 
   /// Propagates to the sample's stamp. Invalid samples are rejected and
   /// counted, never used; a step longer than max_imu_gap holds the last good
-  /// sample with inflated noise. Allocation-free.
+  /// sample with the gap noise densities. Allocation-free.
   ImuStatus propagate(const ImuSample& sample);
   /// Propagates to exactly t by holding the last good sample (used to reach
   /// a frame stamp between two IMU samples). False if t is in the past or
@@ -204,9 +204,10 @@ class Ekf {
   bool propagate_to(double t);
 
   /// Fuses the VO motion from the clone (stamp t_prev) to now (stamp t;
-  /// the filter is propagated there first if behind). Whether accepted or
-  /// not, once the stamps fit the clone moves to the current pose: the next
-  /// VO motion starts at this frame.
+  /// the filter is propagated there first if behind). Accepted or not, once
+  /// the filter is at t the clone moves to the current pose (the next VO
+  /// motion starts at this frame); only kNotInitialised, kStale and a failed
+  /// propagation leave the clone where it was.
   VoUpdateResult update(const VoMotion& motion);
   /// Moves the clone to the current pose without an update (a frame without
   /// a VO motion).
