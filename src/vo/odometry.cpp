@@ -231,8 +231,7 @@ struct Odometry::Impl {
       // Too few features survived (or no parallax in time): restart here.
       result.event = "initialisation restarted (" + std::to_string(tracks.size()) + " tracks)";
       start_init(init_base, result);
-      result.segment_start = false;
-      result.pose_valid = false;
+      result.pose_valid = false;  // a new reference (segment_start), not a new pose
       return;
     }
     if (since < 3) return;
@@ -508,6 +507,8 @@ struct Odometry::Impl {
 
     if (frame == 0 || long_gap) {
       start_init(poses[frame], result);
+      // After a blackout the old pose is only a guess for the new segment.
+      if (long_gap) result.pose_valid = false;
     } else if (state == TrackingState::initialising) {
       try_init(result);
     } else {

@@ -67,7 +67,10 @@ struct FrameResult {
   /// Body motion since the previous frame with a pose (for the EKF); empty on
   /// the first frame of a segment.
   std::optional<VoMotion> motion;
-  bool segment_start = false;  ///< First pose of a new segment (start or re-initialisation).
+  /// This frame is the reference of a new initialisation (start, loss, or an
+  /// attempt restarted): motions of the new segment are measured from here.
+  /// pose_valid only for the very first frame (the origin) of a run.
+  bool segment_start = false;
   /// At an initialisation: the poses of the frames between the segment's
   /// reference frame and this one, solved now that depths are known.
   std::vector<std::pair<double, Eigen::Isometry3d>> backfill;

@@ -1,0 +1,264 @@
+// aploop vo run: EVO visual odometry (+ IMU fusion) over a dataset, an image
+// folder or a live camera; writes the trajectory, the point cloud, per-stage
+// timing and, with ground truth, the evaluation.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "aploop/camera/calibration_io.hpp"
+#include "aploop/core/atomic_file.hpp"
+#include "aploop/core/error.hpp"
+#include "aploop/core/progress.hpp"
+#include "aploop/eval/metrics.hpp"
+#include "aploop/eval/report.hpp"
+#include "aploop/vo/dataset.hpp"
+#include "aploop/vo/frame_source.hpp"
+#include "aploop/vo/point_cloud.hpp"
+#include "aploop/vo/run.hpp"
+#include "command.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct VoArgs {
+  std::string dataset, images, video, camera, imu = "on", out;
+  double rate = 0;
+  int max_features = 300, window = 5;
+  bool denoise = false, overwrite = false, quiet = false;
+};
+
+// Everything goes to a temporary sibling folder that is renamed at the end,
+// so a failure leaves no partial output.
+class StagingDir {
+ public:
+  StagingDir(const fs::path& out, bool overwrite) : out_(out) {
+    aploop::require(!out.empty(), "vo run: --out is required");
+    aploop::require(overwrite || !fs::exists(out),
+                    out.string() + ": exists (use --overwrite to replace it)");
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    aploop::require(fs::is_directory(parent), parent.string() + ": no such folder for --out");
+    tmp_ = parent / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  StagingDir(const StagingDir&) = delete;
+  StagingDir& operator=(const StagingDir&) = delete;
+  ~StagingDir() {
+    std::error_code ec;
+    if (!committed_) fs::remove_all(tmp_, ec);
+  }
+  [[nodiscard]] const fs::path& path() const { return tmp_; }
+  void commit() {
+    std::error_code ec;
+    fs::remove_all(out_, ec);
+    fs::rename(tmp_, out_);
+    committed_ = true;
+  }
+
+ private:
+  fs::path out_, tmp_;
+  bool committed_ = false;
+};
+
+std::string timing_json(const aploop::vo::StageTimer& timer) {
+  nlohmann::ordered_json j;
+  for (const std::string stage : {"features", "flow", "motion", "depth", "ekf", "epf", "total"}) {
+    const auto s = timer.stats(stage);
+    if (s.count == 0 && (stage == "epf" || stage == "ekf")) continue;
+    j[stage] = s.median_ms;
+  }
+  nlohmann::ordered_json detail;
+  for (const auto& stage : timer.stages()) {
+    const auto s = timer.stats(stage);
+    detail[stage] = {{"median_ms", s.median_ms}, {"mean_ms", s.mean_ms},
+                     {"stddev_ms", s.stddev_ms}, {"p10_ms", s.p10_ms},
+                     {"p90_ms", s.p90_ms},       {"frames", s.count}};
+  }
+  j["detail"] = detail;
+  j["unit"] = "median milliseconds per frame (wall clock)";
+  return j.dump(2) + "\n";
+}
+
+std::string report_markdown(const VoArgs& args, const aploop::vo::RunResult& r,
+                            const std::optional<aploop::eval::EvalResult>& e) {
+  std::ostringstream md;
+  md << "# EVO run\n\n";
+  md << "- input: " << (!args.dataset.empty() ? args.dataset
+                        : !args.images.empty() ? args.images
+                                               : "camera " + args.video)
+     << "\n";
+  md << "- mode: " << (r.fused ? "fused VO + IMU (EKF), metric" : "VO only, VO units") << "\n";
+  md << "- frames: " << r.frames << " (used " << r.counters.frames << ", skipped "
+     << r.counters.skipped_stamp << " for their stamp, " << r.counters.skipped_image
+     << " unusable images)\n";
+  md << "- initialisations: " << r.counters.initialisations << ", tracking losses "
+     << r.counters.losses << "\n";
+  md << "- poses: " << r.trajectory.size() << ", points: " << r.cloud.points.size() << "\n";
+  if (r.fused) {
+    md << "- final scale: " << r.final_scale << " m per VO unit; EKF: " << r.ekf_counters.vo_accepted
+       << " VO motions fused, " << r.ekf_counters.vo_gated << " gated, "
+       << r.ekf_counters.imu_rejected() << " IMU samples rejected, " << r.ekf_counters.imu_gaps
+       << " IMU gaps\n";
+  }
+  md << "\n## Timing (ms per frame)\n\n| stage | median | p10 | p90 |\n|---|---|---|---|\n";
+  for (const std::string stage : {"features", "flow", "motion", "depth", "ekf", "epf", "total"}) {
+    const auto s = r.timer.stats(stage);
+    if (s.count == 0) continue;
+    md << "| " << stage << " | " << s.median_ms << " | " << s.p10_ms << " | " << s.p90_ms
+       << " |\n";
+  }
+  if (e) {
+    md << "\n## Against ground truth\n\n" << aploop::eval::format_markdown(*e);
+    md << "\n![top view](top_view.png)\n\n![error over distance](error_over_distance.png)\n";
+  }
+  if (!r.events.empty()) {
+    md << "\n## Events\n\n";
+    std::size_t shown = 0;
+    for (const auto& ev : r.events) {
+      if (++shown > 50) {
+        md << "- ... " << r.events.size() - 50 << " more in events.log\n";
+        break;
+      }
+      md << "- t = " << ev.t << " s: " << ev.text << "\n";
+    }
+  }
+  return md.str();
+}
+
+void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
+  using namespace aploop;
+  const int sources = !args.dataset.empty() + !args.images.empty() + !args.video.empty();
+  require(sources == 1, "vo run: give exactly one of --dataset, --images, --video");
+  require(args.imu == "on" || args.imu == "off", "vo run: --imu must be on or off, not '" +
+                                                     args.imu + "'");
+  require(args.max_features > 0, "vo run: --max-features must be positive");
+  require(args.window >= 2, "vo run: --window must be at least 2");
+
+  std::unique_ptr<vo::FrameSource> frames;
+  std::unique_ptr<camera::CameraModel> cam;
+  Eigen::Isometry3d T_body_cam = Eigen::Isometry3d::Identity();
+  std::vector<vo::ImuSample> imu;
+  std::optional<fs::path> groundtruth;
+  std::optional<vo::EurocDataset> dataset;
+  if (!args.dataset.empty()) {
+    vo::EurocOptions options;
+    if (!args.camera.empty()) options.camera = args.camera;
+    options.imu = args.imu == "on";
+    dataset = vo::open_euroc(args.dataset, options);
+    cam = dataset->camera->clone();
+    T_body_cam = dataset->T_body_cam;
+    imu = dataset->imu.samples;
+    if (dataset->groundtruth_tum) groundtruth = *dataset->groundtruth_tum;
+    else if (dataset->groundtruth_csv) groundtruth = *dataset->groundtruth_csv;
+    frames = std::make_unique<vo::EurocFrameSource>(*dataset, cv::Size(cam->width(), cam->height()));
+  } else {
+    require(!args.camera.empty(), "vo run: --images and --video need --camera CALIB");
+    cam = camera::load_camera(args.camera);
+    if (!args.images.empty()) {
+      vo::ImageFolderOptions options;
+      if (args.rate > 0) options.rate_hz = args.rate;
+      frames = std::make_unique<vo::ImageFolderSource>(args.images, options);
+    } else {
+      frames = std::make_unique<vo::VideoCaptureSource>(args.video);
+    }
+  }
+
+  StagingDir staging(args.out, args.overwrite);
+  vo::RunOptions options;
+  options.odometry.detector.max_features = args.max_features;
+  options.odometry.window = args.window;
+  options.odometry.denoise = args.denoise;
+  options.use_imu = args.imu == "on";
+  const auto total = frames->total();
+  Progress progress("vo", total.value_or(0), args.quiet || !total);
+  options.progress = [&](std::size_t, std::optional<std::size_t>) { progress.advance(); };
+  const auto result = vo::run_vo(*frames, *cam, T_body_cam, imu, options);
+  progress.finish();
+
+  const fs::path dir = staging.path();
+  write_text_atomically(dir / "trajectory.tum", eval::format_tum(result.trajectory));
+  if (result.fused) {
+    write_text_atomically(dir / "vo_trajectory.tum", eval::format_tum(result.vo_trajectory));
+  }
+  vo::write_ply(dir / "points.ply", result.cloud);
+  write_text_atomically(dir / "timing.json", timing_json(result.timer));
+  std::string events;
+  for (const auto& ev : result.events) events += std::to_string(ev.t) + " " + ev.text + "\n";
+  write_text_atomically(dir / "events.log", events);
+
+  std::optional<eval::EvalResult> evaluation;
+  if (groundtruth && result.trajectory.size() >= 3) {
+    eval::EvalOptions eo;
+    eo.alignment = result.fused ? eval::Alignment::se3 : eval::Alignment::sim3;
+    const auto gt = eval::read_trajectory(*groundtruth);
+    auto e = eval::evaluate(gt, result.trajectory, eo);
+    if (e.status == eval::EvalStatus::ok) {
+      eval::write_report(e, dir);
+      evaluation = std::move(e);
+    }
+  }
+  write_text_atomically(dir / "report.md", report_markdown(args, result, evaluation));
+  staging.commit();
+
+  std::cout << "EVO: " << result.frames << " frames, " << result.trajectory.size() << " poses, "
+            << result.cloud.points.size() << " points, "
+            << (result.fused ? "fused with the IMU" : "VO only") << ", " << result.counters.losses
+            << " tracking losses\n";
+  const auto t = result.timer.stats("total");
+  std::cout << "time per frame: median " << t.median_ms << " ms (p90 " << t.p90_ms << " ms)\n";
+  if (evaluation) {
+    std::cout << "vs ground truth (" << eval::to_string(evaluation->alignment)
+              << "): ATE RMSE " << evaluation->ate_rmse_m << " m, final displacement "
+              << evaluation->final_displacement_m << " m over " << evaluation->path_length_m
+              << " m = drift " << evaluation->drift_percent << " %\n";
+  }
+  std::cout << "wrote " << args.out << "/{trajectory.tum,points.ply,timing.json,report.md"
+            << (evaluation ? ",summary.json,top_view.png,error_over_distance.png" : "") << "}\n";
+  if (result.trajectory.empty()) {
+    std::cerr << "aploop vo run: tracking never initialised (no pose estimated)\n";
+    ctx.exit_code = cli::kExitNegative;
+  }
+}
+
+void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
+  auto* vo = app.add_subcommand("vo", "EVO visual odometry with an omnidirectional camera");
+  vo->require_subcommand(1);
+  auto args = std::make_shared<VoArgs>();
+  auto* run = vo->add_subcommand("run", "Run EVO (VO + IMU EKF) over a sequence");
+  run->footer(
+      "Input: an EuRoC dataset folder (mav0/cam0, optional mav0/imu0, calibration from\n"
+      "cam0/sensor.yaml), an image folder with stamps (data.csv, times.txt, numeric file\n"
+      "names in ns, or --rate) or a live camera / video (--video 0, file or URL).\n"
+      "Output folder: trajectory.tum, points.ply, timing.json, report.md, events.log and,\n"
+      "with ground truth, summary.json, top_view.png, error_over_distance.png.\n"
+      "Example: aploop sim --scene indoor --preset short --out out/indoor &&\n"
+      "         aploop vo run --dataset out/indoor --out out/indoor-vo");
+  run->add_option("--dataset", args->dataset, "EuRoC dataset folder");
+  run->add_option("--images", args->images, "Folder of images with timestamps");
+  run->add_option("--video", args->video, "Camera index, video file or URL (OpenCV VideoCapture)");
+  run->add_option("--rate", args->rate, "Frame rate for an image folder without stamps [Hz]");
+  run->add_option("--camera", args->camera,
+                  "Calibration file (OCamCalib .txt, omnidir or aploop .yaml); overrides the "
+                  "dataset's");
+  run->add_option("--imu", args->imu, "on: fuse the dataset's IMU in the EKF; off: VO only")
+      ->capture_default_str();
+  run->add_option("--max-features", args->max_features, "Target number of tracked features")
+      ->capture_default_str();
+  run->add_option("--window", args->window, "Sliding window L [frames]")->capture_default_str();
+  run->add_flag("--denoise", args->denoise, "EPF-denoise every frame first");
+  run->add_option("--out", args->out, "Output folder")->required();
+  run->add_flag("--overwrite", args->overwrite, "Replace an existing output folder");
+  run->add_flag("--quiet", args->quiet, "No progress output");
+  run->callback([args, &ctx]() { run_command(*args, ctx); });
+}
+
+}  // namespace
+
+APLOOP_COMMAND("vo", setup_vo);
