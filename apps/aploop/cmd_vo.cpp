@@ -77,9 +77,8 @@ std::string timing_json(const aploop::vo::StageTimer& timer) {
   nlohmann::ordered_json detail;
   for (const auto& stage : timer.stages()) {
     const auto s = timer.stats(stage);
-    detail[stage] = {{"median_ms", s.median_ms}, {"mean_ms", s.mean_ms},
-                     {"stddev_ms", s.stddev_ms}, {"p10_ms", s.p10_ms},
-                     {"p90_ms", s.p90_ms},       {"frames", s.count}};
+    detail[stage] = {{"median_ms", s.median_ms}, {"mean_ms", s.mean_ms}, {"stddev_ms", s.stddev_ms},
+                     {"p10_ms", s.p10_ms},       {"p90_ms", s.p90_ms},   {"frames", s.count}};
   }
   j["detail"] = detail;
   j["unit"] = "median milliseconds per frame (wall clock)";
@@ -90,9 +89,10 @@ std::string report_markdown(const VoArgs& args, const aploop::vo::RunResult& r,
                             const std::optional<aploop::eval::EvalResult>& e) {
   std::ostringstream md;
   md << "# EVO run\n\n";
-  md << "- input: " << (!args.dataset.empty() ? args.dataset
-                        : !args.images.empty() ? args.images
-                                               : "camera " + args.video)
+  md << "- input: "
+     << (!args.dataset.empty()  ? args.dataset
+         : !args.images.empty() ? args.images
+                                : "camera " + args.video)
      << "\n";
   md << "- mode: " << (r.fused ? "fused VO + IMU (EKF), metric" : "VO only, VO units") << "\n";
   md << "- frames: " << r.frames << " (used " << r.counters.frames << ", skipped "
@@ -102,17 +102,16 @@ std::string report_markdown(const VoArgs& args, const aploop::vo::RunResult& r,
      << r.counters.losses << "\n";
   md << "- poses: " << r.trajectory.size() << ", points: " << r.cloud.points.size() << "\n";
   if (r.fused) {
-    md << "- final scale: " << r.final_scale << " m per VO unit; EKF: " << r.ekf_counters.vo_accepted
-       << " VO motions fused, " << r.ekf_counters.vo_gated << " gated, "
-       << r.ekf_counters.imu_rejected() << " IMU samples rejected, " << r.ekf_counters.imu_gaps
-       << " IMU gaps\n";
+    md << "- final scale: " << r.final_scale
+       << " m per VO unit; EKF: " << r.ekf_counters.vo_accepted << " VO motions fused, "
+       << r.ekf_counters.vo_gated << " gated, " << r.ekf_counters.imu_rejected()
+       << " IMU samples rejected, " << r.ekf_counters.imu_gaps << " IMU gaps\n";
   }
   md << "\n## Timing (ms per frame)\n\n| stage | median | p10 | p90 |\n|---|---|---|---|\n";
   for (const std::string stage : {"features", "flow", "motion", "depth", "ekf", "epf", "total"}) {
     const auto s = r.timer.stats(stage);
     if (s.count == 0) continue;
-    md << "| " << stage << " | " << s.median_ms << " | " << s.p10_ms << " | " << s.p90_ms
-       << " |\n";
+    md << "| " << stage << " | " << s.median_ms << " | " << s.p10_ms << " | " << s.p90_ms << " |\n";
   }
   if (e) {
     md << "\n## Against ground truth\n\n" << aploop::eval::format_markdown(*e);
@@ -136,8 +135,8 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   using namespace aploop;
   const int sources = !args.dataset.empty() + !args.images.empty() + !args.video.empty();
   require(sources == 1, "vo run: give exactly one of --dataset, --images, --video");
-  require(args.imu == "on" || args.imu == "off", "vo run: --imu must be on or off, not '" +
-                                                     args.imu + "'");
+  require(args.imu == "on" || args.imu == "off",
+          "vo run: --imu must be on or off, not '" + args.imu + "'");
   require(args.max_features > 0, "vo run: --max-features must be positive");
   require(args.window >= 2, "vo run: --window must be at least 2");
 
@@ -155,9 +154,12 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
     cam = dataset->camera->clone();
     T_body_cam = dataset->T_body_cam;
     imu = dataset->imu.samples;
-    if (dataset->groundtruth_tum) groundtruth = *dataset->groundtruth_tum;
-    else if (dataset->groundtruth_csv) groundtruth = *dataset->groundtruth_csv;
-    frames = std::make_unique<vo::EurocFrameSource>(*dataset, cv::Size(cam->width(), cam->height()));
+    if (dataset->groundtruth_tum)
+      groundtruth = *dataset->groundtruth_tum;
+    else if (dataset->groundtruth_csv)
+      groundtruth = *dataset->groundtruth_csv;
+    frames =
+        std::make_unique<vo::EurocFrameSource>(*dataset, cv::Size(cam->width(), cam->height()));
   } else {
     require(!args.camera.empty(), "vo run: --images and --video need --camera CALIB");
     cam = camera::load_camera(args.camera);
@@ -214,8 +216,8 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   const auto t = result.timer.stats("total");
   std::cout << "time per frame: median " << t.median_ms << " ms (p90 " << t.p90_ms << " ms)\n";
   if (evaluation) {
-    std::cout << "vs ground truth (" << eval::to_string(evaluation->alignment)
-              << "): ATE RMSE " << evaluation->ate_rmse_m << " m, final displacement "
+    std::cout << "vs ground truth (" << eval::to_string(evaluation->alignment) << "): ATE RMSE "
+              << evaluation->ate_rmse_m << " m, final displacement "
               << evaluation->final_displacement_m << " m over " << evaluation->path_length_m
               << " m = drift " << evaluation->drift_percent << " %\n";
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
@@ -238,10 +239,17 @@ struct Odometry::Impl {
     std::vector<Eigen::Vector3d> first, second;
     first.reserve(tracks.size());
     second.reserve(tracks.size());
+    std::vector<double> angles;
+    angles.reserve(tracks.size());
     for (const auto& t : tracks) {
       first.push_back(t.anchor_bearing);
       second.push_back(t.bearing);
+      angles.push_back(std::acos(std::clamp(t.anchor_bearing.dot(t.bearing), -1.0, 1.0)));
     }
+    // The RANSAC is costly (hundreds of five-point solves and a non-linear
+    // refinement); skip it while the raw bearing change (rotation included,
+    // so an upper bound of the parallax) is too small, e.g. while hovering.
+    if (median_of(angles) * 180.0 / std::numbers::pi < options.init.min_parallax_deg) return;
     const auto tv = solve_two_view(first, second, options.init);
     if (!tv.ok) return;
     std::vector<double> depths;
@@ -361,7 +369,9 @@ struct Odometry::Impl {
     features.reserve(tracks.size());
     for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
       const Track& t = tracks[i];
-      if (t.seen < 3) continue;
+      // Features need three frames and a first depth (triangulated with
+      // enough parallax): a guessed depth would only slow the solve down.
+      if (t.seen < 3 || !t.depth.initialised()) continue;
       WindowFeature f;
       f.anchor = poses[t.anchor];
       f.anchor_bearing = t.anchor_bearing;
@@ -411,7 +421,7 @@ struct Odometry::Impl {
     }
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       Track& t = tracks[i];
-      if (solved_track[i] || t.seen < 2) continue;
+      if (solved_track[i] || t.seen < 2 || t.depth.initialised()) continue;
       // Young features: triangulate anchor vs. now with the solved pose.
       if (const auto tri =
               depth_filter.triangulate(poses[t.anchor], t.anchor_bearing, solved.pose, t.bearing)) {

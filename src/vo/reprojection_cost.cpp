@@ -23,7 +23,10 @@ bool residual_of(const camera::CameraModel& camera, const Eigen::Vector3d& h,
 
 CameraPose apply_increment(const CameraPose& predicted, const Eigen::Vector3d& w,
                            const Eigen::Vector3d& dt) {
-  return {predicted.rotation * so3::exp(w), predicted.translation + dt};
+  // Re-orthonormalised: poses feed the next prediction (constant velocity
+  // uses R_prev^T R_cur), which would amplify round-off frame after frame.
+  const Eigen::Quaterniond q(predicted.rotation * so3::exp(w));
+  return {q.normalized().toRotationMatrix(), predicted.translation + dt};
 }
 
 FixedFrameCost::FixedFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,

@@ -13,7 +13,8 @@ namespace aploop::vo {
 std::string RunOptions::validate() const {
   if (auto p = odometry.validate(); !p.empty()) return p;
   if (!(static_window_s > 0)) return "static_window_s must be positive";
-  if (!(initial_scale > 0) || !std::isfinite(initial_scale)) return "initial_scale must be positive";
+  if (!(initial_scale > 0) || !std::isfinite(initial_scale))
+    return "initial_scale must be positive";
   if (!(initial_scale_log_sigma > 0)) return "initial_scale_log_sigma must be positive";
   return {};
 }
@@ -115,8 +116,8 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
         }
         const auto u = ekf.update(*r.motion);
         if (!u.accepted && u.reason != VoStatus::kGated) {
-          out.events.push_back({frame->t, std::string("EKF refused the VO motion: ") +
-                                              to_string(u.reason)});
+          out.events.push_back(
+              {frame->t, std::string("EKF refused the VO motion: ") + to_string(u.reason)});
         }
       }
       fused_poses[frame->t] = ekf.pose();
@@ -145,8 +146,8 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
       const double s = ekf.scale();
       const Eigen::Matrix3d r = last_fused_pose->linear() * last_vo_pose->linear().transpose();
       for (auto& p : out.cloud.points) {
-        p.position = r * (s * (p.position - last_vo_pose->translation())) +
-                     last_fused_pose->translation();
+        p.position =
+            r * (s * (p.position - last_vo_pose->translation())) + last_fused_pose->translation();
         p.depth_sigma = static_cast<float>(p.depth_sigma * s);
       }
     }

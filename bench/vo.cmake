@@ -1,0 +1,12 @@
+# EVO benchmark programs (issue 4): per-stage timing on one core, and the
+# accuracy tables over the rendered sequences.
+if(NOT TARGET aploop::vo)
+  message(STATUS "bench/vo.cmake: aploop::vo not available, EVO bench programs skipped")
+  return()
+endif()
+foreach(prog vo_timing vo_accuracy)
+  if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/${prog}.cpp)
+    add_executable(${prog} ${CMAKE_CURRENT_LIST_DIR}/${prog}.cpp)
+    target_link_libraries(${prog} PRIVATE aploop::vo aploop::eval aploop::core aploop_warnings)
+  endif()
+endforeach()
