@@ -54,22 +54,43 @@ constexpr ThesisRow kThesis[] = {{"features", 2.5, 1.9, 14.3, 3.2},
 int main(int argc, char** argv) try {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::cout << "usage: vo_timing DATASET [--frames N] [--imu on|off] [--repeat R]\n"
+                 "       [--lk-window W] [--lk-levels L] [--lk-iterations I]\n"
+                 "       [--solver-iterations I] [--max-features N] [--window L]\n"
                  "example: build/bench/vo_timing out/indoor --frames 300\n";
     return argc < 2 ? 2 : 0;
   }
   std::size_t max_frames = 0;
   int repeat = 1;
   bool imu_on = true;
+  // Defaults as the library's; the options let the speed/accuracy trade be measured.
+  const aploop::vo::OdometryOptions defaults;
+  int lk_window = defaults.tracker.window_px, lk_levels = defaults.tracker.levels;
+  int lk_iterations = defaults.tracker.max_iterations;
+  int solver_iterations = defaults.motion.max_iterations;
+  int max_features = defaults.detector.max_features, window = defaults.window;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--frames")
+    if (a == "--frames") {
       max_frames = std::stoul(v);
-    else if (a == "--imu")
+    } else if (a == "--imu") {
       imu_on = v == "on";
-    else if (a == "--repeat")
+    } else if (a == "--repeat") {
       repeat = std::stoi(v);
-    else
+    } else if (a == "--lk-window") {
+      lk_window = std::stoi(v);
+    } else if (a == "--lk-levels") {
+      lk_levels = std::stoi(v);
+    } else if (a == "--lk-iterations") {
+      lk_iterations = std::stoi(v);
+    } else if (a == "--solver-iterations") {
+      solver_iterations = std::stoi(v);
+    } else if (a == "--max-features") {
+      max_features = std::stoi(v);
+    } else if (a == "--window") {
+      window = std::stoi(v);
+    } else {
       throw aploop::Error("vo_timing: unknown option " + a);
+    }
   }
   cv::setNumThreads(1);
   const auto dataset = aploop::vo::open_euroc(argv[1]);
@@ -82,6 +103,12 @@ int main(int argc, char** argv) try {
   MemoryFrames memory(std::move(frames));
   aploop::vo::RunOptions options;
   options.use_imu = imu_on;
+  options.odometry.tracker.window_px = lk_window;
+  options.odometry.tracker.levels = lk_levels;
+  options.odometry.tracker.max_iterations = lk_iterations;
+  options.odometry.motion.max_iterations = solver_iterations;
+  options.odometry.detector.max_features = max_features;
+  options.odometry.window = window;
   aploop::vo::StageTimer all;
   aploop::vo::RunResult r;
   for (int k = 0; k < repeat; ++k) {
@@ -108,6 +135,9 @@ int main(int argc, char** argv) try {
   std::printf("ratio total: thesis i7 / ours = %.2f, SVO (3.04 ms, keyframes only) / ours = %.2f\n",
               14.6 / total.median_ms, 3.04 / total.median_ms);
   std::printf("goal total <= 7 ms median: %s\n", total.median_ms <= 7.0 ? "met" : "missed");
+  std::printf("settings: lk window %d levels %d iterations %d, solver iterations %d, features %d, "
+              "window L %d\n",
+              lk_window, lk_levels, lk_iterations, solver_iterations, max_features, window);
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "vo_timing: error: " << e.what() << "\n";

@@ -1,0 +1,213 @@
+// EVO accuracy over rendered sequences (issue 4), VO-only and fused, beside
+// the thesis's numbers: ATE RMSE (Sim(3) for VO-only, SE(3) for fused), x-y
+// RMSE (the thesis's metric for the tracked flights), final displacement,
+// drift (final displacement / path length), mean RPE, tracking losses. Each
+// dataset is an `aploop sim` folder; several seeds of a scene are grouped and
+// reported as mean and spread (min..max).
+//
+//   build/bench/vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]
+//
+// Writes DIR/results.md (tables), DIR/results.json and DIR/<dataset>_<mode>.png
+// (top views); prints the tables.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "aploop/core/atomic_file.hpp"
+#include "aploop/core/error.hpp"
+#include "aploop/eval/metrics.hpp"
+#include "aploop/eval/report.hpp"
+#include "aploop/vo/dataset.hpp"
+#include "aploop/vo/frame_source.hpp"
+#include "aploop/vo/run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Thesis {
+  std::string text;  ///< The thesis's figures for this scene, as printed.
+};
+
+// results.md, EVO section (flight mode for the tracked trajectories).
+const std::map<std::string, Thesis> kThesis = {
+    {"urban-canyon", {"RMSE 10.66 m, displacement 27.12 m, drift 6.8 % (SVO 19.13 / 60.61 m)"}},
+    {"indoor", {"RMSE 0.91 m, displacement 0.14 m, drift 0.5 % (SVO 0.14 / 0.004 m)"}},
+    {"office", {"displacement 0.10 m (0.5 %), x-y 0.04 m"}},
+    {"line", {"x-y RMSE 0.07 m (manual 0.03)"}},
+    {"liftoff", {"x-y RMSE 0.06 m (manual 0.06)"}},
+    {"square-heading", {"x-y RMSE 0.08 m (manual 0.07)"}},
+    {"square-fixed", {"x-y RMSE 0.09 m (manual 0.05)"}},
+    {"circle-heading", {"x-y RMSE 0.11 m (manual 0.06)"}},
+    {"circle-fixed", {"x-y RMSE 0.10 m (manual 0.04)"}},
+};
+
+struct Row {
+  std::string dataset, scene, camera, mode;
+  unsigned seed = 0;
+  bool ok = false;
+  double ate = 0, xy = 0, displacement = 0, drift = 0, rpe_percent = 0, path = 0, scale = 1;
+  std::size_t losses = 0, poses = 0, frames = 0;
+  double median_ms = 0;
+};
+
+double xy_rmse(const aploop::eval::EvalResult& e) {
+  double ss = 0;
+  for (std::size_t i = 0; i < e.gt_positions.size(); ++i) {
+    ss += (e.gt_positions[i] - e.est_positions[i]).head<2>().squaredNorm();
+  }
+  return e.gt_positions.empty() ? 0 : std::sqrt(ss / static_cast<double>(e.gt_positions.size()));
+}
+
+std::string stat(const std::vector<double>& v, int digits) {
+  if (v.empty()) return "-";
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << mean;
+  if (v.size() > 1) s << " (" << *lo << ".." << *hi << ")";
+  return s.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  std::vector<fs::path> datasets;
+  fs::path out;
+  std::string camera_override;
+  std::vector<std::string> modes = {"vo", "fused"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help") {
+      std::cout << "usage: vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]\n"
+                   "example: build/bench/vo_accuracy --out out/vo-bench out/indoor-1 out/line-1\n";
+      return 0;
+    }
+    if (a == "--out" && i + 1 < argc) {
+      out = argv[++i];
+    } else if (a == "--camera" && i + 1 < argc) {
+      camera_override = argv[++i];
+    } else if (a == "--modes" && i + 1 < argc) {
+      modes.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string m; std::getline(ss, m, ',');) modes.push_back(m);
+    } else {
+      datasets.emplace_back(a);
+    }
+  }
+  aploop::require(!out.empty() && !datasets.empty(), "vo_accuracy: need --out DIR and datasets");
+  fs::create_directories(out);
+  cv::setNumThreads(1);
+
+  std::vector<Row> rows;
+  for (const auto& dir : datasets) {
+    const auto sim = nlohmann::json::parse(aploop::vo::read_text_file(dir / "sim.json", "sim.json"));
+    aploop::vo::EurocOptions eo;
+    if (!camera_override.empty()) eo.camera = camera_override;
+    const auto dataset = aploop::vo::open_euroc(dir, eo);
+    const auto gt = aploop::eval::read_trajectory(*dataset.groundtruth_tum);
+    for (const auto& mode : modes) {
+      Row row;
+      row.dataset = dir.filename().string();
+      row.scene = sim.at("scene").get<std::string>();
+      row.camera = sim.at("camera").get<std::string>() +
+                   (camera_override.empty() ? "" : " as " + dataset.camera->type());
+      row.seed = sim.at("seed").get<unsigned>();
+      row.mode = mode;
+      aploop::vo::EurocFrameSource frames(dataset);
+      aploop::vo::RunOptions options;
+      options.use_imu = mode == "fused";
+      std::fprintf(stderr, "vo_accuracy: %s %s ...\n", row.dataset.c_str(), mode.c_str());
+      const auto r = aploop::vo::run_vo(frames, *dataset.camera, dataset.T_body_cam,
+                                        dataset.imu.samples, options);
+      row.losses = r.counters.losses;
+      row.poses = r.trajectory.size();
+      row.frames = r.frames;
+      row.median_ms = r.timer.stats("total").median_ms;
+      row.scale = r.final_scale;
+      aploop::eval::EvalOptions ev;
+      ev.alignment = mode == "fused" ? aploop::eval::Alignment::se3 : aploop::eval::Alignment::sim3;
+      if (r.trajectory.size() >= 3) {
+        const auto e = aploop::eval::evaluate(gt, r.trajectory, ev);
+        if (e.status == aploop::eval::EvalStatus::ok) {
+          row.ok = true;
+          row.ate = e.ate_rmse_m;
+          row.xy = xy_rmse(e);
+          row.displacement = e.final_displacement_m;
+          row.drift = e.drift_percent;
+          row.path = e.path_length_m;
+          double rpe = 0;
+          for (const auto& seg : e.rpe) rpe += seg.trans_mean_percent;
+          row.rpe_percent = e.rpe.empty() ? 0 : rpe / static_cast<double>(e.rpe.size());
+          cv::imwrite((out / (row.dataset + "_" + mode + ".png")).string(),
+                      aploop::eval::plot_top_view(e));
+        }
+      }
+      rows.push_back(row);
+    }
+  }
+
+  // Per-run table, then per scene and mode over the seeds.
+  std::ostringstream md;
+  md << "| dataset | camera | mode | poses/frames | losses | ATE RMSE [m] | x-y RMSE [m] | final "
+        "displ. [m] | path [m] | drift [%] | RPE [%] | median ms |\n|---|---|---|---|---|---|---|"
+        "---|---|---|---|---|\n";
+  nlohmann::ordered_json js = nlohmann::ordered_json::array();
+  for (const auto& r : rows) {
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %s | %zu/%zu | %zu | %.3f | %.3f | %.3f | %.2f | %.2f | %.2f | "
+                  "%.1f |\n",
+                  r.dataset.c_str(), r.camera.c_str(), r.mode.c_str(), r.poses, r.frames, r.losses,
+                  r.ate, r.xy, r.displacement, r.path, r.drift, r.rpe_percent, r.median_ms);
+    md << (r.ok ? std::string(line) : "| " + r.dataset + " | " + r.camera + " | " + r.mode +
+                                          " | FAILED (no evaluation) |\n");
+    js.push_back({{"dataset", r.dataset},   {"scene", r.scene},       {"camera", r.camera},
+                  {"seed", r.seed},         {"mode", r.mode},         {"ok", r.ok},
+                  {"ate_rmse_m", r.ate},    {"xy_rmse_m", r.xy},      {"final_displacement_m", r.displacement},
+                  {"path_m", r.path},       {"drift_percent", r.drift}, {"rpe_percent", r.rpe_percent},
+                  {"losses", r.losses},     {"poses", r.poses},       {"frames", r.frames},
+                  {"median_total_ms", r.median_ms}, {"final_scale", r.scale}});
+  }
+  md << "\n| scene | camera | mode | seeds | ATE RMSE [m] | x-y RMSE [m] | drift [%] | losses | "
+        "thesis |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::map<std::string, std::vector<const Row*>> groups;
+  for (const auto& r : rows) groups[r.scene + "|" + r.camera + "|" + r.mode].push_back(&r);
+  for (const auto& [key, g] : groups) {
+    std::vector<double> ate, xy, drift;
+    std::size_t losses = 0, failed = 0;
+    for (const Row* r : g) {
+      losses += r->losses;
+      if (!r->ok) {
+        ++failed;
+        continue;
+      }
+      ate.push_back(r->ate);
+      xy.push_back(r->xy);
+      drift.push_back(r->drift);
+    }
+    const auto t = kThesis.find(g.front()->scene);
+    md << "| " << g.front()->scene << " | " << g.front()->camera << " | " << g.front()->mode
+       << " | " << g.size() << (failed ? " (" + std::to_string(failed) + " failed)" : "")
+       << " | " << stat(ate, 3) << " | " << stat(xy, 3) << " | " << stat(drift, 2) << " | "
+       << losses << " | " << (t != kThesis.end() ? t->second.text : "") << " |\n";
+  }
+  aploop::write_text_atomically(out / "results.md", md.str());
+  aploop::write_text_atomically(out / "results.json", js.dump(2) + "\n");
+  std::cout << md.str();
+  return 0;
+} catch (const std::exception& e) {
+  std::cerr << "vo_accuracy: error: " << e.what() << "\n";
+  return 2;
+}
