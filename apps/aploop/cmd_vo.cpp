@@ -38,13 +38,17 @@ struct VoArgs {
 // so a failure leaves no partial output.
 class StagingDir {
  public:
-  StagingDir(const fs::path& out, bool overwrite) : out_(out) {
+  StagingDir(const fs::path& out, bool overwrite) : out_(out.lexically_normal()) {
     aploop::require(!out.empty(), "vo run: --out is required");
-    aploop::require(overwrite || !fs::exists(out),
+    // "res/" names the folder res (else the staging folder lands inside it).
+    if (!out_.has_filename() && out_.has_parent_path()) out_ = out_.parent_path();
+    aploop::require(out_.has_filename() && out_.filename() != "." && out_.filename() != "..",
+                    out.string() + ": --out must name a folder, not . or .. or /");
+    aploop::require(overwrite || !fs::exists(out_),
                     out.string() + ": exists (use --overwrite to replace it)");
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    const fs::path parent = out_.has_parent_path() ? out_.parent_path() : fs::path(".");
     aploop::require(fs::is_directory(parent), parent.string() + ": no such folder for --out");
-    tmp_ = parent / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    tmp_ = parent / (out_.filename().string() + ".tmp-" + std::to_string(::getpid()));
     fs::remove_all(tmp_);
     fs::create_directories(tmp_);
   }
@@ -71,7 +75,7 @@ std::string timing_json(const aploop::vo::StageTimer& timer) {
   nlohmann::ordered_json j;
   for (const std::string stage : {"features", "flow", "motion", "depth", "ekf", "epf", "total"}) {
     const auto s = timer.stats(stage);
-    if (s.count == 0 && (stage == "epf" || stage == "ekf")) continue;
+    if (s.count == 0 && stage == "epf") continue;  // ekf stays (0 ms when VO only)
     j[stage] = s.median_ms;
   }
   nlohmann::ordered_json detail;
@@ -223,7 +227,8 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   }
   std::cout << "wrote " << args.out << "/{trajectory.tum,points.ply,timing.json,report.md"
             << (evaluation ? ",summary.json,top_view.png,error_over_distance.png" : "") << "}\n";
-  if (result.trajectory.empty()) {
+  // Without an initialisation the trajectory holds at most the origin pose.
+  if (result.counters.initialisations == 0) {
     std::cerr << "aploop vo run: tracking never initialised (no pose estimated)\n";
     ctx.exit_code = cli::kExitNegative;
   }
@@ -232,6 +237,10 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
 void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
   auto* vo = app.add_subcommand("vo", "EVO visual odometry with an omnidirectional camera");
   vo->require_subcommand(1);
+  vo->footer(
+      "Example:\n"
+      "  aploop vo run --dataset out/indoor --out out/indoor-vo\n"
+      "  aploop vo run --images frames/ --camera data/camera/cata480.yaml --rate 30 --out out/vo");
   auto args = std::make_shared<VoArgs>();
   auto* run = vo->add_subcommand("run", "Run EVO (VO + IMU EKF) over a sequence");
   run->footer(
