@@ -31,6 +31,56 @@ double huber_weight(double s, double delta) {
   return r <= delta ? 1.0 : std::sqrt(delta / r);
 }
 
+// All window observations of one feature as one residual block (2 rows per
+// observation; parameters w, dt, rho). One block per feature rather than per
+// observation cuts Ceres' per-block bookkeeping, which dominated the solve,
+// and the robust loss then judges a track as a whole. Fixed-frame rows have
+// zero derivatives with respect to the motion.
+class FeatureCost : public ceres::CostFunction {
+ public:
+  explicit FeatureCost(const std::vector<Block>& parts) : parts_(&parts) {
+    set_num_residuals(2 * static_cast<int>(parts.size()));
+    mutable_parameter_block_sizes()->assign({3, 3, 1});
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* fixed_params[1] = {parameters[2]};
+    for (std::size_t k = 0; k < parts_->size(); ++k) {
+      const Block& b = (*parts_)[k];
+      double* r = residuals + 2 * k;
+      if (b.current) {
+        double jw[6], jt[6], jr[2];
+        double* jac[3] = {jw, jt, jr};
+        b.cost->Evaluate(parameters, r, jacobians ? jac : nullptr);
+        if (jacobians) copy_rows(jacobians, k, jw, jt, jr);
+      } else {
+        double jr[2];
+        double* jac[1] = {jr};
+        b.cost->Evaluate(fixed_params, r, jacobians ? jac : nullptr);
+        if (jacobians) {
+          const double zero[6] = {0, 0, 0, 0, 0, 0};
+          copy_rows(jacobians, k, zero, zero, jr);
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  static void copy_rows(double** jacobians, std::size_t k, const double* jw, const double* jt,
+                        const double* jr) {
+    for (int row = 0; row < 2; ++row) {
+      const std::size_t out = 2 * k + static_cast<std::size_t>(row);
+      for (int c = 0; c < 3; ++c) {
+        if (jacobians[0]) jacobians[0][out * 3 + c] = jw[row * 3 + c];
+        if (jacobians[1]) jacobians[1][out * 3 + c] = jt[row * 3 + c];
+      }
+      if (jacobians[2]) jacobians[2][out] = jr[row];
+    }
+  }
+  const std::vector<Block>* parts_;
+};
+
 }  // namespace
 
 MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const CameraPose& predicted,
@@ -79,26 +129,25 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
   int used = 0;
   double initial_ss = 0;
   int initial_count = 0;
+  std::vector<std::unique_ptr<FeatureCost>> feature_costs(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (current_index[i] < 0) continue;
     ++used;
-    for (auto& b : blocks[i]) {
-      if (b.current) {
-        problem.AddResidualBlock(b.cost.get(), &loss, w, dt, &rho[i]);
-        double r[2];
-        const double* params[3] = {w, dt, &rho[i]};
-        b.cost->Evaluate(params, r, nullptr);
-        initial_ss += r[0] * r[0] + r[1] * r[1];
-        ++initial_count;
-      } else {
-        problem.AddResidualBlock(b.cost.get(), &loss, &rho[i]);
-      }
+    feature_costs[i] = std::make_unique<FeatureCost>(blocks[i]);
+    problem.AddResidualBlock(feature_costs[i].get(), &loss, w, dt, &rho[i]);
+    {
+      double r[2];
+      const double* params[3] = {w, dt, &rho[i]};
+      blocks[i][current_index[i]].cost->Evaluate(params, r, nullptr);
+      initial_ss += r[0] * r[0] + r[1] * r[1];
+      ++initial_count;
     }
     problem.SetParameterLowerBound(&rho[i], 0, 1e-9);
-    if (!options.optimise_depths)
+    if (!options.optimise_depths) {
       problem.SetParameterBlockConstant(&rho[i]);
-    else
+    } else {
       ordering->AddElementToGroup(&rho[i], 0);
+    }
   }
   result.used_features = used;
   result.initial_rms_px =
@@ -144,38 +193,38 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
   std::vector<double> h_rho(n, 0.0);
   double final_ss = 0;
   int final_count = 0;
-  const double* params_cur[3] = {w, dt, nullptr};
+  const double* params[3] = {w, dt, nullptr};
+  std::vector<double> res, jw, jt, jr;
   for (std::size_t i = 0; i < n; ++i) {
     if (current_index[i] < 0) continue;
     result.inverse_depth[i] = rho[i];
-    params_cur[2] = &rho[i];
-    const double* params_fixed[1] = {&rho[i]};
+    params[2] = &rho[i];
+    const auto m = static_cast<std::size_t>(feature_costs[i]->num_residuals());
+    res.resize(m);
+    jw.resize(3 * m);
+    jt.resize(3 * m);
+    jr.resize(m);
+    double* jac[3] = {jw.data(), jt.data(), jr.data()};
+    feature_costs[i]->Evaluate(params, res.data(), jac);
+    // One Huber weight per feature, as the loss sees the block.
+    double s_total = 0;
+    for (double r : res) s_total += r * r;
+    const double wt2 = std::pow(huber_weight(s_total, options.huber_sigmas), 2);
     double worst = 0;
-    for (auto& b : blocks[i]) {
-      double r[2];
-      if (b.current) {
-        double jw[6], jt[6], jr[2];
-        double* jac[3] = {jw, jt, jr};
-        b.cost->Evaluate(params_cur, r, jac);
-        const double s = r[0] * r[0] + r[1] * r[1];
-        const double wt = huber_weight(s, options.huber_sigmas);
+    for (std::size_t k = 0; 2 * k < m; ++k) {
+      const double s = res[2 * k] * res[2 * k] + res[2 * k + 1] * res[2 * k + 1];
+      const Eigen::Vector2d jrho(jr[2 * k], jr[2 * k + 1]);
+      h_rho[i] += wt2 * jrho.squaredNorm();
+      if (static_cast<int>(k) == current_index[i]) {
         Eigen::Matrix<double, 2, 6> jp;
-        jp.leftCols<3>() = Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>(jt);
-        jp.rightCols<3>() = Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>(jw);
-        const Eigen::Vector2d jrho(jr[0], jr[1]);
-        hpp += wt * wt * jp.transpose() * jp;
-        hp_rho[i] += wt * wt * jp.transpose() * jrho;
-        h_rho[i] += wt * wt * jrho.squaredNorm();
+        jp.leftCols<3>() = Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>(&jt[6 * k]);
+        jp.rightCols<3>() = Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>(&jw[6 * k]);
+        hpp += wt2 * jp.transpose() * jp;
+        hp_rho[i] += wt2 * jp.transpose() * jrho;
         result.current_error_px[i] = options.sigma_px * std::sqrt(s);
         final_ss += s;
         ++final_count;
       } else {
-        double jr[2];
-        double* jac[1] = {jr};
-        b.cost->Evaluate(params_fixed, r, jac);
-        const double s = r[0] * r[0] + r[1] * r[1];
-        const double wt = huber_weight(s, options.huber_sigmas);
-        h_rho[i] += wt * wt * (jr[0] * jr[0] + jr[1] * jr[1]);
         worst = std::max(worst, options.sigma_px * std::sqrt(s));
       }
     }
