@@ -112,7 +112,8 @@ int main(int argc, char** argv) try {
 
   std::vector<Row> rows;
   for (const auto& dir : datasets) {
-    const auto sim = nlohmann::json::parse(aploop::vo::read_text_file(dir / "sim.json", "sim.json"));
+    const auto sim =
+        nlohmann::json::parse(aploop::vo::read_text_file(dir / "sim.json", "sim.json"));
     aploop::vo::EurocOptions eo;
     if (!camera_override.empty()) eo.camera = camera_override;
     const auto dataset = aploop::vo::open_euroc(dir, eo);
@@ -171,14 +172,26 @@ int main(int argc, char** argv) try {
                   "%.1f |\n",
                   r.dataset.c_str(), r.camera.c_str(), r.mode.c_str(), r.poses, r.frames, r.losses,
                   r.ate, r.xy, r.displacement, r.path, r.drift, r.rpe_percent, r.median_ms);
-    md << (r.ok ? std::string(line) : "| " + r.dataset + " | " + r.camera + " | " + r.mode +
-                                          " | FAILED (no evaluation) |\n");
-    js.push_back({{"dataset", r.dataset},   {"scene", r.scene},       {"camera", r.camera},
-                  {"seed", r.seed},         {"mode", r.mode},         {"ok", r.ok},
-                  {"ate_rmse_m", r.ate},    {"xy_rmse_m", r.xy},      {"final_displacement_m", r.displacement},
-                  {"path_m", r.path},       {"drift_percent", r.drift}, {"rpe_percent", r.rpe_percent},
-                  {"losses", r.losses},     {"poses", r.poses},       {"frames", r.frames},
-                  {"median_total_ms", r.median_ms}, {"final_scale", r.scale}});
+    md << (r.ok ? std::string(line)
+                : "| " + r.dataset + " | " + r.camera + " | " + r.mode +
+                      " | FAILED (no evaluation) |\n");
+    js.push_back({{"dataset", r.dataset},
+                  {"scene", r.scene},
+                  {"camera", r.camera},
+                  {"seed", r.seed},
+                  {"mode", r.mode},
+                  {"ok", r.ok},
+                  {"ate_rmse_m", r.ate},
+                  {"xy_rmse_m", r.xy},
+                  {"final_displacement_m", r.displacement},
+                  {"path_m", r.path},
+                  {"drift_percent", r.drift},
+                  {"rpe_percent", r.rpe_percent},
+                  {"losses", r.losses},
+                  {"poses", r.poses},
+                  {"frames", r.frames},
+                  {"median_total_ms", r.median_ms},
+                  {"final_scale", r.scale}});
   }
   md << "\n| scene | camera | mode | seeds | ATE RMSE [m] | x-y RMSE [m] | drift [%] | losses | "
         "thesis |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -199,9 +212,9 @@ int main(int argc, char** argv) try {
     }
     const auto t = kThesis.find(g.front()->scene);
     md << "| " << g.front()->scene << " | " << g.front()->camera << " | " << g.front()->mode
-       << " | " << g.size() << (failed ? " (" + std::to_string(failed) + " failed)" : "")
-       << " | " << stat(ate, 3) << " | " << stat(xy, 3) << " | " << stat(drift, 2) << " | "
-       << losses << " | " << (t != kThesis.end() ? t->second.text : "") << " |\n";
+       << " | " << g.size() << (failed ? " (" + std::to_string(failed) + " failed)" : "") << " | "
+       << stat(ate, 3) << " | " << stat(xy, 3) << " | " << stat(drift, 2) << " | " << losses
+       << " | " << (t != kThesis.end() ? t->second.text : "") << " |\n";
   }
   aploop::write_text_atomically(out / "results.md", md.str());
   aploop::write_text_atomically(out / "results.json", js.dump(2) + "\n");

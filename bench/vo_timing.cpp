@@ -135,9 +135,10 @@ int main(int argc, char** argv) try {
   std::printf("ratio total: thesis i7 / ours = %.2f, SVO (3.04 ms, keyframes only) / ours = %.2f\n",
               14.6 / total.median_ms, 3.04 / total.median_ms);
   std::printf("goal total <= 7 ms median: %s\n", total.median_ms <= 7.0 ? "met" : "missed");
-  std::printf("settings: lk window %d levels %d iterations %d, solver iterations %d, features %d, "
-              "window L %d\n",
-              lk_window, lk_levels, lk_iterations, solver_iterations, max_features, window);
+  std::printf(
+      "settings: lk window %d levels %d iterations %d, solver iterations %d, features %d, "
+      "window L %d\n",
+      lk_window, lk_levels, lk_iterations, solver_iterations, max_features, window);
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "vo_timing: error: " << e.what() << "\n";

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -100,9 +102,20 @@ cv::Mat to_grey8(const cv::Mat& image, const std::string& where) {
 cv::Mat read_grey8(const fs::path& path, const std::string& where) {
   std::error_code ec;
   require(fs::is_regular_file(path, ec), where + ": image file " + path.string() + " is missing");
+  // Read the bytes ourselves: a truncated PNG is refused before libpng sees
+  // it, since libpng would print its own line on stderr besides our error.
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
+  const std::string ext = path.extension().string();
+  if (ext == ".png" || ext == ".PNG") {
+    static constexpr unsigned char kIend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+    require(bytes.size() >= 12 && std::equal(kIend, kIend + 8, bytes.end() - 8),
+            where + ": cannot decode image " + path.string() + " (truncated PNG)");
+  }
   cv::Mat image;
   try {
-    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    if (!bytes.empty()) image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     image.release();  // reported below as undecodable
   }

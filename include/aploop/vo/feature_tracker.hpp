@@ -12,14 +12,14 @@
 namespace aploop::vo {
 
 struct TrackerOptions {
-  int window_px = 15;       ///< LK window side.
-  int levels = 3;           ///< Pyramid levels above the full image.
+  int window_px = 11;       ///< LK window side.
+  int levels = 2;           ///< Pyramid levels above the full image (motion is predicted).
   double fb_max_px = 0.75;  ///< Forward-backward error limit.
   /// Mean absolute grey difference between the matched patches (OpenCV's LK
   /// error) above which a match is dropped: catches LK settling on an
   /// unrelated patch, e.g. across a black or saturated frame.
   double max_patch_error = 25.0;
-  int max_iterations = 20;
+  int max_iterations = 10;
   double epsilon = 0.03;
   [[nodiscard]] std::string validate() const;
 };
