@@ -30,7 +30,7 @@ namespace {
 struct VoArgs {
   std::string dataset, images, video, camera, imu = "on", out;
   double rate = 0;
-  int max_features = 300, window = 5;
+  int max_features = 200, window = 5;
   bool denoise = false, overwrite = false, quiet = false;
 };
 

@@ -44,7 +44,11 @@ TEST(FeatureDetector, SpreadsCornersOverTheAnnulusAndStaysInTheMask) {
 
 TEST(FeatureDetector, RefillsOnlyEmptyBuckets) {
   const auto cam = camera::make_camera("cata480");
-  FeatureDetector detector(*cam.model, {});
+  // Rounding per bucket may overshoot the target a little; the refill below
+  // must stay under it, so drop a whole bucket from a round number of buckets.
+  DetectorOptions options;
+  options.max_features = 6 * options.rings * options.sectors;
+  FeatureDetector detector(*cam.model, options);
   cv::Mat img = texture(480, 480, 2);
   const auto first = detector.detect(img, {});
   // Keep the corners of every bucket but one: new corners land only there.

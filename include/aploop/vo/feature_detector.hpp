@@ -17,7 +17,7 @@ namespace aploop::vo {
 
 struct DetectorOptions {
   int fast_threshold = 20;   ///< FAST intensity threshold (halved once if too few corners).
-  int max_features = 300;    ///< Target number of live tracks.
+  int max_features = 200;    ///< Target number of live tracks.
   int rings = 3;             ///< Polar buckets: rings across the annulus ...
   int sectors = 16;          ///< ... times sectors around it.
   int min_distance_px = 10;  ///< No new corner closer than this to another feature.
