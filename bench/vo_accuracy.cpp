@@ -20,6 +20,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "aploop/camera/hyperbolic.hpp"
+#include "aploop/camera/model_fit.hpp"
 #include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/eval/metrics.hpp"
@@ -86,16 +88,21 @@ int main(int argc, char** argv) try {
   std::vector<fs::path> datasets;
   fs::path out;
   std::string camera_override;
+  bool assume_hyperbolic = false;
   std::vector<std::string> modes = {"vo", "fused"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help") {
       std::cout << "usage: vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]\n"
+                   "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
+                   "                               dataset's camera: the thesis's mismatch)\n"
                    "example: build/bench/vo_accuracy --out out/vo-bench out/indoor-1 out/line-1\n";
       return 0;
     }
     if (a == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (a == "--assume-hyperbolic") {
+      assume_hyperbolic = true;
     } else if (a == "--camera" && i + 1 < argc) {
       camera_override = argv[++i];
     } else if (a == "--modes" && i + 1 < argc) {
@@ -116,13 +123,23 @@ int main(int argc, char** argv) try {
         nlohmann::json::parse(aploop::vo::read_text_file(dir / "sim.json", "sim.json"));
     aploop::vo::EurocOptions eo;
     if (!camera_override.empty()) eo.camera = camera_override;
-    const auto dataset = aploop::vo::open_euroc(dir, eo);
+    auto dataset = aploop::vo::open_euroc(dir, eo);
+    std::string camera_note;
+    if (assume_hyperbolic) {
+      // The thesis's mismatch: EVO assumes a hyperbolic mirror; use the best
+      // hyperbolic fit of the dataset's true camera.
+      const auto fit = aploop::camera::fit_hyperbolic(*dataset.camera);
+      char note[96];
+      std::snprintf(note, sizeof note, " as hyperbolic (fit %.1f px RMS)", fit.rms_px);
+      camera_note = note;
+      dataset.camera = std::make_unique<aploop::camera::HyperbolicCamera>(fit.params);
+    }
     const auto gt = aploop::eval::read_trajectory(*dataset.groundtruth_tum);
     for (const auto& mode : modes) {
       Row row;
       row.dataset = dir.filename().string();
       row.scene = sim.at("scene").get<std::string>();
-      row.camera = sim.at("camera").get<std::string>() +
+      row.camera = sim.at("camera").get<std::string>() + camera_note +
                    (camera_override.empty() ? "" : " as " + dataset.camera->type());
       row.seed = sim.at("seed").get<unsigned>();
       row.mode = mode;
