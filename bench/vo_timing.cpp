@@ -21,22 +21,6 @@
 
 namespace {
 
-class MemoryFrames : public aploop::vo::FrameSource {
- public:
-  explicit MemoryFrames(std::vector<aploop::vo::Frame> frames) : frames_(std::move(frames)) {}
-  std::optional<aploop::vo::Frame> next() override {
-    if (i_ >= frames_.size()) return std::nullopt;
-    return frames_[i_++];
-  }
-  [[nodiscard]] std::optional<std::size_t> total() const override { return frames_.size(); }
-  [[nodiscard]] std::string describe() const override { return "memory"; }
-  void rewind() { i_ = 0; }
-
- private:
-  std::vector<aploop::vo::Frame> frames_;
-  std::size_t i_ = 0;
-};
-
 struct ThesisRow {
   const char* stage;
   double i7, i7_sd, pi, pi_sd;
@@ -100,7 +84,7 @@ int main(int argc, char** argv) try {
     frames.push_back(std::move(*f));
     if (max_frames && frames.size() >= max_frames) break;
   }
-  MemoryFrames memory(std::move(frames));
+  aploop::vo::MemoryFrameSource memory(std::move(frames));
   aploop::vo::RunOptions options;
   options.use_imu = imu_on;
   options.odometry.tracker.window_px = lk_window;

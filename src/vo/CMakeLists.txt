@@ -13,7 +13,7 @@ set(VO_EKF_TESTS imu_integration_test.cpp ekf_test.cpp)
 set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
     feature_detector.cpp feature_tracker.cpp depth_filter.cpp two_view_init.cpp odometry.cpp run.cpp)
 set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp two_view_depth_test.cpp odometry_test.cpp
-    odometry_robustness_test.cpp)
+    odometry_robustness_test.cpp run_test.cpp)
 
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}

@@ -152,6 +152,11 @@ std::optional<Frame> EurocFrameSource::next() {
 
 std::string EurocFrameSource::describe() const { return "EuRoC " + list_path_.string(); }
 
+std::optional<Frame> MemoryFrameSource::next() {
+  if (index_ >= frames_.size()) return std::nullopt;
+  return frames_[index_++];
+}
+
 // --------------------------------------------------------- image folder ----
 
 std::vector<std::int64_t> parse_times_txt(std::string_view text, const std::string& source) {

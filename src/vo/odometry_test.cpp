@@ -18,8 +18,9 @@ TEST(Odometry, ShortIndoorFlightHasSmallDrift) {
   const auto e = evaluate_sim3(s, r.estimate);
   ASSERT_EQ(e.status, eval::EvalStatus::ok) << e.message;
   std::cout << "  matched " << e.matched << "/" << s.frames.size() << ", path " << e.path_length_m
-            << " m, ATE " << e.ate_rmse_m << " m, final displacement " << e.final_displacement_m
-            << " m, drift " << e.drift_percent << " %, losses " << r.counters.losses << "\n";
+            << " m, ATE " << e.ate_rmse_m << " m, scale " << e.scale << ", final displacement "
+            << e.final_displacement_m << " m, drift " << e.drift_percent << " %, losses "
+            << r.counters.losses << "\n";
   EXPECT_GE(e.matched, s.frames.size() * 8 / 10);
   EXPECT_EQ(r.counters.losses, 0u);
   EXPECT_LT(e.ate_rmse_m, 0.01);

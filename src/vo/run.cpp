@@ -48,6 +48,16 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
   out.fused = options.use_imu && !imu.empty();
   Odometry vo(camera, T_body_cam, options.odometry);
   Ekf ekf(options.ekf);
+  // The gyro prior integrates the samples the EKF would accept: a single
+  // spike would otherwise turn the prediction (and the tracking) around.
+  std::vector<ImuSample> clean;
+  clean.reserve(imu.size());
+  for (const auto& s : imu) {
+    if (!s.gyro.allFinite() || !s.accel.allFinite() || !std::isfinite(s.t)) continue;
+    if (s.gyro.norm() > options.ekf.max_gyro || s.accel.norm() > options.ekf.max_accel) continue;
+    if (!clean.empty() && s.t <= clean.back().t) continue;
+    clean.push_back(s);
+  }
   std::map<double, Eigen::Isometry3d> vo_poses, fused_poses;
   std::size_t next_imu = 0;
   double last_frame_t = -1e300;
@@ -66,7 +76,7 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
       if (!ekf.initialised()) {
         // At rest at the start: attitude from gravity, position and velocity 0.
         std::vector<ImuSample> still;
-        for (const auto& s : imu) {
+        for (const auto& s : clean) {
           if (std::abs(s.t - frame->t) <= options.static_window_s) still.push_back(s);
         }
         if (!still.empty()) {
@@ -81,7 +91,7 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
         while (next_imu < imu.size() && imu[next_imu].t <= frame->t) ekf.propagate(imu[next_imu++]);
         ekf.propagate_to(frame->t);
         if (last_frame_t > -1e300) {
-          gyro = integrate_rotation(imu, last_frame_t, frame->t, ekf.gyro_bias());
+          gyro = integrate_rotation(clean, last_frame_t, frame->t, ekf.gyro_bias());
         }
       }
       ekf_ms += ms_since(ekf_start);

@@ -105,6 +105,21 @@ class ImageFolderSource : public FrameSource {
   std::size_t index_ = 0;
 };
 
+/// Frames already in memory (a driver of your own, tests, benchmarks that
+/// must not time decoding). rewind() replays them.
+class MemoryFrameSource : public FrameSource {
+ public:
+  explicit MemoryFrameSource(std::vector<Frame> frames) : frames_(std::move(frames)) {}
+  std::optional<Frame> next() override;
+  [[nodiscard]] std::optional<std::size_t> total() const override { return frames_.size(); }
+  [[nodiscard]] std::string describe() const override { return "memory"; }
+  void rewind() { index_ = 0; }
+
+ private:
+  std::vector<Frame> frames_;
+  std::size_t index_ = 0;
+};
+
 /// A live camera, video file or stream URL. `spec` is a device index ("0")
 /// or anything cv::VideoCapture opens. Live devices and streams are stamped
 /// with the wall clock at grab time (made monotonic through the steady
