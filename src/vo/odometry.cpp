@@ -18,6 +18,7 @@ std::string OdometryOptions::validate() const {
     if (!problem.empty()) return problem;
   }
   if (window < 2) return "window must be at least 2 frames";
+  if (!(max_depth_uncertainty > 0)) return "max_depth_uncertainty must be positive";
   if (min_tracks < motion.min_features) return "min_tracks must be at least motion.min_features";
   if (max_init_frames < 3) return "max_init_frames must be at least 3";
   if (!(initial_median_depth > 0) || !std::isfinite(initial_median_depth)) {
@@ -371,7 +372,10 @@ struct Odometry::Impl {
       const Track& t = tracks[i];
       // Features need three frames and a first depth (triangulated with
       // enough parallax): a guessed depth would only slow the solve down.
-      if (t.seen < 3 || !t.depth.initialised()) continue;
+      if (t.seen < 3 || !t.depth.initialised() ||
+          !(std::sqrt(t.depth.variance) < options.max_depth_uncertainty * t.depth.rho)) {
+        continue;
+      }
       WindowFeature f;
       f.anchor = poses[t.anchor];
       f.anchor_bearing = t.anchor_bearing;
@@ -421,7 +425,9 @@ struct Odometry::Impl {
     }
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       Track& t = tracks[i];
-      if (solved_track[i] || t.seen < 2 || t.depth.initialised()) continue;
+      const bool certain = t.depth.initialised() && std::sqrt(t.depth.variance) <
+                                                        options.max_depth_uncertainty * t.depth.rho;
+      if (solved_track[i] || t.seen < 2 || certain) continue;
       // Young features: triangulate anchor vs. now with the solved pose.
       if (const auto tri =
               depth_filter.triangulate(poses[t.anchor], t.anchor_bearing, solved.pose, t.bearing)) {

@@ -15,7 +15,7 @@ namespace aploop::vo {
 
 struct DepthFilterOptions {
   double angle_sigma_rad = 0.004;  ///< Bearing noise (about 1 px on the 480 px mirror).
-  double min_parallax_deg = 0.5;   ///< Below this a triangulation is not used.
+  double min_parallax_deg = 2.0;   ///< Below this a triangulation is not used.
   double outlier_sigmas = 3.0;     ///< Innovation gate.
   int max_outlier_votes = 3;       ///< Consecutive gated measurements before a drop.
   double converged_ratio = 0.1;    ///< sigma(rho) / rho below this: converged.

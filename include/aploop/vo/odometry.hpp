@@ -38,7 +38,11 @@ struct OdometryOptions {
   TwoViewOptions init;
   MotionDepthOptions motion;
   DepthFilterOptions depth;
-  int window = 5;       ///< L: frames in the sliding window.
+  int window = 5;  ///< L: frames in the sliding window.
+  /// A feature joins the motion solve only when sigma(rho) / rho is below
+  /// this: a depth triangulated from a tiny baseline (e.g. turning on the
+  /// spot) would otherwise leave the translation's scale free.
+  double max_depth_uncertainty = 0.3;
   int min_tracks = 25;  ///< Fewer solved features: tracking is lost.
   /// Give up an initialisation attempt (and restart from the current frame)
   /// after this many frames without enough parallax.
