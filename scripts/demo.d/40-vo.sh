@@ -25,5 +25,7 @@ printf '  %-16s %-6s %8s %9s %10s %8s\n' run align "path[m]" "ATE[m]" "final[m]"
 printf '  %-16s %-6s %8.3f %9.4f %10.4f %8.2f\n' "ground truth" - "$(jq .path_length_m "$out/fused/summary.json")" 0 0 0
 row "fused VO + IMU" "$out/fused/summary.json"
 row "VO only" "$out/vo-only/summary.json"
+echo "  (VO only gets its scale from the ground truth through the Sim(3) alignment; fused is metric"
+echo "   on its own, SE(3) alignment; on a 3 s flight its scale has not settled yet, see docs/benchmarks.md)"
 echo "vo demo: outputs           $out/fused, $out/vo-only"
 echo "vo demo: trajectory plot   $out/trajectory.png"
