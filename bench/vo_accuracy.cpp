@@ -18,6 +18,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 
 #include "aploop/camera/hyperbolic.hpp"
@@ -89,6 +90,8 @@ int main(int argc, char** argv) try {
   fs::path out;
   std::string camera_override;
   bool assume_hyperbolic = false;
+  std::optional<double> scale_walk;
+  bool gyro_prior = aploop::vo::RunOptions{}.gyro_prior;
   std::vector<std::string> modes = {"vo", "fused"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -101,6 +104,12 @@ int main(int argc, char** argv) try {
     }
     if (a == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (a == "--scale-walk" && i + 1 < argc) {
+      scale_walk = std::stod(argv[++i]);
+    } else if (a == "--no-gyro-prior") {
+      gyro_prior = false;
+    } else if (a == "--gyro-prior") {
+      gyro_prior = true;
     } else if (a == "--assume-hyperbolic") {
       assume_hyperbolic = true;
     } else if (a == "--camera" && i + 1 < argc) {
@@ -146,6 +155,8 @@ int main(int argc, char** argv) try {
       aploop::vo::EurocFrameSource frames(dataset);
       aploop::vo::RunOptions options;
       options.use_imu = mode == "fused";
+      if (scale_walk) options.ekf.log_scale_random_walk = *scale_walk;
+      options.gyro_prior = gyro_prior;
       std::fprintf(stderr, "vo_accuracy: %s %s ...\n", row.dataset.c_str(), mode.c_str());
       const auto r = aploop::vo::run_vo(frames, *dataset.camera, dataset.T_body_cam,
                                         dataset.imu.samples, options);

@@ -31,7 +31,7 @@ struct VoArgs {
   std::string dataset, images, video, camera, imu = "on", out;
   double rate = 0;
   int max_features = 200, window = 5;
-  bool denoise = false, overwrite = false, quiet = false;
+  bool denoise = false, overwrite = false, quiet = false, gyro_prior = false;
 };
 
 // Everything goes to a temporary sibling folder that is renamed at the end,
@@ -182,6 +182,7 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   options.odometry.window = args.window;
   options.odometry.denoise = args.denoise;
   options.use_imu = args.imu == "on";
+  options.gyro_prior = args.gyro_prior;
   const auto total = frames->total();
   Progress progress("vo", total.value_or(0), args.quiet || !total);
   options.progress = [&](std::size_t, std::optional<std::size_t>) { progress.advance(); };
@@ -264,6 +265,9 @@ void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
       ->capture_default_str();
   run->add_option("--window", args->window, "Sliding window L [frames]")->capture_default_str();
   run->add_flag("--denoise", args->denoise, "EPF-denoise every frame first");
+  run->add_flag("--gyro-prior", args->gyro_prior,
+                "Predict each frame's rotation from the gyro (helps sudden rotations; off: see "
+                "docs/vo.md)");
   run->add_option("--out", args->out, "Output folder")->required();
   run->add_flag("--overwrite", args->overwrite, "Replace an existing output folder");
   run->add_flag("--quiet", args->quiet, "No progress output");

@@ -90,7 +90,7 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
       } else {
         while (next_imu < imu.size() && imu[next_imu].t <= frame->t) ekf.propagate(imu[next_imu++]);
         ekf.propagate_to(frame->t);
-        if (last_frame_t > -1e300) {
+        if (options.gyro_prior && last_frame_t > -1e300) {
           gyro = integrate_rotation(clean, last_frame_t, frame->t, ekf.gyro_bias());
         }
       }

@@ -25,6 +25,12 @@ struct RunOptions {
   OdometryOptions odometry;
   EkfOptions ekf;
   bool use_imu = true;  ///< Fuse when IMU samples are given.
+  /// Predict each frame's rotation from the gyro (tracker and solver start).
+  /// Off by default: measured on the rendered flights it made the turning
+  /// sequences worse (square-heading fused drift 4.6 % without, 29.9 % with;
+  /// urban 1.9 % / 4.0 %), though it keeps tracking through sudden rotations
+  /// (OdometryRobustness); see docs/vo.md, known limits.
+  bool gyro_prior = false;
   /// The EKF starts at rest: roll/pitch (and a first gyro bias) from the IMU
   /// samples of this long a window around the first frame.
   double static_window_s = 0.2;
