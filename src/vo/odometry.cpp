@@ -132,14 +132,15 @@ struct Odometry::Impl {
     tracks.clear();
   }
 
-  bool usable(const cv::Mat& grey) const {
+  [[nodiscard]] bool usable(const cv::Mat& grey) const {
     cv::Scalar mean, stddev;
     cv::meanStdDev(grey, mean, stddev, detector.mask());
     return stddev[0] >= options.min_frame_stddev && mean[0] >= 8 && mean[0] <= 247;
   }
 
   // Rotation camera_prev <- camera_cur expected for this frame.
-  Eigen::Matrix3d predicted_rotation(const std::optional<Eigen::Quaterniond>& gyro) const {
+  [[nodiscard]] Eigen::Matrix3d predicted_rotation(
+      const std::optional<Eigen::Quaterniond>& gyro) const {
     if (gyro) return T_cb.rotation * gyro->toRotationMatrix() * T_bc.rotation;
     if (have_velocity) return last_rel.rotation;
     return Eigen::Matrix3d::Identity();
@@ -331,20 +332,21 @@ struct Odometry::Impl {
   // The body motion prev -> cur for the EKF, with the covariance of the
   // current camera pose ([dt world; w right]) mapped through the Jacobian of
   // T_b_prev_b_cur = T_bc * (T_w_cprev^-1 * T_w_ccur) * T_cb.
-  VoMotion body_motion(const CameraPose& prev, const CameraPose& cur,
-                       const Eigen::Matrix<double, 6, 6>& covariance, double t_prev) const {
+  [[nodiscard]] VoMotion body_motion(const CameraPose& prev, const CameraPose& cur,
+                                     const Eigen::Matrix<double, 6, 6>& covariance,
+                                     double t_prev) const {
     const CameraPose rel_c = compose(inverse(prev), cur);
     const CameraPose rel_b = compose(compose(T_bc, rel_c), T_cb);
-    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
-    J.topLeftCorner<3, 3>() = T_bc.rotation * prev.rotation.transpose();
-    J.topRightCorner<3, 3>() = rel_b.rotation * so3::skew(T_bc.translation) * T_bc.rotation;
-    J.bottomRightCorner<3, 3>() = T_bc.rotation;
+    Eigen::Matrix<double, 6, 6> jac = Eigen::Matrix<double, 6, 6>::Zero();
+    jac.topLeftCorner<3, 3>() = T_bc.rotation * prev.rotation.transpose();
+    jac.topRightCorner<3, 3>() = rel_b.rotation * so3::skew(T_bc.translation) * T_bc.rotation;
+    jac.bottomRightCorner<3, 3>() = T_bc.rotation;
     VoMotion m;
     m.t_prev = t_prev;
     m.t = stamps[frame];
     m.rotation = Eigen::Quaterniond(rel_b.rotation).normalized();
     m.translation = rel_b.translation;
-    m.covariance = J * covariance * J.transpose();
+    m.covariance = jac * covariance * jac.transpose();
     return m;
   }
 

@@ -9,8 +9,8 @@ namespace {
 // fixed invalid residual) when h has no valid projection.
 bool residual_of(const camera::CameraModel& camera, const Eigen::Vector3d& h,
                  const Eigen::Vector2d& observed, double inv_sigma, double* residuals,
-                 camera::JacobianPixelPoint* J) {
-  const auto projection = camera.project(h, J);
+                 camera::JacobianPixelPoint* jac) {
+  const auto projection = camera.project(h, jac);
   if (!projection.valid || !h.allFinite() || h.squaredNorm() < 1e-24) {
     residuals[0] = residuals[1] = kInvalidResidual;
     return false;
@@ -42,13 +42,13 @@ bool FixedFrameCost::Evaluate(double const* const* parameters, double* residuals
                               double** jacobians) const {
   const double rho = parameters[0][0];
   const Eigen::Vector3d h = a_ + rho * c_;
-  camera::JacobianPixelPoint J;
+  camera::JacobianPixelPoint jac;
   const bool ok = residual_of(*camera_, h, observed_, inv_sigma_, residuals,
-                              jacobians && jacobians[0] ? &J : nullptr);
+                              jacobians && jacobians[0] ? &jac : nullptr);
   if (jacobians && jacobians[0]) {
     Eigen::Map<Eigen::Vector2d> d_rho(jacobians[0]);
     if (ok) {
-      d_rho = inv_sigma_ * J * c_;
+      d_rho = inv_sigma_ * jac * c_;
     } else {
       d_rho.setZero();
     }
@@ -78,16 +78,16 @@ bool CurrentFrameCost::Evaluate(double const* const* parameters, double* residua
   const Eigen::Vector3d x = anchor_point_ + rho * (anchor_origin_ - t_j);
   const Eigen::Vector3d h = rt * x;
   const bool want = jacobians != nullptr;
-  camera::JacobianPixelPoint J;
-  const bool ok = residual_of(*camera_, h, observed_, inv_sigma_, residuals, want ? &J : nullptr);
+  camera::JacobianPixelPoint jac;
+  const bool ok = residual_of(*camera_, h, observed_, inv_sigma_, residuals, want ? &jac : nullptr);
   if (!want) return true;
-  const Eigen::Matrix<double, 2, 3> Js = inv_sigma_ * J;
+  const Eigen::Matrix<double, 2, 3> jac_scaled = inv_sigma_ * jac;
   if (jacobians[0]) {
     Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> d_w(jacobians[0]);
     if (ok) {
       // d(Exp(-w) y)/dw = Exp(-w) [y]x Jr(-w), y = R_pred^T x.
       const Eigen::Vector3d y = predicted_.rotation.transpose() * x;
-      d_w = Js * exp_minus_w * so3::skew(y) * so3::right_jacobian(-w);
+      d_w = jac_scaled * exp_minus_w * so3::skew(y) * so3::right_jacobian(-w);
     } else {
       d_w.setZero();
     }
@@ -95,7 +95,7 @@ bool CurrentFrameCost::Evaluate(double const* const* parameters, double* residua
   if (jacobians[1]) {
     Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> d_t(jacobians[1]);
     if (ok) {
-      d_t = -rho * Js * rt;
+      d_t = -rho * jac_scaled * rt;
     } else {
       d_t.setZero();
     }
@@ -103,7 +103,7 @@ bool CurrentFrameCost::Evaluate(double const* const* parameters, double* residua
   if (jacobians[2]) {
     Eigen::Map<Eigen::Vector2d> d_rho(jacobians[2]);
     if (ok) {
-      d_rho = Js * rt * (anchor_origin_ - t_j);
+      d_rho = jac_scaled * rt * (anchor_origin_ - t_j);
     } else {
       d_rho.setZero();
     }
