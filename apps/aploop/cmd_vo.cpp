@@ -3,6 +3,7 @@
 // timing and, with ground truth, the evaluation.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -176,6 +177,18 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
     }
   }
 
+  // --overwrite replaces --out: never when that would delete the input.
+  for (const std::string& input : {args.dataset, args.images, args.camera}) {
+    if (input.empty() || args.out.empty()) continue;
+    const auto absolute = [](const std::string& p) {
+      std::error_code ec;
+      fs::path a = fs::weakly_canonical(p, ec).lexically_normal();
+      return a.has_filename() ? a : a.parent_path();  // "ds/" is ds
+    };
+    const fs::path in = absolute(input), out = absolute(args.out);
+    const auto [o, i] = std::mismatch(out.begin(), out.end(), in.begin(), in.end());
+    require(o != out.end(), args.out + ": --out would contain or replace the input " + input);
+  }
   StagingDir staging(args.out, args.overwrite);
   vo::RunOptions options;
   options.odometry.detector.max_features = args.max_features;

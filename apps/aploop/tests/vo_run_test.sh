@@ -123,6 +123,11 @@ expect_error "two sources" "exactly one of --dataset, --images, --video" -- --da
 expect_error "no source" "exactly one of" -- --out "$tmp/bad"
 expect_error "--images without --camera" "need --camera" -- --images "$ds/mav0/cam0/data" --out "$tmp/bad"
 expect_error "--out exists" "use --overwrite" -- --dataset "$ds" --out "$tmp/fused"
+# --overwrite must never delete the input: --out equal to or containing the dataset.
+expect_error "--out is the dataset" "would contain or replace the input" -- --dataset "$ds" --out "$ds/" --overwrite
+expect_error "--out contains the dataset" "would contain or replace the input" -- --dataset "$ds" --out "$(dirname "$ds")" --overwrite
+[ -s "$ds/mav0/cam0/data.csv" ] && ok "dataset intact after refused --out" || bad "dataset damaged by --out"
+
 [ -s "$tmp/fused/trajectory.tum" ] || bad "--out exists: the existing folder was touched"
 expect_error "--out parent missing" "$tmp/nodir: no such folder" -- --dataset "$ds" --out "$tmp/nodir/bad"
 [ ! -e "$tmp/nodir" ] || bad "--out parent missing: created $tmp/nodir"
