@@ -72,20 +72,17 @@ class StagingDir {
   bool committed_ = false;
 };
 
+// The stages of timing.json and report.md, in pipeline order.
+constexpr const char* kStages[] = {"features", "flow", "motion", "depth", "ekf", "epf", "total"};
+
 std::string timing_json(const aploop::vo::StageTimer& timer) {
   nlohmann::ordered_json j;
-  for (const std::string stage : {"features", "flow", "motion", "depth", "ekf", "epf", "total"}) {
+  for (const std::string stage : kStages) {
     const auto s = timer.stats(stage);
     if (s.count == 0 && stage == "epf") continue;  // ekf stays (0 ms when VO only)
     j[stage] = s.median_ms;
   }
-  nlohmann::ordered_json detail;
-  for (const auto& stage : timer.stages()) {
-    const auto s = timer.stats(stage);
-    detail[stage] = {{"median_ms", s.median_ms}, {"mean_ms", s.mean_ms}, {"stddev_ms", s.stddev_ms},
-                     {"p10_ms", s.p10_ms},       {"p90_ms", s.p90_ms},   {"frames", s.count}};
-  }
-  j["detail"] = detail;
+  j["detail"] = nlohmann::ordered_json::parse(timer.to_json());
   j["unit"] = "median milliseconds per frame (wall clock)";
   return j.dump(2) + "\n";
 }
@@ -113,7 +110,7 @@ std::string report_markdown(const VoArgs& args, const aploop::vo::RunResult& r,
        << " IMU samples rejected, " << r.ekf_counters.imu_gaps << " IMU gaps\n";
   }
   md << "\n## Timing (ms per frame)\n\n| stage | median | p10 | p90 |\n|---|---|---|---|\n";
-  for (const std::string stage : {"features", "flow", "motion", "depth", "ekf", "epf", "total"}) {
+  for (const std::string stage : kStages) {
     const auto s = r.timer.stats(stage);
     if (s.count == 0) continue;
     md << "| " << stage << " | " << s.median_ms << " | " << s.p10_ms << " | " << s.p90_ms << " |\n";

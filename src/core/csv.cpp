@@ -10,16 +10,9 @@
 namespace aploop {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
 bool is_number(std::string_view cell) {
   double v = 0;
-  cell = trim(cell);
+  cell = trim_blanks(cell);
   if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
   const auto* end = cell.data() + cell.size();
   auto [ptr, ec] = std::from_chars(cell.data(), end, v);
@@ -34,23 +27,30 @@ std::string printable(std::string_view cell) {
 
 }  // namespace
 
+std::string_view trim_blanks(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
 std::vector<std::string_view> split_csv_line(std::string_view line) {
   std::vector<std::string_view> cells;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
     if (comma == std::string_view::npos) {
-      cells.push_back(trim(line.substr(start)));
+      cells.push_back(trim_blanks(line.substr(start)));
       break;
     }
-    cells.push_back(trim(line.substr(start, comma - start)));
+    cells.push_back(trim_blanks(line.substr(start, comma - start)));
     start = comma + 1;
   }
   return cells;
 }
 
 double parse_csv_number(std::string_view cell, const std::string& where) {
-  std::string_view s = trim(cell);
+  std::string_view s = trim_blanks(cell);
   if (s.empty()) throw Error(where + ": empty cell");
   if (s.front() == '+') s.remove_prefix(1);
   double v = 0;
@@ -96,7 +96,7 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
   while (pos <= text.size()) {
     std::size_t nl = text.find('\n', pos);
     if (nl == std::string_view::npos) nl = text.size();
-    std::string_view line = trim(text.substr(pos, nl - pos));
+    std::string_view line = trim_blanks(text.substr(pos, nl - pos));
     pos = nl + 1;
     ++line_no;
     if (line.find('\0') != std::string_view::npos) {

@@ -14,13 +14,6 @@ namespace aploop::vo {
 namespace fs = std::filesystem;
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
 // Cells are echoed in messages; keep them short and printable so a binary file
 // still gives a one-line message.
 std::string printable(std::string_view cell) {
@@ -108,7 +101,7 @@ double ns_to_seconds(std::int64_t ns) {
 }
 
 std::int64_t parse_stamp_ns(std::string_view cell, const std::string& where) {
-  const std::string_view s = trim(cell);
+  const std::string_view s = trim_blanks(cell);
   require(!s.empty(), where + ": empty timestamp");
   require(s.find_first_not_of("0123456789") == std::string_view::npos,
           where + ": timestamp '" + printable(s) + "' is not an integer number of nanoseconds");
@@ -128,7 +121,7 @@ void StampOrder::add(std::int64_t previous, std::int64_t current, std::size_t li
 ImageList parse_euroc_image_list(std::string_view text, const std::string& source) {
   ImageList list;
   for_each_line(text, source, "an EuRoC image list", [&](std::string_view raw, std::size_t n) {
-    const std::string_view line = trim(raw);
+    const std::string_view line = trim_blanks(raw);
     if (line.empty() || line.front() == '#') return;
     const std::string where = at_line(source, n);
     const auto cells = split_csv_line(line);
@@ -159,7 +152,7 @@ ImuLog parse_euroc_imu(std::string_view text, const std::string& source) {
     if (numeric) {
       std::size_t line = 1;
       for (std::size_t i = 0;
-           i < text.size() && trim(text.substr(i, text.find('\n', i) - i)).empty();
+           i < text.size() && trim_blanks(text.substr(i, text.find('\n', i) - i)).empty();
            i = text.find('\n', i) + 1) {
         if (text.find('\n', i) == std::string_view::npos) break;
         ++line;
@@ -234,7 +227,7 @@ CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::stri
         break;
       }
     }
-    line = trim(line);
+    line = trim_blanks(line);
     if (line.empty() || line.front() == '%' || line == "---") return;
     const std::string where = at_line(source, n);
     if (block && block->open) {  // "data: [" continued over several lines
@@ -245,8 +238,8 @@ CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::stri
     const std::size_t colon = line.find(':');
     if (indented) {
       if (!block || colon == std::string_view::npos) return;  // nested keys we do not use
-      const std::string_view key = trim(line.substr(0, colon));
-      const std::string_view value = trim(line.substr(colon + 1));
+      const std::string_view key = trim_blanks(line.substr(0, colon));
+      const std::string_view value = trim_blanks(line.substr(colon + 1));
       if (key == "rows" || key == "cols") {
         require(value == "4", where + ": '" + block->key + "' must be 4x4 (" + std::string(key) +
                                   ": " + printable(value) + ")");
@@ -263,8 +256,8 @@ CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::stri
     finish();  // a top-level key ends any matrix block
     require(colon != std::string_view::npos,
             where + ": expected 'key: value', found '" + printable(line) + "'");
-    const std::string key(trim(line.substr(0, colon)));
-    const std::string_view value = trim(line.substr(colon + 1));
+    const std::string key(trim_blanks(line.substr(0, colon)));
+    const std::string_view value = trim_blanks(line.substr(colon + 1));
     if (key == "T_BS" || key == "aploop_T_BS") {
       const bool seen = key == "T_BS" ? out.T_BS.has_value() : out.aploop_T_BS.has_value();
       require(!seen, where + ": duplicate key '" + key + "'");

@@ -132,6 +132,11 @@ struct Odometry::Impl {
     tracks.clear();
   }
 
+  // A depth good enough to join the motion solve (options.max_depth_uncertainty).
+  [[nodiscard]] bool certain(const DepthEstimate& d) const {
+    return d.initialised() && std::sqrt(d.variance) < options.max_depth_uncertainty * d.rho;
+  }
+
   [[nodiscard]] bool usable(const cv::Mat& grey) const {
     cv::Scalar mean, stddev;
     cv::meanStdDev(grey, mean, stddev, detector.mask());
@@ -374,10 +379,7 @@ struct Odometry::Impl {
       const Track& t = tracks[i];
       // Features need three frames and a first depth (triangulated with
       // enough parallax): a guessed depth would only slow the solve down.
-      if (t.seen < 3 || !t.depth.initialised() ||
-          !(std::sqrt(t.depth.variance) < options.max_depth_uncertainty * t.depth.rho)) {
-        continue;
-      }
+      if (t.seen < 3 || !certain(t.depth)) continue;
       WindowFeature f;
       f.anchor = poses[t.anchor];
       f.anchor_bearing = t.anchor_bearing;
@@ -427,9 +429,7 @@ struct Odometry::Impl {
     }
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       Track& t = tracks[i];
-      const bool certain = t.depth.initialised() && std::sqrt(t.depth.variance) <
-                                                        options.max_depth_uncertainty * t.depth.rho;
-      if (solved_track[i] || t.seen < 2 || certain) continue;
+      if (solved_track[i] || t.seen < 2 || certain(t.depth)) continue;
       // Young features: triangulate anchor vs. now with the solved pose.
       if (const auto tri =
               depth_filter.triangulate(poses[t.anchor], t.anchor_bearing, solved.pose, t.bearing)) {

@@ -34,6 +34,10 @@ CsvTable parse_csv(std::string_view text, const std::string& source);
 /// Reads and parses a file; errors name the file.
 CsvTable read_csv(const std::filesystem::path& path);
 
+/// `s` without leading blanks/tabs and trailing blanks/tabs/CR (the trim the
+/// CSV reader applies to every cell; other line-based readers share it).
+std::string_view trim_blanks(std::string_view s);
+
 /// Splits one CSV line into trimmed cells (no quoting: sensor logs have none).
 std::vector<std::string_view> split_csv_line(std::string_view line);
 
