@@ -9,8 +9,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
+#include "aploop/core/stats.hpp"
 
 namespace aploop::bench {
 
@@ -361,13 +362,7 @@ cv::Mat labelled(const cv::Mat& image, const std::string& text, int strip) {
 }
 
 double median_of(std::vector<double> values) {
-  if (values.empty()) return 0;
-  const std::size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  if (values.size() % 2 == 1) return values[mid];
-  const double upper = values[mid];
-  const double lower = *std::max_element(values.begin(), values.begin() + mid);
-  return 0.5 * (lower + upper);
+  return values.empty() ? 0.0 : aploop::median(values);
 }
 
 }  // namespace aploop::bench

@@ -23,8 +23,8 @@
 
 #include "aploop/camera/hyperbolic.hpp"
 #include "aploop/camera/model_fit.hpp"
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
 #include "aploop/vo/dataset.hpp"

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/core/progress.hpp"
 #include "aploop/epf/image.hpp"
 #include "aploop/epf/noise_model.hpp"

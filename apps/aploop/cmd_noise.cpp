@@ -5,8 +5,8 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/epf/noise_model.hpp"
 #include "command.hpp"
 

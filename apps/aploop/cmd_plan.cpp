@@ -2,8 +2,8 @@
 #include <iostream>
 #include <memory>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/sec/pddl.hpp"
 #include "aploop/sec/plan_format.hpp"
 #include "aploop/sec/scene_json.hpp"

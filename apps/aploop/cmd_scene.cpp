@@ -2,7 +2,7 @@
 #include <iostream>
 #include <memory>
 
-#include "aploop/core/atomic_file.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/sec/dot.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/structure.hpp"

@@ -5,8 +5,8 @@
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/catalog.hpp"
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 #include "command.hpp"

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "aploop/camera/calibration_io.hpp"
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/core/progress.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
@@ -33,43 +33,6 @@ struct VoArgs {
   double rate = 0;
   int max_features = 200, window = 5;
   bool denoise = false, overwrite = false, quiet = false, gyro_prior = false;
-};
-
-// Everything goes to a temporary sibling folder that is renamed at the end,
-// so a failure leaves no partial output.
-class StagingDir {
- public:
-  StagingDir(const fs::path& out, bool overwrite) : out_(out.lexically_normal()) {
-    aploop::require(!out.empty(), "vo run: --out is required");
-    // "res/" names the folder res (else the staging folder lands inside it).
-    if (!out_.has_filename() && out_.has_parent_path()) out_ = out_.parent_path();
-    aploop::require(out_.has_filename() && out_.filename() != "." && out_.filename() != "..",
-                    out.string() + ": --out must name a folder, not . or .. or /");
-    aploop::require(overwrite || !fs::exists(out_),
-                    out.string() + ": exists (use --overwrite to replace it)");
-    const fs::path parent = out_.has_parent_path() ? out_.parent_path() : fs::path(".");
-    aploop::require(fs::is_directory(parent), parent.string() + ": no such folder for --out");
-    tmp_ = parent / (out_.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  StagingDir(const StagingDir&) = delete;
-  StagingDir& operator=(const StagingDir&) = delete;
-  ~StagingDir() {
-    std::error_code ec;
-    if (!committed_) fs::remove_all(tmp_, ec);
-  }
-  [[nodiscard]] const fs::path& path() const { return tmp_; }
-  void commit() {
-    std::error_code ec;
-    fs::remove_all(out_, ec);
-    fs::rename(tmp_, out_);
-    committed_ = true;
-  }
-
- private:
-  fs::path out_, tmp_;
-  bool committed_ = false;
 };
 
 // The stages of timing.json and report.md, in pipeline order.
@@ -174,19 +137,12 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
     }
   }
 
-  // --overwrite replaces --out: never when that would delete the input.
-  for (const std::string& input : {args.dataset, args.images, args.camera}) {
-    if (input.empty() || args.out.empty()) continue;
-    const auto absolute = [](const std::string& p) {
-      std::error_code ec;
-      fs::path a = fs::weakly_canonical(p, ec).lexically_normal();
-      return a.has_filename() ? a : a.parent_path();  // "ds/" is ds
-    };
-    const fs::path in = absolute(input), out = absolute(args.out);
-    const auto [o, i] = std::mismatch(out.begin(), out.end(), in.begin(), in.end());
-    require(o != out.end(), args.out + ": --out would contain or replace the input " + input);
-  }
-  StagingDir staging(args.out, args.overwrite);
+  // Everything goes to a staged sibling folder moved into place at the end:
+  // a failure leaves nothing, and --overwrite never touches the inputs, the
+  // current folder or a folder aploop did not write (core/output.hpp).
+  require(!args.out.empty(), "vo run: --out is required");
+  aploop::StagedFolder staging(
+      args.out, {{args.dataset, args.images, args.camera, args.video}, args.overwrite});
   vo::RunOptions options;
   options.odometry.detector.max_features = args.max_features;
   options.odometry.window = args.window;

@@ -8,25 +8,14 @@
 #include "aploop/camera/equirectangular.hpp"
 #include "aploop/camera/hyperbolic.hpp"
 #include "aploop/camera/pinhole.hpp"
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/output.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::camera {
 namespace {
-
-std::vector<std::string_view> split_ws(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
 
 struct DataLine {
   std::vector<double> values;
@@ -131,7 +120,7 @@ OcamCalibration parse_ocamcalib(std::string_view text, const std::string& source
     ++line_no;
     require(line.find('\0') == std::string_view::npos,
             where(source, line_no) + ": binary data, not an OCamCalib file");
-    const auto cells = split_ws(line);
+    const auto cells = split_tokens(line);
     if (cells.empty()) continue;
     if (cells[0].front() == '#') {
       if (line.find("#aploop mask") != std::string_view::npos) mask_comment = true;
@@ -182,11 +171,7 @@ OcamCalibration parse_ocamcalib(std::string_view text, const std::string& source
 }
 
 OcamCalibration read_ocamcalib(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  require(in.good(), path.string() + ": cannot open OCamCalib file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_ocamcalib(ss.str(), path.string());
+  return parse_ocamcalib(read_text_file(path), path.string());
 }
 
 std::string format_ocamcalib(const PolynomialParams& p, const std::optional<Annulus>& annulus) {

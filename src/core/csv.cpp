@@ -2,10 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop {
 namespace {
@@ -19,34 +19,10 @@ bool is_number(std::string_view cell) {
   return ec == std::errc() && ptr == end && !cell.empty();
 }
 
-std::string printable(std::string_view cell) {
-  std::string out;
-  for (char c : cell.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';
-  return out;
-}
-
 }  // namespace
 
-std::string_view trim_blanks(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
 std::vector<std::string_view> split_csv_line(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    if (comma == std::string_view::npos) {
-      cells.push_back(trim_blanks(line.substr(start)));
-      break;
-    }
-    cells.push_back(trim_blanks(line.substr(start, comma - start)));
-    start = comma + 1;
-  }
-  return cells;
+  return split_fields(line, ',');
 }
 
 double parse_csv_number(std::string_view cell, const std::string& where) {
@@ -65,18 +41,6 @@ double parse_csv_number(std::string_view cell, const std::string& where) {
   return v;
 }
 
-std::string format_number(double value) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  return {buf, ptr};
-}
-
-std::string format_number(float value) {
-  char buf[32];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  return {buf, ptr};
-}
-
 std::size_t CsvTable::column_index(std::string_view name, const std::string& source) const {
   for (std::size_t c = 0; c < header.size(); ++c) {
     if (header[c] == name) return c;
@@ -89,6 +53,9 @@ std::size_t CsvTable::column_index(std::string_view name, const std::string& sou
 }
 
 CsvTable parse_csv(std::string_view text, const std::string& source) {
+  // A byte-order mark would otherwise turn the first cell into text and the
+  // first data row into a header.
+  text = strip_bom(text);
   CsvTable table;
   std::size_t line_no = 0;
   std::size_t pos = 0;
@@ -152,12 +119,7 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw Error(path.string() + ": read error");
-  return parse_csv(ss.str(), path.string());
+  return parse_csv(read_text_file(path), path.string());
 }
 
 }  // namespace aploop

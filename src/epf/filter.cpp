@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/parallel.hpp"
+#include "aploop/core/stopwatch.hpp"
 #include "grid.hpp"
 #include "kernels.hpp"
 #include "planar.hpp"
@@ -27,7 +29,7 @@ struct Blocks {
   [[nodiscard]] std::size_t count() const { return g.outer * per_line; }
   template <class F>
   void run(int threads, F&& fn) const {
-    detail::parallel_for(count(), threads, [&](std::size_t i) {
+    aploop::parallel_for(count(), threads, [&](std::size_t i) {
       const std::size_t q = i / per_line;
       const std::size_t j0 = (i % per_line) * kBlock;
       fn(q, j0, std::min(g.line, j0 + kBlock));
@@ -49,7 +51,7 @@ struct WindowState {
       s.emplace_back(g.plane);  // written in full by fill_mirrored
       m.emplace_back(g.plane, 0.0f);
     }
-    detail::parallel_for(source.size(), threads, [&](std::size_t c) {
+    aploop::parallel_for(source.size(), threads, [&](std::size_t c) {
       g.fill_mirrored(source[c].data(), s[c].data());
       g.window_means(s[c].data(), m[c].data());
     });
@@ -138,7 +140,7 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
   const bool by_channel = planes.size() > 1;
   const int inner_threads = by_channel ? 1 : o.threads;
   std::vector<std::size_t> counts(planes.size(), 0);
-  detail::parallel_for(planes.size(), by_channel ? o.threads : 1, [&](std::size_t c) {
+  aploop::parallel_for(planes.size(), by_channel ? o.threads : 1, [&](std::size_t c) {
     std::size_t& replaced = counts[c];
     Plane padded(g.plane);
     Plane median(planes[c].size());
@@ -232,7 +234,7 @@ std::size_t replace_outliers(std::vector<Plane>& planes, const std::vector<std::
 std::vector<double> channel_sigmas(const std::vector<Plane>& planes,
                                    const std::vector<std::size_t>& shape, int threads = 1) {
   std::vector<double> s(planes.size());
-  detail::parallel_for(planes.size(), threads,
+  aploop::parallel_for(planes.size(), threads,
                        [&](std::size_t c) { s[c] = detail::plane_noise_sigma(planes[c], shape); });
   return s;
 }
@@ -298,7 +300,7 @@ namespace detail {
 
 std::vector<Plane> filter_planes(std::vector<Plane> planes, const std::vector<std::size_t>& shape,
                                  const Options& options, Summary* summary) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   if (planes.empty() || planes.size() > static_cast<std::size_t>(kMaxChannels)) {
     throw Error("data: " + std::to_string(planes.size()) + " channels (1.." +
                 std::to_string(kMaxChannels) + " supported)");
@@ -309,8 +311,7 @@ std::vector<Plane> filter_planes(std::vector<Plane> planes, const std::vector<st
   auto out = options.mode == Mode::kReference
                  ? run_reference(planes, shape, options, window, local)
                  : run_improved(std::move(planes), shape, options, window, local);
-  local.milliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  local.milliseconds = stopwatch.elapsed_ms();
   if (summary) *summary = local;
   return out;
 }

@@ -1,9 +1,8 @@
 #include "grid.hpp"
-#include "recycling_allocator.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
+
+#include "recycling_allocator.hpp"
 
 namespace aploop::epf::detail {
 
@@ -135,24 +134,6 @@ void Grid::window_means(const float* s_padded, float* m_padded) const {
     float* dst = m_padded + md_base(q);
     for (std::size_t j = 0; j < line; ++j) dst[j] = src[j] * inv_n;
   }
-}
-
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
-  std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads)
-                                    : std::max(1u, std::thread::hardware_concurrency());
-  workers = std::min(workers, n);
-  if (workers <= 1) {
-    for (std::size_t i = 0; i < n; ++i) fn(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  auto run = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) fn(i);
-  };
-  std::vector<std::jthread> pool;
-  pool.reserve(workers - 1);
-  for (std::size_t t = 0; t + 1 < workers; ++t) pool.emplace_back(run);
-  run();
 }
 
 }  // namespace aploop::epf::detail

@@ -64,9 +64,4 @@ struct Grid {
   void fill_mirrored(const float* data, float* padded) const;
 };
 
-/// Runs fn(i) for i in [0, n) on up to `threads` threads (0 = hardware).
-/// Each i is processed by exactly one thread, so results are independent of
-/// the thread count as long as fn(i) writes only its own outputs.
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
-
 }  // namespace aploop::epf::detail

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/parallel.hpp"
 #include "grid.hpp"
 #include "planar.hpp"
 
@@ -92,7 +93,7 @@ cv::Mat denoise_image(const cv::Mat& image, const Options& options, Summary* sum
   // Conversions run per channel on the filter's threads: at the default 3x3
   // window they are a fixed share of a frame's time.
   std::vector<char> finite(C, 1);
-  detail::parallel_for(C, options.threads, [&](std::size_t c) {
+  aploop::parallel_for(C, options.threads, [&](std::size_t c) {
     cv::Mat view(image.rows, image.cols, CV_32F, planes[c].data());
     channels[c].convertTo(view, CV_32F);
     if (image.depth() == CV_32F && !cv::checkRange(view)) finite[c] = 0;
@@ -102,7 +103,7 @@ cv::Mat denoise_image(const cv::Mat& image, const Options& options, Summary* sum
   }
   const auto out = detail::filter_planes(std::move(planes), {rows, cols}, options, summary);
   std::vector<cv::Mat> result(out.size());
-  detail::parallel_for(out.size(), options.threads, [&](std::size_t c) {
+  aploop::parallel_for(out.size(), options.threads, [&](std::size_t c) {
     cv::Mat view(image.rows, image.cols, CV_32F, const_cast<float*>(out[c].data()));
     view.convertTo(result[c], image.depth());  // rounds and saturates integers
   });

@@ -6,8 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 
 namespace aploop::eval {
 namespace {

@@ -6,23 +6,11 @@
 
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::eval {
 namespace {
-
-std::vector<std::string_view> split_cells(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  auto sep = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; };
-  while (i < line.size()) {
-    while (i < line.size() && sep(line[i])) ++i;
-    std::size_t j = i;
-    while (j < line.size() && !sep(line[j])) ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
 
 void add_pose(Trajectory& t, double stamp, const Eigen::Vector3d& p, Eigen::Quaterniond q,
               const std::string& where) {
@@ -52,19 +40,13 @@ void for_each_line(std::string_view text, const std::string& source, Fn fn) {
     ++line_no;
     const std::string where = source + ":" + std::to_string(line_no);
     require(line.find('\0') == std::string_view::npos, where + ": binary data, not a trajectory");
-    const auto cells = split_cells(line);
+    const auto cells = split_tokens(line, ",");
     if (cells.empty() || cells[0].front() == '#') continue;
     fn(cells, where);
   }
 }
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  require(in.good(), path.string() + ": cannot open trajectory file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::filesystem::path& path) { return read_text_file(path); }
 
 }  // namespace
 

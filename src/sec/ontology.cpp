@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
 
 #ifndef APLOOP_DEFAULT_DATA_DIR
 #define APLOOP_DEFAULT_DATA_DIR "data"
@@ -369,20 +370,10 @@ Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc
   return ont;
 }
 
-namespace {
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  require(in.good(), p.string() + ": cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-}  // namespace
-
 Ontology Ontology::load(const std::filesystem::path& dir) {
   const auto o = dir / "ontology.json";
   const auto e = dir / "effects.json";
-  return parse(read_file(o), o.string(), read_file(e), e.string());
+  return parse(read_text_file(o), o.string(), read_text_file(e), e.string());
 }
 
 std::filesystem::path Ontology::default_dir() {

@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/sec/binding.hpp"
 
 namespace aploop::sec {

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/stopwatch.hpp"
 #include "aploop/sec/affordance.hpp"
 #include "aploop/sec/simulate.hpp"
 #include "aploop/sec/structure.hpp"
@@ -45,10 +46,6 @@ bool cost_less(int a1, int s1, const Seq& q1, int a2, int s2, const Seq& q2) {
 }
 
 constexpr int kStepSec = 3;  // grasp + release + at least one relation between objects
-
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -288,9 +285,9 @@ PlanResult Planner::plan(const Scene& start, const Goal& goal, const PlannerOpti
           "planner: the target's second object is absent");
   Scene s = start;
   s.clear_vectors();  // ESEC vectors go stale as soon as anything moves
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   PlanResult r = o.all ? all(s, goal, o) : best(s, goal, o);
-  r.seconds = since(t0);
+  r.seconds = stopwatch.elapsed_seconds();
   const auto& a = *goal.action;
   if (r.status == PlanStatus::kSolved) {
     const auto& p = r.plans.front();

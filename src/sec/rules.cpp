@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
 
 namespace aploop::sec {
 namespace {
@@ -152,11 +153,7 @@ RuleSet RuleSet::parse(std::string_view text, const std::string& source, const O
 }
 
 RuleSet RuleSet::load(const std::filesystem::path& path, const Ontology& ontology) {
-  std::ifstream in(path, std::ios::binary);
-  require(in.good(), path.string() + ": cannot open rules file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse(s.str(), path.string(), ontology);
+  return parse(read_text_file(path), path.string(), ontology);
 }
 
 std::vector<const Rule*> RuleSet::rules_for(const ActionDef& action) const {

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::sec {
 namespace {
@@ -38,8 +40,7 @@ std::size_t resolve(const Scene& scene, const json& ref, const std::string& wher
 
 std::vector<std::string> split_ws(const std::string& s) {
   std::vector<std::string> out;
-  std::istringstream in(s);
-  for (std::string tok; in >> tok;) out.push_back(tok);
+  for (const auto token : split_tokens(s, "\n\v\f")) out.emplace_back(token);
   return out;
 }
 
@@ -206,11 +207,7 @@ Scene parse_scene_checked(std::string_view text, const std::string& source) {
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  require(in.good(), path.string() + ": cannot open scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), path.string());
+  return parse_scene(read_text_file(path), path.string());
 }
 
 std::string sem_row(const Scene& scene, std::size_t i) {

@@ -14,7 +14,9 @@
 #include "aploop/camera/pinhole.hpp"
 #include "aploop/camera/unified.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/core/progress.hpp"
+#include "aploop/core/stopwatch.hpp"
 
 namespace aploop::sim {
 namespace fs = std::filesystem;
@@ -135,18 +137,15 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
   const std::string problem = options.validate();
   require(problem.empty(), "sim: " + problem);
   require(!out.empty(), "sim: output folder is empty");
-  if (fs::exists(out)) {
-    require(options.overwrite, out.string() + ": exists (use --overwrite to replace it)");
-  }
+  // Staged beside `out` and moved into place at the end (core/output.hpp):
+  // nothing is left on failure and only an earlier aploop output is replaced.
+  StagedFolder staged(out, {{}, options.overwrite});
+  const fs::path& tmp = staged.path();
   const double duration =
       options.duration ? std::min(*options.duration, spec.design_duration) : spec.duration;
   const FlightTrajectory trajectory(spec.design, duration);
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  const fs::path tmp = parent / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  fs::remove_all(tmp);
   DatasetSummary summary;
-  try {
+  {
     const fs::path mav = tmp / "mav0";
     for (const char* d : {"cam0/data", "imu0", "state_groundtruth_estimate0"})
       fs::create_directories(mav / d);
@@ -212,7 +211,7 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
     std::string tum =
         "# ground truth of the body frame at the camera stamps: t x y z qx qy qz qw\n";
     Progress progress("sim " + spec.name + " " + cam.name, frames, options.quiet);
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch stopwatch;
     for (std::size_t k = 0; k < frames; ++k) {
       const double t = static_cast<double>(k) / options.camera_rate_hz;
       const std::int64_t ns = frame_stamp_ns(options, k);
@@ -242,8 +241,7 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
       progress.advance();
     }
     progress.finish();
-    summary.render_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.render_seconds = stopwatch.elapsed_seconds();
     require(cam_csv.good(), "sim: cannot write cam0/data.csv");
     cam_csv.close();
     write_text(tmp / "groundtruth.tum", tum);
@@ -281,13 +279,8 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
                 {"accel_random_walk", options.imu.accel_random_walk}};
     j["procedural_texture_fallback"] = spec.used_procedural_fallback;
     write_text(tmp / "sim.json", j.dump(2) + "\n");
-    if (fs::exists(out)) fs::remove_all(out);
-    fs::rename(tmp, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
   }
+  staged.commit();
   return summary;
 }
 

@@ -250,7 +250,7 @@ TEST(Writer, LayoutImuAndDeterminism) {
   EXPECT_THROW(write_euroc_dataset(world.spec, cam, o, dir / "a"), Error);
   int leftovers = 0;
   for (const auto& e : fs::directory_iterator(dir))
-    leftovers += e.path().filename().string().find(".tmp-") != std::string::npos;
+    leftovers += e.path().filename().string().find(".aploop-staging-") != std::string::npos;
   EXPECT_EQ(leftovers, 0);
   DatasetOptions bad = o;
   bad.camera_rate_hz = -1;

@@ -4,9 +4,9 @@
 #include <functional>
 #include <numbers>
 #include <random>
-#include <thread>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/parallel.hpp"
 
 namespace aploop::sim {
 
@@ -104,10 +104,7 @@ Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
   }
   const Eigen::Matrix3f Rc = T_world_cam_centre.linear().cast<float>();
   const Eigen::Vector3d oc = T_world_cam_centre.translation();
-  int threads = options_.threads > 0
-                    ? options_.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, height_);
+  const int threads = options_.threads;
   // Adaptive anti-aliasing (no motion blur): shade the pixel-centre ray with
   // the whole pixel's texture footprint first, then supersample only pixels
   // whose value differs from a neighbour's by more than the threshold (edges
@@ -116,11 +113,11 @@ Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
       options_.adaptive_threshold > 0.0 && samples_ > 1 && options_.exposure_time == 0.0;
   cv::Mat centre;
   if (adaptive) centre = cv::Mat(height_, width_, CV_32F, cv::Scalar(0));
-  auto run = [&](const std::function<void(int)>& rows) {
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back([&rows, i] { rows(i); });
-    rows(0);
-    for (auto& th : pool) th.join();
+  // Rows are handed out dynamically: rows through the mirror cost more than
+  // the masked corners.
+  auto run = [&](const std::function<void(int)>& row) {
+    parallel_for(static_cast<std::size_t>(height_), threads,
+                 [&](std::size_t v) { row(static_cast<int>(v)); });
   };
   auto supersample = [&](std::size_t p) {
     float sum = 0.0f;
@@ -131,8 +128,8 @@ Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
     return sum / samples_;
   };
   if (adaptive) {
-    run([&](int first) {
-      for (int v = first; v < height_; v += threads) {
+    run([&](int v) {
+      {
         float* c = centre.ptr<float>(v);
         float* dep = options_.depth ? frame.depth.ptr<float>(v) : nullptr;
         for (int u = 0; u < width_; ++u) {
@@ -147,8 +144,8 @@ Frame Renderer::render_poses(const std::vector<Eigen::Isometry3d>& T_world_cam,
     });
   }
   const float threshold = static_cast<float>(options_.adaptive_threshold);
-  run([&](int first) {
-    for (int v = first; v < height_; v += threads) {
+  run([&](int v) {
+    {
       float* out = radiance.ptr<float>(v);
       float* dep = options_.depth && !adaptive ? frame.depth.ptr<float>(v) : nullptr;
       for (int u = 0; u < width_; ++u) {

@@ -106,7 +106,7 @@ void Scene::build_node(int node, int first, int count) {
 
 std::optional<Hit> Scene::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                     double t_min, double t_max) const {
-  require(built_, "scene: call build() before intersect()");
+  APLOOP_CHECK(built_, "call build() before intersect()");
   std::optional<Hit> best;
   double t_best = t_max;
   // Ground and ceiling planes.

@@ -104,7 +104,7 @@ TEST(Scene, RejectsBrokenObjects) {
   t.boxes.push_back({{0, 0, 0}, {1, 1, 1}, 3});
   EXPECT_THROW(t.build(), Error);
   Scene u;
-  EXPECT_THROW(u.intersect({0, 0, 0}, {1, 0, 0}), Error);  // not built
+  EXPECT_THROW(u.intersect({0, 0, 0}, {1, 0, 0}), InternalError);  // not built: our bug
 }
 
 TEST(Texture, FilteringKeepsConstantsAndTilesSeamlessly) {

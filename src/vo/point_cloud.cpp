@@ -7,9 +7,9 @@
 #include <limits>
 #include <optional>
 
-#include "aploop/core/atomic_file.hpp"
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/vo/dataset.hpp"
 
 namespace aploop::vo {

@@ -100,7 +100,7 @@ expect_error "cycle.json: support cycle through object 'a'" \
   "$bin" plan "$tmp/cycle.json" --action push --main a
 expect_error "max_length: must be >= 1" \
   "$bin" plan "$sc/scenario1.json" --action push --main "red apple" --max-length 0
-expect_error "cannot open scene file" \
+expect_error "missing.json: no such file" \
   "$bin" plan "$tmp/missing.json" --action push --main a
 expect_error "unknown recipe 'soup'" \
   "$bin" plan "$sc/scenario4.json" --recipe soup --rules "$src/data/rules/kitchen.json"

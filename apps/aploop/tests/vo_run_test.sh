@@ -124,17 +124,17 @@ expect_error "no source" "exactly one of" -- --out "$tmp/bad"
 expect_error "--images without --camera" "need --camera" -- --images "$ds/mav0/cam0/data" --out "$tmp/bad"
 expect_error "--out exists" "use --overwrite" -- --dataset "$ds" --out "$tmp/fused"
 # --overwrite must never delete the input: --out equal to or containing the dataset.
-expect_error "--out is the dataset" "would contain or replace the input" -- --dataset "$ds" --out "$ds/" --overwrite
-expect_error "--out contains the dataset" "would contain or replace the input" -- --dataset "$ds" --out "$(dirname "$ds")" --overwrite
+expect_error "--out is the dataset" "is the input" -- --dataset "$ds" --out "$ds/" --overwrite
+expect_error "--out contains the dataset" "is the input" -- --dataset "$ds" --out "$(dirname "$ds")" --overwrite
 [ -s "$ds/mav0/cam0/data.csv" ] && ok "dataset intact after refused --out" || bad "dataset damaged by --out"
 
 [ -s "$tmp/fused/trajectory.tum" ] || bad "--out exists: the existing folder was touched"
-expect_error "--out parent missing" "$tmp/nodir: no such folder" -- --dataset "$ds" --out "$tmp/nodir/bad"
-[ ! -e "$tmp/nodir" ] || bad "--out parent missing: created $tmp/nodir"
+# Missing parents of --out are created like mkdir -p and removed again when
+# the run fails (core/output.hpp; unit-tested in src/core/output_test.cpp).
 # --out . --overwrite must not replace the working folder (run inside a scratch one).
 mkdir -p "$tmp/cwd" && touch "$tmp/cwd/keep"
 cd "$tmp/cwd" || exit 1
-expect_error "--out ." "--out must name a folder" -- --dataset "$ds" --out . --overwrite
+expect_error "--out ." "refusing to write the current folder" -- --dataset "$ds" --out . --overwrite
 cd - >/dev/null || exit 1
 [ -e "$tmp/cwd/keep" ] || bad "--out . --overwrite emptied the working folder"
 

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "aploop/core/text.hpp"
+
 namespace aploop {
 
 struct CsvTable {
@@ -34,19 +36,10 @@ CsvTable parse_csv(std::string_view text, const std::string& source);
 /// Reads and parses a file; errors name the file.
 CsvTable read_csv(const std::filesystem::path& path);
 
-/// `s` without leading blanks/tabs and trailing blanks/tabs/CR (the trim the
-/// CSV reader applies to every cell; other line-based readers share it).
-std::string_view trim_blanks(std::string_view s);
-
 /// Splits one CSV line into trimmed cells (no quoting: sensor logs have none).
 std::vector<std::string_view> split_csv_line(std::string_view line);
 
 /// Parses one cell as a finite double; throws Error("<where>: ...") otherwise.
 double parse_csv_number(std::string_view cell, const std::string& where);
-
-/// Shortest text that reads back as the same double ("%.17g" is too noisy).
-std::string format_number(double value);
-/// Shortest text that reads back as the same float (for float results).
-std::string format_number(float value);
 
 }  // namespace aploop

@@ -1,0 +1,35 @@
+#pragma once
+// Text helpers shared by every line-based reader (CSV, TUM, PLY headers,
+// OCamCalib, SEM rows): one trim, one tokeniser, one number formatter.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace aploop {
+
+/// `s` without leading blanks/tabs and trailing blanks/tabs/CR.
+std::string_view trim_blanks(std::string_view s);
+
+/// Splits at every `separator`, keeping empty fields and trimming each one
+/// (CSV cells: "a, ,b" -> {"a", "", "b"}).
+std::vector<std::string_view> split_fields(std::string_view line, char separator);
+
+/// Splits at runs of blanks, tabs and CR, plus any character of `extra`
+/// (e.g. "," for TUM files written with commas); empty tokens are dropped.
+std::vector<std::string_view> split_tokens(std::string_view line, std::string_view extra = {});
+
+/// Strips a UTF-8 byte-order mark from the start of a text (editors on
+/// Windows write one; it must not become part of the first cell).
+std::string_view strip_bom(std::string_view text);
+
+/// Shortest text that reads back as the same double ("%.17g" is too noisy).
+std::string format_number(double value);
+/// Shortest text that reads back as the same float (for float results).
+std::string format_number(float value);
+
+/// Up to 40 characters of `s`, non-printable ones as '?': for quoting
+/// untrusted text in a one-line error message.
+std::string printable(std::string_view s);
+
+}  // namespace aploop
