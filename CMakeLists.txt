@@ -45,4 +45,8 @@ endif()
 if(APLOOP_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(AploopInstall)
+if(APLOOP_BUILD_TESTS)
+  add_subdirectory(tests)  # whole-project tests: the installed package
+endif()
 message(STATUS "aploop options: tests=${APLOOP_BUILD_TESTS} bench=${APLOOP_BUILD_BENCH} fuzz=${APLOOP_FUZZ} sanitize='${APLOOP_SANITIZE}'")

@@ -1,8 +1,14 @@
 # The two commands of the README: `make demo` and `make test`. Both install
 # missing Debian packages first (scripts/install-deps skips what is present).
 JOBS ?= $(shell nproc)
+# Sanitizer runs stop at the first finding, with a stack trace (`make test-asan`).
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0 \
+                UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# Tests left out of the ASan run (ctest -LE regex); see docs/development.md.
+ASAN_EXCLUDE ?= slow|install
 
-.PHONY: all deps build test demo bench fuzz format tidy clean
+.PHONY: all deps build test test-quick test-release test-asan check-format demo bench fuzz \
+        format tidy install clean
 
 all: build
 
@@ -13,8 +19,28 @@ build: deps
 	@cmake --preset release >/dev/null
 	@cmake --build build -j $(JOBS)
 
-test: build
+# What CI runs (.ci/run): formatting, every test of the release build, then
+# the unit and CLI tests again under AddressSanitizer + UBSan.
+test: deps
+	@scripts/phase check-format scripts/check-format
+	@scripts/phase build $(MAKE) --no-print-directory build
+	@scripts/phase tests $(MAKE) --no-print-directory test-release
+	@scripts/phase asan $(MAKE) --no-print-directory test-asan
+
+test-release:
 	@ctest --test-dir build --output-on-failure -j $(JOBS)
+
+# The quick loop while developing: everything not labelled slow.
+test-quick: build
+	@ctest --test-dir build --output-on-failure -j $(JOBS) -LE slow
+
+test-asan: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@$(SANITIZER_ENV) ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE '$(ASAN_EXCLUDE)'
+
+check-format:
+	@scripts/check-format
 
 demo: build
 	@scripts/demo
@@ -32,6 +58,12 @@ format:
 
 tidy: build
 	@git ls-files 'src/*.cpp' 'apps/*.cpp' | grep -v _test.cpp | xargs clang-tidy -p build --quiet
+
+# make install PREFIX=/opt/aploop (default /usr/local): CLI, libraries,
+# headers, CMake package and data (docs/development.md, "Installing").
+PREFIX ?= /usr/local
+install: build
+	@cmake --install build --prefix $(PREFIX)
 
 clean:
 	@rm -rf build build-debug build-asan build-fuzz

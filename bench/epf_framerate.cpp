@@ -6,17 +6,15 @@
 //
 //   build/bench/epf_framerate [--frames N]
 
-#include <time.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <opencv2/core.hpp>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "aploop/core/progress.hpp"
+#include "aploop/core/stopwatch.hpp"
 #include "aploop/epf/image.hpp"
+#include "bench_cli.hpp"
 #include "epf_protocol.hpp"
 
 namespace {
@@ -33,30 +31,19 @@ constexpr ThesisRate kThesis[] = {{240, 180, 2.0, 80.4, -1},  {320, 240, 1.1, 48
                                   {480, 320, 0.5, 23.8, 0.4}, {640, 480, 0.3, 12.4, -1},
                                   {800, 600, 0.2, 7.7, 0.1},  {1024, 768, 0.1, 4.2, 0.1}};
 
-/// Process CPU time in ms (all threads): on the shared machine wall time
-/// includes waiting for a core, CPU time does not.
-double cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) try {
   int frames = 100;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--frames" && i + 1 < argc) {
-      frames = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--help" || a == "-h") {
-      std::puts("usage: epf_framerate [--frames N]\nexample: epf_framerate --frames 100");
-      return 0;
-    } else {
-      std::fprintf(stderr, "epf_framerate: unknown argument %s\n", argv[i]);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "The thesis's EPF frame-rate table: six image sizes, window 10x10, both modes with 1 and "
+      "2 threads, beside the thesis's CPU/GPU/BM3D figures (Markdown on stdout).",
+      "epf_framerate"};
+  app.add_option("--frames", frames, "Frames timed per size and configuration (mean)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.footer("example: epf_framerate --frames 100 > out/bench/epf_framerate.md");
+  if (const auto code = ab::parse_command_line(app, argc, argv)) return *code;
 
   struct Config {
     Mode mode;
@@ -80,11 +67,11 @@ int main(int argc, char** argv) try {
       if (c.mode == Mode::kReference) o.tau = 10;
       cv::setNumThreads(c.threads);
       cv::Mat out = aploop::epf::denoise_image(input[0], o);  // warm-up, untimed
-      const auto t0 = std::chrono::steady_clock::now();
-      const double cpu0 = cpu_ms();
+      const aploop::Stopwatch watch;
+      const double cpu0 = ab::process_cpu_ms();
       for (int f = 0; f < frames; ++f) out = aploop::epf::denoise_image(input[f % input.size()], o);
-      const double ms = ab::ms_since(t0) / frames;
-      cpu_per_frame[s].push_back((cpu_ms() - cpu0) / frames);
+      const double ms = watch.elapsed_ms() / frames;
+      cpu_per_frame[s].push_back((ab::process_cpu_ms() - cpu0) / frames);
       mean_ms[s].push_back(ms);
       hz[s].push_back(1000.0 / ms);
       progress.advance();

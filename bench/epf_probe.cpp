@@ -9,72 +9,65 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
+#include <map>
 #include <opencv2/core.hpp>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/stopwatch.hpp"
 #include "aploop/epf/image.hpp"
+#include "bench_cli.hpp"
 #include "epf_protocol.hpp"
 
 namespace {
 
-using aploop::bench::ms_since;
-using Clock = std::chrono::steady_clock;
+namespace ab = aploop::bench;
+using ab::mean_of;
 
-constexpr const char* kUsage =
-    "usage: epf_probe [--mode improved|reference] [--window K[xL]] [--tau T]\n"
-    "                 [--no-outlier] [--no-robust] [--no-soft] [--outlier-k X] [--tau-k X]\n"
-    "                 [--self-weight X] [--outlier-floor X] [--noise-sigma S]\n"
-    "                 [--smooth-kernel K] [--smooth-sigma S] [--update both|noise]\n"
-    "                 [--threads N] [--image NAME] [--peers] [--ablation]\n"
-    "Runs the EPF on the 8 noisy 480x320 protocol photos and prints PSNR and time.\n"
-    "Unset options keep the library defaults (aploop::epf::Options).\n"
-    "--ablation: the given options, then each improved-mode part switched off in turn,\n"
-    "as a Markdown table (mean PSNR, ms).\n"
-    "example: epf_probe --mode reference --window 10 --tau 10 --peers\n";
-
-double parse_double(std::string_view flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  aploop::require(end != text && *end == '\0' && std::isfinite(v),
-                  std::string(flag) + ": not a number: " + text);
+int parse_int(const std::string& text) {
+  std::size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  aploop::require(used > 0 && used == text.size(),
+                  [&] { return "--window: not an integer: " + text; });
   return v;
 }
 
-int parse_int(std::string_view flag, const char* text) {
-  const double v = parse_double(flag, text);
-  aploop::require(v == std::floor(v), std::string(flag) + ": not an integer: " + text);
-  return static_cast<int>(v);
-}
-
-std::vector<int> parse_window(const char* text) {
-  std::string s(text);
+/// "K" or "KxL" (one size per axis).
+std::vector<int> parse_window(const std::string& s) {
   std::vector<int> w;
   std::size_t start = 0;
   for (;;) {
     const std::size_t x = s.find('x', start);
-    w.push_back(parse_int("--window", s.substr(start, x - start).c_str()));
+    w.push_back(parse_int(s.substr(start, x - start)));
     if (x == std::string::npos) break;
     start = x + 1;
   }
   return w;
 }
 
+/// CLI11 check: a finite number (strtod would also take "nan" and "inf").
+const CLI::Validator kFinite(
+    [](const std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      return end != text.c_str() && *end == '\0' && std::isfinite(v)
+                 ? ""
+                 : "not a finite number: " + text;
+    },
+    "FINITE");
+
 struct Row {
   std::string name;
   std::vector<double> psnr;  // per image
   std::vector<double> ms;    // per image
 };
-
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / static_cast<double>(v.size());
-}
 
 }  // namespace
 
@@ -83,70 +76,46 @@ int main(int argc, char** argv) try {
   bool peers = false;
   bool ablation = false;
   std::string only_image;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> const char* {
-      aploop::require(i + 1 < argc, std::string(a) + ": missing value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--mode") {
-      const std::string_view m = value();
-      if (m == "improved" || m == "default") {
-        opt.mode = aploop::epf::Mode::kImproved;
-      } else if (m == "reference") {
-        opt.mode = aploop::epf::Mode::kReference;
-      } else {
-        throw aploop::Error("--mode: expected improved or reference, got " + std::string(m));
-      }
-    } else if (a == "--window") {
-      opt.window = parse_window(value());
-    } else if (a == "--tau") {
-      opt.tau = parse_double(a, value());
-    } else if (a == "--no-outlier") {
-      opt.outlier_stage = false;
-    } else if (a == "--no-robust") {
-      opt.robust_stats = false;
-    } else if (a == "--no-soft") {
-      opt.soft_edges = false;
-    } else if (a == "--outlier-k") {
-      opt.outlier_k = parse_double(a, value());
-    } else if (a == "--tau-k") {
-      opt.tau_k = parse_double(a, value());
-    } else if (a == "--self-weight") {
-      opt.self_weight = parse_double(a, value());
-    } else if (a == "--outlier-floor") {
-      opt.outlier_floor = parse_double(a, value());
-    } else if (a == "--noise-sigma") {
-      opt.noise_sigma = parse_double(a, value());
-    } else if (a == "--smooth-kernel") {
-      opt.smooth_kernel = parse_int(a, value());
-    } else if (a == "--smooth-sigma") {
-      opt.smooth_sigma = parse_double(a, value());
-    } else if (a == "--update") {
-      const std::string_view u = value();
-      if (u == "both") {
-        opt.update = aploop::epf::ReferenceUpdate::kNoiseAndNeither;
-      } else if (u == "noise") {
-        opt.update = aploop::epf::ReferenceUpdate::kNoiseOnly;
-      } else {
-        throw aploop::Error("--update: expected both or noise, got " + std::string(u));
-      }
-    } else if (a == "--threads") {
-      opt.threads = parse_int(a, value());
-    } else if (a == "--image") {
-      only_image = value();
-    } else if (a == "--peers") {
-      peers = true;
-    } else if (a == "--ablation") {
-      ablation = true;
-    } else {
-      std::fprintf(stderr, "epf_probe: unknown argument %s\n%s", argv[i], kUsage);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "Runs the EPF on the 8 noisy 480x320 protocol photos and prints PSNR and time per "
+      "image. Unset options keep the library defaults (aploop::epf::Options).",
+      "epf_probe"};
+  const std::map<std::string, aploop::epf::Mode> modes = {
+      {"improved", aploop::epf::Mode::kImproved},
+      {"default", aploop::epf::Mode::kImproved},
+      {"reference", aploop::epf::Mode::kReference}};
+  app.add_option("--mode", opt.mode, "improved (= default) or reference")
+      ->transform(CLI::CheckedTransformer(modes));
+  app.add_option_function<std::string>(
+      "--window", [&](const std::string& w) { opt.window = parse_window(w); },
+      "Subwindow K or KxL");
+  app.add_option("--tau", opt.tau, "Edge threshold (reference mode; default: automatic)")
+      ->check(kFinite);
+  app.add_flag("--no-outlier{false}", opt.outlier_stage, "Switch the outlier stage off");
+  app.add_flag("--no-robust{false}", opt.robust_stats, "Plain (not robust) window statistics");
+  app.add_flag("--no-soft{false}", opt.soft_edges, "Binary edge decision");
+  app.add_option("--outlier-k", opt.outlier_k, "Outlier threshold in sigmas")->check(kFinite);
+  app.add_option("--tau-k", opt.tau_k, "Automatic tau in sigmas")->check(kFinite);
+  app.add_option("--self-weight", opt.self_weight)->check(kFinite);
+  app.add_option("--outlier-floor", opt.outlier_floor)->check(kFinite);
+  app.add_option("--noise-sigma", opt.noise_sigma, "Known noise sigma (default: estimated)")
+      ->check(kFinite);
+  app.add_option("--smooth-kernel", opt.smooth_kernel);
+  app.add_option("--smooth-sigma", opt.smooth_sigma)->check(kFinite);
+  const std::map<std::string, aploop::epf::ReferenceUpdate> updates = {
+      {"both", aploop::epf::ReferenceUpdate::kNoiseAndNeither},
+      {"noise", aploop::epf::ReferenceUpdate::kNoiseOnly}};
+  app.add_option("--update", opt.update, "Reference update: both or noise")
+      ->transform(CLI::CheckedTransformer(updates));
+  app.add_option("--threads", opt.threads, "Threads (0: all cores)");
+  app.add_option("--image", only_image, "Only the protocol photo of this name");
+  app.add_flag("--peers", peers,
+               "Add median 3x3, bilateral, Gaussian and NLM at the thesis's settings");
+  app.add_flag("--ablation", ablation,
+               "The given options, then each improved-mode part switched off in turn, as a "
+               "Markdown table (mean PSNR, ms)");
+  app.footer("example: epf_probe --mode reference --window 10 --tau 10 --peers");
+  if (const auto code = ab::parse_command_line(app, argc, argv)) return *code;
 
   auto photos = aploop::bench::load_protocol_photos();
   if (!only_image.empty()) {
@@ -176,9 +145,9 @@ int main(int argc, char** argv) try {
               "outliers");
   for (const auto& p : photos) {
     aploop::epf::Summary s;
-    const auto t0 = Clock::now();
+    const aploop::Stopwatch watch;
     const cv::Mat out = aploop::epf::denoise_image(p.noisy, opt, &s);
-    const double ms = ms_since(t0);
+    const double ms = watch.elapsed_ms();
     noisy.psnr.push_back(aploop::bench::psnr(p.original, p.noisy));
     epf.psnr.push_back(aploop::bench::psnr(p.original, out));
     epf.ms.push_back(ms);
@@ -189,7 +158,8 @@ int main(int argc, char** argv) try {
                     : 0.0,
                 s.outliers);
   }
-  std::printf("%-10s %8.2f %8.2f %9.1f\n", "MEAN", mean(noisy.psnr), mean(epf.psnr), mean(epf.ms));
+  std::printf("%-10s %8.2f %8.2f %9.1f\n", "MEAN", mean_of(noisy.psnr), mean_of(epf.psnr),
+              mean_of(epf.ms));
 
   if (ablation) {
     // Each part of the improved mode switched off in turn, from the given
@@ -222,14 +192,14 @@ int main(int argc, char** argv) try {
     for (std::size_t v = 0; v < variants.size(); ++v) {
       std::vector<double> ps, ms;
       for (const auto& p : photos) {
-        const auto t0 = Clock::now();
+        const aploop::Stopwatch watch;
         const cv::Mat out = aploop::epf::denoise_image(p.noisy, variants[v].options);
-        ms.push_back(ms_since(t0));
+        ms.push_back(watch.elapsed_ms());
         ps.push_back(aploop::bench::psnr(p.original, out));
       }
-      if (v == 0) base = mean(ps);
-      std::printf("| %s | %.2f | %+.2f | %.1f |\n", variants[v].name.c_str(), mean(ps),
-                  mean(ps) - base, mean(ms));
+      if (v == 0) base = mean_of(ps);
+      std::printf("| %s | %.2f | %+.2f | %.1f |\n", variants[v].name.c_str(), mean_of(ps),
+                  mean_of(ps) - base, mean_of(ms));
     }
   }
 
@@ -237,20 +207,24 @@ int main(int argc, char** argv) try {
     using aploop::bench::peer_bilateral;
     using aploop::bench::peer_gaussian;
     using aploop::bench::peer_median;
-    using aploop::bench::peer_nlm;
-    const std::vector<std::pair<std::string, std::function<cv::Mat(const cv::Mat&)>>> list = {
+    std::vector<std::pair<std::string, std::function<cv::Mat(const cv::Mat&)>>> list = {
         {"median3", [](const cv::Mat& m) { return peer_median(m, 3); }},
         {"bilateral", [](const cv::Mat& m) { return peer_bilateral(m, 110, 5); }},
         {"gaussian", [](const cv::Mat& m) { return peer_gaussian(m, 2.0, 5); }},
-        {"nlm", [](const cv::Mat& m) { return peer_nlm(m, 7, 7, 7, 21); }},
     };
+#if APLOOP_HAVE_OPENCV_PHOTO
+    list.emplace_back("nlm",
+                      [](const cv::Mat& m) { return aploop::bench::peer_nlm(m, 7, 7, 7, 21); });
+#else
+    std::fprintf(stderr, "epf_probe: NLM peer left out (OpenCV photo module not installed)\n");
+#endif
     std::vector<Row> rows;
     for (const auto& [name, f] : list) {
       Row r{name, {}, {}};
       for (const auto& p : photos) {
-        const auto t0 = Clock::now();
+        const aploop::Stopwatch watch;
         const cv::Mat out = f(p.noisy);
-        r.ms.push_back(ms_since(t0));
+        r.ms.push_back(watch.elapsed_ms());
         r.psnr.push_back(aploop::bench::psnr(p.original, out));
       }
       rows.push_back(std::move(r));
@@ -266,17 +240,17 @@ int main(int argc, char** argv) try {
       for (const auto& r : rows) std::printf(" %9.2f", r.psnr[i]);
       std::printf("\n");
     }
-    std::printf("%-10s %8.2f", "MEAN", mean(epf.psnr));
+    std::printf("%-10s %8.2f", "MEAN", mean_of(epf.psnr));
     double best = -1e9;
     std::string best_name;
     for (const auto& r : rows) {
-      std::printf(" %9.2f", mean(r.psnr));
-      if (mean(r.psnr) > best) best = mean(r.psnr), best_name = r.name;
+      std::printf(" %9.2f", mean_of(r.psnr));
+      if (mean_of(r.psnr) > best) best = mean_of(r.psnr), best_name = r.name;
     }
-    std::printf("\n%-10s %8.1f", "mean ms", mean(epf.ms));
-    for (const auto& r : rows) std::printf(" %9.1f", mean(r.ms));
+    std::printf("\n%-10s %8.1f", "mean ms", mean_of(epf.ms));
+    for (const auto& r : rows) std::printf(" %9.1f", mean_of(r.ms));
     std::printf("\nEPF - best peer here (%s): %+.2f dB\n", best_name.c_str(),
-                mean(epf.psnr) - best);
+                mean_of(epf.psnr) - best);
   }
   return 0;
 } catch (const std::exception& e) {

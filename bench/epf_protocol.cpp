@@ -1,5 +1,7 @@
 #include "epf_protocol.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -7,11 +9,13 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#if APLOOP_HAVE_OPENCV_PHOTO
 #include <opencv2/photo.hpp>
+#endif
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/output.hpp"
-#include "aploop/core/stats.hpp"
+#include "aploop/core/stopwatch.hpp"
 
 namespace aploop::bench {
 
@@ -155,11 +159,13 @@ cv::Mat peer_median(const cv::Mat& in, int ksize) {
   return out;
 }
 
+#if APLOOP_HAVE_OPENCV_PHOTO
 cv::Mat peer_nlm(const cv::Mat& in, float h, float h_colour, int template_size, int search_size) {
   cv::Mat out;
   cv::fastNlMeansDenoisingColored(in, out, h, h_colour, template_size, search_size);
   return out;
 }
+#endif
 
 // -------------------------------------------------------------------- 1-D ---
 
@@ -328,9 +334,9 @@ Score score_photos(const std::vector<Photo>& photos,
                    const std::function<void()>& on_done) {
   Score s;
   for (const auto& p : photos) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     const cv::Mat out = filter(p.noisy);
-    s.ms.push_back(ms_since(t0));
+    s.ms.push_back(watch.elapsed_ms());
     s.rmse.push_back(rmse(p.original, out));
     s.psnr.push_back(psnr(p.original, out));
     if (on_done) on_done();
@@ -361,8 +367,10 @@ cv::Mat labelled(const cv::Mat& image, const std::string& text, int strip) {
   return out;
 }
 
-double median_of(std::vector<double> values) {
-  return values.empty() ? 0.0 : aploop::median(values);
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 }  // namespace aploop::bench

@@ -15,7 +15,6 @@
 // are derived here from raw mt19937 output (Box-Muller) and the data are
 // identical with every standard library.
 
-#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -86,8 +85,11 @@ cv::Mat peer_gaussian(const cv::Mat& in, double sigma = 2.0, int ksize = 5);
 cv::Mat peer_bilateral(const cv::Mat& in, double sigma_colour = 110, double sigma_space = 5,
                        int d = -1);
 cv::Mat peer_median(const cv::Mat& in, int ksize = 3);
+#if APLOOP_HAVE_OPENCV_PHOTO
+/// Needs OpenCV's optional photo module (bench/epf.cmake).
 cv::Mat peer_nlm(const cv::Mat& in, float h = 7, float h_colour = 7, int template_size = 7,
                  int search_size = 21);
+#endif
 
 // -------------------------------------------------------------------- 1-D ---
 
@@ -168,15 +170,13 @@ cv::Mat labelled(const cv::Mat& image, const std::string& text, int strip = 28);
 
 // ------------------------------------------------------------------ timing ---
 
-/// Milliseconds of wall time since `start`.
-inline double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
+// Wall time: aploop::Stopwatch (aploop/core/stopwatch.hpp).
 
-/// Arithmetic mean (0 for an empty vector).
+/// Process CPU time in ms (all threads): on the shared machine wall time
+/// includes waiting for a core, CPU time does not.
+double process_cpu_ms();
+
+/// Arithmetic mean (0 for an empty vector). Medians: aploop::median.
 double mean_of(const std::vector<double>& values);
-/// Median of a copy of `values` (0 for an empty vector).
-double median_of(std::vector<double> values);
 
 }  // namespace aploop::bench

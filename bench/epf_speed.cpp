@@ -20,8 +20,6 @@
 //
 //   build/bench/epf_speed [--rounds N] [--quick] [--img-dir docs/img] [--no-images]
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,14 +36,16 @@
 #include <vector>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/stats.hpp"
+#include "aploop/core/stopwatch.hpp"
 #include "aploop/epf/image.hpp"
 #include "aploop/epf/stream.hpp"
+#include "bench_cli.hpp"
 #include "epf_protocol.hpp"
 
 namespace {
 
 namespace ab = aploop::bench;
-using Clock = std::chrono::steady_clock;
 using aploop::epf::Mode;
 using aploop::epf::Options;
 
@@ -70,27 +70,12 @@ std::vector<double> time_calls(const std::vector<cv::Mat>& frames,
   std::vector<double> ms;
   double total = 0;
   for (std::size_t i = 0; static_cast<int>(i) < min_reps || total < min_ms; ++i) {
-    const auto t0 = Clock::now();
+    const aploop::Stopwatch watch;
     f(frames[i % frames.size()]);
-    ms.push_back(ab::ms_since(t0));
+    ms.push_back(watch.elapsed_ms());
     total += ms.back();
   }
   return ms;
-}
-
-/// Process CPU time in ms (all threads). On the shared machine, wall time
-/// includes waiting for a core; CPU time does not, so both are reported.
-double cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const std::size_t i =
-      std::min(v.size() - 1, static_cast<std::size_t>(std::lround(p * (v.size() - 1))));
-  return v[i];
 }
 
 std::vector<cv::Mat> noisy_frames(cv::Size size) {
@@ -189,27 +174,21 @@ int main(int argc, char** argv) try {
   bool quick = false;
   std::string img_dir = "docs/img";
   bool images = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--rounds" && i + 1 < argc) {
-      rounds = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--quick") {
-      quick = true;
-      rounds = 2;
-    } else if (a == "--img-dir" && i + 1 < argc) {
-      img_dir = argv[++i];
-    } else if (a == "--no-images") {
-      images = false;
-    } else if (a == "--help" || a == "-h") {
-      std::puts(
-          "usage: epf_speed [--rounds N] [--quick] [--img-dir DIR] [--no-images]\n"
-          "example: epf_speed | tail -4");
-      return 0;
-    } else {
-      std::fprintf(stderr, "epf_speed: unknown argument %s\n", argv[i]);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "EPF speed side by side with cv::ximgproc::edgePreservingFilter in one run: 480x320 "
+      "one thread, 640x480 frame rates, the streaming IMU filter, time against frame and "
+      "window size (Markdown; the last lines are machine-readable figures).",
+      "epf_speed"};
+  auto* rounds_option =
+      app.add_option("--rounds", rounds, "Interleaved rounds of the 480x320 comparison")
+          ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+  app.add_flag("--quick", quick, "Short measurements (2 rounds unless --rounds is given)");
+  app.add_option("--img-dir", img_dir, "Folder of the scaling plot")->capture_default_str();
+  app.add_flag("--no-images{false}", images, "Write no figure");
+  app.footer("example: epf_speed --quick --no-images | tail -5");
+  if (const auto code = ab::parse_command_line(app, argc, argv)) return *code;
+  if (quick && rounds_option->count() == 0) rounds = 2;
   const double min_ms = quick ? 300 : 2000;  // per measurement of our filters
   const int min_reps = quick ? 5 : 20;
 
@@ -231,11 +210,11 @@ int main(int argc, char** argv) try {
   std::fprintf(stderr, "epf_speed: 480x320 side by side, %d rounds\n", rounds);
   for (int r = 0; r < rounds; ++r) {
     const cv::Mat& f = frames480[r % frames480.size()];
-    auto t0 = Clock::now();
-    double cpu0 = cpu_ms();
+    aploop::Stopwatch watch;
+    double cpu0 = ab::process_cpu_ms();
     cv::ximgproc::edgePreservingFilter(f, out, 10, 10);
-    t_x.push_back(ab::ms_since(t0));
-    c_x.push_back(cpu_ms() - cpu0);
+    t_x.push_back(watch.elapsed_ms());
+    c_x.push_back(ab::process_cpu_ms() - cpu0);
     // Several of ours per ximgproc frame, so each median rests on many calls.
     const double budget = std::max(200.0, min_ms / rounds);
     struct Target {
@@ -246,25 +225,25 @@ int main(int argc, char** argv) try {
     for (const Target& g : {Target{&ref1, &t_ref, &c_ref}, Target{&def1, &t_def, &c_def}}) {
       double spent = 0;
       for (int k = 0; k < 3 || spent < budget; ++k) {
-        t0 = Clock::now();
-        cpu0 = cpu_ms();
+        watch.restart();
+        cpu0 = ab::process_cpu_ms();
         out = aploop::epf::denoise_image(frames480[(r + k) % frames480.size()], *g.opt);
-        g.wall->push_back(ab::ms_since(t0));
-        g.cpu->push_back(cpu_ms() - cpu0);
+        g.wall->push_back(watch.elapsed_ms());
+        g.cpu->push_back(ab::process_cpu_ms() - cpu0);
         spent += g.wall->back();
       }
     }
     std::fprintf(stderr, "  round %d: ximgproc %.0f ms\n", r + 1, t_x.back());
   }
-  const double mx = ab::median_of(t_x), mref = ab::median_of(t_ref), mdef = ab::median_of(t_def);
-  const double cx = ab::median_of(c_x);
+  const double mx = aploop::median(t_x), mref = aploop::median(t_ref), mdef = aploop::median(t_def);
+  const double cx = aploop::median(c_x);
   std::printf("## 480x320 RGB, window 10x10, 1 thread\n\n");
   std::printf(
       "| filter | median wall ms/frame | min | max | calls | speedup vs ximgproc (wall) | "
       "median CPU ms/frame | speedup (CPU time) |\n|---|---|---|---|---|---|---|---|\n");
   auto row = [&](const char* name, const std::vector<double>& t, double med,
                  const std::vector<double>& cpu) {
-    const double cmed = ab::median_of(cpu);
+    const double cmed = aploop::median(cpu);
     std::printf("| %s | %.2f | %.2f | %.2f | %zu | %.1fx | %.2f | %.1fx |\n", name, med,
                 *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end()),
                 t.size(), mx / med, cmed, cx / cmed);
@@ -282,16 +261,16 @@ int main(int argc, char** argv) try {
       const auto t = time_calls(
           frames480,
           [&](const cv::Mat& f) {
-            const double cpu0 = cpu_ms();
+            const double cpu0 = ab::process_cpu_ms();
             out = aploop::epf::denoise_image(f, own);
-            cpu.push_back(cpu_ms() - cpu0);
+            cpu.push_back(ab::process_cpu_ms() - cpu0);
           },
           min_reps, min_ms / 2);
       cpu.erase(cpu.begin());  // the untimed warm-up call
       const std::string name = "aploop default EPF, its default window " + std::to_string(w[0]) +
                                "x" + std::to_string(w[1]) + " (timed after the rounds)";
-      row(name.c_str(), t, ab::median_of(t), cpu);
-      speedup_own_window = mx / ab::median_of(t);
+      row(name.c_str(), t, aploop::median(t), cpu);
+      speedup_own_window = mx / aploop::median(t);
     }
   }
 
@@ -316,10 +295,10 @@ int main(int argc, char** argv) try {
       const auto t = time_calls(
           frames640, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); }, min_reps,
           min_ms);
-      const double med = ab::median_of(t);
+      const double med = aploop::median(t);
       std::printf("| %s | %dx%d%s | %d | %.2f | %.2f | %.1f |\n",
                   c.mode == Mode::kReference ? "reference" : "default", w[0], w[1],
-                  c.window == 0 ? " (its default)" : "", threads, med, percentile(t, 0.9),
+                  c.window == 0 ? " (its default)" : "", threads, med, aploop::percentile(t, 90),
                   1000.0 / med);
       if (c.mode == Mode::kImproved && c.window == 10) fps_def[threads] = 1000.0 / med;
     }
@@ -352,24 +331,26 @@ int main(int argc, char** argv) try {
       push_us.reserve(n);
       std::size_t outputs = 0;
       double checksum = 0;
-      const auto t_all = Clock::now();
+      const aploop::Stopwatch all;
+      aploop::Stopwatch one;
       for (const auto& s : stream) {
-        const auto t0 = Clock::now();
+        one.restart();
         auto y = filter.push(s);
-        push_us.push_back(1000.0 * ab::ms_since(t0));
+        push_us.push_back(1000.0 * one.elapsed_ms());
         if (y) {
           ++outputs;
           checksum += (*y)[0];
         }
       }
       outputs += filter.flush().size();
-      const double total_ms = ab::ms_since(t_all);
+      const double total_ms = all.elapsed_ms();
       const auto win = o.resolved_window(1);
       std::printf("| %s | %d | %zu | %.1f | %.3g | %.2f | %.2f | %.1f |\n",
                   mode == Mode::kReference ? "reference" : "default", win.front(), filter.latency(),
                   1000.0 * static_cast<double>(filter.latency()) / 200.0,
-                  static_cast<double>(n) / (total_ms / 1000.0), ab::median_of(push_us),
-                  percentile(push_us, 0.99), *std::max_element(push_us.begin(), push_us.end()));
+                  static_cast<double>(n) / (total_ms / 1000.0), aploop::median(push_us),
+                  aploop::percentile(push_us, 99),
+                  *std::max_element(push_us.begin(), push_us.end()));
       aploop::require(outputs == n, "stream filter returned " + std::to_string(outputs) +
                                         " samples for " + std::to_string(n) + " pushed");
       (void)checksum;
@@ -395,7 +376,7 @@ int main(int argc, char** argv) try {
     int i = 0;
     for (Mode mode : {Mode::kReference, Mode::kImproved}) {
       const Options o = make_options(mode, 1);
-      med[i] = ab::median_of(time_calls(
+      med[i] = aploop::median(time_calls(
           frames, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); }, quick ? 3 : 10,
           quick ? 100 : 600));
       size_series[i].x.push_back(mp);
@@ -415,7 +396,7 @@ int main(int argc, char** argv) try {
     int i = 0;
     for (Mode mode : {Mode::kReference, Mode::kImproved}) {
       const Options o = make_options(mode, 1, k);
-      med[i] = ab::median_of(time_calls(
+      med[i] = aploop::median(time_calls(
           frames480, [&](const cv::Mat& f) { out = aploop::epf::denoise_image(f, o); },
           quick ? 3 : 10, quick ? 100 : 600));
       window_series[i].x.push_back(k);
@@ -443,8 +424,8 @@ int main(int argc, char** argv) try {
                 speedup_own_window);
   }
   std::printf("speedup_vs_ximgproc_480x320_1thread_cputime_reference %.1f\n",
-              cx / ab::median_of(c_ref));
-  std::printf("speedup_vs_ximgproc_480x320_1thread_cputime %.1f\n", cx / ab::median_of(c_def));
+              cx / aploop::median(c_ref));
+  std::printf("speedup_vs_ximgproc_480x320_1thread_cputime %.1f\n", cx / aploop::median(c_def));
   std::printf("speedup_vs_ximgproc_480x320_1thread_reference %.1f\n", mx / mref);
   std::printf("speedup_vs_ximgproc_480x320_1thread %.1f\n", mx / mdef);
   std::printf("fps_640x480_2threads %.1f\n", fps_def[2]);

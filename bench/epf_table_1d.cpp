@@ -27,6 +27,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/progress.hpp"
 #include "aploop/epf/signal.hpp"
+#include "bench_cli.hpp"
 #include "epf_protocol.hpp"
 
 namespace {
@@ -113,25 +114,17 @@ int main(int argc, char** argv) try {
   int trials = 1000;
   std::string img_dir = "docs/img";
   bool images = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--trials" && i + 1 < argc) {
-      trials = std::atoi(argv[++i]);
-      aploop::require(trials >= 1, "--trials: must be >= 1");
-    } else if (a == "--img-dir" && i + 1 < argc) {
-      img_dir = argv[++i];
-    } else if (a == "--no-images") {
-      images = false;
-    } else if (a == "--help" || a == "-h") {
-      std::puts(
-          "usage: epf_table_1d [--trials N] [--img-dir DIR] [--no-images]\n"
-          "example: epf_table_1d --trials 1000 > out/epf_table_1d.md");
-      return 0;
-    } else {
-      std::fprintf(stderr, "epf_table_1d: unknown argument %s\n", argv[i]);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "The thesis's 1-D denoising table (three signals, three noise types) for the EPF and "
+      "its 1-D peers, Markdown on stdout, figures to <img-dir>.",
+      "epf_table_1d"};
+  app.add_option("--trials", trials, "Noise draws per cell (fixed seeds)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--img-dir", img_dir, "Folder of the figures")->capture_default_str();
+  app.add_flag("--no-images{false}", images, "Write no figure");
+  app.footer("example: epf_table_1d --trials 1000 > out/bench/epf_table_1d.md");
+  if (const auto code = ab::parse_command_line(app, argc, argv)) return *code;
 
   aploop::epf::Options reference;
   reference.mode = aploop::epf::Mode::kReference;

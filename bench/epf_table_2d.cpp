@@ -29,6 +29,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/progress.hpp"
 #include "aploop/epf/image.hpp"
+#include "bench_cli.hpp"
 #include "epf_protocol.hpp"
 
 namespace {
@@ -90,24 +91,17 @@ int main(int argc, char** argv) try {
   int threads = 1;
   std::string img_dir = "docs/img";
   bool images = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--threads" && i + 1 < argc) {
-      threads = std::atoi(argv[++i]);
-    } else if (a == "--img-dir" && i + 1 < argc) {
-      img_dir = argv[++i];
-    } else if (a == "--no-images") {
-      images = false;
-    } else if (a == "--help" || a == "-h") {
-      std::puts(
-          "usage: epf_table_2d [--threads N] [--img-dir DIR] [--no-images]\n"
-          "example: epf_table_2d --img-dir docs/img > out/epf_table_2d.md");
-      return 0;
-    } else {
-      std::fprintf(stderr, "epf_table_2d: unknown argument %s\n", argv[i]);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "The thesis's 2-D denoising table (RMSE, PSNR) on the 8 protocol photos: the EPF and "
+      "its peers, Markdown on stdout, example crops to <img-dir>/epf_2d_examples.png.",
+      "epf_table_2d"};
+  app.add_option("--threads", threads, "Threads for every filter (OpenCV and EPF alike)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--img-dir", img_dir, "Folder of the example figure")->capture_default_str();
+  app.add_flag("--no-images{false}", images, "Write no figure");
+  app.footer("example: epf_table_2d --img-dir docs/img > out/bench/epf_table_2d.md");
+  if (const auto code = ab::parse_command_line(app, argc, argv)) return *code;
   cv::setNumThreads(threads);
 
   const auto photos = ab::load_protocol_photos();

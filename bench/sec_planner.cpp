@@ -3,17 +3,20 @@
 // (goal: 20 objects, 6 actions under 50 ms). Reports median and worst wall
 // time and scenes expanded. Run: build/bench/sec_planner_bench [seeds]
 #include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "aploop/core/data_dir.hpp"
+#include "aploop/core/stats.hpp"
+#include "aploop/core/stopwatch.hpp"
 #include "aploop/sec/planner.hpp"
 #include "aploop/sec/random_scene.hpp"
 #include "aploop/sec/rules.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/task.hpp"
+#include "bench_cli.hpp"
 
 using namespace aploop::sec;
 
@@ -24,30 +27,29 @@ struct Stats {
   std::size_t median_expanded = 0, worst_expanded = 0;
 };
 
-template <typename T>
-T median(std::vector<T> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 Stats stats(const std::vector<double>& ms, const std::vector<std::size_t>& expanded) {
-  return {median(ms), *std::max_element(ms.begin(), ms.end()), median(expanded),
+  const std::vector<double> ex(expanded.begin(), expanded.end());
+  return {aploop::median(ms), *std::max_element(ms.begin(), ms.end()),
+          static_cast<std::size_t>(std::lround(aploop::median(ex))),
           *std::max_element(expanded.begin(), expanded.end())};
-}
-
-double now_ms() {
-  return std::chrono::duration<double, std::milli>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const int seeds = argc > 1 ? std::atoi(argv[1]) : 20;
+int main(int argc, char** argv) try {
+  int seeds = 20;
+  CLI::App app{
+      "SEC planner speed: the four thesis scenarios (1000 runs each) and random tabletop "
+      "scenes of 10, 20 and 40 objects whose goals need 2-6 actions.",
+      "sec_planner_bench"};
+  app.add_option("seeds", seeds, "Random scenes per (objects, actions) cell")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.footer("example: sec_planner_bench 20 > out/bench/sec_planner_bench.txt");
+  if (const auto code = aploop::bench::parse_command_line(app, argc, argv)) return *code;
   const auto& ont = Ontology::builtin();
   const Planner planner(ont);
-  const std::string data = Ontology::default_dir().parent_path().string();
+  const std::string data = aploop::data_dir().string();
   const RuleSet kitchen = RuleSet::load(data + "/rules/kitchen.json", ont);
 
   std::printf("SEC planner benchmark (A*, best plan), %d seeds per random cell\n\n", seeds);
@@ -78,10 +80,10 @@ int main(int argc, char** argv) {
     std::vector<std::size_t> ex;
     std::size_t actions = 0;
     for (int rep = 0; rep < 1000; ++rep) {
-      const double t0 = now_ms();
+      const aploop::Stopwatch watch;
       const auto r =
           plan_task(planner, scene, {sc.target}, sc.rules ? &kitchen : nullptr, {}, sc.file);
-      ms.push_back(now_ms() - t0);
+      ms.push_back(watch.elapsed_ms());
       ex.push_back(r.expanded);
       actions = r.plans.empty() ? 0 : r.plans[0].actions();
     }
@@ -102,9 +104,9 @@ int main(int argc, char** argv) {
         const int on_main = seed % (blockers + 1);
         const auto p = tower_problem(n, on_main, blockers - on_main, 1000 * k + seed);
         const Goal g = make_goal(p.scene, ont, "put on top", p.main, "", p.secondary, "bench");
-        const double t0 = now_ms();
+        const aploop::Stopwatch watch;
         const auto r = planner.plan(p.scene, g, {});
-        ms.push_back(now_ms() - t0);
+        ms.push_back(watch.elapsed_ms());
         ex.push_back(r.expanded);
         if (r.status != PlanStatus::kSolved || static_cast<int>(r.plans[0].actions()) != k) {
           std::printf("unexpected result for n=%zu k=%d seed=%d: %s\n", n, k, seed,
@@ -123,4 +125,7 @@ int main(int argc, char** argv) {
   std::printf("\ngoal 20 objects / 6 actions < 50 ms (worst case): %s\n",
               goal_met ? "met" : "MISSED");
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "sec_planner_bench: error: %s\n", e.what());
+  return 2;
 }

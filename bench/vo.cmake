@@ -7,6 +7,8 @@ endif()
 foreach(prog vo_timing vo_accuracy)
   if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/${prog}.cpp)
     add_executable(${prog} ${CMAKE_CURRENT_LIST_DIR}/${prog}.cpp)
-    target_link_libraries(${prog} PRIVATE aploop::vo aploop::eval aploop::core aploop_warnings)
+    target_link_libraries(${prog} PRIVATE aploop::vo aploop::camera aploop::eval aploop::core
+                                          OpenCV::core OpenCV::imgcodecs
+                                          nlohmann_json::nlohmann_json aploop_warnings)
   endif()
 endforeach()

@@ -1,7 +1,15 @@
 # All third-party packages come from Debian 12 (scripts/install-deps).
+# cmake/aploopConfig.cmake.in finds the same packages for an installed aploop:
+# keep the two lists in step.
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs photo ximgproc videoio video features2d)
+# OpenCV components are linked per module (OpenCV::<component>, below).
+# photo and ximgproc are used only by benchmark programs, which are skipped
+# when they are absent (bench/epf.cmake).
+set(APLOOP_OPENCV_COMPONENTS core imgproc imgcodecs videoio video features2d)
+set(APLOOP_OPENCV_OPTIONAL_COMPONENTS photo ximgproc)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS ${APLOOP_OPENCV_COMPONENTS}
+             OPTIONAL_COMPONENTS ${APLOOP_OPENCV_OPTIONAL_COMPONENTS})
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -18,8 +26,21 @@ if(APLOOP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
-# OpenCV's own targets have no namespace; wrap the parts we use in one target.
-add_library(aploop_opencv INTERFACE)
-target_include_directories(aploop_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(aploop_opencv INTERFACE ${OpenCV_LIBS})
-add_library(aploop::opencv ALIAS aploop_opencv)
+# OpenCV's imported targets are called opencv_<component>, without a
+# namespace, so a misspelt name would silently become a "-lopencv_..." flag.
+# The aliases OpenCV::<component> make CMake refuse unknown names; exported
+# targets still name opencv_<component>, which the package config finds.
+foreach(component IN LISTS APLOOP_OPENCV_COMPONENTS APLOOP_OPENCV_OPTIONAL_COMPONENTS)
+  if(TARGET opencv_${component})
+    add_library(OpenCV::${component} ALIAS opencv_${component})
+  endif()
+endforeach()
+set(APLOOP_OPENCV_MISSING "")
+foreach(component IN LISTS APLOOP_OPENCV_OPTIONAL_COMPONENTS)
+  if(NOT TARGET opencv_${component})
+    list(APPEND APLOOP_OPENCV_MISSING ${component})
+  endif()
+endforeach()
+if(APLOOP_OPENCV_MISSING)
+  message(STATUS "OpenCV optional components not found: ${APLOOP_OPENCV_MISSING}")
+endif()

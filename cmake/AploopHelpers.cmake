@@ -1,6 +1,10 @@
 # Shared target helpers: every module is a library aploop::<name> with public
 # headers in include/aploop/<name>/ and one test binary aploop_<name>_tests.
+include(GNUInstallDirs)
 
+# Warnings and sanitizers for our own code only. Linked as
+# $<BUILD_INTERFACE:aploop_warnings> so the exported (installed) targets do
+# not carry them to a consumer.
 add_library(aploop_warnings INTERFACE)
 target_compile_options(aploop_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -10,17 +14,32 @@ endif()
 if(APLOOP_SANITIZE)
   target_compile_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE} -fno-omit-frame-pointer)
   target_link_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE})
+  if(APLOOP_SANITIZE MATCHES "undefined")
+    # A UB finding fails the test instead of printing a line and going on.
+    target_compile_options(aploop_warnings INTERFACE -fno-sanitize-recover=all)
+  endif()
 endif()
 
-# aploop_module(<name> SOURCES ... [TESTS ...] [DEPS ...] [PRIVATE_DEPS ...])
+# aploop_module(<name> SOURCES ... [TESTS ...] [DEPS ...] [PRIVATE_DEPS ...] [TEST_DEPS ...])
+#   DEPS          what the public headers in include/aploop/<name>/ use (PUBLIC)
+#   PRIVATE_DEPS  what only the sources use (PRIVATE; a static library still
+#                 carries them as link dependencies, see aploopConfig.cmake.in)
+#   TEST_DEPS     what only the tests use
+# The library is installed and exported as aploop::<name> (cmake/AploopInstall.cmake).
 function(aploop_module name)
   cmake_parse_arguments(M "" "" "SOURCES;TESTS;DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
   add_library(aploop_${name} STATIC ${M_SOURCES})
   add_library(aploop::${name} ALIAS aploop_${name})
-  target_include_directories(aploop_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(aploop_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS} aploop_warnings)
-  set_target_properties(aploop_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(aploop_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(aploop_${name} PUBLIC ${M_DEPS}
+                                       PRIVATE ${M_PRIVATE_DEPS} $<BUILD_INTERFACE:aploop_warnings>)
+  set_target_properties(aploop_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  set_property(GLOBAL APPEND PROPERTY APLOOP_EXPORTED_MODULES ${name})
+  install(TARGETS aploop_${name} EXPORT aploopTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   if(APLOOP_BUILD_TESTS AND M_TESTS)
     add_executable(aploop_${name}_tests ${M_TESTS})
     set_target_properties(aploop_${name}_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY

@@ -2,10 +2,12 @@
 # lets modules add commands without editing this file.
 file(GLOB APLOOP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(aploop main.cpp command.cpp ${APLOOP_CLI_COMMANDS})
-target_link_libraries(aploop PRIVATE CLI11::CLI11 aploop_warnings)
+target_link_libraries(aploop PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json OpenCV::core
+                                     OpenCV::imgcodecs aploop_warnings)
 foreach(module IN LISTS APLOOP_ENABLED_MODULES)
   target_link_libraries(aploop PRIVATE aploop::${module})
 endforeach()
+install(TARGETS aploop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # End-to-end CLI checks (exit codes, one-line errors, no partial outputs):
 # every apps/aploop/tests/<name>_test.sh is one ctest, called with the CLI

@@ -3,4 +3,4 @@ aploop_module(camera
           equidistant.cpp equirectangular.cpp calibration_io.cpp catalog.cpp model_fit.cpp
   TESTS camera_properties_test.cpp hyperbolic_test.cpp polynomial_test.cpp
         calibration_io_test.cpp model_fit_test.cpp
-  DEPS aploop::core Eigen3::Eigen aploop::opencv)
+  DEPS aploop::core Eigen3::Eigen OpenCV::core)

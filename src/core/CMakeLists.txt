@@ -1,7 +1,12 @@
 aploop_module(core
   SOURCES error.cpp validate.cpp text.cpp file_io.cpp output.cpp csv.cpp progress.cpp stats.cpp
-          parallel.cpp lie.cpp log.cpp image_io.cpp quiet_stderr.cpp
+          parallel.cpp lie.cpp log.cpp image_io.cpp quiet_stderr.cpp data_dir.cpp
   TESTS csv_test.cpp output_test.cpp validate_test.cpp text_test.cpp stats_test.cpp lie_test.cpp
-        image_io_test.cpp error_test.cpp
-  DEPS Eigen3::Eigen aploop::opencv
-  PRIVATE_DEPS spdlog::spdlog Threads::Threads)
+        image_io_test.cpp error_test.cpp data_dir_test.cpp
+  DEPS Eigen3::Eigen OpenCV::core
+  PRIVATE_DEPS OpenCV::imgcodecs spdlog::spdlog Threads::Threads
+  TEST_DEPS OpenCV::imgcodecs)
+# The source tree's data/, the last place data_dir() looks (a build tree); set
+# on the one file that uses it.
+set_property(SOURCE data_dir.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             APLOOP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

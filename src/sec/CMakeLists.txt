@@ -6,6 +6,3 @@ aploop_module(sec
         property_test.cpp chain_test.cpp pddl_test.cpp
   DEPS aploop::core Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
-# The ontology, effects, scenarios and rules ship in data/; the library finds
-# them there unless APLOOP_DATA_DIR points elsewhere.
-target_compile_definitions(aploop_sec PRIVATE APLOOP_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

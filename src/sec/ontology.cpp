@@ -7,12 +7,9 @@
 #include <set>
 #include <sstream>
 
+#include "aploop/core/data_dir.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
-
-#ifndef APLOOP_DEFAULT_DATA_DIR
-#define APLOOP_DEFAULT_DATA_DIR "data"
-#endif
 
 namespace aploop::sec {
 namespace {
@@ -376,12 +373,7 @@ Ontology Ontology::load(const std::filesystem::path& dir) {
   return parse(read_text_file(o), o.string(), read_text_file(e), e.string());
 }
 
-std::filesystem::path Ontology::default_dir() {
-  if (const char* env = std::getenv("APLOOP_DATA_DIR"); env != nullptr && *env != '\0') {
-    return std::filesystem::path(env) / "sec";
-  }
-  return std::filesystem::path(APLOOP_DEFAULT_DATA_DIR) / "sec";
-}
+std::filesystem::path Ontology::default_dir() { return data_dir() / "sec"; }
 
 const Ontology& Ontology::builtin() {
   static const Ontology ont = load(default_dir());  // thread-safe one-time load

@@ -3,5 +3,6 @@ aploop_module(sim
           euroc_writer.cpp
   TESTS flight_trajectory_test.cpp imu_test.cpp scene_test.cpp renderer_test.cpp
         euroc_writer_test.cpp
-  DEPS aploop::core aploop::camera Eigen3::Eigen aploop::opencv Threads::Threads
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  DEPS aploop::core aploop::camera Eigen3::Eigen OpenCV::core
+  PRIVATE_DEPS OpenCV::imgproc OpenCV::imgcodecs nlohmann_json::nlohmann_json
+  TEST_DEPS OpenCV::imgproc OpenCV::imgcodecs)

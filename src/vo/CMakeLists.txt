@@ -18,6 +18,9 @@ set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp t
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}
   TESTS ${VO_IO_TESTS} ${VO_EKF_TESTS} ${VO_CORE_TESTS}
-  DEPS aploop::core aploop::camera aploop::epf Eigen3::Eigen aploop::opencv Threads::Threads
-  PRIVATE_DEPS Ceres::ceres opengv nlohmann_json::nlohmann_json
-  TEST_DEPS aploop::sim aploop::eval)
+  # eval is public: vo/run.hpp returns eval::Trajectory.
+  DEPS aploop::core aploop::camera aploop::epf aploop::eval Eigen3::Eigen OpenCV::core
+       OpenCV::videoio
+  PRIVATE_DEPS OpenCV::imgproc OpenCV::imgcodecs OpenCV::features2d OpenCV::video Ceres::ceres
+               opengv nlohmann_json::nlohmann_json
+  TEST_DEPS aploop::sim OpenCV::imgproc OpenCV::imgcodecs)

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -601,33 +600,30 @@ TEST(EkfOptions, InvalidFieldsAreNamed) {
   EXPECT_EQ(ekf.update(VoMotion{}).reason, VoStatus::kNotInitialised);
 }
 
-TEST(EkfPropagation, CostPerImuSampleAndPerUpdate) {
+// Speed is measured in bench/ekf_bench.cpp (build/bench/ekf_bench), not here:
+// this checks that the same long runs are accepted and keep a valid covariance.
+TEST(EkfPropagation, LongRunsOfSamplesAndUpdatesAreAccepted) {
   const Flight f = make_flight("office", sim::ImuNoise{}, 6);
   Ekf ekf;
   ekf.initialise(0.0, Eigen::Quaterniond(f.traj.attitude(0)), f.traj.position(0),
                  Eigen::Vector3d::Zero(), 1.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const ImuSample& m : f.imu) ekf.propagate(m);
-  const auto t1 = std::chrono::steady_clock::now();
-  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / f.imu.size();
+  for (const ImuSample& m : f.imu) ASSERT_EQ(ekf.propagate(m), ImuStatus::kAccepted);
+  EXPECT_EQ(ekf.counters().imu_rejected(), 0);
   VoMotion z;
   ekf.reclone();
   z.t_prev = ekf.clone_time();
   z.covariance *= 1e6;  // uninformative, always accepted
   const int n = 2000;
-  const auto t2 = std::chrono::steady_clock::now();
   for (int k = 0; k < n; ++k) {
     z.t = z.t_prev + 1e-3;
-    ekf.propagate_to(z.t);
+    ASSERT_TRUE(ekf.propagate_to(z.t));
     ekf.update(z);
     z.t_prev = z.t;
   }
-  const auto t3 = std::chrono::steady_clock::now();
-  const double us_update = std::chrono::duration<double, std::micro>(t3 - t2).count() / n;
-  std::printf("[ figures  ] cost: %.2f us per IMU sample, %.2f us per hold step + VO update\n", us,
-              us_update);
-  EXPECT_LT(us, 200.0);  // 200 Hz needs < 5000 us; loose for loaded machines
   EXPECT_EQ(ekf.counters().vo_accepted, n);
+  const EkfCovariance& P = ekf.covariance();
+  EXPECT_TRUE(P.allFinite());
+  EXPECT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
 }
 
 }  // namespace

@@ -52,8 +52,8 @@ class Ontology {
                         std::string_view effects_json, const std::string& effects_source);
   /// Loads <dir>/ontology.json and <dir>/effects.json.
   static Ontology load(const std::filesystem::path& dir);
-  /// The data directory shipped with the sources (data/sec), or
-  /// $APLOOP_DATA_DIR/sec when that variable is set.
+  /// <data_dir()>/sec (aploop/core/data_dir.hpp: $APLOOP_DATA_DIR, else the
+  /// installed share/aploop/data, else the source tree's data/).
   static std::filesystem::path default_dir();
   /// load(default_dir()).
   static const Ontology& builtin();
