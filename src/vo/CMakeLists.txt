@@ -20,4 +20,4 @@ aploop_module(vo
   TESTS ${VO_IO_TESTS} ${VO_EKF_TESTS} ${VO_CORE_TESTS}
   DEPS aploop::core aploop::camera aploop::epf Eigen3::Eigen aploop::opencv Threads::Threads
   PRIVATE_DEPS Ceres::ceres opengv nlohmann_json::nlohmann_json
-  TEST_DEPS aploop::sim aploop::eval)
+  TEST_DEPS aploop::sim aploop::eval Ceres::ceres)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "reprojection_cost.hpp"
 #include "so3.hpp"
 
 namespace aploop::vo {

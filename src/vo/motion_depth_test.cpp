@@ -5,6 +5,7 @@
 #include <random>
 
 #include "aploop/camera/catalog.hpp"
+#include "reprojection_cost.hpp"
 #include "so3.hpp"
 
 namespace aploop::vo {

@@ -1,4 +1,4 @@
-#include "aploop/vo/reprojection_cost.hpp"
+#include "reprojection_cost.hpp"
 
 #include "so3.hpp"
 

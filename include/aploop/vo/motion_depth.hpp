@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
-#include "aploop/vo/reprojection_cost.hpp"
+#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "aploop/vo/reprojection_cost.hpp"
+#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
 

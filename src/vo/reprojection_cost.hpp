@@ -1,4 +1,6 @@
 #pragma once
+// Private to the vo module (Ceres types stay out of include/).
+//
 // The image-space error of the thesis's motion-and-depth estimation (spec
 // vo.md, "inverse estimation"): a feature seen first in its anchor frame a
 // with unit bearing b_a is a world point at depth d = 1/rho along b_a; its
@@ -26,20 +28,9 @@
 #include <Eigen/Geometry>
 
 #include "aploop/camera/camera_model.hpp"
+#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
-
-/// Camera pose in the VO world: p_world = rotation * p_cam + translation.
-struct CameraPose {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  [[nodiscard]] Eigen::Vector3d to_world(const Eigen::Vector3d& p_cam) const {
-    return rotation * p_cam + translation;
-  }
-  [[nodiscard]] Eigen::Vector3d to_camera(const Eigen::Vector3d& p_world) const {
-    return rotation.transpose() * (p_world - translation);
-  }
-};
 
 /// Residual value returned when the point falls outside the camera's domain:
 /// large (so robust losses treat it as an outlier) but finite, with zero
