@@ -6,16 +6,11 @@
 #include <gtest/gtest.h>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 
 namespace aploop::sim {
 namespace {
-
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
-  const double a = w.norm();
-  if (a < 1e-15) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
-}
 
 // Strapdown integration with trapezoidal rates and specific forces.
 // Returns the worst position error [m].
@@ -32,7 +27,7 @@ double integrate_and_compare(const std::string& scene, Preset preset, double rat
   double worst_p = 0, worst_r = 0;
   for (std::size_t k = 0; k + 1 < imu.size(); ++k) {
     const double dt = imu[k + 1].t - imu[k].t;
-    const Eigen::Matrix3d R1 = R * exp_so3(0.5 * (imu[k].gyro + imu[k + 1].gyro) * dt);
+    const Eigen::Matrix3d R1 = R * so3::exp(0.5 * (imu[k].gyro + imu[k + 1].gyro) * dt);
     const Eigen::Vector3d a = 0.5 * (R * imu[k].accel + R1 * imu[k + 1].accel) + g;
     p += v * dt + 0.5 * a * dt * dt;
     v += a * dt;

@@ -22,14 +22,14 @@ DepthFilter::DepthFilter(const DepthFilterOptions& options) : options_(options) 
   require(problem.empty(), "depth filter: " + problem);
 }
 
-std::optional<InverseDepth> DepthFilter::triangulate(const CameraPose& anchor,
+std::optional<InverseDepth> DepthFilter::triangulate(const Eigen::Isometry3d& T_world_anchor,
                                                      const Eigen::Vector3d& anchor_bearing,
-                                                     const CameraPose& other,
+                                                     const Eigen::Isometry3d& T_world_other,
                                                      const Eigen::Vector3d& bearing) const {
   // Closest points of the rays t_a + d a and t_o + e f (least squares in d, e).
-  const Eigen::Vector3d a = anchor.rotation * anchor_bearing;
-  const Eigen::Vector3d f = other.rotation * bearing;
-  const Eigen::Vector3d c = other.translation - anchor.translation;
+  const Eigen::Vector3d a = T_world_anchor.linear() * anchor_bearing;
+  const Eigen::Vector3d f = T_world_other.linear() * bearing;
+  const Eigen::Vector3d c = T_world_other.translation() - T_world_anchor.translation();
   const double cos_beta = std::clamp(a.dot(f), -1.0, 1.0);
   const double beta = std::acos(cos_beta);
   InverseDepth out;
@@ -39,8 +39,8 @@ std::optional<InverseDepth> DepthFilter::triangulate(const CameraPose& anchor,
   const double d = (a.dot(c) - cos_beta * f.dot(c)) / denom;
   const double e = (cos_beta * a.dot(c) - f.dot(c)) / denom;
   if (!(d > 0) || !(e > 0) || !std::isfinite(d)) return std::nullopt;
-  const Eigen::Vector3d point = anchor.translation + d * a;
-  const double range = (point - other.translation).norm();
+  const Eigen::Vector3d point = T_world_anchor.translation() + d * a;
+  const double range = (point - T_world_other.translation()).norm();
   const double sigma_d = range * options_.angle_sigma_rad / std::sin(beta);
   out.rho = 1.0 / d;
   const double sigma_rho = sigma_d / (d * d);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 #include "aploop/vo/imu_integration.hpp"
 
 namespace aploop::vo {
@@ -78,12 +79,12 @@ EkfState EkfState::plus(const EkfErrorVector& dx) const {
   EkfState out = *this;
   out.p += dx.segment<3>(idx::kP);
   out.v += dx.segment<3>(idx::kV);
-  out.q = (q * so3_exp(dx.segment<3>(idx::kTheta))).normalized();
+  out.q = (q * so3::exp_quaternion(dx.segment<3>(idx::kTheta))).normalized();
   out.gyro_bias += dx.segment<3>(idx::kGyroBias);
   out.accel_bias += dx.segment<3>(idx::kAccelBias);
   out.log_scale += dx(idx::kLogScale);
   out.p_clone += dx.segment<3>(idx::kCloneP);
-  out.q_clone = (q_clone * so3_exp(dx.segment<3>(idx::kCloneTheta))).normalized();
+  out.q_clone = (q_clone * so3::exp_quaternion(dx.segment<3>(idx::kCloneTheta))).normalized();
   return out;
 }
 
@@ -91,12 +92,12 @@ EkfErrorVector EkfState::minus(const EkfState& ref) const {
   EkfErrorVector dx;
   dx.segment<3>(idx::kP) = p - ref.p;
   dx.segment<3>(idx::kV) = v - ref.v;
-  dx.segment<3>(idx::kTheta) = so3_log(ref.q.conjugate() * q);
+  dx.segment<3>(idx::kTheta) = so3::log(ref.q.conjugate() * q);
   dx.segment<3>(idx::kGyroBias) = gyro_bias - ref.gyro_bias;
   dx.segment<3>(idx::kAccelBias) = accel_bias - ref.accel_bias;
   dx(idx::kLogScale) = log_scale - ref.log_scale;
   dx.segment<3>(idx::kCloneP) = p_clone - ref.p_clone;
-  dx.segment<3>(idx::kCloneTheta) = so3_log(ref.q_clone.conjugate() * q_clone);
+  dx.segment<3>(idx::kCloneTheta) = so3::log(ref.q_clone.conjugate() * q_clone);
   return dx;
 }
 
@@ -110,7 +111,7 @@ EkfState propagate_nominal(const EkfState& x, const ImuSample& a, const ImuSampl
                            const Eigen::Vector3d& gravity, EkfTransition* F) {
   const double dt = b.t - a.t;
   const Eigen::Vector3d phi = (0.5 * (a.gyro + b.gyro) - x.gyro_bias) * dt;
-  const Eigen::Quaterniond dq = so3_exp(phi);
+  const Eigen::Quaterniond dq = so3::exp_quaternion(phi);
   EkfState out = x;
   out.q = (x.q * dq).normalized();
   const Matrix3 R0 = x.q.toRotationMatrix(), R1 = out.q.toRotationMatrix();
@@ -125,9 +126,9 @@ EkfState propagate_nominal(const EkfState& x, const ImuSample& a, const ImuSampl
   // theta1 = dR^T theta0 - Jr(phi) dt dbg; the mean acceleration sees
   // theta0 through R0 and theta1 through R1.
   const Matrix3 dRt = dq.toRotationMatrix().transpose();
-  const Matrix3 Jr_dt = so3_right_jacobian(phi) * dt;
-  const Matrix3 R1f1 = R1 * skew(f1);
-  const Matrix3 dacc_dtheta = -0.5 * (R0 * skew(f0) + R1f1 * dRt);
+  const Matrix3 Jr_dt = so3::right_jacobian(phi) * dt;
+  const Matrix3 R1f1 = R1 * so3::hat(f1);
+  const Matrix3 dacc_dtheta = -0.5 * (R0 * so3::hat(f0) + R1f1 * dRt);
   const Matrix3 dacc_dbg = 0.5 * R1f1 * Jr_dt;
   const Matrix3 dacc_dba = -0.5 * (R0 + R1);
   const Matrix3 I = Matrix3::Identity();
@@ -155,7 +156,7 @@ Vector6 vo_residual(const EkfState& x, const VoMotion& z) {
   const VoPrediction pred = predict_vo(x);
   Vector6 r;
   r.head<3>() = z.translation - pred.translation;
-  r.tail<3>() = so3_log(pred.rotation.conjugate() * z.rotation);
+  r.tail<3>() = so3::log(pred.rotation.conjugate() * z.rotation);
   return r;
 }
 
@@ -169,7 +170,7 @@ EkfVoJacobian vo_jacobian(const EkfState& x) {
   EkfVoJacobian H = EkfVoJacobian::Zero();
   H.block<3, 3>(0, idx::kP) = s * Rct;
   H.block<3, 3>(0, idx::kCloneP) = -s * Rct;
-  H.block<3, 3>(0, idx::kCloneTheta) = s * skew(d);
+  H.block<3, 3>(0, idx::kCloneTheta) = s * so3::hat(d);
   H.block<3, 1>(0, idx::kLogScale) = -s * d;
   H.block<3, 3>(3, idx::kTheta) = Matrix3::Identity();
   H.block<3, 3>(3, idx::kCloneTheta) = -dRt;
@@ -437,8 +438,9 @@ VoUpdateResult Ekf::update(const VoMotion& z) {
   // Reset of the rotation errors to the corrected attitudes (Sola 2017,
   // eq. 287): dtheta_new ~= (I - [dtheta_hat/2]x) dtheta.
   EkfCovariance G = EkfCovariance::Identity();
-  G.block<3, 3>(idx::kTheta, idx::kTheta) -= skew(0.5 * dx.segment<3>(idx::kTheta));
-  G.block<3, 3>(idx::kCloneTheta, idx::kCloneTheta) -= skew(0.5 * dx.segment<3>(idx::kCloneTheta));
+  G.block<3, 3>(idx::kTheta, idx::kTheta) -= so3::hat(0.5 * dx.segment<3>(idx::kTheta));
+  G.block<3, 3>(idx::kCloneTheta, idx::kCloneTheta) -=
+      so3::hat(0.5 * dx.segment<3>(idx::kCloneTheta));
   Pn = G * Pn * G.transpose();
   const EkfState xn = x_.plus(dx);
   if (!xn.all_finite() || !Pn.allFinite()) return reject(VoStatus::kNumerical);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 #include "aploop/sim/imu.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 #include "aploop/vo/imu_integration.hpp"
@@ -34,12 +35,12 @@ EkfState random_state(std::mt19937& rng) {
   EkfState x;
   x.p = random_vector(rng, 2.0);
   x.v = random_vector(rng, 1.5);
-  x.q = so3_exp(random_vector(rng, 1.0));
+  x.q = so3::exp_quaternion(random_vector(rng, 1.0));
   x.gyro_bias = random_vector(rng, 0.05);
   x.accel_bias = random_vector(rng, 0.3);
   x.log_scale = -0.8;
   x.p_clone = x.p - random_vector(rng, 0.3);
-  x.q_clone = x.q * so3_exp(random_vector(rng, 0.2));
+  x.q_clone = x.q * so3::exp_quaternion(random_vector(rng, 0.2));
   return x;
 }
 
@@ -102,7 +103,7 @@ TEST(EkfJacobian, VoMeasurementMatchesFiniteDifferences) {
       const VoPrediction p = predict_vo(xs);
       Vector6 m;
       m.head<3>() = p.translation - z0.translation;
-      m.tail<3>() = so3_log(z0.rotation.conjugate() * p.rotation);
+      m.tail<3>() = so3::log(z0.rotation.conjugate() * p.rotation);
       return m;
     };
     for (int j = 0; j < kEkfErrorDim; ++j) {
@@ -136,7 +137,7 @@ Eigen::Matrix<double, 9, 1> pose_velocity_error(const Ekf& ekf, const sim::Fligh
   e.segment<3>(0) = s.T_world_body.translation() - ekf.position();
   e.segment<3>(3) = s.velocity_world - ekf.velocity();
   e.segment<3>(6) =
-      so3_log(ekf.orientation().conjugate() * Eigen::Quaterniond(s.T_world_body.linear()));
+      so3::log(ekf.orientation().conjugate() * Eigen::Quaterniond(s.T_world_body.linear()));
   return e;
 }
 
@@ -178,7 +179,7 @@ TEST(EkfPropagation, IdealImuReproducesTheFlight) {
 TEST(EkfPropagation, AtRestWithSettableGravityStaysPut) {
   // A tilted IMU at rest under a gravity of 9.80665: the filter with that
   // gravity stays put; with the default 9.81 it sinks by g_err t^2 / 2.
-  const Eigen::Quaterniond q = so3_exp(Eigen::Vector3d(0.2, -0.1, 0.5));
+  const Eigen::Quaterniond q = so3::exp_quaternion(Eigen::Vector3d(0.2, -0.1, 0.5));
   const double g = 9.80665;
   auto run = [&](const EkfOptions& options) {
     Ekf ekf(options);
@@ -222,8 +223,8 @@ class VoSource {
     z.translation =
         Ra.transpose() * (b.T_world_body.translation() - a.T_world_body.translation()) / lambda_ +
         n.head<3>();
-    z.rotation =
-        Eigen::Quaterniond(Ra.transpose() * b.T_world_body.linear()) * so3_exp(n.tail<3>());
+    z.rotation = Eigen::Quaterniond(Ra.transpose() * b.T_world_body.linear()) *
+                 so3::exp_quaternion(n.tail<3>());
     z.covariance = cov_;
     return z;
   }

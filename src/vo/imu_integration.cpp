@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 
 namespace aploop::vo {
 
@@ -13,39 +14,6 @@ bool finite_sample(const ImuSample& s) {
 }
 
 }  // namespace
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d m;
-  m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  return m;
-}
-
-Eigen::Quaterniond so3_exp(const Eigen::Vector3d& phi) {
-  const double theta = phi.norm();
-  const double half = 0.5 * theta;
-  // sin(x/2)/x by its Taylor series where the division would lose digits.
-  const double k = theta < 1e-6 ? 0.5 - theta * theta / 48.0 : std::sin(half) / theta;
-  Eigen::Quaterniond q(std::cos(half), k * phi.x(), k * phi.y(), k * phi.z());
-  return q.normalized();
-}
-
-Eigen::Vector3d so3_log(const Eigen::Quaterniond& q_in) {
-  Eigen::Quaterniond q = q_in.normalized();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();  // same rotation, angle <= pi
-  const double n = q.vec().norm();
-  if (n < 1e-9) return (2.0 / q.w()) * q.vec();  // theta/sin(theta/2) -> 2/cos
-  const double theta = 2.0 * std::atan2(n, q.w());
-  return (theta / n) * q.vec();
-}
-
-Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& phi) {
-  const double t2 = phi.squaredNorm();
-  const Eigen::Matrix3d W = skew(phi);
-  if (t2 < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
-  const double t = std::sqrt(t2);
-  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(t)) / t2 * W +
-         (t - std::sin(t)) / (t2 * t) * W * W;
-}
 
 Eigen::Quaterniond integrate_rotation(std::span<const ImuSample> samples, double t0, double t1,
                                       const Eigen::Vector3d& gyro_bias) {
@@ -64,7 +32,7 @@ Eigen::Quaterniond integrate_rotation(std::span<const ImuSample> samples, double
       if (!(span > 0)) return wa;
       return wa + (t - ta) / span * (wb - wa);
     };
-    q = q * so3_exp((rate(0.5 * (lo + hi)) - gyro_bias) * (hi - lo));
+    q = q * so3::exp_quaternion((rate(0.5 * (lo + hi)) - gyro_bias) * (hi - lo));
   };
   const ImuSample* prev = nullptr;
   for (const ImuSample& s : samples) {

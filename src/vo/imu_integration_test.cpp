@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 #include "aploop/sim/imu.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 
@@ -16,7 +17,7 @@ namespace aploop::vo {
 namespace {
 
 double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return so3_log(a.conjugate() * b).norm();
+  return so3::log(a.conjugate() * b).norm();
 }
 
 TEST(ImuIntegration, ExpLogRoundTripAndRightJacobian) {
@@ -26,23 +27,24 @@ TEST(ImuIntegration, ExpLogRoundTripAndRightJacobian) {
     for (int k = 0; k < 5; ++k) {
       Eigen::Vector3d phi(n01(rng), n01(rng), n01(rng));
       phi *= scale / phi.norm();
-      EXPECT_LT((so3_log(so3_exp(phi)) - phi).norm(), 1e-12 * std::max(1.0, scale)) << scale;
-      const Eigen::Matrix3d R = so3_exp(phi).toRotationMatrix();
+      EXPECT_LT((so3::log(so3::exp_quaternion(phi)) - phi).norm(), 1e-12 * std::max(1.0, scale))
+          << scale;
+      const Eigen::Matrix3d R = so3::exp_quaternion(phi).toRotationMatrix();
       EXPECT_LT((R - Eigen::AngleAxisd(scale, phi / scale).toRotationMatrix()).norm(), 1e-12);
       // Jr by central differences of Log(Exp(phi)^T Exp(phi + d)).
       const double h = 1e-6;
       Eigen::Matrix3d J;
       for (int j = 0; j < 3; ++j) {
         const Eigen::Vector3d d = h * Eigen::Vector3d::Unit(j);
-        J.col(j) = (so3_log(so3_exp(phi).conjugate() * so3_exp(phi + d)) -
-                    so3_log(so3_exp(phi).conjugate() * so3_exp(phi - d))) /
+        J.col(j) = (so3::log(so3::exp_quaternion(phi).conjugate() * so3::exp_quaternion(phi + d)) -
+                    so3::log(so3::exp_quaternion(phi).conjugate() * so3::exp_quaternion(phi - d))) /
                    (2 * h);
       }
-      EXPECT_LT((J - so3_right_jacobian(phi)).norm(), 1e-8) << scale;
+      EXPECT_LT((J - so3::right_jacobian(phi)).norm(), 1e-8) << scale;
     }
   }
   const Eigen::Vector3d a(1, 2, 3), b(-0.5, 0.1, 2);
-  EXPECT_LT((skew(a) * b - a.cross(b)).norm(), 1e-15);
+  EXPECT_LT((so3::hat(a) * b - a.cross(b)).norm(), 1e-15);
 }
 
 TEST(ImuIntegration, ConstantRateIsExactIncludingHeldEnds) {
@@ -51,7 +53,7 @@ TEST(ImuIntegration, ConstantRateIsExactIncludingHeldEnds) {
   for (int k = 0; k <= 20; ++k) samples.push_back({1.0 + 0.005 * k, w + bias, {0, 0, 9.81}});
   // t0 before the first sample and t1 after the last: the rate is held.
   const Eigen::Quaterniond q = integrate_rotation(samples, 0.98, 1.13, bias);
-  EXPECT_LT(angle_between(q, so3_exp(w * 0.15)), 1e-12);
+  EXPECT_LT(angle_between(q, so3::exp_quaternion(w * 0.15)), 1e-12);
   EXPECT_LT(angle_between(integrate_rotation(samples, 1.0123, 1.0123, bias),
                           Eigen::Quaterniond::Identity()),
             1e-15);
@@ -71,7 +73,8 @@ TEST(ImuIntegration, LinearRateBetweenSamplesAndNonFiniteSkipped) {
                                                 Eigen::Vector3d::Zero()});
   const double t0 = 0.013, t1 = 0.087;
   const double angle = 2.0 * (t1 - t0) + 15.0 * (t1 * t1 - t0 * t0);
-  EXPECT_LT(angle_between(integrate_rotation(samples, t0, t1), so3_exp(axis * angle)), 1e-12);
+  EXPECT_LT(angle_between(integrate_rotation(samples, t0, t1), so3::exp_quaternion(axis * angle)),
+            1e-12);
 }
 
 TEST(ImuIntegration, ReproducesTheSimulatedFlightBetweenFrames) {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <memory>
 
+#include "aploop/core/lie.hpp"
 #include "reprojection_cost.hpp"
-#include "so3.hpp"
 
 namespace aploop::vo {
 
@@ -84,7 +84,8 @@ class FeatureCost : public ceres::CostFunction {
 
 }  // namespace
 
-MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const CameraPose& predicted,
+MotionDepthResult solve_motion_depth(const camera::CameraModel& camera,
+                                     const Eigen::Isometry3d& T_world_predicted,
                                      const std::vector<WindowFeature>& features,
                                      const MotionDepthOptions& options) {
   MotionDepthResult result;
@@ -93,7 +94,7 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
   result.inverse_depth_variance.assign(n, 1e6);
   result.inlier.assign(n, 0);
   result.current_error_px.assign(n, 1e9);
-  result.pose = predicted;
+  result.T_world_cam = T_world_predicted;
 
   // Per-feature residual blocks; built once and used for the solve and the covariance.
   std::vector<std::vector<Block>> blocks(n);
@@ -105,14 +106,14 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
     result.inverse_depth[i] = rho[i];
     for (const auto& obs : f.observations) {
       Block b;
-      b.current = obs.pose == nullptr;
+      b.current = obs.T_world_cam == nullptr;
       if (b.current) {
         current_index[i] = static_cast<int>(blocks[i].size());
-        b.cost = std::make_unique<CurrentFrameCost>(camera, f.anchor, f.anchor_bearing, predicted,
-                                                    obs.pixel, options.sigma_px);
+        b.cost = std::make_unique<CurrentFrameCost>(camera, f.T_world_anchor, f.anchor_bearing,
+                                                    T_world_predicted, obs.pixel, options.sigma_px);
       } else {
-        b.cost = std::make_unique<FixedFrameCost>(camera, f.anchor, f.anchor_bearing, *obs.pose,
-                                                  obs.pixel, options.sigma_px);
+        b.cost = std::make_unique<FixedFrameCost>(camera, f.T_world_anchor, f.anchor_bearing,
+                                                  *obs.T_world_cam, obs.pixel, options.sigma_px);
       }
       blocks[i].push_back(std::move(b));
     }
@@ -183,7 +184,7 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
     result.failure = "non-finite motion";
     return result;
   }
-  result.pose = apply_increment(predicted, w_sol, dt_sol);
+  result.T_world_cam = apply_increment(T_world_predicted, w_sol, dt_sol);
 
   // Gauss-Newton Hessian at the solution with the Huber weights (IRLS), then
   // the Schur complement on the pose: S = H_pp - sum_i h_i h_i^T / H_ii.

@@ -5,8 +5,8 @@
 #include <random>
 
 #include "aploop/camera/catalog.hpp"
+#include "aploop/core/lie.hpp"
 #include "reprojection_cost.hpp"
-#include "so3.hpp"
 
 namespace aploop::vo {
 namespace {
@@ -31,23 +31,19 @@ Eigen::MatrixXd numeric_jacobian(const ceres::CostFunction& cost, std::vector<do
   return J;
 }
 
-CameraPose pose_of(const Eigen::Vector3d& rotation_vector, const Eigen::Vector3d& translation) {
-  return {so3::exp(rotation_vector), translation};
-}
-
-TEST(So3, RightJacobianMatchesDefinition) {
-  const Eigen::Vector3d w(0.3, -0.5, 0.2), d(1e-6, -2e-6, 1.5e-6);
-  const Eigen::Matrix3d lhs = so3::exp(w + d);
-  const Eigen::Matrix3d rhs = so3::exp(w) * so3::exp(so3::right_jacobian(w) * d);
-  EXPECT_LT((lhs - rhs).norm(), 1e-11);
-  EXPECT_LT((so3::exp(so3::log(so3::exp(w))) - so3::exp(w)).norm(), 1e-12);
+Eigen::Isometry3d pose_of(const Eigen::Vector3d& rotation_vector,
+                          const Eigen::Vector3d& translation) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = so3::exp(rotation_vector);
+  T.translation() = translation;
+  return T;
 }
 
 TEST(ReprojectionCost, AnalyticJacobiansMatchNumeric) {
   const auto cam = camera::make_camera("cata480");
-  const CameraPose anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
-  const CameraPose older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
-  const CameraPose predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
+  const Eigen::Isometry3d anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
+  const Eigen::Isometry3d older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
+  const Eigen::Isometry3d predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
   // A bearing the camera sees: unproject a pixel in the annulus.
   const auto bearing = cam.model->unproject({330.0, 200.0});
   ASSERT_TRUE(bearing.valid);
@@ -90,7 +86,7 @@ TEST(ReprojectionCost, AnalyticJacobiansMatchNumeric) {
 TEST(ReprojectionCost, InvalidProjectionIsFiniteWithZeroJacobian) {
   const auto cam = camera::make_camera("cata480");
   // A bearing straight along the mirror axis: outside the annulus (the camera's own reflection).
-  const CameraPose identity;
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   FixedFrameCost cost(*cam.model, identity, Eigen::Vector3d::UnitZ(), identity, {240, 240}, 1.0);
   double rho = 1.0, r[2], jr[2];
   double* jac[1] = {jr};
@@ -104,16 +100,16 @@ TEST(ReprojectionCost, InvalidProjectionIsFiniteWithZeroJacobian) {
 // A synthetic window: points seen by the anchor frame, observed in two fixed
 // older frames and the current frame, with pixel noise.
 struct Window {
-  std::vector<CameraPose> fixed;  // frames 0 (anchor), 1, 2
-  CameraPose current;
+  std::vector<Eigen::Isometry3d> fixed;  // frames 0 (anchor), 1, 2
+  Eigen::Isometry3d current = Eigen::Isometry3d::Identity();
   std::vector<WindowFeature> features;
   std::vector<double> true_rho;
 };
 
-Window make_window(const camera::CameraModel& cam, const CameraPose& current, double noise_px,
-                   unsigned seed, int count = 120) {
+Window make_window(const camera::CameraModel& cam, const Eigen::Isometry3d& current,
+                   double noise_px, unsigned seed, int count = 120) {
   Window win;
-  win.fixed = {CameraPose{}, pose_of({0.0, 0.0, 0.02}, {0.05, 0.0, 0.0}),
+  win.fixed = {Eigen::Isometry3d::Identity(), pose_of({0.0, 0.0, 0.02}, {0.05, 0.0, 0.0}),
                pose_of({0.0, 0.0, 0.04}, {0.1, 0.01, 0.0})};
   win.current = current;
   std::mt19937 rng(seed);
@@ -125,15 +121,15 @@ Window make_window(const camera::CameraModel& cam, const CameraPose& current, do
     const auto b = cam.unproject(px);
     if (!b.valid) continue;
     const double d = depth(rng);
-    const Eigen::Vector3d p_world = win.fixed[0].to_world(b.bearing * d);
+    const Eigen::Vector3d p_world = win.fixed[0] * (b.bearing * d);
     WindowFeature f;
-    f.anchor = win.fixed[0];
+    f.T_world_anchor = win.fixed[0];
     f.anchor_bearing = b.bearing;
     bool seen = true;
     std::vector<Eigen::Vector2d> pixels;
     for (int j = 1; j < 4 && seen; ++j) {
-      const CameraPose& pose = j < 3 ? win.fixed[j] : win.current;
-      const auto pr = cam.project(pose.to_camera(p_world));
+      const Eigen::Isometry3d& pose = j < 3 ? win.fixed[j] : win.current;
+      const auto pr = cam.project(pose.inverse() * (p_world));
       seen = pr.valid;
       pixels.push_back(pr.pixel + Eigen::Vector2d(noise(rng), noise(rng)));
     }
@@ -158,13 +154,13 @@ class MotionDepthKnownMotion : public ::testing::TestWithParam<Case> {};
 TEST_P(MotionDepthKnownMotion, RecoversMotionAndDepths) {
   const auto cam = camera::make_camera("cata480");
   const Case c = GetParam();
-  const CameraPose truth = pose_of(c.rotation, c.translation);
+  const Eigen::Isometry3d truth = pose_of(c.rotation, c.translation);
   Window win = make_window(*cam.model, truth, 0.5, 7);
   // Rebind the fixed-pose pointers (the vector moved when returned).
   for (auto& f : win.features) {
-    f.anchor = win.fixed[0];
-    f.observations[0].pose = &win.fixed[1];
-    f.observations[1].pose = &win.fixed[2];
+    f.T_world_anchor = win.fixed[0];
+    f.observations[0].T_world_cam = &win.fixed[1];
+    f.observations[1].T_world_cam = &win.fixed[2];
   }
   // Depths start 30 % off, the motion at the previous frame (constant position).
   std::mt19937 rng(3);
@@ -174,8 +170,8 @@ TEST_P(MotionDepthKnownMotion, RecoversMotionAndDepths) {
   options.max_iterations = 20;
   const auto r = solve_motion_depth(*cam.model, win.fixed[2], win.features, options);
   ASSERT_TRUE(r.ok) << r.failure;
-  const double t_err = (r.pose.translation - truth.translation).norm();
-  const double r_err = so3::log(r.pose.rotation.transpose() * truth.rotation).norm();
+  const double t_err = (r.T_world_cam.translation() - truth.translation()).norm();
+  const double r_err = so3::log(r.T_world_cam.linear().transpose() * truth.linear()).norm();
   EXPECT_LT(t_err, 0.01) << c.name;
   EXPECT_LT(r_err, 0.002) << c.name;
   EXPECT_LT(r.final_rms_px, 0.8);
@@ -199,12 +195,12 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(MotionDepth, OutliersAreFlaggedAndDoNotBiasTheMotion) {
   const auto cam = camera::make_camera("cata480");
-  const CameraPose truth = pose_of({0.01, 0.0, 0.1}, {0.16, 0.02, 0.0});
+  const Eigen::Isometry3d truth = pose_of({0.01, 0.0, 0.1}, {0.16, 0.02, 0.0});
   Window win = make_window(*cam.model, truth, 0.5, 11);
   for (auto& f : win.features) {
-    f.anchor = win.fixed[0];
-    f.observations[0].pose = &win.fixed[1];
-    f.observations[1].pose = &win.fixed[2];
+    f.T_world_anchor = win.fixed[0];
+    f.observations[0].T_world_cam = &win.fixed[1];
+    f.observations[1].T_world_cam = &win.fixed[2];
   }
   // 15 % gross tracking errors in the current frame.
   for (std::size_t i = 0; i < win.features.size(); i += 7) {
@@ -212,7 +208,7 @@ TEST(MotionDepth, OutliersAreFlaggedAndDoNotBiasTheMotion) {
   }
   const auto r = solve_motion_depth(*cam.model, win.fixed[2], win.features, {});
   ASSERT_TRUE(r.ok) << r.failure;
-  EXPECT_LT((r.pose.translation - truth.translation).norm(), 0.015);
+  EXPECT_LT((r.T_world_cam.translation() - truth.translation()).norm(), 0.015);
   int flagged = 0;
   for (std::size_t i = 0; i < win.features.size(); i += 7) flagged += r.inlier[i] ? 0 : 1;
   EXPECT_GE(flagged, static_cast<int>((win.features.size() + 6) / 7) - 1);
@@ -222,8 +218,8 @@ TEST(MotionDepth, TooFewFeaturesFailsWithAReason) {
   const auto cam = camera::make_camera("cata480");
   Window win = make_window(*cam.model, pose_of({0, 0, 0.05}, {0.15, 0, 0}), 0.5, 5, 5);
   for (auto& f : win.features) {
-    f.observations[0].pose = &win.fixed[1];
-    f.observations[1].pose = &win.fixed[2];
+    f.observations[0].T_world_cam = &win.fixed[1];
+    f.observations[1].T_world_cam = &win.fixed[2];
   }
   const auto r = solve_motion_depth(*cam.model, win.fixed[2], win.features, {});
   EXPECT_FALSE(r.ok);

@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 #include "aploop/epf/image.hpp"
-#include "so3.hpp"
 
 namespace aploop::vo {
 
@@ -47,18 +47,11 @@ struct Track {
   Eigen::Vector3d bearing;  ///< Latest, unit, camera frame.
 };
 
-CameraPose compose(const CameraPose& a, const CameraPose& b) {
-  return {a.rotation * b.rotation, a.rotation * b.translation + a.translation};
-}
-CameraPose inverse(const CameraPose& a) {
-  return {a.rotation.transpose(), -(a.rotation.transpose() * a.translation)};
-}
-CameraPose from_isometry(const Eigen::Isometry3d& t) { return {t.linear(), t.translation()}; }
-Eigen::Isometry3d to_isometry(const CameraPose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = p.rotation;
-  t.translation() = p.translation;
-  return t;
+Eigen::Isometry3d make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation;
+  T.translation() = translation;
+  return T;
 }
 
 double median_of(std::vector<double> v) {
@@ -71,7 +64,7 @@ double median_of(std::vector<double> v) {
 
 struct Odometry::Impl {
   std::unique_ptr<camera::CameraModel> camera;
-  CameraPose T_bc, T_cb;
+  Eigen::Isometry3d T_body_cam, T_cam_body;
   OdometryOptions options;
   FeatureDetector detector;
   FeatureTracker tracker;
@@ -80,7 +73,7 @@ struct Odometry::Impl {
   OdometryCounters counters;
 
   TrackingState state = TrackingState::initialising;
-  std::vector<CameraPose> poses;  ///< World <- camera, per used frame.
+  std::vector<Eigen::Isometry3d> poses;  ///< T_world_cam per used frame.
   std::vector<double> stamps;
   int frame = -1;
   double last_t = -std::numeric_limits<double>::infinity();
@@ -91,31 +84,31 @@ struct Odometry::Impl {
 
   // Initialisation.
   int init_ref = -1;
-  CameraPose init_base;
+  Eigen::Isometry3d init_base;  ///< T_world_cam of the reference frame.
   double target_median_depth;
   // Motion model: camera motion of the last frame and its duration.
-  CameraPose last_rel;
+  Eigen::Isometry3d last_rel = Eigen::Isometry3d::Identity();  ///< T_cprev_ccur.
   double last_dt = 0;
   bool have_velocity = false;
   int bad_frames = 0;
   Eigen::Quaterniond pending_gyro = Eigen::Quaterniond::Identity();
   bool pending_gyro_valid = true;
 
-  Impl(const camera::CameraModel& cam, const Eigen::Isometry3d& T_body_cam,
+  Impl(const camera::CameraModel& cam, const Eigen::Isometry3d& body_cam,
        const OdometryOptions& opts)
       : camera(cam.clone()),
-        T_bc(from_isometry(T_body_cam)),
-        T_cb(inverse(T_bc)),
+        T_body_cam(body_cam),
+        T_cam_body(body_cam.inverse()),
         options(opts),
         detector(*camera, opts.detector),
         tracker(detector.mask(), opts.tracker),
         depth_filter(opts.depth),
-        init_base(T_bc),
+        init_base(T_body_cam),
         target_median_depth(opts.initial_median_depth) {}
 
   [[nodiscard]] CloudPoint cloud_point(const Track& t) const {
     CloudPoint p;
-    p.position = poses[t.anchor].to_world(t.anchor_bearing / t.depth.rho);
+    p.position = poses[t.anchor] * (t.anchor_bearing / t.depth.rho);
     p.depth_sigma = static_cast<float>(std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho));
     p.rgb = {t.grey, t.grey, t.grey};
     p.track_id = t.id;
@@ -146,8 +139,8 @@ struct Odometry::Impl {
   // Rotation camera_prev <- camera_cur expected for this frame.
   [[nodiscard]] Eigen::Matrix3d predicted_rotation(
       const std::optional<Eigen::Quaterniond>& gyro) const {
-    if (gyro) return T_cb.rotation * gyro->toRotationMatrix() * T_bc.rotation;
-    if (have_velocity) return last_rel.rotation;
+    if (gyro) return T_cam_body.linear() * gyro->toRotationMatrix() * T_body_cam.linear();
+    if (have_velocity) return last_rel.linear();
     return Eigen::Matrix3d::Identity();
   }
 
@@ -220,7 +213,7 @@ struct Odometry::Impl {
     return added;
   }
 
-  void start_init(const CameraPose& base, FrameResult& result) {
+  void start_init(const Eigen::Isometry3d& base, FrameResult& result) {
     clear_tracks();
     state = TrackingState::initialising;
     init_ref = frame;
@@ -229,7 +222,7 @@ struct Odometry::Impl {
     have_velocity = false;
     result.pose_valid = true;
     result.segment_start = true;
-    result.pose = to_isometry(compose(base, T_cb));
+    result.pose = base * T_cam_body;
   }
 
   void try_init(FrameResult& result) {
@@ -264,12 +257,13 @@ struct Odometry::Impl {
       if (tv.inlier[i]) depths.push_back(tv.depth[i]);
     }
     const double s = target_median_depth / median_of(depths);
-    const CameraPose rel{tv.relative.rotation, tv.relative.translation * s};
+    const Eigen::Isometry3d rel =
+        make_pose(tv.T_first_second.linear(), tv.T_first_second.translation() * s);
     // The motion since the reference with its covariance, depths held; the
     // frames in between are solved the same way for the trajectory.
     MotionDepthOptions motion = options.motion;
     motion.optimise_depths = false;
-    const auto solve_frame = [&](int f, const CameraPose& guess) {
+    const auto solve_frame = [&](int f, const Eigen::Isometry3d& guess) {
       std::vector<WindowFeature> features;
       for (std::size_t i = 0; i < tracks.size(); ++i) {
         if (!tv.inlier[i]) continue;
@@ -278,7 +272,7 @@ struct Odometry::Impl {
                                     [&](const Observation& x) { return x.frame == f; });
         if (o == t.obs.end()) continue;
         WindowFeature wf;
-        wf.anchor = init_base;
+        wf.T_world_anchor = init_base;
         wf.anchor_bearing = t.anchor_bearing;
         wf.observations.push_back({nullptr, o->pixel});
         wf.inverse_depth = 1.0 / (s * tv.depth[i]);
@@ -286,18 +280,19 @@ struct Odometry::Impl {
       }
       return solve_motion_depth(*camera, guess, features, motion);
     };
-    const auto solved = solve_frame(frame, compose(init_base, rel));
+    const auto solved = solve_frame(frame, init_base * rel);
     if (!solved.ok) return;  // keep initialising
-    poses[frame] = solved.pose;
+    poses[frame] = solved.T_world_cam;
     for (int f = init_ref + 1; f < frame; ++f) {
       // Start from the interpolation between the reference and now.
       const double a = static_cast<double>(f - init_ref) / since;
-      const CameraPose guess =
-          compose(init_base, {so3::exp(a * so3::log(rel.rotation)), a * rel.translation});
+      const Eigen::Isometry3d guess =
+          init_base *
+          make_pose(so3::exp(a * so3::log(Eigen::Matrix3d(rel.linear()))), a * rel.translation());
       const auto mid = solve_frame(f, guess);
       if (!mid.ok) continue;
-      poses[f] = mid.pose;
-      result.backfill.emplace_back(stamps[f], to_isometry(compose(mid.pose, T_cb)));
+      poses[f] = mid.T_world_cam;
+      result.backfill.emplace_back(stamps[f], mid.T_world_cam * T_cam_body);
     }
     // Keep the inliers with their triangulated depths; the intermediate
     // frames' observations go (they are outside the window from now on).
@@ -310,7 +305,7 @@ struct Odometry::Impl {
                   t.obs.end());
       t.seen = 2;
       const auto tri =
-          depth_filter.triangulate(init_base, t.anchor_bearing, solved.pose, t.bearing);
+          depth_filter.triangulate(init_base, t.anchor_bearing, solved.T_world_cam, t.bearing);
       const double rho = 1.0 / (s * tv.depth[i]);
       depth_filter.fuse(t.depth, rho, tri ? tri->variance : rho * rho);
       kept.push_back(std::move(t));
@@ -318,15 +313,16 @@ struct Odometry::Impl {
     tracks = std::move(kept);
     state = TrackingState::tracking;
     ++counters.initialisations;
-    const CameraPose step = compose(inverse(init_base), solved.pose);
+    const Eigen::Isometry3d step = init_base.inverse() * solved.T_world_cam;
     // Constant-velocity model: the average motion per frame since the reference.
     const double k = 1.0 / since;
-    last_rel = {so3::exp(k * so3::log(step.rotation)), k * step.translation};
+    last_rel =
+        make_pose(so3::exp(k * so3::log(Eigen::Matrix3d(step.linear()))), k * step.translation());
     last_dt = (stamps[frame] - stamps[init_ref]) * k;
     have_velocity = true;
     result.pose_valid = true;
-    result.pose = to_isometry(compose(solved.pose, T_cb));
-    result.motion = body_motion(init_base, solved.pose, solved.covariance, stamps[init_ref]);
+    result.pose = solved.T_world_cam * T_cam_body;
+    result.motion = body_motion(init_base, solved.T_world_cam, solved.covariance, stamps[init_ref]);
     result.solved = solved.used_features;
     result.rms_px = solved.final_rms_px;
     result.event = "initialised after " + std::to_string(since) + " frames (" +
@@ -336,26 +332,27 @@ struct Odometry::Impl {
 
   // The body motion prev -> cur for the EKF, with the covariance of the
   // current camera pose ([dt world; w right]) mapped through the Jacobian of
-  // T_b_prev_b_cur = T_bc * (T_w_cprev^-1 * T_w_ccur) * T_cb.
-  [[nodiscard]] VoMotion body_motion(const CameraPose& prev, const CameraPose& cur,
+  // T_b_prev_b_cur = T_body_cam * (T_w_cprev^-1 * T_w_ccur) * T_cam_body.
+  [[nodiscard]] VoMotion body_motion(const Eigen::Isometry3d& prev, const Eigen::Isometry3d& cur,
                                      const Eigen::Matrix<double, 6, 6>& covariance,
                                      double t_prev) const {
-    const CameraPose rel_c = compose(inverse(prev), cur);
-    const CameraPose rel_b = compose(compose(T_bc, rel_c), T_cb);
+    const Eigen::Isometry3d rel_c = prev.inverse() * cur;
+    const Eigen::Isometry3d rel_b = T_body_cam * rel_c * T_cam_body;
     Eigen::Matrix<double, 6, 6> jac = Eigen::Matrix<double, 6, 6>::Zero();
-    jac.topLeftCorner<3, 3>() = T_bc.rotation * prev.rotation.transpose();
-    jac.topRightCorner<3, 3>() = rel_b.rotation * so3::skew(T_bc.translation) * T_bc.rotation;
-    jac.bottomRightCorner<3, 3>() = T_bc.rotation;
+    jac.topLeftCorner<3, 3>() = T_body_cam.linear() * prev.linear().transpose();
+    jac.topRightCorner<3, 3>() =
+        rel_b.linear() * so3::hat(T_body_cam.translation()) * T_body_cam.linear();
+    jac.bottomRightCorner<3, 3>() = T_body_cam.linear();
     VoMotion m;
     m.t_prev = t_prev;
     m.t = stamps[frame];
-    m.rotation = Eigen::Quaterniond(rel_b.rotation).normalized();
-    m.translation = rel_b.translation;
+    m.rotation = Eigen::Quaterniond(rel_b.linear()).normalized();
+    m.translation = rel_b.translation();
     m.covariance = jac * covariance * jac.transpose();
     return m;
   }
 
-  void lose(const std::string& why, const CameraPose& guess, FrameResult& result) {
+  void lose(const std::string& why, const Eigen::Isometry3d& guess, FrameResult& result) {
     ++counters.losses;
     result.event = "tracking lost: " + why + "; re-initialising";
     start_init(guess, result);
@@ -364,14 +361,14 @@ struct Odometry::Impl {
   }
 
   void track_pose(const std::optional<Eigen::Quaterniond>& gyro, FrameResult& result) {
-    const CameraPose& prev = poses[frame - 1];
+    const Eigen::Isometry3d& prev = poses[frame - 1];
     const double dt = stamps[frame] - stamps[frame - 1];
-    CameraPose rel_pred;
-    rel_pred.rotation = predicted_rotation(gyro);
+    Eigen::Isometry3d rel_pred = Eigen::Isometry3d::Identity();
+    rel_pred.linear() = predicted_rotation(gyro);
     if (have_velocity && last_dt > 0) {
-      rel_pred.translation = last_rel.translation * std::min(dt / last_dt, 5.0);
+      rel_pred.translation() = last_rel.translation() * std::min(dt / last_dt, 5.0);
     }
-    const CameraPose predicted = compose(prev, rel_pred);
+    const Eigen::Isometry3d predicted = prev * rel_pred;
     std::vector<WindowFeature> features;
     std::vector<int> index;
     features.reserve(tracks.size());
@@ -381,7 +378,7 @@ struct Odometry::Impl {
       // enough parallax): a guessed depth would only slow the solve down.
       if (t.seen < 3 || !certain(t.depth)) continue;
       WindowFeature f;
-      f.anchor = poses[t.anchor];
+      f.T_world_anchor = poses[t.anchor];
       f.anchor_bearing = t.anchor_bearing;
       for (const auto& o : t.obs) {
         if (o.frame == t.anchor) continue;
@@ -407,7 +404,7 @@ struct Odometry::Impl {
            predicted, result);
       return;
     }
-    poses[frame] = solved.pose;
+    poses[frame] = solved.T_world_cam;
     ScopedStage stage(timer, "depth");
     std::vector<char> drop(tracks.size(), 0);
     std::vector<char> solved_track(tracks.size(), 0);
@@ -431,8 +428,8 @@ struct Odometry::Impl {
       Track& t = tracks[i];
       if (solved_track[i] || t.seen < 2 || certain(t.depth)) continue;
       // Young features: triangulate anchor vs. now with the solved pose.
-      if (const auto tri =
-              depth_filter.triangulate(poses[t.anchor], t.anchor_bearing, solved.pose, t.bearing)) {
+      if (const auto tri = depth_filter.triangulate(poses[t.anchor], t.anchor_bearing,
+                                                    solved.T_world_cam, t.bearing)) {
         if (depth_filter.fuse(t.depth, tri->rho, tri->variance) == DepthUpdate::outlier) {
           drop[i] = 1;
         }
@@ -446,13 +443,13 @@ struct Odometry::Impl {
     }
     tracks = std::move(kept);
     if (!depths.empty()) target_median_depth = median_of(depths);
-    const CameraPose step = compose(inverse(prev), solved.pose);
+    const Eigen::Isometry3d step = prev.inverse() * solved.T_world_cam;
     last_rel = step;
     last_dt = dt;
     have_velocity = true;
     result.pose_valid = true;
-    result.pose = to_isometry(compose(solved.pose, T_cb));
-    result.motion = body_motion(prev, solved.pose, solved.covariance, stamps[frame - 1]);
+    result.pose = solved.T_world_cam * T_cam_body;
+    result.motion = body_motion(prev, solved.T_world_cam, solved.covariance, stamps[frame - 1]);
     result.solved = inliers;
     result.rms_px = solved.final_rms_px;
   }

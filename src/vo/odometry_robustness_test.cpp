@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
-#include "so3.hpp"
+#include "aploop/core/lie.hpp"
 #include "test_sequence.hpp"
 
 namespace aploop::vo {

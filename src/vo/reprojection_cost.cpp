@@ -1,6 +1,6 @@
 #include "reprojection_cost.hpp"
 
-#include "so3.hpp"
+#include "aploop/core/lie.hpp"
 
 namespace aploop::vo {
 
@@ -21,20 +21,24 @@ bool residual_of(const camera::CameraModel& camera, const Eigen::Vector3d& h,
 }
 }  // namespace
 
-CameraPose apply_increment(const CameraPose& predicted, const Eigen::Vector3d& w,
-                           const Eigen::Vector3d& dt) {
+Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& predicted, const Eigen::Vector3d& w,
+                                  const Eigen::Vector3d& dt) {
   // Re-orthonormalised: poses feed the next prediction (constant velocity
   // uses R_prev^T R_cur), which would amplify round-off frame after frame.
-  const Eigen::Quaterniond q(predicted.rotation * so3::exp(w));
-  return {q.normalized().toRotationMatrix(), predicted.translation + dt};
+  const Eigen::Quaterniond q(predicted.linear() * so3::exp(w));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = predicted.translation() + dt;
+  return T;
 }
 
-FixedFrameCost::FixedFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,
-                               const Eigen::Vector3d& anchor_bearing, const CameraPose& frame,
-                               const Eigen::Vector2d& observed, double sigma_px)
+FixedFrameCost::FixedFrameCost(const camera::CameraModel& camera, const Eigen::Isometry3d& anchor,
+                               const Eigen::Vector3d& anchor_bearing,
+                               const Eigen::Isometry3d& frame, const Eigen::Vector2d& observed,
+                               double sigma_px)
     : camera_(&camera),
-      a_(frame.rotation.transpose() * anchor.rotation * anchor_bearing),
-      c_(frame.rotation.transpose() * (anchor.translation - frame.translation)),
+      a_(frame.linear().transpose() * anchor.linear() * anchor_bearing),
+      c_(frame.linear().transpose() * (anchor.translation() - frame.translation())),
       observed_(observed),
       inv_sigma_(1.0 / sigma_px) {}
 
@@ -56,13 +60,14 @@ bool FixedFrameCost::Evaluate(double const* const* parameters, double* residuals
   return true;
 }
 
-CurrentFrameCost::CurrentFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,
+CurrentFrameCost::CurrentFrameCost(const camera::CameraModel& camera,
+                                   const Eigen::Isometry3d& anchor,
                                    const Eigen::Vector3d& anchor_bearing,
-                                   const CameraPose& predicted, const Eigen::Vector2d& observed,
-                                   double sigma_px)
+                                   const Eigen::Isometry3d& predicted,
+                                   const Eigen::Vector2d& observed, double sigma_px)
     : camera_(&camera),
-      anchor_point_(anchor.rotation * anchor_bearing),
-      anchor_origin_(anchor.translation),
+      anchor_point_(anchor.linear() * anchor_bearing),
+      anchor_origin_(anchor.translation()),
       predicted_(predicted),
       observed_(observed),
       inv_sigma_(1.0 / sigma_px) {}
@@ -73,8 +78,8 @@ bool CurrentFrameCost::Evaluate(double const* const* parameters, double* residua
   const Eigen::Map<const Eigen::Vector3d> dt(parameters[1]);
   const double rho = parameters[2][0];
   const Eigen::Matrix3d exp_minus_w = so3::exp(-w);
-  const Eigen::Matrix3d rt = exp_minus_w * predicted_.rotation.transpose();  // R_j^T
-  const Eigen::Vector3d t_j = predicted_.translation + dt;
+  const Eigen::Matrix3d rt = exp_minus_w * predicted_.linear().transpose();  // R_j^T
+  const Eigen::Vector3d t_j = predicted_.translation() + dt;
   const Eigen::Vector3d x = anchor_point_ + rho * (anchor_origin_ - t_j);
   const Eigen::Vector3d h = rt * x;
   const bool want = jacobians != nullptr;
@@ -86,8 +91,8 @@ bool CurrentFrameCost::Evaluate(double const* const* parameters, double* residua
     Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> d_w(jacobians[0]);
     if (ok) {
       // d(Exp(-w) y)/dw = Exp(-w) [y]x Jr(-w), y = R_pred^T x.
-      const Eigen::Vector3d y = predicted_.rotation.transpose() * x;
-      d_w = jac_scaled * exp_minus_w * so3::skew(y) * so3::right_jacobian(-w);
+      const Eigen::Vector3d y = predicted_.linear().transpose() * x;
+      d_w = jac_scaled * exp_minus_w * so3::hat(y) * so3::right_jacobian(-w);
     } else {
       d_w.setZero();
     }

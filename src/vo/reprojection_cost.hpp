@@ -28,7 +28,6 @@
 #include <Eigen/Geometry>
 
 #include "aploop/camera/camera_model.hpp"
-#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
 
@@ -39,8 +38,8 @@ inline constexpr double kInvalidResidual = 50.0;
 
 class FixedFrameCost : public ceres::SizedCostFunction<2, 1> {
  public:
-  FixedFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,
-                 const Eigen::Vector3d& anchor_bearing, const CameraPose& frame,
+  FixedFrameCost(const camera::CameraModel& camera, const Eigen::Isometry3d& anchor,
+                 const Eigen::Vector3d& anchor_bearing, const Eigen::Isometry3d& frame,
                  const Eigen::Vector2d& observed, double sigma_px);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -55,8 +54,8 @@ class FixedFrameCost : public ceres::SizedCostFunction<2, 1> {
 
 class CurrentFrameCost : public ceres::SizedCostFunction<2, 3, 3, 1> {
  public:
-  CurrentFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,
-                   const Eigen::Vector3d& anchor_bearing, const CameraPose& predicted,
+  CurrentFrameCost(const camera::CameraModel& camera, const Eigen::Isometry3d& anchor,
+                   const Eigen::Vector3d& anchor_bearing, const Eigen::Isometry3d& predicted,
                    const Eigen::Vector2d& observed, double sigma_px);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -65,13 +64,13 @@ class CurrentFrameCost : public ceres::SizedCostFunction<2, 3, 3, 1> {
   const camera::CameraModel* camera_;
   Eigen::Vector3d anchor_point_;   ///< R_a b_a
   Eigen::Vector3d anchor_origin_;  ///< t_a
-  CameraPose predicted_;
+  Eigen::Isometry3d predicted_;
   Eigen::Vector2d observed_;
   double inv_sigma_;
 };
 
 /// The pose of the current frame for a given increment (w, dt).
-CameraPose apply_increment(const CameraPose& predicted, const Eigen::Vector3d& w,
-                           const Eigen::Vector3d& dt);
+Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& predicted, const Eigen::Vector3d& w,
+                                  const Eigen::Vector3d& dt);
 
 }  // namespace aploop::vo

@@ -3,9 +3,9 @@
 
 #include <random>
 
+#include "aploop/core/lie.hpp"
 #include "aploop/vo/depth_filter.hpp"
 #include "aploop/vo/two_view_init.hpp"
-#include "so3.hpp"
 
 namespace aploop::vo {
 namespace {
@@ -15,8 +15,17 @@ struct Scene {
   std::vector<double> depth;  // along the first bearing
 };
 
+Eigen::Isometry3d pose_of(const Eigen::Vector3d& rotation_vector,
+                          const Eigen::Vector3d& translation) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = so3::exp(rotation_vector);
+  T.translation() = translation;
+  return T;
+}
+
 // Points all around the camera (an omnidirectional view), 1..6 m away.
-Scene make_scene(const CameraPose& second_pose, double noise_rad, unsigned seed, int n = 200) {
+Scene make_scene(const Eigen::Isometry3d& second_pose, double noise_rad, unsigned seed,
+                 int n = 200) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(1.0, 6.0);
@@ -31,14 +40,14 @@ Scene make_scene(const CameraPose& second_pose, double noise_rad, unsigned seed,
       return b.normalized();
     };
     s.first.push_back(noisy(dir));
-    s.second.push_back(noisy(second_pose.to_camera(p).normalized()));
+    s.second.push_back(noisy(second_pose.inverse() * (p).normalized()));
     s.depth.push_back(d);
   }
   return s;
 }
 
 TEST(TwoView, RecoversRelativePoseAndDepthsDespiteOutliers) {
-  const CameraPose truth{so3::exp({0.02, -0.05, 0.3}), {0.25, 0.1, -0.05}};
+  const Eigen::Isometry3d truth = pose_of({0.02, -0.05, 0.3}, {0.25, 0.1, -0.05});
   Scene s = make_scene(truth, 0.001, 1);
   // 20 % outliers: random second bearings.
   std::mt19937 rng(2);
@@ -48,11 +57,12 @@ TEST(TwoView, RecoversRelativePoseAndDepthsDespiteOutliers) {
   }
   const auto r = solve_two_view(s.first, s.second, {});
   ASSERT_TRUE(r.ok) << r.failure;
-  EXPECT_LT(so3::log(r.relative.rotation.transpose() * truth.rotation).norm(), 0.005);
-  const double angle = std::acos(r.relative.translation.dot(truth.translation.normalized()));
+  EXPECT_LT(so3::log(r.T_first_second.linear().transpose() * truth.linear()).norm(), 0.005);
+  const double angle =
+      std::acos(r.T_first_second.translation().dot(truth.translation().normalized()));
   EXPECT_LT(angle, 0.03);
   // Depths in baseline units: times |t| they are metric.
-  const double scale = truth.translation.norm();
+  const double scale = truth.translation().norm();
   double rel = 0;
   int count = 0, outliers_accepted = 0;
   for (std::size_t i = 0; i < s.first.size(); ++i) {
@@ -70,7 +80,7 @@ TEST(TwoView, RecoversRelativePoseAndDepthsDespiteOutliers) {
 }
 
 TEST(TwoView, PureRotationIsRefusedForLackOfParallax) {
-  const CameraPose rotation_only{so3::exp({0.0, 0.0, 0.4}), Eigen::Vector3d::Zero()};
+  const Eigen::Isometry3d rotation_only = pose_of({0.0, 0.0, 0.4}, Eigen::Vector3d::Zero());
   const Scene s = make_scene(rotation_only, 0.0005, 3);
   const auto r = solve_two_view(s.first, s.second, {});
   EXPECT_FALSE(r.ok);
@@ -85,15 +95,16 @@ TEST(TwoView, TooFewCorrespondences) {
 
 TEST(DepthFilter, TriangulatesAKnownPointWithSensibleUncertainty) {
   DepthFilter filter({});
-  const CameraPose a, b{so3::exp({0, 0, 0.1}), {0.3, 0.0, 0.0}};
+  const Eigen::Isometry3d a = Eigen::Isometry3d::Identity(),
+                          b = pose_of({0, 0, 0.1}, {0.3, 0.0, 0.0});
   const Eigen::Vector3d p(1.0, 2.0, 0.5);
-  const auto tri = filter.triangulate(a, p.normalized(), b, b.to_camera(p).normalized());
+  const auto tri = filter.triangulate(a, p.normalized(), b, b.inverse() * (p).normalized());
   ASSERT_TRUE(tri);
   EXPECT_NEAR(1.0 / tri->rho, p.norm(), 1e-9);
   EXPECT_GT(tri->variance, 0.0);
   EXPECT_LT(std::sqrt(tri->variance), 0.1 * tri->rho);
   // Rays that meet behind the camera or are parallel give nothing.
-  EXPECT_FALSE(filter.triangulate(a, p.normalized(), b, -b.to_camera(p).normalized()));
+  EXPECT_FALSE(filter.triangulate(a, p.normalized(), b, -b.inverse() * (p).normalized()));
   EXPECT_FALSE(filter.triangulate(a, p.normalized(), {Eigen::Matrix3d::Identity(), {0, 0, 0}},
                                   p.normalized()));
 }

@@ -68,7 +68,8 @@ TwoViewResult solve_two_view(const std::vector<Eigen::Vector3d>& first,
   t12.normalize();
   adapter.setR12(r12);
   adapter.sett12(t12);
-  result.relative = {r12, t12};
+  result.T_first_second.linear() = r12;
+  result.T_first_second.translation() = t12;
 
   // Inliers: small angular error for the refined model and a point in front
   // of both cameras.

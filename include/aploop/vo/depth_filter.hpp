@@ -6,10 +6,9 @@
 // keep disagreeing is dropped rather than averaged in.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
-
-#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
 
@@ -48,9 +47,9 @@ class DepthFilter {
   /// front of both cameras or the parallax is below min_parallax_deg. The
   /// variance follows from the bearing noise: sigma_d = r sigma / sin(beta)
   /// (r: range from the second camera, beta: parallax), sigma_rho = sigma_d / d^2.
-  [[nodiscard]] std::optional<InverseDepth> triangulate(const CameraPose& anchor,
+  [[nodiscard]] std::optional<InverseDepth> triangulate(const Eigen::Isometry3d& T_world_anchor,
                                                         const Eigen::Vector3d& anchor_bearing,
-                                                        const CameraPose& other,
+                                                        const Eigen::Isometry3d& T_world_other,
                                                         const Eigen::Vector3d& bearing) const;
 
   /// Fuses a measurement (rho, variance) into `estimate`: Gaussian product

@@ -1,7 +1,7 @@
 #pragma once
-// IMU-only helpers shared by the EKF and the VO front end: the SO(3) maps in
-// the rotation-vector parametrisation (right perturbation, R = R_hat *
-// Exp(dtheta), the convention of vo_motion.hpp), the gyro integration that
+// IMU-only helpers shared by the EKF and the VO front end (the SO(3) maps
+// they use are aploop/core/lie.hpp's, right perturbation R = R_hat *
+// Exp(dtheta), the convention of vo_motion.hpp): the gyro integration that
 // the VO uses as a rotation prior between two frames, and the static
 // alignment that gives roll and pitch from gravity before take-off.
 
@@ -12,15 +12,6 @@
 #include "aploop/vo/imu_sample.hpp"
 
 namespace aploop::vo {
-
-/// [w]x: the cross-product matrix, skew(a) * b == a.cross(b).
-Eigen::Matrix3d skew(const Eigen::Vector3d& w);
-/// Rotation vector -> unit quaternion (exact, with a series near zero).
-Eigen::Quaterniond so3_exp(const Eigen::Vector3d& phi);
-/// Unit quaternion -> rotation vector of angle in [0, pi].
-Eigen::Vector3d so3_log(const Eigen::Quaterniond& q);
-/// Right Jacobian Jr(phi): Exp(phi + d) ~= Exp(phi) Exp(Jr(phi) d).
-Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& phi);
 
 /// Delta q = R_body(t0)^T R_body(t1), the rotation of the body at t1 in the
 /// body at t0 (the convention of VoMotion::rotation), from the gyro with

@@ -9,11 +9,11 @@
 // the Gauss-Newton Hessian at the solution (depths marginalised).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
-#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
 
@@ -29,21 +29,22 @@ struct MotionDepthOptions {
 
 /// One observation of a feature in a frame of the window.
 struct WindowObservation {
-  const CameraPose* pose = nullptr;  ///< nullptr = the current frame.
+  /// The frame's camera pose (world <- camera); nullptr = the current frame.
+  const Eigen::Isometry3d* T_world_cam = nullptr;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
 };
 
 struct WindowFeature {
-  CameraPose anchor;                                          ///< Pose of the anchor frame (fixed).
-  Eigen::Vector3d anchor_bearing = Eigen::Vector3d::UnitZ();  ///< Unit, anchor camera frame.
-  std::vector<WindowObservation> observations;                ///< In the window, anchor excluded.
-  double inverse_depth = 1.0;                                 ///< Initial value.
+  Eigen::Isometry3d T_world_anchor = Eigen::Isometry3d::Identity();  ///< Anchor camera (fixed).
+  Eigen::Vector3d anchor_bearing = Eigen::Vector3d::UnitZ();         ///< Unit, anchor camera frame.
+  std::vector<WindowObservation> observations;  ///< In the window, anchor excluded.
+  double inverse_depth = 1.0;                   ///< Initial value.
 };
 
 struct MotionDepthResult {
   bool ok = false;
-  std::string failure;  ///< Why, when !ok.
-  CameraPose pose;      ///< Solved current pose.
+  std::string failure;                                            ///< Why, when !ok.
+  Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();  ///< Solved current camera.
   /// Covariance of [dt (world); w (right rotation increment)].
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   std::vector<double> inverse_depth;           ///< Per input feature.
@@ -55,9 +56,10 @@ struct MotionDepthResult {
   double initial_rms_px = 0, final_rms_px = 0;
 };
 
-/// Solves for the current pose starting at `predicted`. Features without an
+/// Solves for the current camera pose starting at `T_world_predicted`. Features without an
 /// observation in the current frame are ignored.
-MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const CameraPose& predicted,
+MotionDepthResult solve_motion_depth(const camera::CameraModel& camera,
+                                     const Eigen::Isometry3d& T_world_predicted,
                                      const std::vector<WindowFeature>& features,
                                      const MotionDepthOptions& options);
 

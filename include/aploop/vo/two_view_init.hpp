@@ -6,10 +6,9 @@
 // Monocular: the baseline has unit length; the caller fixes the scale.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
-
-#include "aploop/vo/camera_pose.hpp"
 
 namespace aploop::vo {
 
@@ -27,8 +26,9 @@ struct TwoViewOptions {
 struct TwoViewResult {
   bool ok = false;
   std::string failure;
-  /// Second camera in the first camera's frame, |translation| = 1.
-  CameraPose relative;
+  /// Second camera in the first camera's frame (p_first = T * p_second),
+  /// |translation| = 1.
+  Eigen::Isometry3d T_first_second = Eigen::Isometry3d::Identity();
   std::vector<char> inlier;
   std::vector<double> depth;  ///< Along the first bearing, baseline units (0 if not inlier).
   double median_parallax_deg = 0;
