@@ -24,6 +24,7 @@
 #include "aploop/camera/hyperbolic.hpp"
 #include "aploop/camera/model_fit.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
@@ -128,8 +129,7 @@ int main(int argc, char** argv) try {
 
   std::vector<Row> rows;
   for (const auto& dir : datasets) {
-    const auto sim =
-        nlohmann::json::parse(aploop::vo::read_text_file(dir / "sim.json", "sim.json"));
+    const auto sim = nlohmann::json::parse(aploop::read_text_file(dir / "sim.json"));
     aploop::vo::EurocOptions eo;
     if (!camera_override.empty()) eo.camera = camera_override;
     auto dataset = aploop::vo::open_euroc(dir, eo);

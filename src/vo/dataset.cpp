@@ -9,6 +9,7 @@
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
 
 namespace aploop::vo {
 namespace fs = std::filesystem;
@@ -278,17 +279,6 @@ CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::stri
   return out;
 }
 
-std::string read_text_file(const fs::path& path, const std::string& what) {
-  std::error_code ec;
-  require(fs::is_regular_file(path, ec), path.string() + ": " + what + " is missing");
-  std::ifstream in(path, std::ios::binary);
-  require(in.good(), path.string() + ": cannot open " + what);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  require(!in.bad(), path.string() + ": cannot read " + what);
-  return ss.str();
-}
-
 EurocDataset open_euroc(const fs::path& dir, const EurocOptions& options) {
   std::error_code ec;
   require(!dir.empty(), "dataset: no folder given");
@@ -304,9 +294,7 @@ EurocDataset open_euroc(const fs::path& dir, const EurocOptions& options) {
   d.root = dir;
   d.image_list_path = cam / "data.csv";
   d.image_dir = cam / "data";
-  d.images = parse_euroc_image_list(
-      read_text_file(d.image_list_path, "camera image list (mav0/cam0/data.csv)"),
-      d.image_list_path.string());
+  d.images = parse_euroc_image_list(read_text_file(d.image_list_path), d.image_list_path.string());
   require(!d.images.entries.empty(), d.image_list_path.string() + ": no images listed");
   require(fs::is_directory(d.image_dir, ec),
           d.image_dir.string() + ": missing image folder (mav0/cam0/data/)");
@@ -322,8 +310,7 @@ EurocDataset open_euroc(const fs::path& dir, const EurocOptions& options) {
   const fs::path sensor_path = cam / "sensor.yaml";
   std::optional<CameraSensorYaml> sensor;
   if (fs::exists(sensor_path, ec)) {
-    sensor = parse_camera_sensor_yaml(read_text_file(sensor_path, "camera sensor file"),
-                                      sensor_path.string());
+    sensor = parse_camera_sensor_yaml(read_text_file(sensor_path), sensor_path.string());
   }
   if (options.camera) {
     require(fs::is_regular_file(*options.camera, ec),
@@ -367,7 +354,7 @@ EurocDataset open_euroc(const fs::path& dir, const EurocOptions& options) {
 
   const fs::path imu_path = mav / "imu0" / "data.csv";
   if (options.imu && fs::exists(imu_path, ec)) {
-    d.imu = parse_euroc_imu(read_text_file(imu_path, "IMU log"), imu_path.string());
+    d.imu = parse_euroc_imu(read_text_file(imu_path), imu_path.string());
     d.has_imu = true;
   }
 

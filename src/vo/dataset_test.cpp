@@ -14,6 +14,7 @@
 #include "aploop/camera/catalog.hpp"
 #include "aploop/camera/pinhole.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/testing/temp_dir.hpp"
 #include "aploop/eval/trajectory.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
@@ -22,14 +23,6 @@
 namespace aploop::vo {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("aploop_vo_dataset_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -60,8 +53,8 @@ aploop_T_BS:
 )";
 
 // A three-frame dataset with 8x6 PNGs, a pinhole calibration and three IMU rows.
-fs::path tiny_dataset(const std::string& name) {
-  const fs::path root = temp_dir(name) / "ds";
+fs::path tiny_dataset(const fs::path& dir) {
+  const fs::path root = dir / "ds";
   const fs::path cam = root / "mav0" / "cam0";
   fs::create_directories(cam / "data");
   std::string list = "#timestamp [ns],filename\n";
@@ -104,7 +97,8 @@ void expect_error(const std::function<void()>& fn, const std::vector<std::string
 }
 
 TEST(EurocDataset, TinyDatasetReadsBackExactly) {
-  const fs::path root = tiny_dataset("tiny");
+  const aploop::testing::TempDir tmp("vo-dataset-tiny");
+  const fs::path root = tiny_dataset(tmp.path());
   const EurocDataset d = open_euroc(root);
   ASSERT_EQ(d.frames(), 3u);
   for (int k = 0; k < 3; ++k) {
@@ -137,7 +131,8 @@ TEST(EurocDataset, TinyDatasetReadsBackExactly) {
 }
 
 TEST(EurocDataset, FallsBackToKalibrTBS) {
-  const fs::path root = tiny_dataset("tbs");
+  const aploop::testing::TempDir tmp("vo-dataset-tbs");
+  const fs::path root = tiny_dataset(tmp.path());
   std::string yaml = kSensorYaml;
   yaml = yaml.substr(0, yaml.find("aploop_T_BS"));
   write(root / "mav0/cam0/sensor.yaml", yaml);
@@ -158,7 +153,8 @@ TEST(EurocDataset, RenderedShortDatasetReadsBack) {
   sim::DatasetOptions o;
   o.quiet = true;
   o.duration = 0.1;
-  const fs::path out = temp_dir("rendered") / "ds";
+  const aploop::testing::TempDir tmp_rendered("vo-dataset-rendered");
+  const fs::path out = tmp_rendered.path() / "ds";
   const sim::DatasetSummary sum = sim::write_euroc_dataset(spec, cam, o, out);
   const EurocDataset d = open_euroc(out);
   ASSERT_EQ(d.frames(), sum.frames);
@@ -190,7 +186,8 @@ TEST(EurocDataset, RenderedShortDatasetReadsBack) {
 }
 
 TEST(EurocDataset, MissingImuIsAFlagNotAnError) {
-  const fs::path root = tiny_dataset("noimu");
+  const aploop::testing::TempDir tmp("vo-dataset-noimu");
+  const fs::path root = tiny_dataset(tmp.path());
   EurocOptions off;
   off.imu = false;
   const EurocDataset skipped = open_euroc(root, off);
@@ -230,13 +227,14 @@ TEST(EurocDataset, NanosecondsToSeconds) {
 }
 
 TEST(EurocDataset, ErrorsNameTheFolderOrFile) {
-  const fs::path base = temp_dir("errors");
+  const aploop::testing::TempDir tmp_errors("vo-dataset-errors");
+  const fs::path base = tmp_errors.path();
   expect_error([&] { open_euroc(base / "nope"); }, {(base / "nope").string(), "no such dataset"});
   expect_error([&] { open_euroc(base); }, {base.string(), "missing folder mav0/"});
   fs::create_directories(base / "mav0");
   expect_error([&] { open_euroc(base); }, {"mav0: missing camera folder cam0/"});
   fs::create_directories(base / "mav0" / "cam0");
-  expect_error([&] { open_euroc(base); }, {"mav0/cam0/data.csv", "missing"});
+  expect_error([&] { open_euroc(base); }, {"mav0/cam0/data.csv", "no such file"});
   write(base / "mav0/cam0/data.csv", "#timestamp [ns],filename\n");
   expect_error([&] { open_euroc(base); }, {"mav0/cam0/data.csv", "no images"});
   write(base / "mav0/cam0/data.csv", "#timestamp [ns],filename\n1,1.png\n");
@@ -244,7 +242,8 @@ TEST(EurocDataset, ErrorsNameTheFolderOrFile) {
 }
 
 TEST(EurocDataset, MissingListedImage) {
-  const fs::path root = tiny_dataset("missingimg");
+  const aploop::testing::TempDir tmp("vo-dataset-missingimg");
+  const fs::path root = tiny_dataset(tmp.path());
   fs::remove(root / "mav0/cam0/data" / (std::to_string(kStamps[1]) + ".png"));
   expect_error([&] { open_euroc(root); },
                {"mav0/cam0/data.csv:3", std::to_string(kStamps[1]) + ".png", "does not exist"});
@@ -266,7 +265,8 @@ TEST(EurocDataset, BadImageListLines) {
   expect_error([] { parse_euroc_image_list(std::string_view("1,a\0b", 5), "cam.csv"); },
                {"cam.csv:1", "binary"});
   // In the dataset, the message names the real file and line.
-  const fs::path root = tiny_dataset("badline");
+  const aploop::testing::TempDir tmp("vo-dataset-badline");
+  const fs::path root = tiny_dataset(tmp.path());
   write(root / "mav0/cam0/data.csv", "#timestamp [ns],filename\n1403636579763555584x,a.png\n");
   expect_error([&] { open_euroc(root); }, {"mav0/cam0/data.csv:2", "nanoseconds"});
 }
@@ -279,7 +279,8 @@ TEST(EurocDataset, BadImuLines) {
   expect_error([] { parse_euroc_imu("1,0,0,0,x,0,0\n", "imu.csv"); }, {"imu.csv:1", "'x'"});
   expect_error([] { parse_euroc_imu("1.5,0,0,0,0,0,0\n", "imu.csv"); },
                {"imu.csv:1", "nanoseconds"});
-  const fs::path root = tiny_dataset("badimu");
+  const aploop::testing::TempDir tmp("vo-dataset-badimu");
+  const fs::path root = tiny_dataset(tmp.path());
   std::ofstream(root / "mav0/imu0/data.csv", std::ios::app)
       << "1403636579773555456,1,2,nan,4,5,6\n";
   expect_error([&] { open_euroc(root); }, {"mav0/imu0/data.csv:5", "NaN"});
@@ -288,18 +289,21 @@ TEST(EurocDataset, BadImuLines) {
 
 TEST(EurocDataset, BadCalibration) {
   {
-    const fs::path root = tiny_dataset("corruptcalib");
+    const aploop::testing::TempDir tmp("vo-dataset-corruptcalib");
+    const fs::path root = tiny_dataset(tmp.path());
     write(root / "mav0/cam0/camera.yaml", "%YAML:1.0\nmodel: [unclosed\n  : : :\n");
     expect_error([&] { open_euroc(root); }, {"mav0/cam0/camera.yaml"});
   }
   {
-    const fs::path root = tiny_dataset("wrongcalib");
+    const aploop::testing::TempDir tmp("vo-dataset-wrongcalib");
+    const fs::path root = tiny_dataset(tmp.path());
     write(root / "mav0/cam0/camera.yaml",
           "%YAML:1.0\nmodel: banana\nimage_width: 8\nimage_height: 6\n");
     expect_error([&] { open_euroc(root); }, {"mav0/cam0/camera.yaml", "unknown model 'banana'"});
   }
   {
-    const fs::path root = tiny_dataset("unknowncalib");
+    const aploop::testing::TempDir tmp("vo-dataset-unknowncalib");
+    const fs::path root = tiny_dataset(tmp.path());
     std::string yaml = kSensorYaml;
     yaml.replace(yaml.find("camera.yaml"), 11, "camera.ini");
     write(root / "mav0/cam0/sensor.yaml", yaml);
@@ -310,7 +314,8 @@ TEST(EurocDataset, BadCalibration) {
                  {"mav0/cam0/sensor.yaml:15", "camera.ini", "does not exist"});
   }
   {
-    const fs::path root = tiny_dataset("override");
+    const aploop::testing::TempDir tmp("vo-dataset-override");
+    const fs::path root = tiny_dataset(tmp.path());
     EurocOptions o;
     o.camera = root / "no_such_calib.txt";
     expect_error([&] { open_euroc(root, o); }, {"no_such_calib.txt", "no such calibration file"});
@@ -323,7 +328,8 @@ TEST(EurocDataset, BadCalibration) {
     EXPECT_EQ(open_euroc(root, o).calibration_path, other / name);
   }
   {
-    const fs::path root = tiny_dataset("nosensor");
+    const aploop::testing::TempDir tmp("vo-dataset-nosensor");
+    const fs::path root = tiny_dataset(tmp.path());
     fs::remove(root / "mav0/cam0/sensor.yaml");
     expect_error([&] { open_euroc(root); }, {"mav0/cam0/sensor.yaml", "missing"});
     write(root / "mav0/cam0/sensor.yaml", "sensor_type: camera\n");

@@ -4,22 +4,23 @@
 #include <numbers>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::vo {
 
-std::string DepthFilterOptions::validate() const {
-  if (!(angle_sigma_rad > 0)) return "angle_sigma_rad must be positive";
-  if (!(min_parallax_deg >= 0)) return "min_parallax_deg must not be negative";
-  if (!(outlier_sigmas > 0)) return "outlier_sigmas must be positive";
-  if (max_outlier_votes < 1) return "max_outlier_votes must be at least 1";
-  if (!(converged_ratio > 0)) return "converged_ratio must be positive";
-  if (!(window_correlation >= 1)) return "window_correlation must be at least 1";
-  return {};
+std::string DepthFilterOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("angle_sigma_rad", angle_sigma_rad)
+      .non_negative("min_parallax_deg", min_parallax_deg)
+      .positive("outlier_sigmas", outlier_sigmas)
+      .at_least("max_outlier_votes", max_outlier_votes, 1)
+      .positive("converged_ratio", converged_ratio)
+      .at_least("window_correlation", window_correlation, 1.0);
+  return v.message();
 }
 
 DepthFilter::DepthFilter(const DepthFilterOptions& options) : options_(options) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "depth filter: " + problem);
+  require_valid(options.validate());
 }
 
 std::optional<InverseDepth> DepthFilter::triangulate(const Eigen::Isometry3d& T_world_anchor,

@@ -6,6 +6,7 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/lie.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/vo/imu_integration.hpp"
 
 namespace aploop::vo {
@@ -22,34 +23,26 @@ bool finite_sample(const ImuSample& s) {
   return std::isfinite(s.t) && s.gyro.allFinite() && s.accel.allFinite();
 }
 
-void require_non_negative(double value, const char* field) {
-  require(std::isfinite(value) && value >= 0.0,
-          std::string("ekf: options.") + field + " must be finite and >= 0");
-}
-
-void require_positive(double value, const char* field) {
-  require(std::isfinite(value) && value > 0.0,
-          std::string("ekf: options.") + field + " must be finite and > 0");
-}
-
 }  // namespace
 
-void EkfOptions::validate() const {
-  require_non_negative(gyro_noise_density, "gyro_noise_density");
-  require_non_negative(gyro_random_walk, "gyro_random_walk");
-  require_non_negative(accel_noise_density, "accel_noise_density");
-  require_non_negative(accel_random_walk, "accel_random_walk");
-  require_non_negative(log_scale_random_walk, "log_scale_random_walk");
-  require(gravity.allFinite(), "ekf: options.gravity must be finite");
-  require_positive(max_gyro, "max_gyro");
-  require_positive(max_accel, "max_accel");
-  require_positive(max_imu_gap, "max_imu_gap");
-  require_non_negative(gap_gyro_noise_density, "gap_gyro_noise_density");
-  require_non_negative(gap_accel_noise_density, "gap_accel_noise_density");
-  require_positive(max_hold_step, "max_hold_step");
-  require_positive(chi2_gate, "chi2_gate");
-  require_non_negative(stamp_tolerance, "stamp_tolerance");
-  require_non_negative(scale_min_snr, "scale_min_snr");
+std::string EkfOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.non_negative("gyro_noise_density", gyro_noise_density)
+      .non_negative("gyro_random_walk", gyro_random_walk)
+      .non_negative("accel_noise_density", accel_noise_density)
+      .non_negative("accel_random_walk", accel_random_walk)
+      .non_negative("log_scale_random_walk", log_scale_random_walk)
+      .fail_if(!gravity.allFinite(), "gravity must be finite")
+      .positive("max_gyro", max_gyro)
+      .positive("max_accel", max_accel)
+      .positive("max_imu_gap", max_imu_gap)
+      .non_negative("gap_gyro_noise_density", gap_gyro_noise_density)
+      .non_negative("gap_accel_noise_density", gap_accel_noise_density)
+      .positive("max_hold_step", max_hold_step)
+      .positive("chi2_gate", chi2_gate)
+      .non_negative("stamp_tolerance", stamp_tolerance)
+      .non_negative("scale_min_snr", scale_min_snr);
+  return v.message();
 }
 
 const char* to_string(VoStatus status) {
@@ -180,7 +173,7 @@ EkfVoJacobian vo_jacobian(const EkfState& x) {
 // ---------------------------------------------------------------------------
 // Filter.
 
-Ekf::Ekf(const EkfOptions& options) : options_(options) { options_.validate(); }
+Ekf::Ekf(const EkfOptions& options) : options_(options) { require_valid(options_.validate()); }
 
 void Ekf::initialise(double t, const Eigen::Quaterniond& q_world_body, const Eigen::Vector3d& p,
                      const Eigen::Vector3d& v, double lambda, const EkfInitialSigmas& sigmas,

@@ -568,6 +568,17 @@ TEST(EkfScale, ResetScaleFollowsAVoRestartWithANewScale) {
 // ---------------------------------------------------------------------------
 // Options and cost.
 
+TEST(EkfOptions, ValidateReturnsTheFirstProblemWithOwnerAndValue) {
+  EkfOptions o;
+  EXPECT_EQ(o.validate(), "");
+  o.gyro_noise_density = -1;
+  EXPECT_EQ(o.validate(), "ekf.gyro_noise_density = -1: must be >= 0");
+  EXPECT_EQ(o.validate("run.ekf"), "run.ekf.gyro_noise_density = -1: must be >= 0");
+  o = {};
+  o.max_gyro = 0;
+  EXPECT_EQ(o.validate(), "ekf.max_gyro = 0: must be > 0");
+}
+
 TEST(EkfOptions, InvalidFieldsAreNamed) {
   auto message = [](EkfOptions o) {
     try {
@@ -627,7 +638,7 @@ TEST(EkfPropagation, CostPerImuSampleAndPerUpdate) {
   const double us_update = std::chrono::duration<double, std::micro>(t3 - t2).count() / n;
   std::printf("[ figures  ] cost: %.2f us per IMU sample, %.2f us per hold step + VO update\n", us,
               us_update);
-  EXPECT_LT(us, 200.0);  // 200 Hz needs < 5000 us; loose for loaded machines
+  // The speed itself is measured in bench/ (unit tests assert no times).
   EXPECT_EQ(ekf.counters().vo_accepted, n);
 }
 

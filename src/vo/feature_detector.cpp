@@ -7,22 +7,24 @@
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::vo {
 
-std::string DetectorOptions::validate() const {
-  if (fast_threshold < 1 || fast_threshold > 254) return "fast_threshold must be in 1..254";
-  if (max_features < 1) return "max_features must be positive";
-  if (rings < 1 || sectors < 1) return "rings and sectors must be positive";
-  if (min_distance_px < 1) return "min_distance_px must be positive";
-  if (border_px < 0) return "border_px must not be negative";
-  return {};
+std::string DetectorOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.in_range("fast_threshold", fast_threshold, 1, 254)
+      .positive("max_features", max_features)
+      .positive("rings", rings)
+      .positive("sectors", sectors)
+      .positive("min_distance_px", min_distance_px)
+      .non_negative("border_px", border_px);
+  return v.message();
 }
 
 FeatureDetector::FeatureDetector(const camera::CameraModel& camera, const DetectorOptions& options)
     : options_(options), width_(camera.width()), height_(camera.height()) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "feature detector: " + problem);
+  require_valid(options.validate());
   mask_ = camera.mask();
   if (options.border_px > 0) {
     const int k = 2 * options.border_px + 1;

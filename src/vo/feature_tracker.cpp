@@ -4,22 +4,24 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::vo {
 
-std::string TrackerOptions::validate() const {
-  if (window_px < 5 || window_px % 2 == 0) return "window_px must be odd and at least 5";
-  if (levels < 0 || levels > 6) return "levels must be in 0..6";
-  if (!(fb_max_px > 0)) return "fb_max_px must be positive";
-  if (!(max_patch_error > 0)) return "max_patch_error must be positive";
-  if (max_iterations < 1) return "max_iterations must be positive";
-  return {};
+std::string TrackerOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.check(window_px >= 5 && window_px % 2 == 1, "window_px", window_px, "odd and >= 5")
+      .in_range("levels", levels, 0, 6)
+      .positive("fb_max_px", fb_max_px)
+      .positive("max_patch_error", max_patch_error)
+      .positive("max_iterations", max_iterations)
+      .positive("epsilon", epsilon);
+  return v.message();
 }
 
 FeatureTracker::FeatureTracker(const cv::Mat& mask, const TrackerOptions& options)
     : options_(options), mask_(mask) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "feature tracker: " + problem);
+  require_valid(options.validate());
 }
 
 Pyramid FeatureTracker::build(const cv::Mat& grey) const {

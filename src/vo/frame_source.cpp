@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/image_io.hpp"
+#include "aploop/core/quiet_stderr.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::vo {
 namespace fs = std::filesystem;
@@ -23,23 +25,8 @@ std::string size_text(cv::Size s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
 
-bool is_image_file(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".pgm" ||
-         ext == ".ppm" || ext == ".tif" || ext == ".tiff";
-}
-
 bool all_digits(std::string_view s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
 }
 
 // Seconds written as decimal text, converted without going through a double
@@ -101,26 +88,15 @@ cv::Mat to_grey8(const cv::Mat& image, const std::string& where) {
 
 cv::Mat read_grey8(const fs::path& path, const std::string& where) {
   std::error_code ec;
-  require(fs::is_regular_file(path, ec), where + ": image file " + path.string() + " is missing");
-  // Read the bytes ourselves: a truncated PNG is refused before libpng sees
-  // it, since libpng would print its own line on stderr besides our error.
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  const std::string ext = path.extension().string();
-  if (ext == ".png" || ext == ".PNG") {
-    static constexpr unsigned char kIend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-    require(bytes.size() >= 12 && std::equal(kIend, kIend + 8, bytes.end() - 8),
-            where + ": cannot decode image " + path.string() + " (truncated PNG)");
-  }
+  require(fs::is_regular_file(path, ec),
+          [&] { return where + ": image file " + path.string() + " is missing"; });
   cv::Mat image;
   try {
-    if (!bytes.empty()) image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    image.release();  // reported below as undecodable
+    image = read_image(path, cv::IMREAD_UNCHANGED);
+  } catch (const Error& e) {
+    // read_image names the file; `where` adds the list line that named it.
+    throw Error(where + ": " + e.what());
   }
-  require(!image.empty(),
-          where + ": cannot decode image " + path.string() + " (corrupt or not an image)");
   return to_grey8(image, where + ": " + path.string());
 }
 
@@ -165,7 +141,7 @@ std::vector<std::int64_t> parse_times_txt(std::string_view text, const std::stri
   while (pos < text.size()) {
     std::size_t nl = text.find('\n', pos);
     if (nl == std::string_view::npos) nl = text.size();
-    const std::string_view line = trim(text.substr(pos, nl - pos));
+    const std::string_view line = trim_blanks(text.substr(pos, nl - pos));
     pos = nl + 1;
     ++line_no;
     const std::string where = at_line(source, line_no);
@@ -191,7 +167,7 @@ ImageFolderSource::ImageFolderSource(const fs::path& dir, const ImageFolderOptio
   if (fs::is_regular_file(csv, ec)) {
     origin_ = StampOrigin::data_csv;
     stamp_file_ = csv.string();
-    ImageList list = parse_euroc_image_list(read_text_file(csv, "image list"), stamp_file_);
+    ImageList list = parse_euroc_image_list(read_text_file(csv), stamp_file_);
     require(!list.entries.empty(), stamp_file_ + ": no images listed");
     for (const auto& e : list.entries) {
       require(fs::is_regular_file(dir / e.filename, ec),
@@ -205,7 +181,7 @@ ImageFolderSource::ImageFolderSource(const fs::path& dir, const ImageFolderOptio
 
   std::vector<fs::path> files;
   for (const auto& item : fs::directory_iterator(dir, ec)) {
-    if (item.is_regular_file(ec) && is_image_file(item.path())) files.push_back(item.path());
+    if (item.is_regular_file(ec) && is_image_path(item.path())) files.push_back(item.path());
   }
   require(!ec, dir.string() + ": cannot list folder (" + ec.message() + ")");
   require(!files.empty(), dir.string() + ": no image files (png, jpg, bmp, pgm, ppm, tif)");
@@ -233,7 +209,7 @@ ImageFolderSource::ImageFolderSource(const fs::path& dir, const ImageFolderOptio
   if (fs::is_regular_file(times, ec)) {
     origin_ = StampOrigin::times_txt;
     stamp_file_ = times.string();
-    stamps = parse_times_txt(read_text_file(times, "times file"), stamp_file_);
+    stamps = parse_times_txt(read_text_file(times), stamp_file_);
     require(stamps.size() == files.size(), stamp_file_ + ": " + std::to_string(stamps.size()) +
                                                " timestamps for " + std::to_string(files.size()) +
                                                " images");
@@ -279,22 +255,31 @@ std::string ImageFolderSource::describe() const { return "image folder " + dir_.
 
 VideoCaptureSource::VideoCaptureSource(const std::string& spec) : spec_(spec) {
   require(!spec.empty(), "camera: empty device, file or URL");
-  bool opened = false;
-  try {
-    if (all_digits(spec) && spec.size() < 4) {
-      opened = capture_.open(std::stoi(spec));
-    } else {
-      std::error_code ec;
-      is_file_ = fs::is_regular_file(spec, ec);
-      if (!is_file_ && spec.find("://") == std::string::npos) {
-        throw Error(spec + ": no such video file or device");
-      }
-      opened = capture_.open(spec);
-    }
-  } catch (const cv::Exception& e) {
-    throw Error("camera '" + spec + "': cannot open (" + e.err + ")");
+  const bool index = all_digits(spec) && spec.size() < 4;
+  if (!index) {
+    std::error_code ec;
+    is_file_ = fs::is_regular_file(spec, ec);
+    // A device node (/dev/video0) exists without being a regular file.
+    require(is_file_ || fs::exists(spec, ec) || spec.find("://") != std::string::npos,
+            [&] { return spec + ": no such video file or device"; });
   }
-  require(opened && capture_.isOpened(), "camera '" + spec + "': cannot open");
+  bool opened = false;
+  std::string reason;
+  {
+    // FFmpeg, GStreamer and V4L2 print their own lines on a file they cannot
+    // decode, a missing device or a refused URL; the error below is the one line.
+    const QuietStderr quiet;
+    try {
+      opened = index ? capture_.open(std::stoi(spec)) : capture_.open(spec);
+      opened = opened && capture_.isOpened();
+    } catch (const cv::Exception& e) {
+      reason = e.err;
+    }
+  }
+  require(opened, [&] {
+    return "camera '" + spec + "': cannot open" + (reason.empty() ? "" : " (" + reason + ")") +
+           (is_file_ ? " (not a video OpenCV can decode)" : "");
+  });
   wall_start_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
                        std::chrono::system_clock::now().time_since_epoch())
                        .count();
@@ -304,6 +289,7 @@ VideoCaptureSource::VideoCaptureSource(const std::string& spec) : spec_(spec) {
 std::optional<Frame> VideoCaptureSource::next() {
   cv::Mat image;
   try {
+    const QuietStderr quiet;  // decoder warnings on a damaged stream
     if (!capture_.read(image) || image.empty()) return std::nullopt;
   } catch (const cv::Exception&) {
     return std::nullopt;  // a broken stream ends like a closed one

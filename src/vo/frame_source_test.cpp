@@ -12,18 +12,11 @@
 #include <opencv2/videoio.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/testing/temp_dir.hpp"
 
 namespace aploop::vo {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("aploop_vo_frames_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
@@ -52,7 +45,8 @@ std::vector<std::int64_t> stamps_of(FrameSource& s) {
 }
 
 TEST(ImageFolder, StampsFromNumericFileNamesSortedByValue) {
-  const fs::path d = temp_dir("names");
+  const aploop::testing::TempDir tmp_names("vo-frames-names");
+  const fs::path d = tmp_names.path();
   image(d / "1000000000.png");
   image(d / "999999999.png");
   image(d / "1403636579763555584.png");
@@ -69,7 +63,8 @@ TEST(ImageFolder, StampsFromNumericFileNamesSortedByValue) {
 }
 
 TEST(ImageFolder, StampsFromTimesFile) {
-  const fs::path d = temp_dir("times");
+  const aploop::testing::TempDir tmp_times("vo-frames-times");
+  const fs::path d = tmp_times.path();
   image(d / "000000.png");
   image(d / "000001.png");
   image(d / "000002.png");
@@ -94,7 +89,8 @@ TEST(ImageFolder, StampsFromTimesFile) {
 }
 
 TEST(ImageFolder, StampsFromDataCsvBesideTheImages) {
-  const fs::path d = temp_dir("csv");
+  const aploop::testing::TempDir tmp_csv("vo-frames-csv");
+  const fs::path d = tmp_csv.path();
   image(d / "b.png");
   image(d / "a.png");
   write(d / "data.csv", "#timestamp [ns],filename\n20,b.png\n10,a.png\n");
@@ -112,7 +108,8 @@ TEST(ImageFolder, StampsFromDataCsvBesideTheImages) {
 }
 
 TEST(ImageFolder, FallbackFrameRate) {
-  const fs::path d = temp_dir("rate");
+  const aploop::testing::TempDir tmp_rate("vo-frames-rate");
+  const fs::path d = tmp_rate.path();
   image(d / "img_b.jpg");
   image(d / "img_a.PNG");
   image(d / "img_c.bmp");
@@ -127,14 +124,16 @@ TEST(ImageFolder, FallbackFrameRate) {
             std::string::npos);
   EXPECT_NE(error_of([&] { ImageFolderSource bad(d / "missing"); }).find("no such image folder"),
             std::string::npos);
-  const fs::path empty = temp_dir("empty");
+  const aploop::testing::TempDir tmp_empty("vo-frames-empty");
+  const fs::path empty = tmp_empty.path();
   EXPECT_NE(
       error_of([&] { ImageFolderSource bad(empty, {.rate_hz = 10.0}); }).find("no image files"),
       std::string::npos);
 }
 
 TEST(ImageFolder, CorruptImageIsReportedWhenRead) {
-  const fs::path d = temp_dir("corrupt");
+  const aploop::testing::TempDir tmp_corrupt("vo-frames-corrupt");
+  const fs::path d = tmp_corrupt.path();
   image(d / "100.png");
   write(d / "200.png", "\x89PNG\r\n\x1a\n truncated garbage");
   ImageFolderSource s(d);  // opening does not decode
@@ -166,7 +165,8 @@ TEST(ToGrey8, ColourAnd16BitBecome8BitGrey) {
             std::string::npos);
   EXPECT_NE(error_of([] { to_grey8(cv::Mat(), "where"); }).find("where: empty"), std::string::npos);
   // A 16-bit PNG on disk goes through the same path.
-  const fs::path d = temp_dir("png16");
+  const aploop::testing::TempDir tmp_png16("vo-frames-png16");
+  const fs::path d = tmp_png16.path();
   ASSERT_TRUE(cv::imwrite((d / "5.png").string(), deep));
   ImageFolderSource s(d);
   const auto f = s.next();
@@ -175,7 +175,8 @@ TEST(ToGrey8, ColourAnd16BitBecome8BitGrey) {
 }
 
 TEST(VideoCapture, VideoFileFramesAreGreyWithIncreasingStamps) {
-  const fs::path d = temp_dir("video");
+  const aploop::testing::TempDir tmp_video("vo-frames-video");
+  const fs::path d = tmp_video.path();
   const fs::path file = d / "clip.avi";
   {
     cv::VideoWriter writer(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0,

@@ -6,17 +6,19 @@
 #include <memory>
 
 #include "aploop/core/lie.hpp"
+#include "aploop/core/validate.hpp"
 #include "reprojection_cost.hpp"
 
 namespace aploop::vo {
 
-std::string MotionDepthOptions::validate() const {
-  if (!(sigma_px > 0) || !std::isfinite(sigma_px)) return "sigma_px must be positive";
-  if (!(huber_sigmas > 0)) return "huber_sigmas must be positive";
-  if (max_iterations < 1) return "max_iterations must be at least 1";
-  if (min_features < 3) return "min_features must be at least 3";
-  if (!(outlier_px > 0)) return "outlier_px must be positive";
-  return {};
+std::string MotionDepthOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("sigma_px", sigma_px)
+      .positive("huber_sigmas", huber_sigmas)
+      .positive("max_iterations", max_iterations)
+      .at_least("min_features", min_features, 3)
+      .positive("outlier_px", outlier_px);
+  return v.message();
 }
 
 namespace {
@@ -88,6 +90,7 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera,
                                      const Eigen::Isometry3d& T_world_predicted,
                                      const std::vector<WindowFeature>& features,
                                      const MotionDepthOptions& options) {
+  require_valid(options.validate());
   MotionDepthResult result;
   const auto n = features.size();
   result.inverse_depth.resize(n);

@@ -1,5 +1,6 @@
 #include "aploop/vo/motion_depth.hpp"
 
+#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -79,6 +80,38 @@ TEST(ReprojectionCost, AnalyticJacobiansMatchNumeric) {
               << "block " << b << " row " << row << " col " << c;
         }
       }
+    }
+  }
+}
+
+// Ceres' own check of the analytic Jacobians (central differences of its
+// NumericDiff, relative error per entry), at several rho and increments.
+TEST(ReprojectionCost, CeresGradientCheckerAcceptsBothCosts) {
+  const auto cam = camera::make_camera("cata480");
+  const Eigen::Isometry3d anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
+  const Eigen::Isometry3d older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
+  const Eigen::Isometry3d predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
+  const auto bearing = cam.model->unproject({330.0, 200.0});
+  ASSERT_TRUE(bearing.valid);
+  const Eigen::Vector2d obs(320.0, 210.0);
+  ceres::NumericDiffOptions numeric;
+  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  for (double rho : {0.05, 0.4, 1.5}) {
+    const FixedFrameCost fixed(*cam.model, anchor, bearing.bearing, older, obs, 0.7);
+    const ceres::GradientChecker fixed_checker(&fixed, no_manifolds, numeric);
+    ceres::GradientChecker::ProbeResults results;
+    const double* fixed_params[1] = {&rho};
+    EXPECT_TRUE(fixed_checker.Probe(fixed_params, 1e-6, &results))
+        << "rho " << rho << ": " << results.error_log;
+
+    const CurrentFrameCost current(*cam.model, anchor, bearing.bearing, predicted, obs, 0.7);
+    const ceres::GradientChecker current_checker(&current, no_manifolds, numeric);
+    for (const Eigen::Vector3d w : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, -0.2, 0.15)}) {
+      const Eigen::Vector3d dt(0.03, -0.02, 0.01);
+      const double* params[3] = {w.data(), dt.data(), &rho};
+      EXPECT_TRUE(current_checker.Probe(params, 1e-6, &results))
+          << "rho " << rho << ", w " << w.transpose() << ": " << results.error_log;
+      EXPECT_LT(std::abs(results.residuals[0]), kInvalidResidual);
     }
   }
 }

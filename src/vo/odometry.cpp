@@ -8,24 +8,28 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/lie.hpp"
+#include "aploop/core/stats.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/epf/image.hpp"
 
 namespace aploop::vo {
 
-std::string OdometryOptions::validate() const {
-  for (const auto& problem : {detector.validate(), tracker.validate(), init.validate(),
-                              motion.validate(), depth.validate()}) {
-    if (!problem.empty()) return problem;
-  }
-  if (window < 2) return "window must be at least 2 frames";
-  if (!(max_depth_uncertainty > 0)) return "max_depth_uncertainty must be positive";
-  if (min_tracks < motion.min_features) return "min_tracks must be at least motion.min_features";
-  if (max_init_frames < 3) return "max_init_frames must be at least 3";
-  if (!(initial_median_depth > 0) || !std::isfinite(initial_median_depth)) {
-    return "initial_median_depth must be positive";
-  }
-  if (max_bad_frames < 0) return "max_bad_frames must not be negative";
-  return {};
+std::string OdometryOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.nested(detector.validate(v.child("detector")))
+      .nested(tracker.validate(v.child("tracker")))
+      .nested(init.validate(v.child("init")))
+      .nested(motion.validate(v.child("motion")))
+      .nested(depth.validate(v.child("depth")))
+      .at_least("window", window, 2)
+      .positive("max_depth_uncertainty", max_depth_uncertainty)
+      .check(min_tracks >= motion.min_features, "min_tracks", min_tracks,
+             ">= motion.min_features (" + std::to_string(motion.min_features) + ")")
+      .at_least("max_init_frames", max_init_frames, 3)
+      .positive("initial_median_depth", initial_median_depth)
+      .non_negative("min_frame_stddev", min_frame_stddev)
+      .non_negative("max_bad_frames", max_bad_frames);
+  return v.message();
 }
 
 namespace {
@@ -52,12 +56,6 @@ Eigen::Isometry3d make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector
   T.linear() = rotation;
   T.translation() = translation;
   return T;
-}
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -249,14 +247,14 @@ struct Odometry::Impl {
     // The RANSAC is costly (hundreds of five-point solves and a non-linear
     // refinement); skip it while the raw bearing change (rotation included,
     // so an upper bound of the parallax) is too small, e.g. while hovering.
-    if (median_of(angles) * 180.0 / std::numbers::pi < options.init.min_parallax_deg) return;
+    if (median(angles) * 180.0 / std::numbers::pi < options.init.min_parallax_deg) return;
     const auto tv = solve_two_view(first, second, options.init);
     if (!tv.ok) return;
     std::vector<double> depths;
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       if (tv.inlier[i]) depths.push_back(tv.depth[i]);
     }
-    const double s = target_median_depth / median_of(depths);
+    const double s = target_median_depth / median(depths);
     const Eigen::Isometry3d rel =
         make_pose(tv.T_first_second.linear(), tv.T_first_second.translation() * s);
     // The motion since the reference with its covariance, depths held; the
@@ -442,7 +440,7 @@ struct Odometry::Impl {
       kept.push_back(std::move(tracks[i]));
     }
     tracks = std::move(kept);
-    if (!depths.empty()) target_median_depth = median_of(depths);
+    if (!depths.empty()) target_median_depth = median(depths);
     const Eigen::Isometry3d step = prev.inverse() * solved.T_world_cam;
     last_rel = step;
     last_dt = dt;
@@ -546,8 +544,7 @@ struct Odometry::Impl {
 
 Odometry::Odometry(const camera::CameraModel& camera, const Eigen::Isometry3d& T_body_cam,
                    const OdometryOptions& options) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "vo options: " + problem);
+  require_valid(options.validate());
   impl_ = std::make_unique<Impl>(camera, T_body_cam, options);
 }
 

@@ -9,8 +9,9 @@
 
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
 #include "aploop/core/output.hpp"
-#include "aploop/vo/dataset.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::vo {
 namespace {
@@ -87,26 +88,6 @@ double decode(Type t, const char* p) {
       return std::bit_cast<double>(b);
   }
   return 0;
-}
-
-std::vector<std::string_view> split_ws(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (i < line.size()) {
-    while (i < line.size() && ws(line[i])) ++i;
-    std::size_t j = i;
-    while (j < line.size() && !ws(line[j])) ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
-
-std::string printable(std::string_view s) {
-  std::string out;
-  for (char c : s.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';
-  return out;
 }
 
 // Range checks for values stored in narrower fields (a track id of 1e12 in a
@@ -207,7 +188,7 @@ PointCloud parse_ply(std::string_view bytes, const std::string& source) {
     require(line->find('\0') == std::string_view::npos, where() + ": binary data in PLY header");
     if (*line == "end_header") break;
     if (*line == kGreyComment) grey = true;
-    const auto cells = split_ws(*line);
+    const auto cells = split_tokens(*line);
     if (cells.empty() || cells[0] == "comment" || cells[0] == "obj_info") continue;
     if (cells[0] == "format") {
       require(cells.size() == 3 && cells[2] == "1.0", where() + ": expected 'format <type> 1.0'");
@@ -282,7 +263,7 @@ PointCloud parse_ply(std::string_view bytes, const std::string& source) {
       require(line.has_value(), source + ": file ends after " + std::to_string(v) + " of " +
                                     std::to_string(count) + " vertices");
       here = where();
-      const auto cells = split_ws(*line);
+      const auto cells = split_tokens(*line);
       require(cells.size() == props.size(), here + ": expected " + std::to_string(props.size()) +
                                                 " values, found " + std::to_string(cells.size()));
       for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -330,7 +311,7 @@ PointCloud parse_ply(std::string_view bytes, const std::string& source) {
 }
 
 PointCloud read_ply(const std::filesystem::path& path) {
-  return parse_ply(read_text_file(path, "point cloud"), path.string());
+  return parse_ply(read_text_file(path), path.string());
 }
 
 }  // namespace aploop::vo

@@ -11,19 +11,12 @@
 #include <random>
 
 #include "aploop/core/error.hpp"
-#include "aploop/vo/dataset.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/testing/temp_dir.hpp"
 
 namespace aploop::vo {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("aploop_vo_ply_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 PointCloud sample_cloud(PointColour colour, std::size_t n = 200) {
   std::mt19937 rng(7);
@@ -77,7 +70,8 @@ class PlyRoundTrip : public ::testing::TestWithParam<std::tuple<PlyFormat, Point
 
 TEST_P(PlyRoundTrip, WriteThenReadIsExact) {
   const auto [format, colour] = GetParam();
-  const fs::path d = temp_dir("rt");
+  const aploop::testing::TempDir tmp_rt("vo-ply-rt");
+  const fs::path d = tmp_rt.path();
   const PointCloud cloud = sample_cloud(colour);
   write_ply(d / "points.ply", cloud, format);
   expect_same(cloud, read_ply(d / "points.ply"));
@@ -109,10 +103,11 @@ TEST(Ply, BinaryLayoutIsTheDocumentedOne) {
 }
 
 TEST(Ply, EmptyCloudIsAValidEmptyFile) {
-  const fs::path d = temp_dir("empty");
+  const aploop::testing::TempDir tmp_empty("vo-ply-empty");
+  const fs::path d = tmp_empty.path();
   for (auto format : {PlyFormat::binary_little_endian, PlyFormat::ascii}) {
     write_ply(d / "points.ply", PointCloud{}, format);
-    const std::string text = read_text_file(d / "points.ply", "ply");
+    const std::string text = read_text_file(d / "points.ply");
     EXPECT_NE(text.find("element vertex 0\n"), std::string::npos);
     EXPECT_TRUE(text.ends_with("end_header\n"));
     const PointCloud back = read_ply(d / "points.ply");
@@ -122,13 +117,14 @@ TEST(Ply, EmptyCloudIsAValidEmptyFile) {
 }
 
 TEST(Ply, FailedWriteLeavesNoFile) {
-  const fs::path d = temp_dir("fail");
+  const aploop::testing::TempDir tmp_fail("vo-ply-fail");
+  const fs::path d = tmp_fail.path();
   // Missing output folder.
   EXPECT_THROW(write_ply(d / "missing" / "points.ply", sample_cloud(PointColour::rgb)), Error);
   EXPECT_FALSE(fs::exists(d / "missing"));
   // A non-finite point: nothing is written, an old file stays as it was.
   write_ply(d / "points.ply", sample_cloud(PointColour::none, 3));
-  const std::string before = read_text_file(d / "points.ply", "ply");
+  const std::string before = read_text_file(d / "points.ply");
   PointCloud bad = sample_cloud(PointColour::none, 5);
   bad.points[4].position.y() = std::numeric_limits<double>::quiet_NaN();
   try {
@@ -139,7 +135,7 @@ TEST(Ply, FailedWriteLeavesNoFile) {
     EXPECT_NE(msg.find("points.ply: point cloud: point 4"), std::string::npos) << msg;
     EXPECT_NE(msg.find("non-finite"), std::string::npos) << msg;
   }
-  EXPECT_EQ(read_text_file(d / "points.ply", "ply"), before);
+  EXPECT_EQ(read_text_file(d / "points.ply"), before);
   bad.points[4].position.y() = 0;
   bad.points[2].depth_sigma = -1;
   EXPECT_THROW(write_ply(d / "new.ply", bad), Error);

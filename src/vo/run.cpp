@@ -1,22 +1,25 @@
 #include "aploop/vo/run.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/stopwatch.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/vo/imu_integration.hpp"
 
 namespace aploop::vo {
 
-std::string RunOptions::validate() const {
-  if (auto p = odometry.validate(); !p.empty()) return p;
-  if (!(static_window_s > 0)) return "static_window_s must be positive";
-  if (!(initial_scale > 0) || !std::isfinite(initial_scale))
-    return "initial_scale must be positive";
-  if (!(initial_scale_log_sigma > 0)) return "initial_scale_log_sigma must be positive";
-  return {};
+std::string RunOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.nested(odometry.validate(v.child("odometry")))
+      .nested(ekf.validate(v.child("ekf")))
+      .positive("static_window_s", static_window_s)
+      .positive("initial_scale", initial_scale)
+      .positive("initial_scale_log_sigma", initial_scale_log_sigma)
+      .positive("first_scale_log_sigma", first_scale_log_sigma);
+  return v.message();
 }
 
 namespace {
@@ -32,18 +35,12 @@ eval::Trajectory to_trajectory(const std::map<double, Eigen::Isometry3d>& poses)
   return t;
 }
 
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 }  // namespace
 
 RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
                  const Eigen::Isometry3d& T_body_cam, const std::vector<ImuSample>& imu,
                  const RunOptions& options) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "vo run: " + problem);
+  require_valid(options.validate());
   RunResult out;
   out.fused = options.use_imu && !imu.empty();
   Odometry vo(camera, T_body_cam, options.odometry);
@@ -67,12 +64,12 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
   std::optional<Eigen::Isometry3d> last_vo_pose, last_fused_pose;
 
   while (auto frame = frames.next()) {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch frame_watch;
     double ekf_ms = 0;
     std::optional<Eigen::Quaterniond> gyro;
     const bool new_stamp = frame->t > last_frame_t;
     if (out.fused && new_stamp) {
-      const auto ekf_start = std::chrono::steady_clock::now();
+      const Stopwatch ekf_watch;
       if (!ekf.initialised()) {
         // At rest at the start: attitude from gravity, position and velocity 0.
         std::vector<ImuSample> still;
@@ -94,7 +91,7 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
           gyro = integrate_rotation(clean, last_frame_t, frame->t, ekf.gyro_bias());
         }
       }
-      ekf_ms += ms_since(ekf_start);
+      ekf_ms += ekf_watch.elapsed_ms();
     }
     const FrameResult r = vo.process(frame->t, frame->grey, gyro);
     if (!r.skipped) last_frame_t = frame->t;
@@ -105,7 +102,7 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
       last_vo_pose = r.pose;
     }
     if (out.fused && ekf.initialised() && !r.skipped) {
-      const auto ekf_start = std::chrono::steady_clock::now();
+      const Stopwatch ekf_watch;
       if (r.segment_start) {
         // A new VO reference: its motions are measured from this frame, with
         // a new arbitrary scale after a re-initialisation.
@@ -132,10 +129,10 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
       }
       fused_poses[frame->t] = ekf.pose();
       if (r.pose_valid) last_fused_pose = ekf.pose();
-      ekf_ms += ms_since(ekf_start);
+      ekf_ms += ekf_watch.elapsed_ms();
     }
     if (out.fused) out.timer.add("ekf", ekf_ms);
-    if (!r.skipped) out.timer.add("total", ms_since(start));
+    if (!r.skipped) out.timer.add("total", frame_watch.elapsed_ms());
     ++out.frames;
     if (options.progress) options.progress(out.frames, frames.total());
   }

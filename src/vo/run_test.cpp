@@ -46,6 +46,39 @@ void expect_finite(const RunResult& r) {
   for (const auto& p : r.cloud.points) ASSERT_TRUE(p.position.allFinite());
 }
 
+TEST(RunOptions, NestedOptionsAreValidatedUnderTheirOwner) {
+  RunOptions o;
+  EXPECT_EQ(o.validate(), "");
+  o.ekf.gyro_noise_density = -1;
+  EXPECT_EQ(o.validate(), "run.ekf.gyro_noise_density = -1: must be >= 0");
+  o = {};
+  o.odometry.tracker.max_iterations = 0;
+  EXPECT_EQ(o.validate(), "run.odometry.tracker.max_iterations = 0: must be > 0");
+  EXPECT_EQ(o.odometry.validate(), "odometry.tracker.max_iterations = 0: must be > 0");
+  o = {};
+  o.odometry.motion.sigma_px = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(o.validate(), "run.odometry.motion.sigma_px = nan: must be > 0");
+  o = {};
+  o.static_window_s = 0;
+  EXPECT_EQ(o.validate(), "run.static_window_s = 0: must be > 0");
+  // The first problem wins: the nested odometry set is checked before the run's own fields.
+  o.odometry.window = 1;
+  EXPECT_EQ(o.validate(), "run.odometry.window = 1: must be >= 2");
+}
+
+TEST(RunOptions, RunVoRefusesInvalidOptionsWithTheMessage) {
+  RunOptions o;
+  o.ekf.max_accel = -3;
+  MemoryFrameSource none({});
+  const auto cam = camera::make_camera("cata480");
+  try {
+    run_vo(none, *cam.model, cam.T_body_cam, {}, o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "run.ekf.max_accel = -3: must be > 0");
+  }
+}
+
 TEST(RunVo, FusedShortFlightIsMetricWithSmallDrift) {
   const auto& s = indoor();
   MemoryFrameSource frames(frames_of(s));

@@ -5,20 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "aploop/core/stats.hpp"
+
 namespace aploop::vo {
 
 void StageTimer::add(const std::string& stage, double ms) { samples_[stage].push_back(ms); }
-
-namespace {
-double quantile(std::vector<double> v, double q) {
-  // Linear interpolation between order statistics (type 7, as numpy's default).
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-}  // namespace
 
 StageStats StageTimer::stats(const std::string& stage) const {
   StageStats s;
@@ -30,9 +21,10 @@ StageStats StageTimer::stats(const std::string& stage) const {
   double ss = 0;
   for (double x : v) ss += (x - s.mean_ms) * (x - s.mean_ms);
   s.stddev_ms = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
-  s.median_ms = quantile(v, 0.5);
-  s.p10_ms = quantile(v, 0.1);
-  s.p90_ms = quantile(v, 0.9);
+  // Linear interpolation between order statistics (type 7, numpy's default).
+  s.median_ms = percentile(v, 50);
+  s.p10_ms = percentile(v, 10);
+  s.p90_ms = percentile(v, 90);
   return s;
 }
 
@@ -59,9 +51,7 @@ std::string StageTimer::to_json() const {
 
 double ScopedStage::stop() {
   if (!stopped_) {
-    elapsed_ms_ =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
-            .count();
+    elapsed_ms_ = watch_.elapsed_ms();
     timer_->add(stage_, elapsed_ms_);
     stopped_ = true;
   }

@@ -40,7 +40,7 @@ Scene make_scene(const Eigen::Isometry3d& second_pose, double noise_rad, unsigne
       return b.normalized();
     };
     s.first.push_back(noisy(dir));
-    s.second.push_back(noisy(second_pose.inverse() * (p).normalized()));
+    s.second.push_back(noisy((second_pose.inverse() * p).normalized()));
     s.depth.push_back(d);
   }
   return s;
@@ -87,7 +87,7 @@ TEST(TwoView, PureRotationIsRefusedForLackOfParallax) {
 }
 
 TEST(TwoView, TooFewCorrespondences) {
-  const Scene s = make_scene({Eigen::Matrix3d::Identity(), {0.3, 0, 0}}, 0.0, 4, 10);
+  const Scene s = make_scene(pose_of({0, 0, 0}, {0.3, 0, 0}), 0.0, 4, 10);
   const auto r = solve_two_view(s.first, s.second, {});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("correspondences"), std::string::npos);
@@ -98,15 +98,15 @@ TEST(DepthFilter, TriangulatesAKnownPointWithSensibleUncertainty) {
   const Eigen::Isometry3d a = Eigen::Isometry3d::Identity(),
                           b = pose_of({0, 0, 0.1}, {0.3, 0.0, 0.0});
   const Eigen::Vector3d p(1.0, 2.0, 0.5);
-  const auto tri = filter.triangulate(a, p.normalized(), b, b.inverse() * (p).normalized());
+  const auto tri = filter.triangulate(a, p.normalized(), b, (b.inverse() * p).normalized());
   ASSERT_TRUE(tri);
   EXPECT_NEAR(1.0 / tri->rho, p.norm(), 1e-9);
   EXPECT_GT(tri->variance, 0.0);
   EXPECT_LT(std::sqrt(tri->variance), 0.1 * tri->rho);
   // Rays that meet behind the camera or are parallel give nothing.
-  EXPECT_FALSE(filter.triangulate(a, p.normalized(), b, -b.inverse() * (p).normalized()));
-  EXPECT_FALSE(filter.triangulate(a, p.normalized(), {Eigen::Matrix3d::Identity(), {0, 0, 0}},
-                                  p.normalized()));
+  EXPECT_FALSE(filter.triangulate(a, p.normalized(), b, -(b.inverse() * p).normalized()));
+  EXPECT_FALSE(
+      filter.triangulate(a, p.normalized(), Eigen::Isometry3d::Identity(), p.normalized()));
 }
 
 TEST(DepthFilter, FusesConsistentMeasurementsAndDropsPersistentOutliers) {

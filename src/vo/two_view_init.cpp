@@ -12,23 +12,25 @@
 #include <opengv/triangulation/methods.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::vo {
 
-std::string TwoViewOptions::validate() const {
-  if (!(ransac_threshold_deg > 0)) return "ransac_threshold_deg must be positive";
-  if (ransac_iterations < 1) return "ransac_iterations must be positive";
-  if (min_inliers < 8) return "min_inliers must be at least 8";
-  if (!(min_inlier_ratio > 0 && min_inlier_ratio <= 1)) return "min_inlier_ratio must be in (0, 1]";
-  if (!(min_parallax_deg >= 0)) return "min_parallax_deg must not be negative";
-  return {};
+std::string TwoViewOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("ransac_threshold_deg", ransac_threshold_deg)
+      .positive("ransac_iterations", ransac_iterations)
+      .at_least("min_inliers", min_inliers, 8)
+      .check(min_inlier_ratio > 0 && min_inlier_ratio <= 1, "min_inlier_ratio", min_inlier_ratio,
+             "in (0, 1]")
+      .non_negative("min_parallax_deg", min_parallax_deg);
+  return v.message();
 }
 
 TwoViewResult solve_two_view(const std::vector<Eigen::Vector3d>& first,
                              const std::vector<Eigen::Vector3d>& second,
                              const TwoViewOptions& options) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "two-view initialisation: " + problem);
+  require_valid(options.validate());
   require(first.size() == second.size(), "two-view initialisation: bearing lists differ in size");
   TwoViewResult result;
   const auto n = first.size();

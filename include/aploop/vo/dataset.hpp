@@ -127,7 +127,4 @@ struct EurocDataset {
 /// options.T_body_cam when given, else aploop_T_BS when present, else T_BS.
 EurocDataset open_euroc(const std::filesystem::path& dir, const EurocOptions& options = {});
 
-/// Whole file as a string; throws Error("<path>: <what> ...") when unreadable.
-std::string read_text_file(const std::filesystem::path& path, const std::string& what);
-
 }  // namespace aploop::vo

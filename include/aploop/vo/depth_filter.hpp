@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace aploop::vo {
 
@@ -21,7 +22,8 @@ struct DepthFilterOptions {
   /// Measurements from the sliding window reuse the same pixels frame after
   /// frame; their variance is multiplied by this to avoid overconfidence.
   double window_correlation = 3.0;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "depth_filter") const;
 };
 
 struct DepthEstimate {

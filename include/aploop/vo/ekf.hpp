@@ -82,8 +82,8 @@ struct EkfOptions {
   /// sigmas (Mahalanobis): below, the translation is mostly noise.
   double scale_min_snr = 3.0;  ///< Stamps closer than this are equal [s].
 
-  /// Throws aploop::Error naming the first invalid field.
-  void validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "ekf") const;
 };
 
 /// Initial standard deviations of the error state.

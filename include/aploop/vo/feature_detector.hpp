@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
@@ -22,7 +23,8 @@ struct DetectorOptions {
   int sectors = 16;          ///< ... times sectors around it.
   int min_distance_px = 10;  ///< No new corner closer than this to another feature.
   int border_px = 8;         ///< Distance kept from the mask's edge (LK window).
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "detector") const;
 };
 
 class FeatureDetector {

@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aploop::vo {
@@ -21,7 +22,8 @@ struct TrackerOptions {
   double max_patch_error = 25.0;
   int max_iterations = 10;
   double epsilon = 0.03;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "tracker") const;
 };
 
 /// One frame's image pyramid.

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
@@ -24,7 +25,8 @@ struct MotionDepthOptions {
   int min_features = 12;        ///< Fewer usable features: the solve fails.
   double outlier_px = 3.0;      ///< Final current-frame error above this: outlier.
   bool optimise_depths = true;  ///< false: motion only (depths held).
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "motion_depth") const;
 };
 
 /// One observation of a feature in a frame of the window.

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
@@ -57,7 +58,8 @@ struct OdometryOptions {
   int max_bad_frames = 10;  ///< Consecutive unusable frames before tracking is declared lost.
   bool denoise = false;     ///< EPF on every frame before detection.
   epf::Options epf;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "odometry") const;
 };
 
 enum class TrackingState { initialising, tracking };

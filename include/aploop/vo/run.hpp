@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
@@ -40,7 +41,8 @@ struct RunOptions {
   double first_scale_log_sigma = 0.5;
   /// Called after every frame with (frames done, total if known).
   std::function<void(std::size_t, std::optional<std::size_t>)> progress;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "run") const;
 };
 
 struct RunEvent {

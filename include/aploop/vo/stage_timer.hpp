@@ -2,10 +2,11 @@
 // Per-stage wall-clock times of the VO pipeline, one sample per frame, for
 // timing.json (median and spread per stage).
 
-#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "aploop/core/stopwatch.hpp"
 
 namespace aploop::vo {
 
@@ -42,7 +43,7 @@ class ScopedStage {
  private:
   StageTimer* timer_;
   std::string stage_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  Stopwatch watch_;
   bool stopped_ = false;
   double elapsed_ms_ = 0;
 };

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aploop::vo {
@@ -20,7 +21,8 @@ struct TwoViewOptions {
   /// Median rotation-compensated parallax needed: too little baseline leaves
   /// the translation direction and the depths undetermined.
   double min_parallax_deg = 2.0;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "two_view") const;
 };
 
 struct TwoViewResult {
