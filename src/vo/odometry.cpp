@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <numbers>
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
@@ -11,6 +9,12 @@
 #include "aploop/core/stats.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/epf/image.hpp"
+#include "body_motion.hpp"
+#include "frame_gate.hpp"
+#include "frame_history.hpp"
+#include "initialiser.hpp"
+#include "motion_model.hpp"
+#include "track_set.hpp"
 
 namespace aploop::vo {
 
@@ -34,23 +38,6 @@ std::string OdometryOptions::validate(std::string_view owner) const {
 
 namespace {
 
-struct Observation {
-  int frame = 0;
-  Eigen::Vector2d pixel;
-};
-
-struct Track {
-  int id = 0;
-  int anchor = 0;  ///< Frame index of the first observation.
-  Eigen::Vector3d anchor_bearing;
-  std::uint8_t grey = 0;
-  std::vector<Observation> obs;  ///< After the anchor, pruned to the window.
-  int seen = 1;                  ///< Frames tracked in, anchor included.
-  DepthEstimate depth;
-  Eigen::Vector2d pixel;    ///< Latest.
-  Eigen::Vector3d bearing;  ///< Latest, unit, camera frame.
-};
-
 Eigen::Isometry3d make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = rotation;
@@ -60,6 +47,11 @@ Eigen::Isometry3d make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector
 
 }  // namespace
 
+// Composes the stages, each its own class: FrameGate (which frames are
+// used), TrackSet (features), Initialiser (segment start), MotionModel
+// (prediction), FrameHistory (the poses of the window), body_motion (the
+// EKF's measurement). What is left here is the order of the steps and the
+// tracking step itself (window solve and depth updates).
 struct Odometry::Impl {
   std::unique_ptr<camera::CameraModel> camera;
   Eigen::Isometry3d T_body_cam, T_cam_body;
@@ -71,26 +63,13 @@ struct Odometry::Impl {
   OdometryCounters counters;
 
   TrackingState state = TrackingState::initialising;
-  std::vector<Eigen::Isometry3d> poses;  ///< T_world_cam per used frame.
-  std::vector<double> stamps;
-  int frame = -1;
-  double last_t = -std::numeric_limits<double>::infinity();
-  Pyramid prev_pyramid;
-  std::vector<Track> tracks;
-  int next_id = 0;
-  std::vector<CloudPoint> retired;
-
-  // Initialisation.
-  int init_ref = -1;
-  Eigen::Isometry3d init_base;  ///< T_world_cam of the reference frame.
+  FrameHistory history;
+  TrackSet tracks;
+  FrameGate gate;
+  Initialiser initialiser;
+  MotionModel motion_model;
+  /// The monocular scale: the median feature depth new features start at.
   double target_median_depth;
-  // Motion model: camera motion of the last frame and its duration.
-  Eigen::Isometry3d last_rel = Eigen::Isometry3d::Identity();  ///< T_cprev_ccur.
-  double last_dt = 0;
-  bool have_velocity = false;
-  int bad_frames = 0;
-  Eigen::Quaterniond pending_gyro = Eigen::Quaterniond::Identity();
-  bool pending_gyro_valid = true;
 
   Impl(const camera::CameraModel& cam, const Eigen::Isometry3d& body_cam,
        const OdometryOptions& opts)
@@ -101,253 +80,64 @@ struct Odometry::Impl {
         detector(*camera, opts.detector),
         tracker(detector.mask(), opts.tracker),
         depth_filter(opts.depth),
-        init_base(T_body_cam),
-        target_median_depth(opts.initial_median_depth) {}
-
-  [[nodiscard]] CloudPoint cloud_point(const Track& t) const {
-    CloudPoint p;
-    p.position = poses[t.anchor] * (t.anchor_bearing / t.depth.rho);
-    p.depth_sigma = static_cast<float>(std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho));
-    p.rgb = {t.grey, t.grey, t.grey};
-    p.track_id = t.id;
-    p.observations = static_cast<std::uint32_t>(t.seen);
-    return p;
+        tracks(*camera, detector, tracker, depth_filter, history),
+        gate(options, detector.mask()),
+        initialiser(*camera, options, depth_filter),
+        motion_model(body_cam),
+        target_median_depth(opts.initial_median_depth) {
+    initialiser.start(-1, T_body_cam);
   }
 
-  void retire(const Track& t) {
-    if (depth_filter.converged(t.depth)) retired.push_back(cloud_point(t));
-  }
-
-  void clear_tracks() {
-    for (const auto& t : tracks) retire(t);
-    tracks.clear();
-  }
+  [[nodiscard]] int frame() const { return history.current; }
 
   // A depth good enough to join the motion solve (options.max_depth_uncertainty).
   [[nodiscard]] bool certain(const DepthEstimate& d) const {
     return d.initialised() && std::sqrt(d.variance) < options.max_depth_uncertainty * d.rho;
   }
 
-  [[nodiscard]] bool usable(const cv::Mat& grey) const {
-    cv::Scalar mean, stddev;
-    cv::meanStdDev(grey, mean, stddev, detector.mask());
-    return stddev[0] >= options.min_frame_stddev && mean[0] >= 8 && mean[0] <= 247;
-  }
-
-  // Rotation camera_prev <- camera_cur expected for this frame.
-  [[nodiscard]] Eigen::Matrix3d predicted_rotation(
-      const std::optional<Eigen::Quaterniond>& gyro) const {
-    if (gyro) return T_cam_body.linear() * gyro->toRotationMatrix() * T_body_cam.linear();
-    if (have_velocity) return last_rel.linear();
-    return Eigen::Matrix3d::Identity();
-  }
-
-  void track_features(const Pyramid& pyramid, const Eigen::Matrix3d& r_prev_cur) {
-    if (prev_pyramid.empty() || tracks.empty()) {
-      clear_tracks();
-      return;
-    }
-    std::vector<cv::Point2f> from, to;
-    from.reserve(tracks.size());
-    to.reserve(tracks.size());
-    for (const auto& t : tracks) {
-      from.emplace_back(static_cast<float>(t.pixel.x()), static_cast<float>(t.pixel.y()));
-      const auto pr = camera->project(r_prev_cur.transpose() * t.bearing);
-      to.push_back(
-          pr.valid ? cv::Point2f(static_cast<float>(pr.pixel.x()), static_cast<float>(pr.pixel.y()))
-                   : from.back());
-    }
-    const auto keep = tracker.track(prev_pyramid, pyramid, from, to);
-    std::vector<Track> kept;
-    kept.reserve(tracks.size());
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
-      Track& t = tracks[i];
-      const Eigen::Vector2d px(to[i].x, to[i].y);
-      const auto b = keep[i] ? camera->unproject(px) : camera::Bearing{};
-      if (!b.valid) {
-        retire(t);
-        continue;
-      }
-      t.pixel = px;
-      t.bearing = b.bearing;
-      t.obs.push_back({frame, px});
-      ++t.seen;
-      // Only the window's observations are used once tracking (during the
-      // initialisation all are kept, to solve the frames in between).
-      const int oldest = frame - options.window + 1;
-      if (state == TrackingState::tracking && !t.obs.empty() && t.obs.front().frame < oldest) {
-        t.obs.erase(std::remove_if(t.obs.begin(), t.obs.end(),
-                                   [&](const Observation& o) { return o.frame < oldest; }),
-                    t.obs.end());
-      }
-      kept.push_back(std::move(t));
-    }
-    tracks = std::move(kept);
-  }
-
-  int add_features(const cv::Mat& grey, double rho_guess) {
-    std::vector<cv::Point2f> existing;
-    existing.reserve(tracks.size());
-    for (const auto& t : tracks) {
-      existing.emplace_back(static_cast<float>(t.pixel.x()), static_cast<float>(t.pixel.y()));
-    }
-    int added = 0;
-    for (const auto& p : detector.detect(grey, existing)) {
-      const Eigen::Vector2d px(p.x, p.y);
-      const auto b = camera->unproject(px);
-      if (!b.valid) continue;
-      Track t;
-      t.id = next_id++;
-      t.anchor = frame;
-      t.anchor_bearing = b.bearing;
-      t.grey = grey.at<std::uint8_t>(static_cast<int>(std::lround(p.y)),
-                                     static_cast<int>(std::lround(p.x)));
-      t.pixel = px;
-      t.bearing = b.bearing;
-      t.depth.rho = rho_guess;
-      tracks.push_back(std::move(t));
-      ++added;
-    }
-    return added;
-  }
-
   void start_init(const Eigen::Isometry3d& base, FrameResult& result) {
-    clear_tracks();
+    tracks.clear();
     state = TrackingState::initialising;
-    init_ref = frame;
-    init_base = base;
-    poses[frame] = base;
-    have_velocity = false;
+    initialiser.start(frame(), base);
+    history.T_world_cam[frame()] = base;
+    motion_model.reset();
     result.pose_valid = true;
     result.segment_start = true;
     result.pose = base * T_cam_body;
   }
 
   void try_init(FrameResult& result) {
-    const int since = frame - init_ref;
-    if (static_cast<int>(tracks.size()) < options.init.min_inliers ||
-        since > options.max_init_frames) {
+    const Initialisation init = initialiser.attempt(frame(), target_median_depth, tracks, history);
+    if (init.status == Initialisation::Status::restart) {
       // Too few features survived (or no parallax in time): restart here.
-      result.event = "initialisation restarted (" + std::to_string(tracks.size()) + " tracks)";
-      start_init(init_base, result);
+      result.event = "initialisation restarted (" + std::to_string(init.tracks) + " tracks)";
+      start_init(initialiser.T_world_ref(), result);
       result.pose_valid = false;  // a new reference (segment_start), not a new pose
       return;
     }
-    if (since < 3) return;
-    std::vector<Eigen::Vector3d> first, second;
-    first.reserve(tracks.size());
-    second.reserve(tracks.size());
-    std::vector<double> angles;
-    angles.reserve(tracks.size());
-    for (const auto& t : tracks) {
-      first.push_back(t.anchor_bearing);
-      second.push_back(t.bearing);
-      angles.push_back(std::acos(std::clamp(t.anchor_bearing.dot(t.bearing), -1.0, 1.0)));
+    if (init.status != Initialisation::Status::initialised) return;
+    for (const auto& [f, T_world_cam] : init.between) {
+      result.backfill.emplace_back(history.stamps[f], T_world_cam * T_cam_body);
     }
-    // The RANSAC is costly (hundreds of five-point solves and a non-linear
-    // refinement); skip it while the raw bearing change (rotation included,
-    // so an upper bound of the parallax) is too small, e.g. while hovering.
-    if (median(angles) * 180.0 / std::numbers::pi < options.init.min_parallax_deg) return;
-    const auto tv = solve_two_view(first, second, options.init);
-    if (!tv.ok) return;
-    std::vector<double> depths;
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
-      if (tv.inlier[i]) depths.push_back(tv.depth[i]);
-    }
-    const double s = target_median_depth / median(depths);
-    const Eigen::Isometry3d rel =
-        make_pose(tv.T_first_second.linear(), tv.T_first_second.translation() * s);
-    // The motion since the reference with its covariance, depths held; the
-    // frames in between are solved the same way for the trajectory.
-    MotionDepthOptions motion = options.motion;
-    motion.optimise_depths = false;
-    const auto solve_frame = [&](int f, const Eigen::Isometry3d& guess) {
-      std::vector<WindowFeature> features;
-      for (std::size_t i = 0; i < tracks.size(); ++i) {
-        if (!tv.inlier[i]) continue;
-        const Track& t = tracks[i];
-        const auto o = std::find_if(t.obs.begin(), t.obs.end(),
-                                    [&](const Observation& x) { return x.frame == f; });
-        if (o == t.obs.end()) continue;
-        WindowFeature wf;
-        wf.T_world_anchor = init_base;
-        wf.anchor_bearing = t.anchor_bearing;
-        wf.observations.push_back({nullptr, o->pixel});
-        wf.inverse_depth = 1.0 / (s * tv.depth[i]);
-        features.push_back(std::move(wf));
-      }
-      return solve_motion_depth(*camera, guess, features, motion);
-    };
-    const auto solved = solve_frame(frame, init_base * rel);
-    if (!solved.ok) return;  // keep initialising
-    poses[frame] = solved.T_world_cam;
-    for (int f = init_ref + 1; f < frame; ++f) {
-      // Start from the interpolation between the reference and now.
-      const double a = static_cast<double>(f - init_ref) / since;
-      const Eigen::Isometry3d guess =
-          init_base *
-          make_pose(so3::exp(a * so3::log(Eigen::Matrix3d(rel.linear()))), a * rel.translation());
-      const auto mid = solve_frame(f, guess);
-      if (!mid.ok) continue;
-      poses[f] = mid.T_world_cam;
-      result.backfill.emplace_back(stamps[f], mid.T_world_cam * T_cam_body);
-    }
-    // Keep the inliers with their triangulated depths; the intermediate
-    // frames' observations go (they are outside the window from now on).
-    std::vector<Track> kept;
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
-      if (!tv.inlier[i]) continue;
-      Track t = std::move(tracks[i]);
-      t.obs.erase(std::remove_if(t.obs.begin(), t.obs.end(),
-                                 [&](const Observation& o) { return o.frame != frame; }),
-                  t.obs.end());
-      t.seen = 2;
-      const auto tri =
-          depth_filter.triangulate(init_base, t.anchor_bearing, solved.T_world_cam, t.bearing);
-      const double rho = 1.0 / (s * tv.depth[i]);
-      depth_filter.fuse(t.depth, rho, tri ? tri->variance : rho * rho);
-      kept.push_back(std::move(t));
-    }
-    tracks = std::move(kept);
     state = TrackingState::tracking;
     ++counters.initialisations;
-    const Eigen::Isometry3d step = init_base.inverse() * solved.T_world_cam;
+    const int ref = initialiser.reference();
+    const Eigen::Isometry3d& T_world_ref = initialiser.T_world_ref();
+    const Eigen::Isometry3d step = T_world_ref.inverse() * init.T_world_cam;
     // Constant-velocity model: the average motion per frame since the reference.
-    const double k = 1.0 / since;
-    last_rel =
-        make_pose(so3::exp(k * so3::log(Eigen::Matrix3d(step.linear()))), k * step.translation());
-    last_dt = (stamps[frame] - stamps[init_ref]) * k;
-    have_velocity = true;
+    const double k = 1.0 / init.frames;
+    motion_model.observe(
+        make_pose(so3::exp(k * so3::log(Eigen::Matrix3d(step.linear()))), k * step.translation()),
+        (history.stamps[frame()] - history.stamps[ref]) * k);
     result.pose_valid = true;
-    result.pose = solved.T_world_cam * T_cam_body;
-    result.motion = body_motion(init_base, solved.T_world_cam, solved.covariance, stamps[init_ref]);
-    result.solved = solved.used_features;
-    result.rms_px = solved.final_rms_px;
-    result.event = "initialised after " + std::to_string(since) + " frames (" +
-                   std::to_string(tv.inliers) + " inliers, parallax " +
-                   std::to_string(tv.median_parallax_deg).substr(0, 4) + " deg)";
-  }
-
-  // The body motion prev -> cur for the EKF, with the covariance of the
-  // current camera pose ([dt world; w right]) mapped through the Jacobian of
-  // T_b_prev_b_cur = T_body_cam * (T_w_cprev^-1 * T_w_ccur) * T_cam_body.
-  [[nodiscard]] VoMotion body_motion(const Eigen::Isometry3d& prev, const Eigen::Isometry3d& cur,
-                                     const Eigen::Matrix<double, 6, 6>& covariance,
-                                     double t_prev) const {
-    const Eigen::Isometry3d rel_c = prev.inverse() * cur;
-    const Eigen::Isometry3d rel_b = T_body_cam * rel_c * T_cam_body;
-    Eigen::Matrix<double, 6, 6> jac = Eigen::Matrix<double, 6, 6>::Zero();
-    jac.topLeftCorner<3, 3>() = T_body_cam.linear() * prev.linear().transpose();
-    jac.topRightCorner<3, 3>() =
-        rel_b.linear() * so3::hat(T_body_cam.translation()) * T_body_cam.linear();
-    jac.bottomRightCorner<3, 3>() = T_body_cam.linear();
-    VoMotion m;
-    m.t_prev = t_prev;
-    m.t = stamps[frame];
-    m.rotation = Eigen::Quaterniond(rel_b.linear()).normalized();
-    m.translation = rel_b.translation();
-    m.covariance = jac * covariance * jac.transpose();
-    return m;
+    result.pose = init.T_world_cam * T_cam_body;
+    result.motion = body_motion(T_body_cam, T_cam_body, T_world_ref, init.T_world_cam,
+                                init.covariance, history.stamps[ref], history.stamps[frame()]);
+    result.solved = init.used_features;
+    result.rms_px = init.rms_px;
+    result.event = "initialised after " + std::to_string(init.frames) + " frames (" +
+                   std::to_string(init.inliers) + " inliers, parallax " +
+                   std::to_string(init.parallax_deg).substr(0, 4) + " deg)";
   }
 
   void lose(const std::string& why, const Eigen::Isometry3d& guess, FrameResult& result) {
@@ -359,28 +149,26 @@ struct Odometry::Impl {
   }
 
   void track_pose(const std::optional<Eigen::Quaterniond>& gyro, FrameResult& result) {
-    const Eigen::Isometry3d& prev = poses[frame - 1];
-    const double dt = stamps[frame] - stamps[frame - 1];
-    Eigen::Isometry3d rel_pred = Eigen::Isometry3d::Identity();
-    rel_pred.linear() = predicted_rotation(gyro);
-    if (have_velocity && last_dt > 0) {
-      rel_pred.translation() = last_rel.translation() * std::min(dt / last_dt, 5.0);
-    }
-    const Eigen::Isometry3d predicted = prev * rel_pred;
+    const int cur = frame();
+    const Eigen::Isometry3d& prev = history.T_world_cam[cur - 1];
+    const double dt = history.stamps[cur] - history.stamps[cur - 1];
+    const Eigen::Isometry3d predicted = motion_model.predict(prev, dt, gyro);
+    std::vector<Track>& live = tracks.tracks();
     std::vector<WindowFeature> features;
     std::vector<int> index;
-    features.reserve(tracks.size());
-    for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
-      const Track& t = tracks[i];
+    features.reserve(live.size());
+    for (int i = 0; i < static_cast<int>(live.size()); ++i) {
+      const Track& t = live[i];
       // Features need three frames and a first depth (triangulated with
       // enough parallax): a guessed depth would only slow the solve down.
       if (t.seen < 3 || !certain(t.depth)) continue;
       WindowFeature f;
-      f.T_world_anchor = poses[t.anchor];
+      f.T_world_anchor = history.T_world_cam[t.anchor];
       f.anchor_bearing = t.anchor_bearing;
       for (const auto& o : t.obs) {
         if (o.frame == t.anchor) continue;
-        f.observations.push_back({o.frame == frame ? nullptr : &poses[o.frame], o.pixel});
+        f.observations.push_back(
+            {o.frame == cur ? nullptr : &history.T_world_cam[o.frame], o.pixel});
       }
       f.inverse_depth = t.depth.rho;
       features.push_back(std::move(f));
@@ -402,10 +190,10 @@ struct Odometry::Impl {
            predicted, result);
       return;
     }
-    poses[frame] = solved.T_world_cam;
+    history.T_world_cam[cur] = solved.T_world_cam;
     ScopedStage stage(timer, "depth");
-    std::vector<char> drop(tracks.size(), 0);
-    std::vector<char> solved_track(tracks.size(), 0);
+    std::vector<char> drop(live.size(), 0);
+    std::vector<char> solved_track(live.size(), 0);
     std::vector<double> depths;
     for (std::size_t k = 0; k < index.size(); ++k) {
       const int i = index[k];
@@ -415,39 +203,31 @@ struct Odometry::Impl {
         continue;
       }
       const auto outcome =
-          depth_filter.fuse(tracks[i].depth, solved.inverse_depth[k],
+          depth_filter.fuse(live[i].depth, solved.inverse_depth[k],
                             solved.inverse_depth_variance[k] * options.depth.window_correlation);
       if (outcome == DepthUpdate::outlier)
         drop[i] = 1;
       else
-        depths.push_back(1.0 / tracks[i].depth.rho);
+        depths.push_back(1.0 / live[i].depth.rho);
     }
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
-      Track& t = tracks[i];
+    for (std::size_t i = 0; i < live.size(); ++i) {
+      Track& t = live[i];
       if (solved_track[i] || t.seen < 2 || certain(t.depth)) continue;
       // Young features: triangulate anchor vs. now with the solved pose.
-      if (const auto tri = depth_filter.triangulate(poses[t.anchor], t.anchor_bearing,
+      if (const auto tri = depth_filter.triangulate(history.T_world_cam[t.anchor], t.anchor_bearing,
                                                     solved.T_world_cam, t.bearing)) {
         if (depth_filter.fuse(t.depth, tri->rho, tri->variance) == DepthUpdate::outlier) {
           drop[i] = 1;
         }
       }
     }
-    std::vector<Track> kept;
-    kept.reserve(tracks.size());
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
-      if (drop[i]) continue;
-      kept.push_back(std::move(tracks[i]));
-    }
-    tracks = std::move(kept);
+    tracks.remove(drop);
     if (!depths.empty()) target_median_depth = median(depths);
-    const Eigen::Isometry3d step = prev.inverse() * solved.T_world_cam;
-    last_rel = step;
-    last_dt = dt;
-    have_velocity = true;
+    motion_model.observe(prev.inverse() * solved.T_world_cam, dt);
     result.pose_valid = true;
     result.pose = solved.T_world_cam * T_cam_body;
-    result.motion = body_motion(prev, solved.T_world_cam, solved.covariance, stamps[frame - 1]);
+    result.motion = body_motion(T_body_cam, T_cam_body, prev, solved.T_world_cam, solved.covariance,
+                                history.stamps[cur - 1], history.stamps[cur]);
     result.solved = inliers;
     result.rms_px = solved.final_rms_px;
   }
@@ -456,70 +236,60 @@ struct Odometry::Impl {
                       const std::optional<Eigen::Quaterniond>& gyro_in) {
     require(grey_in.type() == CV_8UC1 && grey_in.cols == camera->width() &&
                 grey_in.rows == camera->height(),
-            "vo: frame at t=" + std::to_string(t) + " is not an 8-bit grey " +
-                std::to_string(camera->width()) + "x" + std::to_string(camera->height()) +
-                " image");
+            [&] {
+              return "vo: frame at t=" + std::to_string(t) + " is not an 8-bit grey " +
+                     std::to_string(camera->width()) + "x" + std::to_string(camera->height()) +
+                     " image";
+            });
     FrameResult result;
     result.t = t;
     result.state = state;
-    if (!(t > last_t) || !std::isfinite(t)) {
+    if (!gate.stamp_ok(t)) {
       ++counters.skipped_stamp;
       result.skipped = true;
       result.event = "frame skipped: stamp not after the previous frame";
       return result;
     }
-    // The rotation since the last used frame, across skipped frames too.
-    Eigen::Quaterniond gyro_total = pending_gyro;
-    if (gyro_in)
-      gyro_total = gyro_total * *gyro_in;
-    else
-      pending_gyro_valid = false;
     ScopedStage total(timer, "total");
-    if (!usable(grey_in)) {
+    const Admission admitted = gate.admit(t, grey_in, gyro_in);
+    if (!admitted.usable) {
       ++counters.skipped_image;
       result.skipped = true;
-      pending_gyro = gyro_total;
       result.event = "frame skipped: black, saturated or featureless";
-      if (++bad_frames == options.max_bad_frames + 1 && state == TrackingState::tracking) {
-        result.event += "; tracking lost after " + std::to_string(bad_frames) + " such frames";
+      if (admitted.blackout && state == TrackingState::tracking) {
+        result.event +=
+            "; tracking lost after " + std::to_string(admitted.bad_frames) + " such frames";
         ++counters.losses;
-        clear_tracks();
-        prev_pyramid = {};
+        tracks.clear();
+        tracks.forget_previous();
       }
       return result;
     }
-    std::optional<Eigen::Quaterniond> gyro;
-    if (pending_gyro_valid) gyro = gyro_total;
-    pending_gyro = Eigen::Quaterniond::Identity();
-    pending_gyro_valid = true;
-    const bool long_gap = bad_frames > options.max_bad_frames;
-    bad_frames = 0;
-    last_t = t;
+    const std::optional<Eigen::Quaterniond>& gyro = admitted.gyro;
+    const bool long_gap = admitted.long_gap;
     ++counters.frames;
-    ++frame;
-    stamps.push_back(t);
-    poses.push_back(frame > 0 ? poses[frame - 1] : init_base);
+    history.push(t, initialiser.T_world_ref());
 
     cv::Mat grey = grey_in;
     if (options.denoise) {
       ScopedStage stage(timer, "epf");
       grey = epf::denoise_image(grey_in, options.epf);
     }
-    Pyramid pyramid;
     {
       ScopedStage stage(timer, "flow");
-      pyramid = tracker.build(grey);
+      Pyramid pyramid = tracker.build(grey);
       if (long_gap) {
-        clear_tracks();
+        tracks.clear();
       } else {
-        track_features(pyramid, predicted_rotation(gyro));
+        tracks.track(pyramid, motion_model.predicted_rotation(gyro), frame(),
+                     state == TrackingState::tracking, frame() - options.window + 1);
       }
       result.tracked = static_cast<int>(tracks.size());
+      tracks.set_previous(std::move(pyramid));
     }
-    prev_pyramid = pyramid;
 
-    if (frame == 0 || long_gap) {
-      start_init(poses[frame], result);
+    if (frame() == 0 || long_gap) {
+      start_init(history.T_world_cam[frame()], result);
       // After a blackout the old pose is only a guess for the new segment.
       if (long_gap) result.pose_valid = false;
     } else if (state == TrackingState::initialising) {
@@ -532,8 +302,8 @@ struct Odometry::Impl {
       // New features: all over at an initialisation reference, else where
       // tracks were lost. During initialisation every feature must share the
       // reference frame as anchor, so none are added in between.
-      if (state == TrackingState::tracking || frame == init_ref) {
-        result.new_features = add_features(grey, 1.0 / target_median_depth);
+      if (state == TrackingState::tracking || frame() == initialiser.reference()) {
+        result.new_features = tracks.add(grey, frame(), 1.0 / target_median_depth);
       }
     }
     result.state = state;
@@ -558,14 +328,6 @@ FrameResult Odometry::process(double t, const cv::Mat& grey,
 const StageTimer& Odometry::timer() const { return impl_->timer; }
 const OdometryCounters& Odometry::counters() const { return impl_->counters; }
 
-PointCloud Odometry::map_points() const {
-  PointCloud cloud;
-  cloud.colour = PointColour::grey;
-  cloud.points = impl_->retired;
-  for (const auto& t : impl_->tracks) {
-    if (impl_->depth_filter.converged(t.depth)) cloud.points.push_back(impl_->cloud_point(t));
-  }
-  return cloud;
-}
+PointCloud Odometry::map_points() const { return impl_->tracks.map_points(); }
 
 }  // namespace aploop::vo
