@@ -15,7 +15,7 @@ set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
     frame_gate.cpp track_set.cpp initialiser.cpp body_motion.cpp odometry.cpp
     ekf_feeder.cpp run_collector.cpp run.cpp)
 set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp two_view_depth_test.cpp odometry_test.cpp
-    odometry_robustness_test.cpp run_test.cpp)
+    odometry_robustness_test.cpp run_test.cpp test_flights.cpp)
 
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}
@@ -23,3 +23,24 @@ aploop_module(vo
   DEPS aploop::core aploop::camera aploop::epf Eigen3::Eigen aploop::opencv Threads::Threads
   PRIVATE_DEPS Ceres::ceres opengv nlohmann_json::nlohmann_json
   TEST_DEPS aploop::sim aploop::eval Ceres::ceres)
+
+# The rendered test flights (test_flights.hpp): rendered once per ctest run by
+# the fixture vo.render_test_flights into the build tree; the end-to-end tests
+# require it and carry the label `slow` (vo_test_properties.cmake, applied to
+# the discovered tests), so `ctest -LE slow` is the quick loop.
+if(APLOOP_BUILD_TESTS)
+  set(VO_TEST_DATA ${PROJECT_BINARY_DIR}/test-data/vo)
+  add_executable(aploop_vo_testdata test_flights_main.cpp test_flights.cpp)
+  set_target_properties(aploop_vo_testdata PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                      ${PROJECT_BINARY_DIR}/tests)
+  target_link_libraries(aploop_vo_testdata PRIVATE aploop_vo aploop::sim aploop::eval
+                                                   aploop_warnings)
+  foreach(target aploop_vo_testdata aploop_vo_tests)
+    target_compile_definitions(${target} PRIVATE APLOOP_VO_TEST_DATA="${VO_TEST_DATA}")
+  endforeach()
+  add_test(NAME vo.render_test_flights COMMAND aploop_vo_testdata)
+  set_tests_properties(vo.render_test_flights PROPERTIES FIXTURES_SETUP vo_flights
+                                                         LABELS "vo;slow")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_SOURCE_DIR}/vo_test_properties.cmake)
+endif()

@@ -106,7 +106,7 @@ TEST(ReprojectionCost, CeresGradientCheckerAcceptsBothCosts) {
 
     const CurrentFrameCost current(*cam.model, anchor, bearing.bearing, predicted, obs, 0.7);
     const ceres::GradientChecker current_checker(&current, no_manifolds, numeric);
-    for (const Eigen::Vector3d w : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, -0.2, 0.15)}) {
+    for (const Eigen::Vector3d& w : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, -0.2, 0.15)}) {
       const Eigen::Vector3d dt(0.03, -0.02, 0.01);
       const double* params[3] = {w.data(), dt.data(), &rho};
       EXPECT_TRUE(current_checker.Probe(params, 1e-6, &results))
