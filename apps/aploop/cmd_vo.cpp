@@ -105,6 +105,15 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   require(args.max_features > 0, "vo run: --max-features must be positive");
   require(args.window >= 2, "vo run: --window must be at least 2");
 
+  // Everything goes to a staged sibling folder moved into place at the end:
+  // a failure leaves nothing, and --overwrite never touches the inputs (the
+  // video file too), the current folder or a folder aploop did not write
+  // (core/output.hpp). Checked before any source is opened, so a refused
+  // output never grabs a camera.
+  require(!args.out.empty(), "vo run: --out is required");
+  aploop::StagedFolder staging(
+      args.out, {{args.dataset, args.images, args.camera, args.video}, args.overwrite});
+
   std::unique_ptr<vo::FrameSource> frames;
   std::unique_ptr<camera::CameraModel> cam;
   Eigen::Isometry3d T_body_cam = Eigen::Isometry3d::Identity();
@@ -136,13 +145,6 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
       frames = std::make_unique<vo::VideoCaptureSource>(args.video);
     }
   }
-
-  // Everything goes to a staged sibling folder moved into place at the end:
-  // a failure leaves nothing, and --overwrite never touches the inputs, the
-  // current folder or a folder aploop did not write (core/output.hpp).
-  require(!args.out.empty(), "vo run: --out is required");
-  aploop::StagedFolder staging(
-      args.out, {{args.dataset, args.images, args.camera, args.video}, args.overwrite});
   vo::RunOptions options;
   options.odometry.detector.max_features = args.max_features;
   options.odometry.window = args.window;

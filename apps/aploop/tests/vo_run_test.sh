@@ -144,9 +144,24 @@ rm "$tmp/deleted/mav0/cam0/data/$victim"
 expect_error "deleted image" "data.csv:11: image file .*$victim does not exist" -- --dataset "$tmp/deleted" --out "$tmp/bad"
 cp -r "$ds" "$tmp/truncated"
 head -c 2000 "$ds/mav0/cam0/data/$victim" >"$tmp/truncated/mav0/cam0/data/$victim"
-expect_error "truncated PNG" "data.csv:11: cannot decode image .*$victim" -- --dataset "$tmp/truncated" --out "$tmp/bad"
+expect_error "truncated PNG" "data.csv:11: .*$victim: cannot decode (truncated PNG)" -- --dataset "$tmp/truncated" --out "$tmp/bad"
 echo "not a png" >"$tmp/truncated/mav0/cam0/data/$victim"
-expect_error "text as PNG" "data.csv:11: cannot decode image .*$victim" -- --dataset "$tmp/truncated" --out "$tmp/bad"
+expect_error "text as PNG" "data.csv:11: .*$victim: cannot decode" -- --dataset "$tmp/truncated" --out "$tmp/bad"
+
+# --- --video -----------------------------------------------------------------
+# The video is an input like the dataset: --out its folder with --overwrite
+# must refuse and leave the video and its neighbours alone.
+cam="$ds/mav0/cam0/camera.yaml"
+mkdir -p "$tmp/clips"
+head -c 5000 /dev/urandom >"$tmp/clips/clip.avi"
+echo "keep me" >"$tmp/clips/notes.txt"
+expect_error "--out holds the --video" "is the input" -- --video "$tmp/clips/clip.avi" --camera "$cam" --out "$tmp/clips" --overwrite
+if [ -s "$tmp/clips/clip.avi" ] && [ "$(cat "$tmp/clips/notes.txt")" = "keep me" ]; then
+  ok "video and its neighbours survive a refused --out"; else bad "--out deleted the video folder: $(ls -a "$tmp/clips")"; fi
+# Garbage, a missing device and a refused URL: one line (no FFmpeg/V4L2 chatter).
+expect_error "--video garbage" "clip.avi': cannot open" -- --video "$tmp/clips/clip.avi" --camera "$cam" --out "$tmp/bad"
+expect_error "--video missing device" "/dev/video9: no such video file or device" -- --video /dev/video9 --camera "$cam" --out "$tmp/bad"
+expect_error "--video refused URL" "http://127.0.0.1:9/x.mjpg': cannot open" -- --video http://127.0.0.1:9/x.mjpg --camera "$cam" --out "$tmp/bad"
 
 # A pinhole calibration of the right size is the wrong model for the mirror,
 # which the CLI cannot know: it must still finish cleanly (0 or 1), no crash.
