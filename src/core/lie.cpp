@@ -35,20 +35,20 @@ Eigen::Vector3d log(const Eigen::Matrix3d& R) { return log(Eigen::Quaterniond(R)
 
 Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& phi) {
   const double t2 = phi.squaredNorm();
-  const Eigen::Matrix3d W = hat(phi);
-  if (t2 < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
+  const Eigen::Matrix3d phi_hat = hat(phi);
+  if (t2 < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * phi_hat + phi_hat * phi_hat / 6.0;
   const double t = std::sqrt(t2);
-  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(t)) / t2 * W +
-         (t - std::sin(t)) / (t2 * t) * W * W;
+  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(t)) / t2 * phi_hat +
+         (t - std::sin(t)) / (t2 * t) * phi_hat * phi_hat;
 }
 
 Eigen::Matrix3d right_jacobian_inverse(const Eigen::Vector3d& phi) {
   const double t2 = phi.squaredNorm();
-  const Eigen::Matrix3d W = hat(phi);
-  if (t2 < 1e-10) return Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 12.0;
+  const Eigen::Matrix3d phi_hat = hat(phi);
+  if (t2 < 1e-10) return Eigen::Matrix3d::Identity() + 0.5 * phi_hat + phi_hat * phi_hat / 12.0;
   const double t = std::sqrt(t2);
-  return Eigen::Matrix3d::Identity() + 0.5 * W +
-         (1.0 / t2 - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t))) * W * W;
+  return Eigen::Matrix3d::Identity() + 0.5 * phi_hat +
+         (1.0 / t2 - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t))) * phi_hat * phi_hat;
 }
 
 Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& phi) { return right_jacobian(-phi); }
@@ -59,10 +59,10 @@ namespace se3 {
 
 Eigen::Isometry3d exp(const Vector6d& xi) {
   const Eigen::Vector3d rho = xi.head<3>(), phi = xi.tail<3>();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = so3::exp(phi);
-  T.translation() = so3::left_jacobian(phi) * rho;
-  return T;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = so3::exp(phi);
+  pose.translation() = so3::left_jacobian(phi) * rho;
+  return pose;
 }
 
 Vector6d log(const Eigen::Isometry3d& T) {

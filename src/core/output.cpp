@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <ranges>
 
 #include "aploop/core/error.hpp"
 
@@ -109,11 +110,11 @@ StagedFolder::StagedFolder(const fs::path& target, const OutputRules& rules) : r
     missing.push_back(p);
     if (p == p.parent_path()) break;
   }
-  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+  for (const fs::path& p : std::views::reverse(missing)) {
     std::error_code ec;
-    fs::create_directory(*it, ec);
-    require(!ec, [&] { return it->string() + ": cannot create folder (" + ec.message() + ")"; });
-    created_parents_.push_back(*it);
+    fs::create_directory(p, ec);
+    require(!ec, [&] { return p.string() + ": cannot create folder (" + ec.message() + ")"; });
+    created_parents_.push_back(p);
   }
   staging_ = parent / ("." + target_.filename().string() + ".aploop-staging-" + unique_suffix());
   std::error_code ec;
@@ -125,8 +126,8 @@ StagedFolder::~StagedFolder() {
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
-  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) {
-    if (is_empty_folder(*it)) fs::remove(*it, ec);
+  for (const fs::path& p : std::views::reverse(created_parents_)) {
+    if (is_empty_folder(p)) fs::remove(p, ec);
   }
 }
 
@@ -171,8 +172,8 @@ fs::path StagedFiles::stage(const fs::path& target) {
             [&] { return target.string() + ": named twice as an output"; });
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path();
-  const fs::path tmp = dir / ("." + target.stem().string() + ".aploop-tmp-" + unique_suffix() +
-                              target.extension().string());
+  fs::path tmp = dir / ("." + target.stem().string() + ".aploop-tmp-" + unique_suffix() +
+                        target.extension().string());
   entries_.push_back({target, tmp});
   return tmp;
 }
