@@ -1,6 +1,7 @@
 // libFuzzer target for the EVO input parsers (EuRoC image list, IMU log,
-// cam0/sensor.yaml, times.txt) and the PLY reader: any byte string either
-// parses into a consistent result or throws aploop::Error.
+// times.txt) and the PLY reader: any byte string either parses into a
+// consistent result or throws aploop::Error. cam0/sensor.yaml has its own
+// target, euroc_sensor_yaml_fuzz.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -40,12 +41,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (log.samples.size() != log.stamps_ns.size()) __builtin_trap();
     for (const auto& s : log.samples) {
       if (!s.gyro.allFinite() || !s.accel.allFinite() || !std::isfinite(s.t)) __builtin_trap();
-    }
-  });
-  guarded([&] {
-    const CameraSensorYaml y = parse_camera_sensor_yaml(text, "fuzz");
-    for (const auto* T : {&y.T_BS, &y.aploop_T_BS}) {
-      if (*T && !(*T)->matrix().allFinite()) __builtin_trap();
     }
   });
   guarded([&] {

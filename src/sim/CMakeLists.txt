@@ -4,4 +4,5 @@ aploop_module(sim
   TESTS flight_trajectory_test.cpp imu_test.cpp scene_test.cpp renderer_test.cpp
         euroc_writer_test.cpp
   DEPS aploop::core aploop::camera Eigen3::Eigen aploop::opencv Threads::Threads
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp
+  TEST_DEPS yaml-cpp)

@@ -1,5 +1,7 @@
 #include "aploop/sim/euroc_writer.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "aploop/core/output.hpp"
 #include "aploop/core/progress.hpp"
 #include "aploop/core/stopwatch.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::sim {
 namespace fs = std::filesystem;
@@ -40,22 +43,33 @@ std::int64_t frame_stamp_ns(const DatasetOptions& o, std::size_t k) {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
+// Numbers as the shortest text that reads back as the same double, so the
+// reader gets exactly the values the renderer used.
+void emit_numbers(YAML::Emitter& y, const std::vector<double>& values) {
+  y << YAML::Flow << YAML::BeginSeq;
+  for (const double v : values) y << format_number(v);
+  y << YAML::EndSeq;
 }
 
-std::string matrix_yaml(const Eigen::Matrix4d& T) {
-  std::string s = "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
+// Kalibr's 4x4 matrix block: cols, rows, data (row-major).
+void emit_matrix(YAML::Emitter& y, const char* key, const Eigen::Matrix4d& T) {
+  y << YAML::Key << key << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "cols" << YAML::Value << 4 << YAML::Key << "rows" << YAML::Value << 4;
+  y << YAML::Key << "data" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) {
-      s += num(T(r, c));
-      if (r * 4 + c < 15)
-        s += r * 4 + c == 3 || r * 4 + c == 7 || r * 4 + c == 11 ? ",\n         " : ", ";
-    }
+    for (int c = 0; c < 4; ++c) y << format_number(T(r, c));
   }
-  return s + "]\n";
+  y << YAML::EndSeq << YAML::EndMap;
+}
+
+// A comment on its own line, after a blank line (as Kalibr's files have them).
+void emit_section(YAML::Emitter& y, const char* comment) {
+  y << YAML::Newline << YAML::Newline << YAML::Comment(comment);
+}
+
+std::string emitted(const YAML::Emitter& y) {
+  APLOOP_CHECK(y.good(), y.GetLastError());
+  return std::string(y.c_str()) + "\n";
 }
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -64,68 +78,107 @@ void write_text(const fs::path& path, const std::string& text) {
   require(out.good(), path.string() + ": cannot write");
 }
 
-// EuRoC cam0/sensor.yaml. For the hyperbolic mirror the exactly equivalent
-// unified ("omni", Kalibr's name) model is written with its own extrinsics,
-// so Kalibr-style readers get a correct camera; aploop reads the native file.
-std::string camera_sensor_yaml(const camera::MountedCamera& cam, double rate,
-                               const std::string& native) {
-  std::string model, intrinsics, distortion = "none", coeffs = "[0, 0, 0, 0]";
-  Eigen::Isometry3d T = cam.T_body_cam;
+// The camera as Kalibr names it (camera_model, intrinsics, distortion).
+struct KalibrCamera {
+  std::string model;
+  std::vector<double> intrinsics;
+  std::string distortion = "none";
+  std::vector<double> coefficients = {0, 0, 0, 0};
+  Eigen::Isometry3d T_body_cam;
+};
+
+// For the hyperbolic mirror the exactly equivalent unified ("omni", Kalibr's
+// name) model with its own extrinsics, so Kalibr-style readers get a correct
+// camera; aploop reads the native file.
+KalibrCamera kalibr_camera(const camera::MountedCamera& cam) {
+  KalibrCamera k;
+  k.T_body_cam = cam.T_body_cam;
   if (const auto* h = dynamic_cast<const camera::HyperbolicCamera*>(cam.model.get())) {
     const auto u = h->to_unified();
     Eigen::Matrix3d R;
     R << 0, 1, 0, 1, 0, 0, 0, 0, -1;  // unified axes in hyperbolic axes
-    T.linear() = cam.T_body_cam.linear() * R;
-    model = "omni";
-    intrinsics = "[" + num(u.xi) + ", " + num(u.fx) + ", " + num(u.fy) + ", " + num(u.cx) + ", " +
-                 num(u.cy) + "]";
-    distortion = "radtan";
-  } else if (const auto* u = dynamic_cast<const camera::UnifiedCamera*>(cam.model.get())) {
-    const auto& p = u->params();
-    model = "omni";
-    intrinsics = "[" + num(p.xi) + ", " + num(p.fx) + ", " + num(p.fy) + ", " + num(p.cx) + ", " +
-                 num(p.cy) + "]";
-    distortion = "radtan";
-    coeffs = "[" + num(p.k1) + ", " + num(p.k2) + ", " + num(p.p1) + ", " + num(p.p2) + "]";
+    k.T_body_cam.linear() = cam.T_body_cam.linear() * R;
+    k.model = "omni";
+    k.intrinsics = {u.xi, u.fx, u.fy, u.cx, u.cy};
+    k.distortion = "radtan";
+  } else if (const auto* un = dynamic_cast<const camera::UnifiedCamera*>(cam.model.get())) {
+    const auto& p = un->params();
+    k.model = "omni";
+    k.intrinsics = {p.xi, p.fx, p.fy, p.cx, p.cy};
+    k.distortion = "radtan";
+    k.coefficients = {p.k1, p.k2, p.p1, p.p2};
   } else if (const auto* p = dynamic_cast<const camera::PinholeCamera*>(cam.model.get())) {
-    model = "pinhole";
-    intrinsics = "[" + num(p->params().fx) + ", " + num(p->params().fy) + ", " +
-                 num(p->params().cx) + ", " + num(p->params().cy) + "]";
-    distortion = "radial-tangential";
+    k.model = "pinhole";
+    k.intrinsics = {p->params().fx, p->params().fy, p->params().cx, p->params().cy};
+    k.distortion = "radial-tangential";
   } else if (const auto* e = dynamic_cast<const camera::EquidistantCamera*>(cam.model.get())) {
-    model = "pinhole";
-    intrinsics = "[" + num(e->params().fx) + ", " + num(e->params().fy) + ", " +
-                 num(e->params().cx) + ", " + num(e->params().cy) + "]";
-    distortion = "equidistant";
+    k.model = "pinhole";
+    k.intrinsics = {e->params().fx, e->params().fy, e->params().cx, e->params().cy};
+    k.distortion = "equidistant";
   } else {
-    model = cam.model->type();  // polynomial (OCamCalib) or equirectangular: see the native file
-    intrinsics = "[]";
+    k.model = cam.model->type();  // polynomial (OCamCalib) or equirectangular: see the native file
   }
-  std::string s =
-      "# General sensor definitions.\nsensor_type: camera\ncomment: aploop synthetic " + cam.name +
-      ": " + cam.description + "\n\n# Sensor extrinsics wrt. the body-frame.\n" +
-      matrix_yaml(T.matrix()) + "\n# Camera specific definitions.\nrate_hz: " + num(rate) +
-      "\nresolution: [" + std::to_string(cam.model->width()) + ", " +
-      std::to_string(cam.model->height()) + "]\ncamera_model: " + model +
-      "\nintrinsics: " + intrinsics + "\ndistortion_model: " + distortion +
-      "\ndistortion_coefficients: " + coeffs +
-      "\n\n# aploop: the exact model and its own extrinsics.\naploop_model: " + cam.model->type() +
-      "\naploop_calibration: " + native + "\naploop_" + matrix_yaml(cam.T_body_cam.matrix());
-  return s;
+  return k;
+}
+
+// EuRoC cam0/sensor.yaml: Kalibr's keys, then aploop's exact model.
+std::string camera_sensor_yaml(const camera::MountedCamera& cam, double rate,
+                               const std::string& native) {
+  const KalibrCamera k = kalibr_camera(cam);
+  YAML::Emitter y;
+  y << YAML::Comment("General sensor definitions.") << YAML::BeginMap;
+  y << YAML::Key << "sensor_type" << YAML::Value << "camera";
+  y << YAML::Key << "comment" << YAML::Value
+    << "aploop synthetic " + cam.name + ": " + cam.description;
+  emit_section(y, "Sensor extrinsics wrt. the body-frame.");
+  emit_matrix(y, "T_BS", k.T_body_cam.matrix());
+  emit_section(y, "Camera specific definitions.");
+  y << YAML::Key << "rate_hz" << YAML::Value << format_number(rate);
+  y << YAML::Key << "resolution" << YAML::Value << YAML::Flow << YAML::BeginSeq
+    << cam.model->width() << cam.model->height() << YAML::EndSeq;
+  y << YAML::Key << "camera_model" << YAML::Value << k.model;
+  y << YAML::Key << "intrinsics" << YAML::Value;
+  emit_numbers(y, k.intrinsics);
+  y << YAML::Key << "distortion_model" << YAML::Value << k.distortion;
+  y << YAML::Key << "distortion_coefficients" << YAML::Value;
+  emit_numbers(y, k.coefficients);
+  emit_section(y, "aploop: the exact model and its own extrinsics.");
+  y << YAML::Key << "aploop_model" << YAML::Value << cam.model->type();
+  y << YAML::Key << "aploop_calibration" << YAML::Value << native;
+  emit_matrix(y, "aploop_T_BS", cam.T_body_cam.matrix());
+  y << YAML::EndMap;
+  return emitted(y);
 }
 
 std::string imu_sensor_yaml(const DatasetOptions& o) {
-  return "# General sensor definitions.\nsensor_type: imu\ncomment: aploop synthetic IMU (MPU-6050 "
-         "class "
-         "defaults)\n\n# Sensor extrinsics wrt. the body-frame.\n" +
-         matrix_yaml(Eigen::Matrix4d::Identity()) + "rate_hz: " + num(o.imu_rate_hz) +
-         "\n\n# inertial sensor noise model parameters (static)\ngyroscope_noise_density: " +
-         num(o.imu.gyro_noise_density) +
-         "     # [ rad / s / sqrt(Hz) ]\ngyroscope_random_walk: " + num(o.imu.gyro_random_walk) +
-         "     # [ rad / s^2 / sqrt(Hz) ]\naccelerometer_noise_density: " +
-         num(o.imu.accel_noise_density) +
-         "   # [ m / s^2 / sqrt(Hz) ]\naccelerometer_random_walk: " + num(o.imu.accel_random_walk) +
-         "     # [ m / s^3 / sqrt(Hz) ]\n";
+  YAML::Emitter y;
+  y << YAML::Comment("General sensor definitions.") << YAML::BeginMap;
+  y << YAML::Key << "sensor_type" << YAML::Value << "imu";
+  y << YAML::Key << "comment" << YAML::Value << "aploop synthetic IMU (MPU-6050 class defaults)";
+  emit_section(y, "Sensor extrinsics wrt. the body-frame.");
+  emit_matrix(y, "T_BS", Eigen::Matrix4d::Identity());
+  y << YAML::Key << "rate_hz" << YAML::Value << format_number(o.imu_rate_hz);
+  emit_section(y, "inertial sensor noise model parameters (static)");
+  const std::pair<const char*, std::pair<double, const char*>> noise[] = {
+      {"gyroscope_noise_density", {o.imu.gyro_noise_density, "[ rad / s / sqrt(Hz) ]"}},
+      {"gyroscope_random_walk", {o.imu.gyro_random_walk, "[ rad / s^2 / sqrt(Hz) ]"}},
+      {"accelerometer_noise_density", {o.imu.accel_noise_density, "[ m / s^2 / sqrt(Hz) ]"}},
+      {"accelerometer_random_walk", {o.imu.accel_random_walk, "[ m / s^3 / sqrt(Hz) ]"}}};
+  for (const auto& [key, value] : noise) {
+    y << YAML::Key << key << YAML::Value << format_number(value.first)
+      << YAML::Comment(value.second);
+  }
+  y << YAML::EndMap;
+  return emitted(y);
+}
+
+std::string ground_truth_sensor_yaml() {
+  YAML::Emitter y;
+  y << YAML::BeginMap;
+  y << YAML::Key << "sensor_type" << YAML::Value << "visual-inertial";
+  y << YAML::Key << "comment" << YAML::Value << "exact ground truth of the body (IMU) frame";
+  y << YAML::EndMap;
+  return emitted(y);
 }
 
 std::string ns_string(std::int64_t ns) { return std::to_string(ns); }
@@ -155,9 +208,7 @@ DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedC
     write_text(mav / "cam0" / "sensor.yaml",
                camera_sensor_yaml(cam, options.camera_rate_hz, native));
     write_text(mav / "imu0" / "sensor.yaml", imu_sensor_yaml(options));
-    write_text(
-        mav / "state_groundtruth_estimate0" / "sensor.yaml",
-        "sensor_type: visual-inertial\ncomment: exact ground truth of the body (IMU) frame\n");
+    write_text(mav / "state_groundtruth_estimate0" / "sensor.yaml", ground_truth_sensor_yaml());
     // IMU and ground truth at the IMU rate.
     const auto imu =
         synthesize_imu(trajectory, options.imu_rate_hz, options.imu, options.seed * 3u + 11u);

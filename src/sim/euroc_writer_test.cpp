@@ -6,14 +6,17 @@
 #include "aploop/sim/euroc_writer.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/unified.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/file_io.hpp"
+#include "aploop/core/testing/temp_dir.hpp"
 
 namespace aploop::sim {
 namespace {
@@ -64,32 +67,8 @@ MarkerWorld marker_world() {
   return w;
 }
 
-std::vector<double> yaml_matrix(const std::string& text, const std::string& key) {
-  const auto at = text.find(key + ":");
-  if (at == std::string::npos) throw Error("no " + key);
-  const auto open = text.find('[', at), close = text.find(']', at);
-  std::string inner = text.substr(open + 1, close - open - 1);
-  for (char& c : inner)
-    if (c == ',') c = ' ';
-  std::istringstream in(inner);
-  std::vector<double> v;
-  for (double x; in >> x;) v.push_back(x);
-  return v;
-}
-
-std::string yaml_value(const std::string& text, const std::string& key) {
-  const auto at = text.find("\n" + key + ":");
-  if (at == std::string::npos) throw Error("no " + key);
-  const auto start = at + key.size() + 3;
-  return text.substr(start, text.find('\n', start) - start);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+// sensor.yaml read the way other tools read it: with a YAML parser.
+YAML::Node load_yaml(const fs::path& p) { return YAML::Load(read_text_file(p)); }
 
 Eigen::Isometry3d to_iso(const std::vector<double>& v) {
   Eigen::Matrix4d M;
@@ -97,14 +76,6 @@ Eigen::Isometry3d to_iso(const std::vector<double>& v) {
   Eigen::Isometry3d T;
   T.matrix() = M;
   return T;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("aploop_writer_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 class WriterTest : public ::testing::TestWithParam<std::string> {};
@@ -115,15 +86,15 @@ TEST_P(WriterTest, RenderedMarkersAppearWhereTheGroundTruthSays) {
   DatasetOptions o;
   o.quiet = true;
   o.imu = ImuNoise::none();
-  const fs::path dir = temp_dir(GetParam());
+  const testing::TempDir dir("writer");
   const fs::path out = dir / "ds";
   const DatasetSummary sum = write_euroc_dataset(world.spec, cam, o, out);
   EXPECT_EQ(sum.frames, 4u);  // 0.1 s at 30 Hz, both ends
   // Everything below comes from the files.
-  const std::string sensor = slurp(out / "mav0/cam0/sensor.yaml");
+  const YAML::Node sensor = load_yaml(out / "mav0/cam0/sensor.yaml");
   const auto model =
-      camera::load_camera(out / "mav0/cam0" / yaml_value(sensor, "aploop_calibration"));
-  const Eigen::Isometry3d T_bc = to_iso(yaml_matrix(sensor, "aploop_T_BS"));
+      camera::load_camera(out / "mav0/cam0" / sensor["aploop_calibration"].as<std::string>());
+  const Eigen::Isometry3d T_bc = to_iso(sensor["aploop_T_BS"]["data"].as<std::vector<double>>());
   std::ifstream tum(out / "groundtruth.tum"), csv(out / "mav0/cam0/data.csv");
   std::string line;
   std::getline(tum, line);
@@ -178,7 +149,8 @@ TEST_P(WriterTest, RenderedMarkersAppearWhereTheGroundTruthSays) {
   // Kalibr-style readers: the sensor.yaml "omni" model of the mirror camera
   // with its own T_BS predicts the same pixels as the native model.
   if (GetParam() == "cata480") {
-    const auto intr = yaml_matrix(sensor, "intrinsics");
+    EXPECT_EQ(sensor["camera_model"].as<std::string>(), "omni");
+    const auto intr = sensor["intrinsics"].as<std::vector<double>>();
     ASSERT_EQ(intr.size(), 5u);
     camera::UnifiedParams up;
     up.xi = intr[0];
@@ -187,7 +159,7 @@ TEST_P(WriterTest, RenderedMarkersAppearWhereTheGroundTruthSays) {
     up.cx = intr[3];
     up.cy = intr[4];
     const camera::UnifiedCamera omni(up);
-    const Eigen::Isometry3d T_bo = to_iso(yaml_matrix(sensor, "\nT_BS"));
+    const Eigen::Isometry3d T_bo = to_iso(sensor["T_BS"]["data"].as<std::vector<double>>());
     for (const auto& X : world.markers) {
       const auto a = model->project(T_bc.inverse() * X);
       const auto b = omni.project(T_bo.inverse() * X);
@@ -196,7 +168,6 @@ TEST_P(WriterTest, RenderedMarkersAppearWhereTheGroundTruthSays) {
       }
     }
   }
-  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cameras, WriterTest,
@@ -211,7 +182,7 @@ TEST(Writer, LayoutImuAndDeterminism) {
   o.render.gaussian_sigma = 2;
   o.render.depth = true;
   o.seed = 7;
-  const fs::path dir = temp_dir("layout");
+  const testing::TempDir dir("writer-layout");
   write_euroc_dataset(world.spec, cam, o, dir / "a");
   write_euroc_dataset(world.spec, cam, o, dir / "b");
   o.seed = 8;
@@ -224,10 +195,12 @@ TEST(Writer, LayoutImuAndDeterminism) {
   }
   // Deterministic for a seed, different for another.
   const std::string first = "mav0/cam0/data/" + std::to_string(o.start_ns) + ".png";
-  EXPECT_EQ(slurp(dir / "a" / first), slurp(dir / "b" / first));
-  EXPECT_EQ(slurp(dir / "a/mav0/imu0/data.csv"), slurp(dir / "b/mav0/imu0/data.csv"));
-  EXPECT_NE(slurp(dir / "a" / first), slurp(dir / "c" / first));
-  EXPECT_NE(slurp(dir / "a/mav0/imu0/data.csv"), slurp(dir / "c/mav0/imu0/data.csv"));
+  EXPECT_EQ(read_text_file(dir / "a" / first), read_text_file(dir / "b" / first));
+  EXPECT_EQ(read_text_file(dir / "a/mav0/imu0/data.csv"),
+            read_text_file(dir / "b/mav0/imu0/data.csv"));
+  EXPECT_NE(read_text_file(dir / "a" / first), read_text_file(dir / "c" / first));
+  EXPECT_NE(read_text_file(dir / "a/mav0/imu0/data.csv"),
+            read_text_file(dir / "c/mav0/imu0/data.csv"));
   // IMU at 200 Hz over 0.1 s: 21 rows, 5 ms apart.
   std::ifstream imu(dir / "a/mav0/imu0/data.csv");
   std::string row;
@@ -249,14 +222,13 @@ TEST(Writer, LayoutImuAndDeterminism) {
   // An existing folder is not replaced without overwrite; nothing half-written stays.
   EXPECT_THROW(write_euroc_dataset(world.spec, cam, o, dir / "a"), Error);
   int leftovers = 0;
-  for (const auto& e : fs::directory_iterator(dir))
+  for (const auto& e : fs::directory_iterator(dir.path()))
     leftovers += e.path().filename().string().find(".aploop-staging-") != std::string::npos;
   EXPECT_EQ(leftovers, 0);
   DatasetOptions bad = o;
   bad.camera_rate_hz = -1;
   EXPECT_THROW(write_euroc_dataset(world.spec, cam, bad, dir / "d"), Error);
   EXPECT_FALSE(fs::exists(dir / "d"));
-  fs::remove_all(dir);
 }
 
 }  // namespace

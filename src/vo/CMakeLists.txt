@@ -19,5 +19,5 @@ aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}
   TESTS ${VO_IO_TESTS} ${VO_EKF_TESTS} ${VO_CORE_TESTS}
   DEPS aploop::core aploop::camera aploop::epf Eigen3::Eigen aploop::opencv Threads::Threads
-  PRIVATE_DEPS Ceres::ceres opengv nlohmann_json::nlohmann_json
+  PRIVATE_DEPS Ceres::ceres opengv nlohmann_json::nlohmann_json yaml-cpp
   TEST_DEPS aploop::sim aploop::eval)

@@ -1,5 +1,9 @@
 #include "aploop/vo/dataset.hpp"
 
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -61,27 +65,6 @@ Eigen::Isometry3d to_isometry(const std::vector<double>& v, const std::string& w
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.matrix() = M;
   return T;
-}
-
-std::vector<double> parse_number_list(std::string_view text, const std::string& where) {
-  std::vector<double> out;
-  std::size_t i = 0;
-  auto sep = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\n'; };
-  while (i < text.size()) {
-    while (i < text.size() && sep(text[i])) ++i;
-    std::size_t j = i;
-    while (j < text.size() && !sep(text[j])) ++j;
-    if (j > i) out.push_back(parse_csv_number(text.substr(i, j - i), where));
-    i = j;
-  }
-  return out;
-}
-
-std::string unquote(std::string_view v) {
-  if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front()) {
-    v = v.substr(1, v.size() - 2);
-  }
-  return std::string(v);
 }
 
 // cv::Exception::what() spans several lines; the project's messages are one.
@@ -185,97 +168,143 @@ ImuLog parse_euroc_imu(std::string_view text, const std::string& source) {
   return log;
 }
 
-CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::string& source) {
-  CameraSensorYaml out;
-  // The Kalibr matrix block being read ("T_BS:" then indented rows, cols, data).
-  struct Block {
-    std::string key;
-    std::size_t line = 0, data_line = 0;
-    std::string data;                     // text between '[' and ']'
-    bool has_data = false, open = false;  // open: inside "[..." awaiting ']'
-  };
-  std::optional<Block> block;
-  auto take_data = [&](std::string_view piece, const std::string& where) {
-    const std::size_t close = piece.find(']');
-    if (close == std::string_view::npos) {
-      block->data += ' ';
-      block->data += piece;
-      block->open = true;
-      return;
-    }
-    require(close + 1 == piece.size(), where + ": text after ']' in matrix data");
-    block->data += ' ';
-    block->data += piece.substr(0, close);
-    block->open = false;
-  };
-  auto finish = [&]() {
-    if (!block) return;
-    require(block->has_data,
-            at_line(source, block->line) + ": matrix '" + block->key + "' has no data");
-    require(!block->open, at_line(source, block->data_line) + ": matrix data without closing ']'");
-    const std::string where = at_line(source, block->data_line);
-    auto& slot = block->key == "T_BS" ? out.T_BS : out.aploop_T_BS;
-    slot = to_isometry(parse_number_list(block->data, where), where);
-    block.reset();
-  };
-  for_each_line(text, source, "a YAML file", [&](std::string_view raw, std::size_t n) {
-    // Strip a comment: '#' at the start or after white space (YAML's rule).
-    std::string_view line = raw;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      if (line[i] == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
-        line = line.substr(0, i);
-        break;
-      }
-    }
-    line = trim_blanks(line);
-    if (line.empty() || line.front() == '%' || line == "---") return;
-    const std::string where = at_line(source, n);
-    if (block && block->open) {  // "data: [" continued over several lines
-      take_data(line, where);
-      return;
-    }
-    const bool indented = raw.front() == ' ' || raw.front() == '\t';
-    const std::size_t colon = line.find(':');
-    if (indented) {
-      if (!block || colon == std::string_view::npos) return;  // nested keys we do not use
-      const std::string_view key = trim_blanks(line.substr(0, colon));
-      const std::string_view value = trim_blanks(line.substr(colon + 1));
-      if (key == "rows" || key == "cols") {
-        require(value == "4", where + ": '" + block->key + "' must be 4x4 (" + std::string(key) +
-                                  ": " + printable(value) + ")");
-      } else if (key == "data") {
-        require(!block->has_data, where + ": duplicate matrix data");
-        require(!value.empty() && value.front() == '[',
-                where + ": matrix data must start with '['");
-        block->has_data = true;
-        block->data_line = n;
-        take_data(value.substr(1), where);
-      }
-      return;
-    }
-    finish();  // a top-level key ends any matrix block
-    require(colon != std::string_view::npos,
-            where + ": expected 'key: value', found '" + printable(line) + "'");
-    const std::string key(trim_blanks(line.substr(0, colon)));
-    const std::string_view value = trim_blanks(line.substr(colon + 1));
-    if (key == "T_BS" || key == "aploop_T_BS") {
-      const bool seen = key == "T_BS" ? out.T_BS.has_value() : out.aploop_T_BS.has_value();
-      require(!seen, where + ": duplicate key '" + key + "'");
-      require(value.empty(), where + ": '" + key + "' must be a block with rows, cols and data");
-      block = Block{};
-      block->key = key;
-      block->line = n;
-    } else if (key == "aploop_calibration") {
-      require(out.aploop_calibration_line == 0, where + ": duplicate key 'aploop_calibration'");
-      out.aploop_calibration = unquote(value);
-      require(!out.aploop_calibration.empty(), where + ": empty aploop_calibration");
-      out.aploop_calibration_line = n;
-    } else if (key == "aploop_model") {
-      out.aploop_model = unquote(value);
-    }
+namespace {
+
+// "<source>:<line>:<column>" of a YAML node or error (1-based, as editors count).
+std::string at_mark(const std::string& source, const YAML::Mark& mark) {
+  if (mark.is_null()) return source;
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+const char* kind_of(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    default:
+      return "empty";
+  }
+}
+
+// A finite number; `what` names it in the message ("T_BS.data[3]").
+double yaml_number(const YAML::Node& node, const std::string& what, const std::string& source) {
+  require(node.IsScalar(), [&] {
+    return at_mark(source, node.Mark()) + ": " + what + " must be a number, found " + kind_of(node);
   });
-  finish();
+  double value = 0;
+  const bool number = YAML::convert<double>::decode(node, value);
+  require(number && std::isfinite(value), [&] {
+    return at_mark(source, node.Mark()) + ": " + what + " must be a finite number, found '" +
+           printable(node.Scalar()) + "'";
+  });
+  return value;
+}
+
+// Kalibr's 4x4 matrix block: {rows: 4, cols: 4, data: [16 numbers, row-major]}.
+Eigen::Isometry3d yaml_matrix(const YAML::Node& key, const YAML::Node& block,
+                              const std::string& source) {
+  const std::string name = key.Scalar();
+  require(block.IsMap(), [&] {
+    return at_mark(source, block.IsNull() ? key.Mark() : block.Mark()) + ": '" + name +
+           "' must be a block with rows, cols and data, found " + kind_of(block);
+  });
+  for (const char* dim : {"rows", "cols"}) {
+    if (const YAML::Node n = block[dim]) {
+      const double v = yaml_number(n, name + "." + dim, source);
+      require(v == 4, [&] {
+        return at_mark(source, n.Mark()) + ": '" + name + "' must be 4x4 (" + dim + ": " +
+               printable(n.Scalar()) + ")";
+      });
+    }
+  }
+  const YAML::Node data = block["data"];
+  require(data.IsDefined(),
+          [&] { return at_mark(source, key.Mark()) + ": matrix '" + name + "' has no data"; });
+  require(data.IsSequence(), [&] {
+    return at_mark(source, data.Mark()) + ": " + name +
+           ".data must be a list of 16 numbers, found " + kind_of(data);
+  });
+  std::vector<double> values;
+  values.reserve(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    values.push_back(yaml_number(data[i], name + ".data[" + std::to_string(i) + "]", source));
+  }
+  return to_isometry(values, at_mark(source, data.Mark()));
+}
+
+std::string yaml_string(const YAML::Node& key, const YAML::Node& value, const std::string& source) {
+  require(value.IsScalar(), [&] {
+    return at_mark(source, value.IsNull() ? key.Mark() : value.Mark()) + ": '" + key.Scalar() +
+           "' must be a file or model name, found " + kind_of(value);
+  });
+  return value.Scalar();
+}
+
+CameraSensorYaml read_sensor_yaml(const YAML::Node& root, const std::string& source) {
+  CameraSensorYaml out;
+  if (root.IsNull()) return out;  // empty file or comments only
+  require(root.IsMap(), [&] {
+    return at_mark(source, root.Mark()) + ": expected 'key: value' lines (a YAML map), found " +
+           kind_of(root);
+  });
+  std::vector<std::string> seen;
+  for (const auto& entry : root) {
+    const YAML::Node& key = entry.first;
+    const YAML::Node& value = entry.second;
+    require(key.IsScalar(), [&] {
+      return at_mark(source, key.Mark()) + ": keys must be plain names, found " + kind_of(key);
+    });
+    const std::string& name = key.Scalar();
+    require(std::find(seen.begin(), seen.end(), name) == seen.end(), [&] {
+      return at_mark(source, key.Mark()) + ": duplicate key '" + printable(name) + "'";
+    });
+    seen.push_back(name);
+    if (name == "T_BS") {
+      out.T_BS = yaml_matrix(key, value, source);
+    } else if (name == "aploop_T_BS") {
+      out.aploop_T_BS = yaml_matrix(key, value, source);
+    } else if (name == "rate_hz") {
+      out.rate_hz = yaml_number(value, "rate_hz", source);
+      require(*out.rate_hz > 0, [&] {
+        return at_mark(source, value.Mark()) + ": rate_hz must be > 0, found " +
+               printable(value.Scalar());
+      });
+    } else if (name == "aploop_calibration") {
+      out.aploop_calibration = yaml_string(key, value, source);
+      require(!out.aploop_calibration.empty(),
+              [&] { return at_mark(source, key.Mark()) + ": empty aploop_calibration"; });
+      out.aploop_calibration_line = value.Mark().line + 1;
+    } else if (name == "aploop_model") {
+      out.aploop_model = yaml_string(key, value, source);
+    }
+  }
   return out;
+}
+
+}  // namespace
+
+CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::string& source) {
+  // A NUL byte is binary data, not YAML (yaml-cpp would read up to it only).
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    const auto line =
+        1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw Error(at_line(source, static_cast<std::size_t>(line)) +
+                ": binary data (NUL byte), not a YAML file");
+  }
+  try {
+    return read_sensor_yaml(YAML::Load(std::string(text)), source);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp 0.7 gives this one the message "bad file".
+    throw Error(at_mark(source, e.mark) + ": lists or maps nested deeper than " +
+                std::to_string(e.depth()) + " levels");
+  } catch (const YAML::Exception& e) {
+    // Parse errors and any conversion we did not foresee: one line with the
+    // position, never yaml-cpp's own "yaml-cpp: error at line ..." text.
+    throw Error(at_mark(source, e.mark) + ": " + one_line(e.msg));
+  }
 }
 
 std::string read_text_file(const fs::path& path, const std::string& what) {

@@ -332,31 +332,71 @@ TEST(EurocDataset, BadCalibration) {
 }
 
 TEST(EurocDataset, SensorYamlMatrixErrors) {
+  // Every message is "<file>:<line>:<column>: <problem>" (yaml-cpp's marks).
   expect_error([] { parse_camera_sensor_yaml("T_BS:\n  rows: 4\n  data: [1, 2, 3]\n", "s.yaml"); },
-               {"s.yaml:3", "16 numbers, found 3"});
+               {"s.yaml:3:9: ", "16 numbers, found 3"});
   expect_error([] { parse_camera_sensor_yaml("T_BS:\n  rows: 3\n", "s.yaml"); },
-               {"s.yaml:2", "4x4"});
-  expect_error([] { parse_camera_sensor_yaml("T_BS:\n  data: [1, 0, 0, 0,\n", "s.yaml"); },
-               {"s.yaml:2", "closing ']'"});
+               {"s.yaml:2:9: ", "4x4"});
   expect_error([] { parse_camera_sensor_yaml("T_BS:\n  cols: 4\nrate_hz: 20\n", "s.yaml"); },
-               {"s.yaml:1", "no data"});
+               {"s.yaml:1:1: ", "no data"});
   expect_error(
       [] {
         parse_camera_sensor_yaml("T_BS:\n  data: [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]\n", "s.yaml");
       },
-      {"s.yaml:2", "not a proper rotation"});
+      {"s.yaml:2:9: ", "not a proper rotation"});
   expect_error(
       [] {
         parse_camera_sensor_yaml("T_BS:\n  data: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,1,1]\n", "s.yaml");
       },
-      {"s.yaml:2", "0 0 0 1"});
-  expect_error([] { parse_camera_sensor_yaml("just text\n", "s.yaml"); },
-               {"s.yaml:1", "key: value"});
+      {"s.yaml:2:9: ", "0 0 0 1"});
   const auto ok = parse_camera_sensor_yaml(kSensorYaml, "s.yaml");
   EXPECT_EQ(ok.aploop_calibration, "camera.yaml");
   EXPECT_EQ(ok.aploop_calibration_line, 15u);
   EXPECT_EQ(ok.aploop_model, "pinhole");
+  ASSERT_TRUE(ok.rate_hz.has_value());
+  EXPECT_EQ(*ok.rate_hz, 20.0);
   ASSERT_TRUE(ok.T_BS && ok.aploop_T_BS);
+  Eigen::Matrix4d expected;
+  expected << 0, 1, 0, 0.5, 1, 0, 0, 0, 0, 0, -1, 0.25, 0, 0, 0, 1;
+  EXPECT_EQ(ok.T_BS->matrix(), expected);
+}
+
+TEST(EurocDataset, SensorYamlWrongTypesAndSyntax) {
+  const auto parse = [](const std::string& text) { parse_camera_sensor_yaml(text, "s.yaml"); };
+  // Wrong types and shapes name the key and where its value starts.
+  expect_error([&] { parse("sensor_type: camera\nrate_hz: fast\n"); },
+               {"s.yaml:2:10: ", "rate_hz", "'fast'"});
+  expect_error([&] { parse("rate_hz: [20]\n"); }, {"s.yaml:1:10: ", "rate_hz", "a list"});
+  expect_error([&] { parse("rate_hz: -5\n"); }, {"s.yaml:1:10: ", "rate_hz", "> 0"});
+  expect_error([&] { parse("T_BS:\n  data: [1, 0, 0, x, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"); },
+               {"s.yaml:2:19: ", "T_BS.data[3]", "'x'"});
+  expect_error(
+      [&] { parse("T_BS:\n  data: [1, 0, 0, .nan, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"); },
+      {"s.yaml:2:19: ", "T_BS.data[3]", "finite"});
+  expect_error([&] { parse("T_BS:\n  data: 16\n"); }, {"s.yaml:2:9: ", "T_BS.data", "a scalar"});
+  expect_error([&] { parse("T_BS: [1, 0, 0, 1]\n"); }, {"s.yaml:1:7: ", "'T_BS'", "a list"});
+  expect_error([&] { parse("aploop_T_BS:\n"); }, {"s.yaml:1:1: ", "'aploop_T_BS'", "empty"});
+  expect_error([&] { parse("aploop_calibration: [a, b]\n"); },
+               {"s.yaml:1:21: ", "aploop_calibration", "a list"});
+  expect_error([&] { parse("aploop_calibration: ''\n"); },
+               {"s.yaml:1:1: ", "empty aploop_calibration"});
+  expect_error([&] { parse("rate_hz: 20\nrate_hz: 30\n"); },
+               {"s.yaml:2:1: ", "duplicate key 'rate_hz'"});
+  expect_error([&] { parse("just text\n"); }, {"s.yaml:1:1: ", "key: value", "a scalar"});
+  // Syntax errors keep yaml-cpp's position and its one-line reason.
+  expect_error([&] { parse("T_BS:\n  data: [1, 0, 0, 0,\n"); }, {"s.yaml:", "sequence flow"});
+  expect_error([&] { parse("a: 1\n b: 2\n c\n"); }, {"s.yaml:2:"});
+  expect_error([&] { parse("rate_hz: 20\n\tdata: 1\n"); }, {"s.yaml:"});
+  expect_error([&] { parse(std::string("rate_hz: 20\nx: \0\n", 17)); },
+               {"s.yaml:2", "binary data"});
+  // Deep nesting is refused, not a stack overflow.
+  expect_error([&] { parse("x: " + std::string(100000, '[')); }, {"s.yaml:", "nested deeper"});
+  // Nothing, or only comments and unknown keys: nothing known, no error.
+  for (const char* text : {"", "# only a comment\n", "---\n", "other: {a: [1, 2]}\n"}) {
+    const auto y = parse_camera_sensor_yaml(text, "s.yaml");
+    EXPECT_FALSE(y.T_BS || y.aploop_T_BS || y.rate_hz) << text;
+    EXPECT_TRUE(y.aploop_calibration.empty() && y.aploop_model.empty()) << text;
+  }
 }
 
 }  // namespace

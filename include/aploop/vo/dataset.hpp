@@ -74,17 +74,18 @@ struct ImuLog {
 /// strict numeric CSV rules of core/csv.hpp.
 ImuLog parse_euroc_imu(std::string_view text, const std::string& source);
 
-/// The parts of cam0/sensor.yaml aploop uses. Parsed by hand rather than by
-/// cv::FileStorage so that errors carry line numbers and the parser can be
-/// fuzzed; only top-level "key: value" lines and the Kalibr matrix form
-/// ("T_BS:" then indented "data: [16 numbers]", possibly over several lines)
-/// are understood, everything else is ignored.
+/// The parts of cam0/sensor.yaml (Kalibr's format) aploop uses, read with
+/// yaml-cpp. Errors name the position, "<source>:<line>:<column>: <problem>",
+/// for syntax errors and for keys of the wrong shape (a matrix that is not
+/// {rows: 4, cols: 4, data: [16 numbers]} of a rigid transform, a rate that is
+/// not a positive number, a duplicate key); other keys are ignored.
 struct CameraSensorYaml {
   std::optional<Eigen::Isometry3d> T_BS;         ///< EuRoC/Kalibr extrinsics (body <- camera).
   std::optional<Eigen::Isometry3d> aploop_T_BS;  ///< The native model's own extrinsics.
   std::string aploop_calibration;                ///< Native calibration file name, or empty.
   std::size_t aploop_calibration_line = 0;       ///< Its 1-based line (0: absent).
   std::string aploop_model;                      ///< Native model name, or empty.
+  std::optional<double> rate_hz;                 ///< Camera rate, when given.
 };
 CameraSensorYaml parse_camera_sensor_yaml(std::string_view text, const std::string& source);
 
