@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
 #include "aploop/eval/trajectory.hpp"
@@ -39,8 +40,7 @@ void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
     options.alignment = aploop::eval::parse_alignment(args->align);
     options.max_time_difference = args->max_dt;
     options.time_offset = args->offset;
-    const std::string problem = options.validate();
-    aploop::require(problem.empty(), "eval: " + problem);
+    aploop::require_valid(options.validate());
     const auto gt = aploop::eval::read_trajectory(args->gt);
     const auto est = aploop::eval::read_trajectory(args->est);
     const auto result = aploop::eval::evaluate(gt, est, options);

@@ -7,6 +7,7 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/epf/noise_model.hpp"
 #include "command.hpp"
 
@@ -20,16 +21,16 @@ void setup(CLI::App& app, Context& /*ctx*/) {
       "noise", "Add Gaussian and salt-and-pepper noise to an image (the thesis's protocol)");
   cmd->add_option("IN", in, "clean image")->required();
   cmd->add_option("OUT", out, "noisy image (use a lossless format such as PNG)")->required();
-  cmd->add_option("--sigma", model.sigma, "Gaussian sigma per channel (5)")
-      ->check(CLI::NonNegativeNumber);
+  // Checked by NoiseModel::validate (CLI11's range checks let NaN through).
+  cmd->add_option("--sigma", model.sigma, "Gaussian sigma per channel (5)");
   cmd->add_option("--impulses", model.impulses,
-                  "fraction of pixels with one channel set to 0 or max (0.04)")
-      ->check(CLI::Range(0.0, 1.0));
+                  "fraction of pixels with one channel set to 0 or max (0.04)");
   cmd->add_option("--seed", model.seed, "random seed (1)");
   cmd->footer(
       "Example:\n  aploop noise photo.png noisy.png --sigma 5 --impulses 0.04\n"
       "  aploop denoise image noisy.png clean.png --reference photo.png");
   cmd->callback([] {
+    require_valid(model.validate());
     const cv::Mat image = cv::imread(in, cv::IMREAD_UNCHANGED);
     if (image.empty()) throw Error(in + ": cannot read as an image");
     epf::NoiseModel m = model;

@@ -4,6 +4,7 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/sec/pddl.hpp"
 #include "aploop/sec/plan_format.hpp"
 #include "aploop/sec/scene_json.hpp"
@@ -46,7 +47,7 @@ void run(const PlanArgs& a, Context& ctx) {
   o.all = a.all;
   o.max_plans = a.all ? a.max_plans : 1;
   o.max_expansions = a.max_expansions;
-  if (const auto problem = o.validate(); !problem.empty()) throw Error("--" + problem);
+  require_valid(o.validate());
   const sec::Planner planner(ontology);
   const auto result = sec::plan_task(planner, scene, targets, rules.get(), o, a.scene);
 

@@ -7,6 +7,7 @@
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 #include "command.hpp"
@@ -16,10 +17,12 @@ namespace {
 struct SimArgs {
   std::string scene = "indoor", camera = "cata480", preset = "short", out, noise = "none";
   unsigned seed = 1;
-  double duration = 0.0, gaussian = -1.0, salt_pepper = -1.0, blur = 0.0, exposure = 0.0;
+  // Set only when given (their options' count() says so): NaN and negative
+  // values reach validation instead of meaning "not given".
+  double duration = 0.0, gaussian = 0.0, salt_pepper = 0.0, snapshot = 0.0;
+  double blur = 0.0, exposure = 0.0;
   int supersampling = 2, threads = 0;
   bool depth = false, overwrite = false, quiet = false, list = false, ideal_imu = false;
-  double snapshot = -1.0;
   bool no_images = false;
   aploop::sim::ImuNoise imu;
   double aa_threshold = aploop::sim::RenderOptions{}.adaptive_threshold;
@@ -46,14 +49,16 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->add_option("--seed", a->seed, "Seed of IMU noise, image noise and flight wobble")
       ->capture_default_str();
   cmd->add_option("--noise", a->noise, "Image noise preset: none, low, epf")->capture_default_str();
-  cmd->add_option("--gaussian", a->gaussian,
-                  "Gaussian image noise sigma [grey levels] (overrides --noise)");
-  cmd->add_option("--salt-pepper", a->salt_pepper, "Salt-and-pepper fraction (overrides --noise)");
+  auto* gaussian = cmd->add_option("--gaussian", a->gaussian,
+                                   "Gaussian image noise sigma [grey levels] (overrides --noise)");
+  auto* salt_pepper = cmd->add_option("--salt-pepper", a->salt_pepper,
+                                      "Salt-and-pepper fraction (overrides --noise)");
   cmd->add_option("--motion-blur", a->blur, "Shutter time for motion blur [s] (0 = off)")
       ->capture_default_str();
   cmd->add_option("--exposure", a->exposure, "Exposure change amplitude (gain 1 +- A)")
       ->capture_default_str();
-  cmd->add_option("--duration", a->duration, "Flight time [s] (default: the preset's)");
+  auto* duration =
+      cmd->add_option("--duration", a->duration, "Flight time [s] (default: the preset's)");
   cmd->add_option("--aa-threshold", a->aa_threshold,
                   "Adaptive anti-aliasing: supersample where neighbours differ by more than this "
                   "(0..1 radiance; 0 = every pixel)")
@@ -79,11 +84,11 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
   cmd->add_flag("--overwrite", a->overwrite, "Replace an existing output folder");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_flag("--list", a->list, "List scenes and cameras and exit");
-  cmd->add_option(
+  auto* snapshot = cmd->add_option(
       "--snapshot", a->snapshot,
       "Render only the frame at this flight time [s] and write it to --out (a .png file)");
   cmd->add_option("--out", a->out, "Output dataset folder");
-  cmd->callback([a]() {
+  cmd->callback([a, gaussian, salt_pepper, duration, snapshot]() {
     if (a->list) {
       for (const auto& n : aploop::sim::scene_names()) {
         const auto s = aploop::sim::make_scene(n, aploop::sim::Preset::kFull, 1, false);
@@ -104,7 +109,7 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     o.overwrite = a->overwrite;
     o.images = !a->no_images;
     o.quiet = a->quiet;
-    if (a->duration > 0) o.duration = a->duration;
+    if (duration->count() > 0) o.duration = a->duration;
     if (a->noise == "low") {
       o.render.gaussian_sigma = 2.0;
     } else if (a->noise == "epf") {
@@ -114,8 +119,8 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
       aploop::require(a->noise == "none",
                       "sim: unknown --noise '" + a->noise + "' (none, low, epf)");
     }
-    if (a->gaussian >= 0) o.render.gaussian_sigma = a->gaussian;
-    if (a->salt_pepper >= 0) o.render.salt_pepper = a->salt_pepper;
+    if (gaussian->count() > 0) o.render.gaussian_sigma = a->gaussian;
+    if (salt_pepper->count() > 0) o.render.salt_pepper = a->salt_pepper;
     o.render.exposure_time = a->blur;
     o.render.exposure_amplitude = a->exposure;
     o.render.supersampling = a->supersampling;
@@ -123,17 +128,17 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
     o.render.threads = a->threads;
     o.render.depth = a->depth;
     o.imu = a->ideal_imu ? aploop::sim::ImuNoise::none() : a->imu;
-    const std::string problem = o.validate();
-    aploop::require(problem.empty(), "sim: " + problem);
+    aploop::require_valid(o.validate());
     const auto spec = aploop::sim::make_scene(a->scene, preset, a->seed, !a->no_images);
     if (spec.used_procedural_fallback) {
       std::cerr
           << "aploop sim: note: opencv-doc sample images missing, using procedural textures\n";
     }
-    if (a->snapshot >= 0) {
-      aploop::require(a->snapshot <= spec.duration,
-                      "sim: --snapshot must lie within the flight (0.." +
-                          std::to_string(spec.duration) + " s)");
+    if (snapshot->count() > 0) {
+      aploop::require(a->snapshot >= 0 && a->snapshot <= spec.duration, [&] {
+        return "sim: --snapshot = " + aploop::format_value(a->snapshot) +
+               ": must lie within the flight [0, " + aploop::format_value(spec.duration) + "] s";
+      });
       aploop::require(std::filesystem::path(a->out).extension() == ".png",
                       "sim: --snapshot writes a .png file");
       const aploop::sim::FlightTrajectory traj(spec.design, spec.duration);

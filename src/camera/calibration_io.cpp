@@ -13,6 +13,7 @@
 #include "aploop/core/file_io.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/core/text.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 namespace {
@@ -82,7 +83,7 @@ std::optional<Annulus> read_annulus(const cv::FileStorage& fs, const std::string
   a.inner_radius = number(fs, "mask_inner_radius", source);
   a.outer_radius = number(fs, "mask_outer_radius", source);
   const std::string problem = a.validate();
-  require(problem.empty(), source + ": " + problem);
+  require(problem.empty(), [&] { return source + ": " + problem; });
   return a;
 }
 
@@ -162,11 +163,11 @@ OcamCalibration parse_ocamcalib(std::string_view text, const std::string& source
     a.inner_radius = lines[5].values[2];
     a.outer_radius = lines[5].values[3];
     const std::string problem = a.validate();
-    require(problem.empty(), where(source, lines[5].line) + ": " + problem);
+    require(problem.empty(), [&] { return where(source, lines[5].line) + ": " + problem; });
     out.annulus = a;
   }
   const std::string problem = p.validate();
-  require(problem.empty(), source + ": " + problem);
+  require(problem.empty(), [&] { return source + ": " + problem; });
   return out;
 }
 
@@ -229,7 +230,7 @@ OmnidirCalibration read_omnidir_yaml(const std::filesystem::path& path,
   }
   out.annulus = read_annulus(fs, source);
   const std::string problem = p.validate();
-  require(problem.empty(), source + ": " + problem);
+  require(problem.empty(), [&] { return source + ": " + problem; });
   return out;
 }
 
@@ -282,7 +283,7 @@ std::unique_ptr<CameraModel> load_camera(const std::filesystem::path& path) {
     p.inner_radius = number(fs, "inner_radius", source);
     p.outer_radius = number(fs, "outer_radius", source);
     const std::string problem = p.validate();
-    require(problem.empty(), source + ": " + problem);
+    require(problem.empty(), [&] { return source + ": " + problem; });
     return std::make_unique<HyperbolicCamera>(p);
   } else if (model == "pinhole") {
     PinholeParams p{number(fs, "fx", source),
@@ -292,7 +293,7 @@ std::unique_ptr<CameraModel> load_camera(const std::filesystem::path& path) {
                     width,
                     height};
     const std::string problem = p.validate();
-    require(problem.empty(), source + ": " + problem);
+    require(problem.empty(), [&] { return source + ": " + problem; });
     cam = std::make_unique<PinholeCamera>(p);
   } else if (model == "equidistant") {
     EquidistantParams p{number(fs, "fx", source),
@@ -303,7 +304,7 @@ std::unique_ptr<CameraModel> load_camera(const std::filesystem::path& path) {
                         width,
                         height};
     const std::string problem = p.validate();
-    require(problem.empty(), source + ": " + problem);
+    require(problem.empty(), [&] { return source + ": " + problem; });
     cam = std::make_unique<EquidistantCamera>(p);
   } else if (model == "equirectangular") {
     cam = std::make_unique<EquirectangularCamera>(EquirectangularParams{width, height});

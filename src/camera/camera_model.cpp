@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
@@ -12,11 +13,13 @@ bool Annulus::contains(const Eigen::Vector2d& pixel) const {
   return r >= inner_radius && r <= outer_radius;
 }
 
-std::string Annulus::validate() const {
-  if (!centre.allFinite()) return "annulus.centre must be finite";
-  if (!(inner_radius >= 0.0)) return "annulus.inner_radius must be >= 0";
-  if (!(outer_radius > inner_radius)) return "annulus.outer_radius must exceed inner_radius";
-  return {};
+std::string Annulus::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.finite("centre.x", centre.x()).finite("centre.y", centre.y());
+  v.non_negative("inner_radius", inner_radius);
+  v.check(outer_radius > inner_radius, "outer_radius", outer_radius,
+          "> inner_radius (" + format_value(inner_radius) + ")");
+  return v.message();
 }
 
 CameraModel::CameraModel(int width, int height) : width_(width), height_(height) {
@@ -26,8 +29,7 @@ CameraModel::CameraModel(int width, int height) : width_(width), height_(height)
 
 void CameraModel::set_annulus(const std::optional<Annulus>& annulus) {
   if (annulus) {
-    const std::string problem = annulus->validate();
-    require(problem.empty(), "camera: " + problem);
+    require_valid(annulus->validate());
   }
   annulus_ = annulus;
 }

@@ -3,10 +3,13 @@
 // xi > 1 and wide fisheye lenses.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "aploop/camera/catalog.hpp"
 #include "aploop/camera/equidistant.hpp"
+#include "aploop/camera/hyperbolic.hpp"
+#include "aploop/camera/pinhole.hpp"
 #include "aploop/camera/polynomial.hpp"
 #include "aploop/camera/unified.hpp"
 #include "aploop/core/error.hpp"
@@ -186,6 +189,31 @@ TEST(CameraProperties, BadParametersAreRejected) {
   EXPECT_THROW(make_camera("nonsense"), Error);
   auto cam = make_camera("cata480");
   EXPECT_THROW(cam.model->set_annulus(Annulus{{0, 0}, 10.0, 5.0}), Error);
+}
+
+TEST(CameraProperties, ValidationNamesTheModelFieldAndValue) {
+  UnifiedParams u;
+  u.fx = -1;
+  EXPECT_EQ(u.validate(), "unified.fx = -1: must be > 0");
+  try {
+    (void)UnifiedCamera(u);
+    ADD_FAILURE() << "accepted fx = -1";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "unified.fx = -1: must be > 0");
+  }
+  PolynomialParams p;
+  p.pol = {70.0, 0.0, 1e-3};
+  EXPECT_EQ(p.validate(), "polynomial.pol[0] = 70: must be < 0 (the centre sees -z)");
+  p.pol = {-70.0};
+  EXPECT_EQ(p.validate(), "polynomial.pol.size() = 1: must be >= 2 (a0 and a1)");
+  HyperbolicParams h;
+  h.outer_radius = std::nan("");
+  EXPECT_EQ(h.validate(), "hyperbolic.outer_radius = nan: must be > inner_radius (40)");
+  PinholeParams pin;
+  pin.height = 0;
+  EXPECT_EQ(pin.validate("calib"), "calib.height = 0: must be > 0");
+  EXPECT_EQ((Annulus{{0, 0}, 10.0, 5.0}).validate(),
+            "annulus.outer_radius = 5: must be > inner_radius (10)");
 }
 
 }  // namespace

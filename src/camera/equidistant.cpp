@@ -4,25 +4,21 @@
 #include <numbers>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
-std::string EquidistantParams::validate() const {
-  if (!(fx > 0.0) || !(fy > 0.0) || !std::isfinite(fx) || !std::isfinite(fy)) {
-    return "equidistant.fx/fy must be > 0";
-  }
-  if (!std::isfinite(cx) || !std::isfinite(cy)) return "equidistant.cx/cy must be finite";
-  if (!(max_angle > 0.0) || !(max_angle < std::numbers::pi)) {
-    return "equidistant.max_angle must be in (0, pi)";
-  }
-  if (width <= 0 || height <= 0) return "equidistant.width/height must be > 0";
-  return {};
+std::string EquidistantParams::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("fx", fx).positive("fy", fy).finite("cx", cx).finite("cy", cy);
+  v.check(max_angle > 0.0 && max_angle < std::numbers::pi, "max_angle", max_angle, "in (0, pi)");
+  v.positive("width", width).positive("height", height);
+  return v.message();
 }
 
 namespace {
 const EquidistantParams& checked(const EquidistantParams& p) {
-  const std::string problem = p.validate();
-  require(problem.empty(), "camera: " + problem);
+  require_valid(p.validate());
   return p;
 }
 }  // namespace

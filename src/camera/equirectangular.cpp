@@ -4,18 +4,19 @@
 #include <numbers>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
-std::string EquirectangularParams::validate() const {
-  if (width <= 0 || height <= 0) return "equirectangular.width/height must be > 0";
-  return {};
+std::string EquirectangularParams::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("width", width).positive("height", height);
+  return v.message();
 }
 
 namespace {
 const EquirectangularParams& checked(const EquirectangularParams& p) {
-  const std::string problem = p.validate();
-  require(problem.empty(), "camera: " + problem);
+  require_valid(p.validate());
   return p;
 }
 }  // namespace

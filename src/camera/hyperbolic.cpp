@@ -4,24 +4,23 @@
 
 #include "aploop/camera/unified.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
-std::string HyperbolicParams::validate() const {
-  if (!(a > 0.0) || !std::isfinite(a)) return "hyperbolic.a must be > 0";
-  if (!(b > 0.0) || !std::isfinite(b)) return "hyperbolic.b must be > 0";
-  if (!(scale > 0.0) || !std::isfinite(scale)) return "hyperbolic.scale must be > 0";
-  if (!std::isfinite(cx) || !std::isfinite(cy)) return "hyperbolic.cx/cy must be finite";
-  if (width <= 0 || height <= 0) return "hyperbolic.width/height must be > 0";
-  if (!(inner_radius >= 0.0)) return "hyperbolic.inner_radius must be >= 0";
-  if (!(outer_radius > inner_radius)) return "hyperbolic.outer_radius must exceed inner_radius";
-  return {};
+std::string HyperbolicParams::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("a", a).positive("b", b).positive("scale", scale).finite("cx", cx).finite("cy", cy);
+  v.positive("width", width).positive("height", height);
+  v.non_negative("inner_radius", inner_radius);
+  v.check(outer_radius > inner_radius, "outer_radius", outer_radius,
+          "> inner_radius (" + format_value(inner_radius) + ")");
+  return v.message();
 }
 
 namespace {
 const HyperbolicParams& checked(const HyperbolicParams& p) {
-  const std::string problem = p.validate();
-  require(problem.empty(), "camera: " + problem);
+  require_valid(p.validate());
   return p;
 }
 }  // namespace

@@ -3,22 +3,20 @@
 #include <cmath>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
-std::string PinholeParams::validate() const {
-  if (!(fx > 0.0) || !(fy > 0.0) || !std::isfinite(fx) || !std::isfinite(fy)) {
-    return "pinhole.fx/fy must be > 0";
-  }
-  if (!std::isfinite(cx) || !std::isfinite(cy)) return "pinhole.cx/cy must be finite";
-  if (width <= 0 || height <= 0) return "pinhole.width/height must be > 0";
-  return {};
+std::string PinholeParams::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("fx", fx).positive("fy", fy).finite("cx", cx).finite("cy", cy);
+  v.positive("width", width).positive("height", height);
+  return v.message();
 }
 
 namespace {
 const PinholeParams& checked(const PinholeParams& p) {
-  const std::string problem = p.validate();
-  require(problem.empty(), "camera: " + problem);
+  require_valid(p.validate());
   return p;
 }
 }  // namespace

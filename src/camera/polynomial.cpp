@@ -5,24 +5,26 @@
 #include <cmath>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
-std::string PolynomialParams::validate() const {
-  if (pol.size() < 2) return "polynomial.pol needs at least a0 and a1";
-  for (double v : pol) {
-    if (!std::isfinite(v)) return "polynomial.pol must be finite";
+std::string PolynomialParams::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.check(pol.size() >= 2, "pol.size()", pol.size(), ">= 2 (a0 and a1)");
+  for (std::size_t i = 0; i < pol.size() && v.ok(); ++i) {
+    v.finite("pol[" + std::to_string(i) + "]", pol[i]);
   }
-  if (!(pol[0] < 0.0)) return "polynomial.pol[0] (a0) must be < 0 (the centre sees -z)";
-  for (double v : invpol) {
-    if (!std::isfinite(v)) return "polynomial.invpol must be finite";
+  if (v.ok()) v.check(pol[0] < 0.0, "pol[0]", pol[0], "< 0 (the centre sees -z)");
+  for (std::size_t i = 0; i < invpol.size() && v.ok(); ++i) {
+    v.finite("invpol[" + std::to_string(i) + "]", invpol[i]);
   }
-  if (!std::isfinite(xc) || !std::isfinite(yc)) return "polynomial.xc/yc must be finite";
-  if (!std::isfinite(c) || !std::isfinite(d) || !std::isfinite(e) || std::abs(c - d * e) < 1e-9) {
-    return "polynomial: affine matrix [c d; e 1] must be finite and invertible";
-  }
-  if (width <= 0 || height <= 0) return "polynomial.width/height must be > 0";
-  return {};
+  v.finite("xc", xc).finite("yc", yc).finite("c", c).finite("d", d).finite("e", e);
+  v.fail_if(
+      v.ok() && std::abs(c - d * e) < 1e-9,
+      "affine matrix [c d; e 1] must be invertible (c - d e = " + format_value(c - d * e) + ")");
+  v.positive("width", width).positive("height", height);
+  return v.message();
 }
 
 namespace {
@@ -49,8 +51,7 @@ double monotone_limit(const std::vector<double>& pol, double search_limit) {
 }
 
 const PolynomialParams& checked(const PolynomialParams& p) {
-  const std::string problem = p.validate();
-  require(problem.empty(), "camera: " + problem);
+  require_valid(p.validate());
   return p;
 }
 }  // namespace

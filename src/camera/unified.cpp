@@ -5,23 +5,22 @@
 #include <cmath>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 
-std::string UnifiedParams::validate() const {
-  for (double v : {xi, fx, fy, skew, cx, cy, k1, k2, p1, p2}) {
-    if (!std::isfinite(v)) return "unified: parameters must be finite";
-  }
-  if (xi < 0.0) return "unified.xi must be >= 0";
-  if (!(fx > 0.0) || !(fy > 0.0)) return "unified.fx/fy must be > 0";
-  if (width <= 0 || height <= 0) return "unified.width/height must be > 0";
-  return {};
+std::string UnifiedParams::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.non_negative("xi", xi).positive("fx", fx).positive("fy", fy).finite("skew", skew);
+  v.finite("cx", cx).finite("cy", cy);
+  v.finite("k1", k1).finite("k2", k2).finite("p1", p1).finite("p2", p2);
+  v.positive("width", width).positive("height", height);
+  return v.message();
 }
 
 namespace {
 const UnifiedParams& checked(const UnifiedParams& p) {
-  const std::string problem = p.validate();
-  require(problem.empty(), "camera: " + problem);
+  require_valid(p.validate());
   return p;
 }
 

@@ -10,6 +10,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/parallel.hpp"
 #include "aploop/core/stopwatch.hpp"
+#include "aploop/core/validate.hpp"
 #include "grid.hpp"
 #include "kernels.hpp"
 #include "planar.hpp"
@@ -305,7 +306,7 @@ std::vector<Plane> filter_planes(std::vector<Plane> planes, const std::vector<st
     throw Error("data: " + std::to_string(planes.size()) + " channels (1.." +
                 std::to_string(kMaxChannels) + " supported)");
   }
-  if (const auto message = options.validate(shape); !message.empty()) throw Error(message);
+  require_valid(options.validate_for(shape));
   Summary local;
   const auto window = options.resolved_window(shape.size());
   auto out = options.mode == Mode::kReference
@@ -326,7 +327,7 @@ Array filter(const Array& in, const Options& options, Summary* summary) {
   if (in.data.size() != in.samples() * static_cast<std::size_t>(in.channels)) {
     throw Error("data: " + std::to_string(in.data.size()) + " values do not fit " + in.describe());
   }
-  if (const auto message = options.validate(in.shape); !message.empty()) throw Error(message);
+  require_valid(options.validate_for(in.shape));
   detail::require_finite(in);
   return detail::merge_channels(
       detail::filter_planes(detail::split_channels(in), in.shape, options, summary), in.shape);

@@ -85,5 +85,20 @@ TEST(NoiseModel, MatchesTheProtocolAndIsDeterministic) {
   EXPECT_NEAR(psnr(clean, clean + cv::Scalar::all(1)), 20 * std::log10(140.0), 1e-9);
 }
 
+TEST(NoiseModel, RefusesNanAndOutOfRangeValuesNamingThem) {
+  const cv::Mat clean(4, 4, CV_8UC1, cv::Scalar(100));
+  NoiseModel m;
+  m.sigma = std::nan("");
+  EXPECT_EQ(m.validate(), "noise.sigma = nan: must be >= 0");
+  EXPECT_THROW(add_noise(clean, m), Error);
+  m = {};
+  m.impulses = std::nan("");
+  EXPECT_EQ(m.validate(), "noise.impulses = nan: must be in [0, 1]");
+  m = {};
+  m.high = -1;
+  EXPECT_EQ(m.validate(), "noise.high = -1: must be >= low (0)");
+  EXPECT_EQ(NoiseModel{}.validate(), "");
+}
+
 }  // namespace
 }  // namespace aploop::epf

@@ -5,10 +5,20 @@
 #include <random>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::epf {
 
+std::string NoiseModel::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.non_negative("sigma", sigma).in_range("impulses", impulses, 0.0, 1.0);
+  v.finite("low", low).finite("high", high);
+  v.check(high >= low, "high", high, ">= low (" + format_value(low) + ")");
+  return v.message();
+}
+
 cv::Mat add_noise(const cv::Mat& image, const NoiseModel& model) {
+  require_valid(model.validate());
   if (image.empty()) throw Error("image: empty");
   cv::Mat f;
   image.convertTo(f, CV_MAKETYPE(CV_64F, image.channels()));

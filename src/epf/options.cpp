@@ -1,5 +1,7 @@
 #include "aploop/epf/options.hpp"
 
+#include "aploop/core/validate.hpp"
+
 namespace aploop::epf {
 
 std::vector<int> default_window(Mode mode, std::size_t dims) {
@@ -18,47 +20,50 @@ std::vector<int> Options::resolved_window(std::size_t dims) const {
   return window;
 }
 
-std::string Options::validate(std::span<const std::size_t> shape) const {
-  if (shape.empty()) return "data: no axes";
-  for (std::size_t d = 0; d < shape.size(); ++d) {
-    if (shape[d] == 0) return "data: axis " + std::to_string(d) + " is empty";
+std::string Options::validate(std::string_view owner) const {
+  Validator v(owner);
+  for (std::size_t d = 0; d < window.size(); ++d) {
+    v.at_least("window[" + std::to_string(d) + "]", window[d], 1);
   }
-  if (!window.empty() && window.size() != 1 && window.size() != shape.size()) {
-    return "window: " + std::to_string(window.size()) + " sizes given for data with " +
-           std::to_string(shape.size()) + " axes";
+  // NaN means automatic for tau, outlier_k, noise_sigma and value_range.
+  v.check(std::isnan(tau) || (std::isfinite(tau) && tau >= 0), "tau", tau,
+          ">= 0 and finite (or NaN = automatic)");
+  v.check(smooth_kernel >= 1 && smooth_kernel % 2 == 1, "smooth_kernel", smooth_kernel,
+          "odd and >= 1");
+  v.non_negative("smooth_sigma", smooth_sigma);
+  v.check(std::isnan(outlier_k) || (std::isfinite(outlier_k) && outlier_k > 0), "outlier_k",
+          outlier_k, "> 0 and finite (or NaN = automatic)");
+  v.positive("tau_k", tau_k);
+  v.non_negative("self_weight", self_weight);
+  v.non_negative("outlier_floor", outlier_floor);
+  v.check(std::isnan(noise_sigma) || (std::isfinite(noise_sigma) && noise_sigma >= 0),
+          "noise_sigma", noise_sigma, ">= 0 and finite (or NaN = estimate)");
+  v.check(std::isnan(value_range) || (std::isfinite(value_range) && value_range >= 0),
+          "value_range", value_range, ">= 0 and finite (or NaN = from the data)");
+  v.check(threads >= 0, "threads", threads, ">= 0 (0 = all hardware threads)");
+  return v.message();
+}
+
+std::string Options::validate_for(std::span<const std::size_t> shape,
+                                  std::string_view owner) const {
+  if (std::string problem = validate(owner); !problem.empty()) return problem;
+  Validator v(owner);
+  v.fail_if(shape.empty(), "the data has no axes");
+  for (std::size_t d = 0; d < shape.size() && v.ok(); ++d) {
+    v.fail_if(shape[d] == 0, "the data's axis " + std::to_string(d) + " is empty");
   }
+  v.check(window.empty() || window.size() == 1 || window.size() == shape.size(), "window.size()",
+          window.size(),
+          "1 or the number of axes of the data (" + std::to_string(shape.size()) + ")");
+  if (!v.ok()) return v.message();
+  // A window must fit into the data (on an axis of length 1, only a window of 1).
   const auto w = resolved_window(shape.size());
   for (std::size_t d = 0; d < shape.size(); ++d) {
-    if (w[d] < 1)
-      return "window: size " + std::to_string(w[d]) + " < 1 on axis " + std::to_string(d);
-    // A window is allowed to span a whole axis of length 1 (a 1-row image)
-    // only if it is 1 there; otherwise it must fit into the data.
-    if (static_cast<std::size_t>(w[d]) > shape[d]) {
-      return "window: size " + std::to_string(w[d]) + " larger than the data (" +
-             std::to_string(shape[d]) + ") on axis " + std::to_string(d);
-    }
+    v.check(
+        static_cast<std::size_t>(w[d]) <= shape[d], "window[" + std::to_string(d) + "]", w[d],
+        "<= the data's size on axis " + std::to_string(d) + " (" + std::to_string(shape[d]) + ")");
   }
-  if (std::isinf(tau) || (!std::isnan(tau) && tau < 0)) {
-    return "tau: must be >= 0 and finite (or automatic), got " + std::to_string(tau);
-  }
-  if (smooth_kernel < 1 || smooth_kernel % 2 == 0) {
-    return "smooth_kernel: must be odd and >= 1, got " + std::to_string(smooth_kernel);
-  }
-  if (!(smooth_sigma >= 0) || std::isinf(smooth_sigma))
-    return "smooth_sigma: must be >= 0 and finite";
-  if (!std::isnan(outlier_k) && (!(outlier_k > 0) || std::isinf(outlier_k))) {
-    return "outlier_k: must be > 0 and finite (or NaN = automatic)";
-  }
-  if (!(tau_k > 0) || std::isinf(tau_k)) return "tau_k: must be > 0 and finite";
-  if (!(self_weight >= 0) || std::isinf(self_weight)) return "self_weight: must be >= 0 and finite";
-  if (!(outlier_floor >= 0) || std::isinf(outlier_floor))
-    return "outlier_floor: must be >= 0 and finite";
-  if (std::isinf(noise_sigma) || noise_sigma < 0)
-    return "noise_sigma: must be >= 0 and finite (or NaN = estimate)";
-  if (std::isinf(value_range) || value_range < 0)
-    return "value_range: must be >= 0 and finite (or NaN = from the data)";
-  if (threads < 0) return "threads: must be >= 0 (0 = all hardware threads)";
-  return {};
+  return v.message();
 }
 
 }  // namespace aploop::epf

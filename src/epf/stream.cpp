@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/epf/filter.hpp"
 
 namespace aploop::epf {
@@ -32,7 +33,7 @@ StreamFilter::StreamFilter(int channels, const Options& options)
   }
   latency_ = window_ - 1 + radius;
   const std::vector<std::size_t> probe{2 * latency_ + 1};
-  if (const auto message = options_.validate(probe); !message.empty()) throw Error(message);
+  require_valid(options_.validate_for(probe));
 }
 
 std::vector<float> StreamFilter::evaluate(std::size_t p) const {

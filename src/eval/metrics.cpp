@@ -5,17 +5,20 @@
 #include <numbers>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/eval/association.hpp"
 
 namespace aploop::eval {
 
-std::string EvalOptions::validate() const {
-  if (!(max_time_difference >= 0.0)) return "max_time_difference must be >= 0";
-  if (!std::isfinite(time_offset)) return "time_offset must be finite";
-  for (double f : rpe_fractions) {
-    if (!(f > 0.0 && f <= 1.0)) return "rpe_fractions must lie in (0, 1]";
+std::string EvalOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.non_negative("max_time_difference", max_time_difference);
+  v.finite("time_offset", time_offset);
+  for (std::size_t i = 0; i < rpe_fractions.size(); ++i) {
+    const double f = rpe_fractions[i];
+    v.check(f > 0.0 && f <= 1.0, "rpe_fractions[" + std::to_string(i) + "]", f, "in (0, 1]");
   }
-  return {};
+  return v.message();
 }
 
 namespace {
@@ -26,8 +29,7 @@ double rotation_angle_deg(const Eigen::Matrix3d& R) {
 }  // namespace
 
 EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptions& options) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "eval: " + problem);
+  require_valid(options.validate());
   EvalResult r;
   r.alignment = options.alignment;
   const auto matches = associate(gt, est, options.max_time_difference, options.time_offset);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "aploop/core/error.hpp"
 #include "aploop/eval/association.hpp"
 #include "eval_test_util.hpp"
@@ -123,8 +125,12 @@ TEST(Metrics, TooFewMatchesIsAStatusNotACrash) {
   EXPECT_EQ(r.status, EvalStatus::too_few_matches);
   EXPECT_NE(r.message.find("matched"), std::string::npos);
   EvalOptions bad;
-  bad.rpe_fractions = {1.5};
+  bad.rpe_fractions = {0.5, 1.5};
+  EXPECT_EQ(bad.validate(), "eval.rpe_fractions[1] = 1.5: must be in (0, 1]");
   EXPECT_THROW(evaluate(gt, gt, bad), Error);
+  bad = {};
+  bad.max_time_difference = std::nan("");
+  EXPECT_EQ(bad.validate("options"), "options.max_time_difference = nan: must be >= 0");
 }
 
 }  // namespace

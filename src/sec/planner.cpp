@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <queue>
 #include <unordered_map>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/stopwatch.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/sec/affordance.hpp"
 #include "aploop/sec/simulate.hpp"
 #include "aploop/sec/structure.hpp"
@@ -61,12 +63,13 @@ const char* to_string(PlanStatus s) {
   return "?";
 }
 
-std::string PlannerOptions::validate() const {
-  if (max_length < 1) return "max_length: must be >= 1, got " + std::to_string(max_length);
-  if (max_length > 64) return "max_length: must be <= 64, got " + std::to_string(max_length);
-  if (max_plans < 1) return "max_plans: must be >= 1, got 0";
-  if (max_expansions < 1) return "max_expansions: must be >= 1, got 0";
-  return "";
+std::string PlannerOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.at_least("max_length", max_length, 1);
+  v.check(max_length <= 64, "max_length", max_length, "<= 64");
+  v.check(max_plans >= 1, "max_plans", max_plans, ">= 1");
+  v.check(max_expansions >= 1, "max_expansions", max_expansions, ">= 1");
+  return v.message();
 }
 
 Goal make_goal(const Scene& scene, const Ontology& ontology, const std::string& action,
@@ -273,8 +276,7 @@ Plan Planner::build_plan(const Scene& start,
 }
 
 PlanResult Planner::plan(const Scene& start, const Goal& goal, const PlannerOptions& o) const {
-  const std::string problem = o.validate();
-  require(problem.empty(), "planner options: " + problem);
+  require_valid(o.validate());
   require(goal.action != nullptr, "planner: the goal has no action");
   start.validate("planner start scene");
   require(goal.binding.main < start.size() && start.present(goal.binding.main),

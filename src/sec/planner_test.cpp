@@ -119,7 +119,13 @@ TEST(Scenarios, MaxLengthTooShortIsUnsolvableWithAReason) {
   EXPECT_NE(r.message.find("at most 2 action(s)"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("has shape 3"), std::string::npos) << r.message;
   o.max_length = 0;
+  EXPECT_EQ(o.validate(), "planner.max_length = 0: must be >= 1");
   EXPECT_THROW(plan_scenario("scenario2.json", "put on top", "cutting board", "plate", o), Error);
+  o.max_length = 65;
+  EXPECT_EQ(o.validate(), "planner.max_length = 65: must be <= 64");
+  o.max_length = 3;
+  o.max_plans = 0;
+  EXPECT_EQ(o.validate(), "planner.max_plans = 0: must be >= 1");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::sec {
 namespace {
@@ -28,21 +29,17 @@ void add_contacts(Scene& s, double p, std::mt19937& rng) {
 
 }  // namespace
 
-std::string TabletopOptions::validate() const {
-  if (objects < 2)
-    return "objects: must be >= 2 (the table and one more), got " + std::to_string(objects);
-  for (const auto& [name, p] : {std::pair{"stack_probability", stack_probability},
-                                std::pair{"contact_probability", contact_probability},
-                                std::pair{"content_probability", content_probability}}) {
-    if (!(p >= 0.0 && p <= 1.0))
-      return std::string(name) + ": must be in [0, 1], got " + std::to_string(p);
-  }
-  return "";
+std::string TabletopOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.check(objects >= 2, "objects", objects, ">= 2 (the table and one more)");
+  v.in_range("stack_probability", stack_probability, 0.0, 1.0);
+  v.in_range("contact_probability", contact_probability, 0.0, 1.0);
+  v.in_range("content_probability", content_probability, 0.0, 1.0);
+  return v.message();
 }
 
 Scene random_tabletop(const TabletopOptions& o, std::uint32_t seed) {
-  const auto problem = o.validate();
-  require(problem.empty(), "random_tabletop: " + problem);
+  require_valid(o.validate());
   std::mt19937 rng(seed);
   Scene s;
   auto table = make_object(0, "table");

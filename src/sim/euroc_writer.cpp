@@ -20,21 +20,23 @@
 #include "aploop/core/progress.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/text.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::sim {
 namespace fs = std::filesystem;
 
-std::string DatasetOptions::validate() const {
-  if (!(camera_rate_hz > 0.0 && camera_rate_hz <= 1000.0))
-    return "camera_rate_hz must be in (0, 1000]";
-  if (!(imu_rate_hz > 0.0 && imu_rate_hz <= 10000.0)) return "imu_rate_hz must be in (0, 10000]";
-  if (duration && !(*duration > 0.0 && *duration <= 3600.0))
-    return "duration must be in (0, 3600] s";
-  if (start_ns < 0) return "start_ns must be >= 0";
-  std::string p = render.validate();
-  if (!p.empty()) return p;
-  p = imu.validate();
-  return p;
+std::string DatasetOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.check(camera_rate_hz > 0.0 && camera_rate_hz <= 1000.0, "camera_rate_hz", camera_rate_hz,
+          "in (0, 1000]");
+  v.check(imu_rate_hz > 0.0 && imu_rate_hz <= 10000.0, "imu_rate_hz", imu_rate_hz, "in (0, 10000]");
+  if (duration) {
+    v.check(*duration > 0.0 && *duration <= 3600.0, "duration", *duration, "in (0, 3600] s");
+  }
+  v.check(start_ns >= 0, "start_ns", start_ns, ">= 0");
+  v.nested(render.validate(v.child("render")));
+  v.nested(imu.validate(v.child("imu")));
+  return v.message();
 }
 
 std::int64_t frame_stamp_ns(const DatasetOptions& o, std::size_t k) {
@@ -187,8 +189,7 @@ std::string ns_string(std::int64_t ns) { return std::to_string(ns); }
 
 DatasetSummary write_euroc_dataset(const SceneSpec& spec, const camera::MountedCamera& cam,
                                    const DatasetOptions& options, const fs::path& out) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "sim: " + problem);
+  require_valid(options.validate());
   require(!out.empty(), "sim: output folder is empty");
   // Staged beside `out` and moved into place at the end (core/output.hpp):
   // nothing is left on failure and only an earlier aploop output is replaced.

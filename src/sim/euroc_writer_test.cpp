@@ -173,6 +173,22 @@ TEST_P(WriterTest, RenderedMarkersAppearWhereTheGroundTruthSays) {
 INSTANTIATE_TEST_SUITE_P(Cameras, WriterTest,
                          ::testing::Values("cata480", "poly640", "pinhole640", "equirect960"));
 
+TEST(DatasetOptions, ValidatesNestedOptionsUnderTheirOwner) {
+  DatasetOptions o;
+  EXPECT_EQ(o.validate(), "");
+  o.duration = -1;
+  EXPECT_EQ(o.validate(), "dataset.duration = -1: must be in (0, 3600] s");
+  o.duration = std::nan("");
+  EXPECT_EQ(o.validate(), "dataset.duration = nan: must be in (0, 3600] s");
+  o.duration.reset();
+  o.render.gaussian_sigma = std::nan("");
+  EXPECT_EQ(o.validate(), "dataset.render.gaussian_sigma = nan: must be in [0, 255]");
+  EXPECT_EQ(o.render.validate(), "render.gaussian_sigma = nan: must be in [0, 255]");
+  o.render = {};
+  o.imu.accel_random_walk = -1e-3;
+  EXPECT_EQ(o.validate("sim"), "sim.imu.accel_random_walk = -0.001: must be >= 0");
+}
+
 TEST(Writer, LayoutImuAndDeterminism) {
   const MarkerWorld world = marker_world();
   const auto cam = camera::make_camera("cata480");

@@ -4,27 +4,26 @@
 #include <random>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::sim {
 
-std::string ImuNoise::validate() const {
-  const double values[] = {gyro_noise_density, gyro_random_walk, accel_noise_density,
-                           accel_random_walk,  gyro_bias_sigma,  accel_bias_sigma};
-  const char* names[] = {"gyro_noise_density", "gyro_random_walk", "accel_noise_density",
-                         "accel_random_walk",  "gyro_bias_sigma",  "accel_bias_sigma"};
-  for (int i = 0; i < 6; ++i) {
-    if (!(values[i] >= 0.0) || !std::isfinite(values[i]))
-      return std::string("imu.") + names[i] + " must be >= 0";
-  }
-  return {};
+std::string ImuNoise::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.non_negative("gyro_noise_density", gyro_noise_density);
+  v.non_negative("gyro_random_walk", gyro_random_walk);
+  v.non_negative("accel_noise_density", accel_noise_density);
+  v.non_negative("accel_random_walk", accel_random_walk);
+  v.non_negative("gyro_bias_sigma", gyro_bias_sigma);
+  v.non_negative("accel_bias_sigma", accel_bias_sigma);
+  return v.message();
 }
 
 ImuNoise ImuNoise::none() { return {0, 0, 0, 0, 0, 0}; }
 
 std::vector<ImuSample> synthesize_imu(const FlightTrajectory& traj, double rate_hz,
                                       const ImuNoise& noise, unsigned seed) {
-  const std::string problem = noise.validate();
-  require(problem.empty(), "imu: " + problem);
+  require_valid(noise.validate());
   require(rate_hz > 0.0 && std::isfinite(rate_hz), "imu: rate must be > 0");
   std::mt19937_64 gyro_rng(seed), accel_rng(seed + 1u);
   std::normal_distribution<double> n01;

@@ -1,5 +1,6 @@
 #include "aploop/sim/renderer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -7,30 +8,30 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/parallel.hpp"
+#include "aploop/core/stopwatch.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::sim {
 
-std::string RenderOptions::validate() const {
-  if (supersampling < 1 || supersampling > 8) return "render.supersampling must be in 1..8";
-  if (threads < 0) return "render.threads must be >= 0";
-  if (!(exposure_time >= 0.0) || exposure_time > 0.1)
-    return "render.exposure_time must be in [0, 0.1] s";
-  if (!(exposure_amplitude >= 0.0) || exposure_amplitude >= 1.0)
-    return "render.exposure_amplitude must be in [0, 1)";
-  if (!(exposure_period > 0.0)) return "render.exposure_period must be > 0";
-  if (!(gaussian_sigma >= 0.0) || gaussian_sigma > 255)
-    return "render.gaussian_sigma must be in [0, 255]";
-  if (!(salt_pepper >= 0.0) || salt_pepper > 1.0) return "render.salt_pepper must be in [0, 1]";
-  if (!(adaptive_threshold >= 0.0) || adaptive_threshold > 1.0)
-    return "render.adaptive_threshold must be in [0, 1]";
-  return {};
+std::string RenderOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.in_range("supersampling", supersampling, 1, 8);
+  v.check(threads >= 0, "threads", threads, ">= 0 (0 = all cores)");
+  v.in_range("exposure_time", exposure_time, 0.0, 0.1);
+  v.check(exposure_amplitude >= 0.0 && exposure_amplitude < 1.0, "exposure_amplitude",
+          exposure_amplitude, "in [0, 1)");
+  v.positive("exposure_period", exposure_period);
+  v.in_range("gaussian_sigma", gaussian_sigma, 0.0, 255.0);
+  v.in_range("salt_pepper", salt_pepper, 0.0, 1.0);
+  v.in_range("adaptive_threshold", adaptive_threshold, 0.0, 1.0);
+  return v.message();
 }
 
 Renderer::Renderer(const Scene& scene, const camera::MountedCamera& camera, RenderOptions options)
     : scene_(scene), camera_(camera), options_(options) {
-  const std::string problem = options_.validate();
-  require(problem.empty(), "render: " + problem);
+  require_valid(options_.validate());
   require(camera.model != nullptr, "render: camera has no model");
+  const Stopwatch stopwatch;
   width_ = camera.model->width();
   height_ = camera.model->height();
   const int n = options_.supersampling;

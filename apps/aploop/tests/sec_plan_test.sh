@@ -98,7 +98,7 @@ cat >"$tmp/cycle.json" <<'JSON'
 JSON
 expect_error "cycle.json: support cycle through object 'a'" \
   "$bin" plan "$tmp/cycle.json" --action push --main a
-expect_error "max_length: must be >= 1" \
+expect_error "planner.max_length = 0: must be >= 1" \
   "$bin" plan "$sc/scenario1.json" --action push --main "red apple" --max-length 0
 expect_error "missing.json: no such file" \
   "$bin" plan "$tmp/missing.json" --action push --main a

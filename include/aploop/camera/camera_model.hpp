@@ -19,6 +19,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace aploop::camera {
 
@@ -43,7 +44,7 @@ struct Annulus {
   double outer_radius = 1e300;
   [[nodiscard]] bool contains(const Eigen::Vector2d& pixel) const;
   /// Empty when valid, else names the broken constraint.
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "annulus") const;
 };
 
 using JacobianPixelPoint = Eigen::Matrix<double, 2, 3>;    ///< d pixel / d p_cam

@@ -5,6 +5,7 @@
 // to max_angle (may exceed 90 degrees). OpenCV axes.
 
 #include <string>
+#include <string_view>
 
 #include "aploop/camera/camera_model.hpp"
 
@@ -14,7 +15,7 @@ struct EquidistantParams {
   double fx = 150.0, fy = 150.0, cx = 239.5, cy = 239.5;
   double max_angle = 1.6580627893946132;  ///< 95 degrees: a 190-degree lens [rad], < pi.
   int width = 480, height = 480;
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "equidistant") const;
 };
 
 class EquidistantCamera final : public CameraModel {

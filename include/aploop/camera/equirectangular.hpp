@@ -6,6 +6,7 @@
 // top and bottom edges) are the only invalid directions.
 
 #include <string>
+#include <string_view>
 
 #include "aploop/camera/camera_model.hpp"
 
@@ -13,7 +14,7 @@ namespace aploop::camera {
 
 struct EquirectangularParams {
   int width = 960, height = 480;
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "equirectangular") const;
 };
 
 class EquirectangularCamera final : public CameraModel {

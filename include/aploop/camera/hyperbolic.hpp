@@ -27,6 +27,7 @@
 // (to_unified()).
 
 #include <string>
+#include <string_view>
 
 #include "aploop/camera/camera_model.hpp"
 
@@ -45,7 +46,7 @@ struct HyperbolicParams {
   double inner_radius = 40.0;   ///< Mask: the camera's own reflection [px].
   double outer_radius = 235.0;  ///< Mask: the mirror rim [px].
   /// Empty when valid, else names the field and the broken constraint.
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "hyperbolic") const;
 };
 
 class HyperbolicCamera final : public CameraModel {

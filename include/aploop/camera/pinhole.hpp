@@ -3,6 +3,7 @@
 // views: pixel = (fx x/z + cx, fy y/z + cy), valid for z > 0. OpenCV axes.
 
 #include <string>
+#include <string_view>
 
 #include "aploop/camera/camera_model.hpp"
 
@@ -11,7 +12,7 @@ namespace aploop::camera {
 struct PinholeParams {
   double fx = 320.0, fy = 320.0, cx = 319.5, cy = 239.5;
   int width = 640, height = 480;
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "pinhole") const;
 };
 
 class PinholeCamera final : public CameraModel {

@@ -13,6 +13,7 @@
 // project and unproject are exact inverses to round-off.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/camera/camera_model.hpp"
@@ -26,7 +27,7 @@ struct PolynomialParams {
   double yc = 319.5;                 ///< Centre column [px].
   double c = 1.0, d = 0.0, e = 0.0;  ///< Affine A = [c d; e 1].
   int width = 640, height = 480;
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "polynomial") const;
 };
 
 /// Least-squares fit of OCamCalib's inverse polynomial rho(theta) over radii

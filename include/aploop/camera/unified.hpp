@@ -11,6 +11,7 @@
 // Axes as OpenCV: x along u, y along v, z the optical axis.
 
 #include <string>
+#include <string_view>
 
 #include "aploop/camera/camera_model.hpp"
 
@@ -23,7 +24,7 @@ struct UnifiedParams {
   double cx = 239.5, cy = 239.5;
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0;
   int width = 480, height = 480;
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "unified") const;
 };
 
 class UnifiedCamera final : public CameraModel {

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
+#include <string>
+#include <string_view>
 
 namespace aploop::epf {
 
@@ -14,6 +16,8 @@ struct NoiseModel {
   double low = 0.0;        ///< "pepper" value.
   double high = 255.0;     ///< "salt" value (the depth's maximum for integer images).
   std::uint32_t seed = 1;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "noise") const;
 };
 
 /// Corrupted copy of `image` (any depth OpenCV holds, 1-4 channels); integer

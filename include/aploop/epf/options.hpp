@@ -12,6 +12,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aploop::epf {
@@ -79,9 +80,13 @@ struct Options {
   /// Worker threads; 0 = all hardware threads. Results never depend on it.
   int threads = 0;
 
-  /// Empty if the options are valid for data of `dims` axes with `shape`;
-  /// otherwise a one-line message naming the field and the broken constraint.
-  [[nodiscard]] std::string validate(std::span<const std::size_t> shape) const;
+  /// "" if the options are valid, else the first problem as
+  /// "<owner>.<field> = <value>: must be <constraint>" (core/validate.hpp).
+  [[nodiscard]] std::string validate(std::string_view owner = "epf") const;
+  /// validate(), then the checks against data of `shape` (the window must
+  /// have one size or one per axis, and fit into the data).
+  [[nodiscard]] std::string validate_for(std::span<const std::size_t> shape,
+                                         std::string_view owner = "epf") const;
 
   /// The window actually used for data of `dims` axes (expands one value to
   /// all axes; fills the mode's default when empty).

@@ -5,6 +5,7 @@
 // scale error.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/eval/alignment.hpp"
@@ -18,7 +19,7 @@ struct EvalOptions {
   double time_offset = 0.0;              ///< Added to estimate stamps [s].
   /// RPE segment lengths as fractions of the ground-truth path length.
   std::vector<double> rpe_fractions = {0.1, 0.2, 0.3, 0.4, 0.5};
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "eval") const;
 };
 
 struct RpeSegment {

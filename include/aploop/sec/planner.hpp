@@ -24,6 +24,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/sec/binding.hpp"
@@ -50,8 +51,8 @@ struct PlannerOptions {
   std::size_t max_plans = 100;  ///< all: keep at most this many plans (best first); >= 1.
   std::size_t max_expansions = 200'000;  ///< Search budget (expanded scenes); >= 1.
   bool use_bound = true;  ///< Use the admissible bound (off: plain uniform-cost / full tree).
-  /// "" when valid, else "<field>: <constraint>, got <value>".
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "planner") const;
 };
 
 struct PlanStep {

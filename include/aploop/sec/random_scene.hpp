@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "aploop/sec/scene.hpp"
 
@@ -15,7 +16,7 @@ struct TabletopOptions {
   double stack_probability = 0.35;    ///< Chance that an object rests on another object.
   double contact_probability = 0.15;  ///< Chance that two objects on one support touch.
   double content_probability = 0.0;   ///< Chance that an object hides a (absent) content.
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "tabletop") const;
 };
 
 /// A valid random scene (validate() passes); ids 0..n-1, object 0 the table.

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "aploop/camera/catalog.hpp"
 #include "aploop/sim/imu.hpp"
@@ -35,7 +36,7 @@ struct DatasetOptions {
   bool overwrite = false;                             ///< Replace an existing output folder.
   bool images = true;  ///< false: ground truth and IMU only (no rendering).
   bool quiet = false;  ///< No progress output.
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "dataset") const;
 };
 
 struct DatasetSummary {

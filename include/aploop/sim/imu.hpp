@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/sim/flight_trajectory.hpp"
@@ -24,7 +25,7 @@ struct ImuNoise {
   double gyro_bias_sigma = 0.005;        ///< Initial bias, per axis std [rad/s].
   double accel_bias_sigma = 0.05;        ///< Initial bias, per axis std [m/s^2].
   /// Empty when valid, else names the field.
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "imu") const;
   /// All zero: the ideal IMU.
   static ImuNoise none();
 };

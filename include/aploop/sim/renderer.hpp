@@ -13,6 +13,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aploop/camera/catalog.hpp"
@@ -35,7 +36,7 @@ struct RenderOptions {
   double salt_pepper = 0.0;         ///< Fraction of pixels set to 0 or 255.
   bool depth = false;               ///< Also render the depth image.
   unsigned seed = 1;                ///< Noise seed (combined with the frame index).
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] std::string validate(std::string_view owner = "render") const;
 };
 
 struct Frame {
