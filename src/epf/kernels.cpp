@@ -7,6 +7,7 @@
 // Must come after foreach_target.h.
 #include <hwy/aligned_allocator.h>
 #include <hwy/highway.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <cstring>
@@ -503,6 +504,19 @@ void box_median(const Grid& g, const float* padded, float* out, std::size_t q, s
                 std::size_t j1) {
   HWY_DYNAMIC_DISPATCH(BoxMedian)(g, padded, out, q, j0, j1);
 }
+
+// HWY_TARGETS here is the set this file was compiled for (foreach_target.h).
+std::vector<std::int64_t> available_targets() { return hwy::SupportedAndGeneratedTargets(); }
+
+std::int64_t dispatched_target() {
+  // Lower bits are better targets; the dispatch takes the best one supported.
+  const std::int64_t targets = hwy::SupportedTargets() & HWY_TARGETS;
+  return targets & -targets;
+}
+
+const char* target_name(std::int64_t target) { return hwy::TargetName(target); }
+
+void force_target_for_test(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
 
 }  // namespace aploop::epf::detail
 #endif

@@ -6,6 +6,8 @@
 // exactly one block, which keeps results independent of the thread count.
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "grid.hpp"
 
@@ -51,5 +53,16 @@ void min_max(const float* data, std::size_t n, float* lo, float* hi);
 /// n interleaved samples of `channels` values <-> one plane per channel.
 void deinterleave(const float* in, std::size_t n, int channels, float* const* planes);
 void interleave(const float* const* planes, std::size_t n, int channels, float* out);
+
+/// Highway targets (instruction sets, as HWY_AVX2 etc.) the kernels were
+/// compiled for and this CPU runs, best first.
+std::vector<std::int64_t> available_targets();
+/// The target HWY_DYNAMIC_DISPATCH runs the kernels on now.
+std::int64_t dispatched_target();
+/// "AVX2", "SSE4", "EMU128", ...
+const char* target_name(std::int64_t target);
+/// Tests only: run the kernels on `target` (one of available_targets()) from
+/// now on; 0 returns to the best one.
+void force_target_for_test(std::int64_t target);
 
 }  // namespace aploop::epf::detail

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <tuple>
 
 #include "aploop/epf/filter.hpp"
 #include "grid.hpp"
@@ -106,10 +108,16 @@ struct Case {
   bool noise_only;
 };
 
-class ReferenceMatchesSpec : public ::testing::TestWithParam<Case> {};
+// (case, Highway target): the SIMD kernels run on that target, so every
+// instruction set the CPU supports is held to the spec.
+class ReferenceMatchesSpec : public ::testing::TestWithParam<std::tuple<Case, std::int64_t>> {
+ private:
+  testing::ScopedHighwayTarget scoped_{std::get<1>(GetParam())};
+};
 
 TEST_P(ReferenceMatchesSpec, SampleBySample) {
-  const Case& c = GetParam();
+  const Case& c = std::get<0>(GetParam());
+  ASSERT_EQ(detail::dispatched_target(), std::get<1>(GetParam()));
   // Smooth data with small noise so that windows fall into all three classes.
   Array in = testing::noisy_step(c.shape.size() == 2 ? c.shape[0] : 1,
                                  c.shape.size() == 2 ? c.shape[1] : c.shape[0], c.channels, 6.0f,
@@ -141,16 +149,19 @@ TEST_P(ReferenceMatchesSpec, SampleBySample) {
 
 INSTANTIATE_TEST_SUITE_P(
     Windows, ReferenceMatchesSpec,
-    ::testing::Values(Case{{24, 31}, 3, {10}, 30.0, false}, Case{{24, 31}, 3, {10}, 30.0, true},
-                      Case{{17, 23}, 1, {3, 5}, 12.0, false},
-                      Case{{20, 20}, 4, {4, 7}, 40.0, false}, Case{{301}, 6, {11}, 45.0, false},
-                      Case{{301}, 1, {11}, 25.0, true}, Case{{64, 40}, 3, {9, 8}, 25.0, false}),
+    ::testing::Combine(
+        ::testing::Values(Case{{24, 31}, 3, {10}, 30.0, false}, Case{{24, 31}, 3, {10}, 30.0, true},
+                          Case{{17, 23}, 1, {3, 5}, 12.0, false},
+                          Case{{20, 20}, 4, {4, 7}, 40.0, false}, Case{{301}, 6, {11}, 45.0, false},
+                          Case{{301}, 1, {11}, 25.0, true}, Case{{64, 40}, 3, {9, 8}, 25.0, false}),
+        ::testing::ValuesIn(detail::available_targets())),
     [](const auto& info) {
-      std::string name = "d" + std::to_string(info.param.shape.size()) + "_c" +
-                         std::to_string(info.param.channels) + "_w";
-      for (int k : info.param.window) name += std::to_string(k) + "_";
-      return name + (info.param.noise_only ? "noise_only" : "noise_and_neither") + "_" +
-             std::to_string(info.index);
+      const Case& c = std::get<0>(info.param);
+      std::string name =
+          "d" + std::to_string(c.shape.size()) + "_c" + std::to_string(c.channels) + "_w";
+      for (int k : c.window) name += std::to_string(k) + "_";
+      return name + (c.noise_only ? "noise_only" : "noise_and_neither") + "_" +
+             std::to_string(info.index) + "_" + testing::target_label(std::get<1>(info.param));
     });
 
 }  // namespace

@@ -1,12 +1,36 @@
 #pragma once
 // Helpers shared by the EPF tests.
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <string>
 
 #include "aploop/epf/array.hpp"
+#include "kernels.hpp"
 
 namespace aploop::epf::testing {
+
+/// Runs the SIMD kernels on one Highway target for a scope (a test), then
+/// returns to the best one: the property tests run once per target the CPU
+/// supports and the kernels were compiled for (detail::available_targets()).
+class ScopedHighwayTarget {
+ public:
+  explicit ScopedHighwayTarget(std::int64_t target) { detail::force_target_for_test(target); }
+  ~ScopedHighwayTarget() { detail::force_target_for_test(0); }
+  ScopedHighwayTarget(const ScopedHighwayTarget&) = delete;
+  ScopedHighwayTarget& operator=(const ScopedHighwayTarget&) = delete;
+};
+
+/// A test-name part for a target ("AVX2", "EMU128").
+inline std::string target_label(std::int64_t target) {
+  std::string name = detail::target_name(target);
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
 
 inline Array random_array(std::vector<std::size_t> shape, int channels, unsigned seed, float lo = 0,
                           float hi = 255) {
