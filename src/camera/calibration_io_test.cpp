@@ -9,19 +9,12 @@
 
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/testing/temp_dir.hpp"
 
 namespace aploop::camera {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("aploop_calib_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 void expect_same_camera(const CameraModel& a, const CameraModel& b) {
   ASSERT_EQ(a.width(), b.width());
@@ -118,7 +111,7 @@ TEST(OcamCalib, BadFilesGiveErrorsWithLineNumbers) {
 
 TEST(Omnidir, ReadsOpenCvSampleStyleFiles) {
   // cv::omnidir's sample writes xi as a number and no image size.
-  const fs::path dir = temp_dir("omni");
+  const aploop::testing::TempDir dir("calib-omni");
   const fs::path file = dir / "out_camera_params.yml";
   std::ofstream(file)
       << "%YAML:1.0\n---\ncalibration_time: \"x\"\ncamera_matrix: !!opencv-matrix\n"
@@ -134,11 +127,10 @@ TEST(Omnidir, ReadsOpenCvSampleStyleFiles) {
   EXPECT_DOUBLE_EQ(calib.params.cy, 240.0);
   EXPECT_DOUBLE_EQ(calib.params.p2, -2e-3);
   EXPECT_EQ(calib.params.width, 640);
-  fs::remove_all(dir);
 }
 
 TEST(Omnidir, MissingKeysAreNamed) {
-  const fs::path dir = temp_dir("omni_bad");
+  const aploop::testing::TempDir dir("calib-omni_bad");
   const fs::path file = dir / "c.yaml";
   std::ofstream(file) << "%YAML:1.0\n---\nxi: 1.0\nimage_width: 10\nimage_height: 10\n";
   try {
@@ -147,18 +139,16 @@ TEST(Omnidir, MissingKeysAreNamed) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos);
   }
-  fs::remove_all(dir);
 }
 
 class SaveLoadTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SaveLoadTest, EveryCatalogCameraRoundTripsThroughItsNativeFile) {
-  const fs::path dir = temp_dir(GetParam());
+  const aploop::testing::TempDir dir(std::string("calib-") + GetParam());
   const MountedCamera cam = make_camera(GetParam());
-  const std::string name = save_camera(*cam.model, dir);
+  const std::string name = save_camera(*cam.model, dir.path());
   const auto loaded = load_camera(dir / name);
   expect_same_camera(*cam.model, *loaded);
-  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCatalog, SaveLoadTest, ::testing::ValuesIn(camera_names()));

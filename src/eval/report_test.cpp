@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "aploop/core/testing/temp_dir.hpp"
 #include "eval_test_util.hpp"
 
 namespace aploop::eval {
@@ -17,8 +18,8 @@ TEST(Report, WritesJsonMarkdownAndPlots) {
   Trajectory est = gt;
   for (std::size_t k = 0; k < est.size(); ++k) est.poses[k].translation().y() += 0.002 * k;
   const EvalResult r = evaluate(gt, est, {});
-  const fs::path dir = fs::temp_directory_path() / ("aploop_report_" + std::to_string(::getpid()));
-  write_report(r, dir);
+  const aploop::testing::TempDir dir("report");
+  write_report(r, dir.path());
   std::ifstream in(dir / "summary.json");
   const auto j = nlohmann::json::parse(in);
   for (const char* key :
@@ -44,7 +45,6 @@ TEST(Report, WritesJsonMarkdownAndPlots) {
   const std::string text((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(text.find("| ATE RMSE [m] |"), std::string::npos);
   EXPECT_NE(format_summary(r).find("ATE RMSE"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/testing/temp_dir.hpp"
 #include "eval_test_util.hpp"
 
 namespace aploop::eval {
@@ -73,16 +74,15 @@ TEST(Euroc, ParsesNanosecondsAndExtraColumns) {
 
 TEST(ReadTrajectory, DispatchesOnFolderAndExtension) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("aploop_traj_" + std::to_string(::getpid()));
+  const aploop::testing::TempDir dir("trajectory");
   fs::create_directories(dir / "mav0" / "state_groundtruth_estimate0");
   std::ofstream(dir / "mav0" / "state_groundtruth_estimate0" / "data.csv")
       << "#t,x,y,z,qw,qx,qy,qz\n1000000000,0,0,0,1,0,0,0\n2000000000,1,0,0,1,0,0,0\n";
   std::ofstream(dir / "est.tum") << "1 0 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n";
-  EXPECT_EQ(read_trajectory(dir).size(), 2u);
+  EXPECT_EQ(read_trajectory(dir.path()).size(), 2u);
   EXPECT_DOUBLE_EQ(read_trajectory(dir / "est.tum").poses[1].translation().x(), 2.0);
   EXPECT_THROW(read_trajectory(dir / "missing.tum"), Error);
   EXPECT_THROW(read_trajectory(dir / "mav0"), Error);  // a folder without ground truth
-  fs::remove_all(dir);
 }
 
 }  // namespace
