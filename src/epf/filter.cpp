@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/log.hpp"
 #include "aploop/core/parallel.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
@@ -313,6 +314,14 @@ std::vector<Plane> filter_planes(std::vector<Plane> planes, const std::vector<st
                  ? run_reference(planes, shape, options, window, local)
                  : run_improved(std::move(planes), shape, options, window, local);
   local.milliseconds = stopwatch.elapsed_ms();
+  // For --verbose: which instruction set ran and what the filter decided.
+  APLOOP_LOG(debug, [&] {
+    std::string w;
+    for (const int k : window) w += (w.empty() ? "" : "x") + std::to_string(k);
+    return std::string("epf: ") + (options.mode == Mode::kReference ? "reference" : "improved") +
+           " mode on Highway " + target_name(dispatched_target()) + ", window " + w + ", " +
+           local.brief();
+  }());
   if (summary) *summary = local;
   return out;
 }

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/log.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/sec/affordance.hpp"
@@ -305,6 +306,13 @@ PlanResult Planner::plan(const Scene& start, const Goal& goal, const PlannerOpti
                            " action(s) makes the preconditions of " + pre + " hold") +
                 " (now: " + why.reason + ")";
   }
+  // For --verbose: what the search did (results go to the caller).
+  APLOOP_LOG(info, "planner: " + std::string(o.all ? "all plans" : "best plan") + " for '" +
+                       a.name + "', " + to_string(r.status) + ": " + std::to_string(r.expanded) +
+                       " scenes expanded, " + std::to_string(r.generated) + " generated, " +
+                       std::to_string(r.solutions) + " solution(s), max length " +
+                       std::to_string(o.max_length) + (o.use_bound ? ", bound on" : ", bound off") +
+                       ", " + std::to_string(std::lround(r.seconds * 1e3)) + " ms");
   return r;
 }
 

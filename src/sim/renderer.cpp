@@ -7,6 +7,7 @@
 #include <random>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/log.hpp"
 #include "aploop/core/parallel.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
@@ -68,6 +69,11 @@ Renderer::Renderer(const Scene& scene, const camera::MountedCamera& camera, Rend
       }
     }
   }
+  APLOOP_LOG(debug, "render: look-up table of " + camera.name + " (" + camera.model->type() +
+                        "), " + std::to_string(width_) + "x" + std::to_string(height_) +
+                        " pixels, " + std::to_string(std::count(valid_.begin(), valid_.end(), 1)) +
+                        " inside the mask, " + std::to_string(samples_) + " rays per pixel, " +
+                        std::to_string(std::lround(stopwatch.elapsed_ms())) + " ms");
 }
 
 Frame Renderer::render(const FlightTrajectory& trajectory, double t,

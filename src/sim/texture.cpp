@@ -6,6 +6,7 @@
 #include <random>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/log.hpp"
 
 namespace aploop::sim {
 
@@ -138,7 +139,11 @@ std::filesystem::path default_photo_dir() { return "/usr/share/doc/opencv-doc/ex
 std::shared_ptr<Texture> photo_texture(const std::string& file, unsigned seed, bool* fallback) {
   cv::Mat img = cv::imread((default_photo_dir() / file).string(), cv::IMREAD_GRAYSCALE);
   if (fallback) *fallback = img.empty();
-  if (img.empty()) return std::make_shared<Texture>(value_noise(512, seed), file + " (procedural)");
+  if (img.empty()) {
+    APLOOP_LOG(debug, "sim: texture " + (default_photo_dir() / file).string() +
+                          " not found (package opencv-doc), using a procedural one");
+    return std::make_shared<Texture>(value_noise(512, seed), file + " (procedural)");
+  }
   cv::resize(img, img, cv::Size(512, 512), 0, 0, cv::INTER_AREA);
   cv::Mat noise = value_noise(512, seed, 4, 32);  // fine grain at the small scales
   cv::addWeighted(img, 0.85, noise, 0.15, 0, img);
