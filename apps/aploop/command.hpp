@@ -10,11 +10,22 @@
 
 namespace aploop::cli {
 
-/// Exit codes: 0 success, 1 an expected negative result (e.g. no plan),
-/// 2 bad input or usage (one-line message on stderr).
+/// Exit codes of every subcommand (docs/cli.md, "Exit codes"):
+/// - 0 success;
+/// - 1 an expected negative result (no plan within the limits, too few poses
+///   matched in time): the output says why;
+/// - 2 bad input or usage: aploop::Error or a CLI11 parse error, printed as
+///   one line "aploop: error: <where>: <what>"; nothing is written;
+/// - 3 an internal error: aploop::InternalError (a failed APLOOP_CHECK) or
+///   any other exception that no parser turned into aploop::Error, printed as
+///   one line "aploop: internal error (a bug, please report it): <what>".
+/// Callbacks therefore catch third-party exceptions caused by bad input
+/// (JSON, OpenCV, std::filesystem, number parsing) where they call the
+/// library, and rethrow them as aploop::Error naming the input.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNegative = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
 
 struct Context {
   int exit_code = kExitOk;  ///< A subcommand may set kExitNegative.
