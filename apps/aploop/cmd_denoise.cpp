@@ -4,15 +4,19 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/image_io.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/core/progress.hpp"
 #include "aploop/epf/image.hpp"
@@ -36,6 +40,7 @@ struct FilterArgs {
   std::string update = "noise-and-neither";
   int threads = 0;
   bool quiet = false;
+  bool overwrite = false;             // images: replace an output folder aploop wrote
   CLI::Option* tau_option = nullptr;  // to tell "--tau nan" from "not given"
 };
 
@@ -102,47 +107,9 @@ epf::Options to_options(const FilterArgs& a) {
   return o;
 }
 
-bool is_image_file(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm", ".pnm",
-                        ".webp", ".exr"}) {
-    if (ext == e) return true;
-  }
-  return false;
-}
-
-cv::Mat read_image(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file");
-  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a directory");
-  cv::Mat image;
-  try {
-    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-  }
-  if (image.empty())
-    throw Error(path.string() + ": cannot read as an image (unreadable, empty or not an image)");
-  return image;
-}
-
-void write_image(const fs::path& path, const cv::Mat& image) {
-  write_atomically(path, [&](const fs::path& tmp) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(tmp.string(), image);
-    } catch (const cv::Exception& e) {
-      throw Error(path.string() + ": cannot write image: " + e.err);
-    }
-    if (!ok)
-      throw Error(path.string() +
-                  ": cannot write image (format does not support this image type?)");
-  });
-}
-
-epf::Summary denoise_file(const fs::path& in, const fs::path& out, const epf::Options& o) {
-  const cv::Mat image = read_image(in);
+// Filters `image` (read from `in`, which errors name) and hands the result to `write`.
+epf::Summary denoise_to(const fs::path& in, const cv::Mat& image, const epf::Options& o,
+                        const std::function<void(const cv::Mat&)>& write) {
   epf::Summary s;
   cv::Mat result;
   try {
@@ -150,8 +117,37 @@ epf::Summary denoise_file(const fs::path& in, const fs::path& out, const epf::Op
   } catch (const Error& e) {
     throw Error(in.string() + ": " + e.what());
   }
-  write_image(out, result);
+  write(result);
   return s;
+}
+
+void run_folder(const fs::path& in, const fs::path& out, const epf::Options& o,
+                const FilterArgs& args) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (fs::directory_iterator it(in, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_regular_file(ec) && is_image_path(it->path())) files.push_back(it->path());
+  }
+  if (ec) throw Error(in.string() + ": cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw Error(in.string() + ": no image files in the folder");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    throw Error(out.string() + ": input is a folder, so the output must be a folder");
+  }
+  // All images or none: the folder appears only when every image is done, so
+  // one corrupt image leaves no half-filled output behind.
+  StagedFolder staged(out, OutputRules{{in}, args.overwrite});
+  Progress progress("denoise", files.size(), args.quiet);
+  for (const auto& f : files) {
+    const cv::Mat image = read_image(f, cv::IMREAD_UNCHANGED);
+    (void)denoise_to(f, image, o, [&](const cv::Mat& result) {
+      write_image_in_staged_folder(staged.path() / f.filename(), result);
+    });
+    progress.advance();
+  }
+  staged.commit();
+  progress.finish();
+  if (!args.quiet) std::cerr << "wrote " << files.size() << " images to " << out.string() << "\n";
 }
 
 void run_image(const std::string& in_arg, const std::string& out_arg, const std::string& reference,
@@ -161,49 +157,91 @@ void run_image(const std::string& in_arg, const std::string& out_arg, const std:
   const fs::path out(out_arg);
   std::error_code ec;
   if (fs::is_directory(in, ec)) {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(in)) {
-      if (entry.is_regular_file() && is_image_file(entry.path())) files.push_back(entry.path());
-    }
-    std::sort(files.begin(), files.end());
-    if (files.empty()) throw Error(in.string() + ": no image files in the folder");
-    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
-      throw Error(out.string() + ": input is a folder, so the output must be a folder");
-    }
-    fs::create_directories(out, ec);
-    if (ec) throw Error(out.string() + ": cannot create folder: " + ec.message());
-    Progress progress("denoise", files.size(), args.quiet);
-    for (const auto& f : files) {
-      (void)denoise_file(f, out / f.filename(), o);
-      progress.advance();
-    }
-    progress.finish();
-    if (!args.quiet) std::cerr << "wrote " << files.size() << " images to " << out.string() << "\n";
+    if (!reference.empty()) throw Error("--reference: compares one image, not a folder");
+    run_folder(in, out, o, args);
     return;
   }
-  const epf::Summary s = denoise_file(in, out, o);
+  OutputRules rules{{in}, args.overwrite};
+  if (!reference.empty()) rules.inputs.emplace_back(reference);
+  // Every check before the first byte is written: the output, the input and
+  // the reference (size and type) are all refused up front.
+  check_output_file(out, rules);
+  require(is_image_path(out),
+          [&] { return out.string() + ": not an image file name (use .png, .tiff, ...)"; });
+  const cv::Mat noisy = read_image(in, cv::IMREAD_UNCHANGED);
+  cv::Mat clean;
+  if (!reference.empty()) {
+    clean = read_image(reference, cv::IMREAD_UNCHANGED);
+    require(clean.size == noisy.size && clean.type() == noisy.type(), [&] {
+      return reference + ": differs in size or type from " + in.string() + " (" +
+             std::to_string(clean.cols) + "x" + std::to_string(clean.rows) + "x" +
+             std::to_string(clean.channels()) + " vs " + std::to_string(noisy.cols) + "x" +
+             std::to_string(noisy.rows) + "x" + std::to_string(noisy.channels()) + ")";
+    });
+  }
+  const epf::Summary s =
+      denoise_to(in, noisy, o, [&](const cv::Mat& result) { write_image(out, result, {}, rules); });
   if (!args.quiet) std::cerr << out.string() << ": " << s.brief() << "\n";
   if (!reference.empty()) {
-    const cv::Mat clean = read_image(reference);
-    const cv::Mat noisy = read_image(in);
-    const cv::Mat result = read_image(out);
-    if (clean.size != noisy.size || clean.type() != noisy.type()) {
-      throw Error(reference + ": differs in size or type from " + in.string());
-    }
+    // What is on disk, so a lossy output format counts.
+    const cv::Mat result = read_image(out, cv::IMREAD_UNCHANGED);
     std::cout << "PSNR against " << reference << ": input " << epf::psnr(clean, noisy)
               << " dB, output " << epf::psnr(clean, result) << " dB\n";
   }
 }
 
+/// True for an integer cell that a double cannot hold exactly (beyond 2^53,
+/// such as EuRoC's 19-digit nanosecond timestamps): filtering it as a float
+/// would alter it.
+bool wide_integer(std::string_view cell) {
+  if (!cell.empty() && (cell[0] == '-' || cell[0] == '+')) cell.remove_prefix(1);
+  if (cell.empty() || cell.find_first_not_of("0123456789") != std::string_view::npos) return false;
+  while (cell.size() > 1 && cell[0] == '0') cell.remove_prefix(1);
+  constexpr std::string_view kTwoTo53 = "9007199254740992";
+  return cell.size() > kTwoTo53.size() || (cell.size() == kTwoTo53.size() && cell > kTwoTo53);
+}
+
+/// The first data row (0-based) of column `c` holding a wide integer, if any.
+std::optional<std::size_t> first_wide_integer(const CsvTable& t, std::size_t c) {
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (wide_integer(t.raw[r][c])) return r;
+  }
+  return std::nullopt;
+}
+
+std::string column_label(const CsvTable& t, std::size_t c) {
+  return "column " + std::to_string(c + 1) +
+         (c < t.header.size() && !t.header[c].empty() ? " ('" + t.header[c] + "')" : "");
+}
+
+/// The filter works in float: a value beyond its range would become Inf.
+template <class Where>
+void check_float_range(double v, std::string_view text, Where&& where) {
+  require(std::abs(v) <= static_cast<double>(std::numeric_limits<float>::max()), [&] {
+    return where() + ": " + printable(text) + " is beyond the filter's float range (|x| <= 3.4e38)";
+  });
+}
+
 /// Columns to filter: the user's list, or every column except a leading
-/// time/timestamp column, which is passed through unchanged.
+/// time/timestamp column and columns of integers too wide for a double
+/// (timestamps elsewhere), which are passed through unchanged. A listed
+/// column of wide integers is refused: filtering would alter it.
 std::vector<std::size_t> filtered_columns(const CsvTable& t, const std::string& list,
                                           const std::string& source) {
   std::vector<std::size_t> cols;
   if (!list.empty()) {
     std::stringstream ss(list);
     std::string name;
-    while (std::getline(ss, name, ',')) cols.push_back(t.column_index(name, source));
+    while (std::getline(ss, name, ',')) {
+      const std::size_t c = t.column_index(name, source);
+      if (const auto r = first_wide_integer(t, c)) {
+        throw Error(source + ":" + std::to_string(t.line_of_row[*r]) + ": " + column_label(t, c) +
+                    " holds the integer " + t.raw[*r][c] +
+                    ", which a filter would alter (beyond double precision: a timestamp?); leave "
+                    "it out of --columns");
+      }
+      cols.push_back(c);
+    }
     return cols;
   }
   for (std::size_t c = 0; c < t.cols(); ++c) {
@@ -211,6 +249,7 @@ std::vector<std::size_t> filtered_columns(const CsvTable& t, const std::string& 
     std::transform(name.begin(), name.end(), name.begin(),
                    [](unsigned char ch) { return std::tolower(ch); });
     if (c == 0 && name.find("time") != std::string::npos) continue;
+    if (first_wide_integer(t, c)) continue;  // kept exact, like a leading timestamp
     cols.push_back(c);
   }
   return cols;
@@ -224,7 +263,14 @@ void run_signal(const std::string& in, const std::string& out, const std::string
   const auto cols = filtered_columns(t, columns, in);
   if (cols.empty()) throw Error(in + ": no column to filter");
   std::vector<std::vector<double>> channels;
-  for (auto c : cols) channels.push_back(t.columns[c]);
+  for (auto c : cols) {
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      check_float_range(t.columns[c][r], t.raw[r][c], [&] {
+        return in + ":" + std::to_string(t.line_of_row[r]) + ": " + column_label(t, c);
+      });
+    }
+    channels.push_back(t.columns[c]);
+  }
   epf::Summary s;
   std::vector<std::vector<double>> filtered;
   try {
@@ -241,7 +287,7 @@ void run_signal(const std::string& in, const std::string& out, const std::string
     for (std::size_t c = 0; c < cells.size(); ++c) text += (c ? "," : "") + cells[c];
     text += "\n";
   }
-  write_text_atomically(out, text);
+  write_text_atomically(out, text, OutputRules{{in}, false});
   if (!args.quiet)
     std::cerr << out << ": " << t.rows() << " rows, " << cols.size() << " columns filtered; "
               << s.brief() << "\n";
@@ -277,15 +323,7 @@ void run_stream(const std::string& columns, const FilterArgs& args) {
     if (!filter) {
       // First line: a header (kept) or the first sample.
       bool header = line[0] == '#';
-      if (!header) {
-        for (auto cell : split) {
-          try {
-            (void)parse_csv_number(cell, where);
-          } catch (const Error&) {
-            header = true;
-          }
-        }
-      }
+      for (auto cell : split) header = header || !is_csv_number(cell);
       if (header) {
         layout = parse_csv(line + "\n", "stdin");
         std::cout << line << "\n";
@@ -311,7 +349,17 @@ void run_stream(const std::string& columns, const FilterArgs& args) {
       raw.emplace_back(split[c]);
     }
     std::vector<float> ordered;  // the filtered columns, in the order of `cols`
-    for (auto c : cols) ordered.push_back(static_cast<float>(parse_csv_number(split[c], where)));
+    for (auto c : cols) {
+      require(!wide_integer(split[c]), [&] {
+        return where + ": column " + std::to_string(c + 1) + " holds the integer " +
+               std::string(split[c]) +
+               ", which a filter would alter (beyond double precision: a timestamp?); choose "
+               "the columns with --columns";
+      });
+      const double v = parse_csv_number(split[c], where);
+      check_float_range(v, split[c], [&] { return where + ": column " + std::to_string(c + 1); });
+      ordered.push_back(static_cast<float>(v));
+    }
     pending.push_back(std::move(raw));
     if (auto out = filter->push(ordered)) emit(*out);
   }
@@ -343,6 +391,8 @@ void setup(CLI::App& app, Context& /*ctx*/) {
   image->add_option("--reference", image_reference,
                     "clean original: print the PSNR of input and output");
   add_filter_options(*image, image_args);
+  image->add_flag("--overwrite", image_args.overwrite,
+                  "a folder run: replace an output folder that aploop wrote earlier");
   image->footer(
       "Example:\n  aploop denoise image photo.png photo_clean.png --window 5\n"
       "  aploop denoise image frames/ frames_clean/          # a folder, with progress");

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/image_io.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/epf/noise_model.hpp"
 #include "command.hpp"
@@ -30,14 +31,13 @@ void setup(CLI::App& app, Context& /*ctx*/) {
       "Example:\n  aploop noise photo.png noisy.png --sigma 5 --impulses 0.04\n"
       "  aploop denoise image noisy.png clean.png --reference photo.png");
   cmd->callback([] {
-    const cv::Mat image = cv::imread(in, cv::IMREAD_UNCHANGED);
-    if (image.empty()) throw Error(in + ": cannot read as an image");
+    const OutputRules rules{{in}, false};
+    check_output_file(out, rules);  // before the work: an input is never overwritten
+    const cv::Mat image = read_image(in, cv::IMREAD_UNCHANGED);
     epf::NoiseModel m = model;
     m.high = image.depth() == CV_16U ? 65535.0 : image.depth() == CV_8U ? 255.0 : 1.0;
     const cv::Mat noisy = epf::add_noise(image, m);
-    write_atomically(out, [&](const std::filesystem::path& tmp) {
-      if (!cv::imwrite(tmp.string(), noisy)) throw Error(out + ": cannot write image");
-    });
+    write_image(out, noisy, {}, rules);
     std::cerr << out << ": PSNR " << epf::psnr(image, noisy) << " dB against " << in << "\n";
   });
 }

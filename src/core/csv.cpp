@@ -8,18 +8,17 @@
 #include "aploop/core/text.hpp"
 
 namespace aploop {
-namespace {
 
-bool is_number(std::string_view cell) {
+bool is_csv_number(std::string_view cell) {
   double v = 0;
   cell = trim_blanks(cell);
   if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
   const auto* end = cell.data() + cell.size();
   auto [ptr, ec] = std::from_chars(cell.data(), end, v);
-  return ec == std::errc() && ptr == end && !cell.empty();
+  // An out-of-range number ("1e400") is still a number, not a header name:
+  // parse_csv_number reports it with its line and column.
+  return (ec == std::errc() || ec == std::errc::result_out_of_range) && ptr == end && !cell.empty();
 }
-
-}  // namespace
 
 std::vector<std::string_view> split_csv_line(std::string_view line) {
   return split_fields(line, ',');
@@ -88,7 +87,7 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
     if (first) {
       first = false;
       bool all_numbers = true;
-      for (auto cell : cells) all_numbers = all_numbers && is_number(cell);
+      for (auto cell : cells) all_numbers = all_numbers && is_csv_number(cell);
       if (!all_numbers) {
         table.header_line = std::string(line);
         for (auto cell : cells) table.header.emplace_back(cell);

@@ -48,6 +48,26 @@ TEST(Csv, RejectsBadInputNamingTheLine) {
   expect_error_containing(std::string("t,x\n0,1\0\n", 10), "NUL");
 }
 
+TEST(Csv, OutOfRangeFirstRowIsDataNotAHeader) {
+  // "1e400" looks like a number: taking the row for a header silently
+  // dropped it; it must be refused naming its line and column.
+  expect_error_containing("1e400,2\n3,4\n", "log.csv:1: column 1: number out of range");
+  EXPECT_TRUE(is_csv_number("1e400"));
+  EXPECT_TRUE(is_csv_number(" -2.5e-3 "));
+  EXPECT_FALSE(is_csv_number("gx"));
+  EXPECT_FALSE(is_csv_number(""));
+}
+
+TEST(Csv, ByteOrderMarkIsNotPartOfTheFirstCell) {
+  const auto t = parse_csv(
+      "\xEF\xBB\xBF"
+      "1,2\n3,4\n",
+      "bom.csv");
+  EXPECT_TRUE(t.header.empty());
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_DOUBLE_EQ(t.columns[0][0], 1.0);
+}
+
 TEST(Csv, RandomBytesNeverCrash) {
   // A cheap in-test fuzz pass; the libFuzzer target (fuzz/csv_fuzz.cpp) goes further.
   std::mt19937 rng(7);

@@ -40,7 +40,7 @@ if "$bin" denoise image "$tmp/in" "$tmp/outdir" 2>"$tmp/progress.txt" && [ -s "$
 
 expect_error "missing input" "no such file" "$tmp/x.png" -- "$bin" denoise image "$tmp/none.png" "$tmp/x.png"
 echo "not an image" >"$tmp/fake.png"
-expect_error "not an image" "fake.png: cannot read" "$tmp/x.png" -- "$bin" denoise image "$tmp/fake.png" "$tmp/x.png"
+expect_error "not an image" "fake.png: cannot decode" "$tmp/x.png" -- "$bin" denoise image "$tmp/fake.png" "$tmp/x.png"
 : >"$tmp/empty.png"
 expect_error "empty file" "empty.png" "$tmp/x.png" -- "$bin" denoise image "$tmp/empty.png" "$tmp/x.png"
 expect_error "window 0" "--window" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --window 0

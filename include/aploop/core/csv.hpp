@@ -39,6 +39,10 @@ CsvTable read_csv(const std::filesystem::path& path);
 /// Splits one CSV line into trimmed cells (no quoting: sensor logs have none).
 std::vector<std::string_view> split_csv_line(std::string_view line);
 
+/// True when `cell` reads as a number, even one out of double range ("1e400"):
+/// what tells a header line from a data line.
+bool is_csv_number(std::string_view cell);
+
 /// Parses one cell as a finite double; throws Error("<where>: ...") otherwise.
 double parse_csv_number(std::string_view cell, const std::string& where);
 
