@@ -1,6 +1,8 @@
 // aploop plan: SEC planning from a scene file to a target action (docs/sec.md).
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/output.hpp"
@@ -16,15 +18,61 @@ namespace {
 struct PlanArgs {
   std::string scene, action, main, primary, secondary, rules, recipe, data, output, pddl_dir;
   int max_length = 6;
-  std::size_t max_plans = 20;
-  std::size_t max_expansions = 200'000;
+  // Signed, so that "-1" is read as -1 and refused, not wrapped to 2^64 - 1.
+  long long max_plans = 20;
+  long long max_expansions = 200'000;
   bool all = false;
   bool json = false;
 };
 
+/// Most plans --all keeps and prints: each is ranked into a sorted list and
+/// printed, so an unbounded count made `--max-plans -1` run for ever.
+constexpr long long kMaxPlansLimit = 10'000;
+/// Largest search budget (expanded scenes); about 10 GB of scenes at the limit.
+constexpr long long kMaxExpansionsLimit = 100'000'000;
+
+/// A folder for --emit-pddl that this run creates: removed again (if still
+/// empty) unless the outputs were committed.
+class CreatedFolder {
+ public:
+  explicit CreatedFolder(const std::filesystem::path& dir) : dir_(dir) {
+    std::error_code ec;
+    require(!std::filesystem::exists(dir, ec) || std::filesystem::is_directory(dir, ec),
+            [&] { return "--emit-pddl " + dir.string() + ": exists and is not a folder"; });
+    created_ = std::filesystem::create_directories(dir, ec);
+    require(!ec, [&] {
+      return "--emit-pddl " + dir.string() + ": cannot create folder (" + ec.message() + ")";
+    });
+  }
+  ~CreatedFolder() {
+    std::error_code ec;
+    if (created_ && !kept_) std::filesystem::remove(dir_, ec);
+  }
+  CreatedFolder(const CreatedFolder&) = delete;
+  CreatedFolder& operator=(const CreatedFolder&) = delete;
+  void keep() { kept_ = true; }
+
+ private:
+  std::filesystem::path dir_;
+  bool created_ = false, kept_ = false;
+};
+
 void run(const PlanArgs& a, Context& ctx) {
-  const sec::Ontology ontology = sec::Ontology::load(
-      a.data.empty() ? sec::Ontology::default_dir() : std::filesystem::path(a.data));
+  require(a.max_plans >= 1 && a.max_plans <= kMaxPlansLimit, [&] {
+    return "--max-plans " + std::to_string(a.max_plans) + ": must be in 1.." +
+           std::to_string(kMaxPlansLimit);
+  });
+  require(a.max_expansions >= 1 && a.max_expansions <= kMaxExpansionsLimit, [&] {
+    return "--max-expansions " + std::to_string(a.max_expansions) + ": must be in 1.." +
+           std::to_string(kMaxExpansionsLimit);
+  });
+  require(a.pddl_dir.empty() || a.recipe.empty(), [&] {
+    return "--emit-pddl exports one planning problem, but --recipe '" + a.recipe +
+           "' plans several targets; leave out one of them";
+  });
+  const std::filesystem::path data_dir =
+      a.data.empty() ? sec::Ontology::default_dir() : std::filesystem::path(a.data);
+  const sec::Ontology ontology = sec::Ontology::load(data_dir);
   const sec::Scene scene = sec::load_scene(a.scene);
   std::unique_ptr<sec::RuleSet> rules;
   if (!a.rules.empty())
@@ -44,8 +92,8 @@ void run(const PlanArgs& a, Context& ctx) {
   sec::PlannerOptions o;
   o.max_length = a.max_length;
   o.all = a.all;
-  o.max_plans = a.all ? a.max_plans : 1;
-  o.max_expansions = a.max_expansions;
+  o.max_plans = a.all ? static_cast<std::size_t>(a.max_plans) : 1;
+  o.max_expansions = static_cast<std::size_t>(a.max_expansions);
   if (const auto problem = o.validate(); !problem.empty()) throw Error("--" + problem);
   const sec::Planner planner(ontology);
   const auto result = sec::plan_task(planner, scene, targets, rules.get(), o, a.scene);
@@ -61,24 +109,40 @@ void run(const PlanArgs& a, Context& ctx) {
                (t.secondary.empty() ? "" : " -> " + t.secondary) +
                (t.primary.empty() ? "" : " (from " + t.primary + ")");
     }
-    text = sec::result_text(result, title, a.max_plans);
+    text = sec::result_text(result, title, static_cast<std::size_t>(a.max_plans));
   }
-  if (a.output.empty()) {
-    std::cout << text;
-  } else {
-    write_text_atomically(a.output, text);
-  }
+  // Every output is built before any is written, and all are committed
+  // together: a refused --emit-pddl leaves no --output behind either.
+  std::optional<sec::PddlTexts> pddl;
   if (!a.pddl_dir.empty()) {
-    require(targets.size() == 1 && result.atomic.size() == 1,
-            "--emit-pddl exports one SEC planning problem; it cannot be combined with recipes or "
-            "with rules that add preparations");
+    require(result.atomic.size() == 1, [&] {
+      return "--emit-pddl exports one planning problem, but the rules in " + a.rules + " made " +
+             std::to_string(result.atomic.size()) +
+             " targets of it (preparations); plan without --rules to export it";
+    });
     const sec::Goal goal =
         sec::make_goal(scene, ontology, result.atomic[0].action, result.atomic[0].main,
                        result.atomic[0].primary, result.atomic[0].secondary, a.scene);
-    const auto files = sec::write_pddl(a.pddl_dir, scene, goal, ontology,
-                                       result.plans.empty() ? nullptr : &result.plans.front());
-    for (const auto& f : files) std::cerr << "aploop: wrote " << f << "\n";
+    pddl =
+        sec::to_pddl(scene, goal, ontology, result.plans.empty() ? nullptr : &result.plans.front());
   }
+  OutputRules rules_out{{a.scene, data_dir}, false};
+  if (!a.rules.empty()) rules_out.inputs.emplace_back(a.rules);
+  StagedFiles files(rules_out);
+  if (!a.output.empty()) {
+    const auto tmp = files.stage(a.output);
+    write_text_atomically(tmp, text);
+  }
+  std::optional<CreatedFolder> pddl_folder;
+  std::vector<std::string> pddl_files;
+  if (pddl) {
+    pddl_folder.emplace(a.pddl_dir);
+    pddl_files = sec::stage_pddl(a.pddl_dir, *pddl, files);
+  }
+  files.commit();
+  if (pddl_folder) pddl_folder->keep();
+  if (a.output.empty()) std::cout << text;
+  for (const auto& f : pddl_files) std::cerr << "aploop: wrote " << f << "\n";
   if (result.status != sec::PlanStatus::kSolved) ctx.exit_code = kExitNegative;
 }
 

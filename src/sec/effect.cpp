@@ -1,20 +1,29 @@
 #include "aploop/sec/effect.hpp"
 
+#include <array>
+#include <string_view>
+#include <utility>
+
 namespace aploop::sec {
 
+namespace {
+// The one table of role names: parsing, printing and the "known" list of
+// error messages all read it, so they cannot disagree.
+constexpr std::array<std::pair<RoleRef, std::string_view>, 9> kRoleNames = {{
+    {RoleRef::kMain, "main"},
+    {RoleRef::kPrimary, "primary"},
+    {RoleRef::kSecondary, "secondary"},
+    {RoleRef::kMainSupport, "support(main)"},
+    {RoleRef::kPrimarySupport, "support(primary)"},
+    {RoleRef::kSecondarySupport, "support(secondary)"},
+    {RoleRef::kMainContent, "content(main)"},
+    {RoleRef::kGlobal, "global"},
+    {RoleRef::kPiece, "piece"},
+}};
+}  // namespace
+
 bool parse_role_ref(const std::string& text, RoleRef& out) {
-  static const std::pair<const char*, RoleRef> kNames[] = {
-      {"main", RoleRef::kMain},
-      {"primary", RoleRef::kPrimary},
-      {"secondary", RoleRef::kSecondary},
-      {"support(main)", RoleRef::kMainSupport},
-      {"support(primary)", RoleRef::kPrimarySupport},
-      {"support(secondary)", RoleRef::kSecondarySupport},
-      {"content(main)", RoleRef::kMainContent},
-      {"global", RoleRef::kGlobal},
-      {"piece", RoleRef::kPiece},
-  };
-  for (const auto& [name, ref] : kNames) {
+  for (const auto& [ref, name] : kRoleNames) {
     if (text == name) {
       out = ref;
       return true;
@@ -24,27 +33,16 @@ bool parse_role_ref(const std::string& text, RoleRef& out) {
 }
 
 std::string to_string(RoleRef r) {
-  switch (r) {
-    case RoleRef::kMain:
-      return "main";
-    case RoleRef::kPrimary:
-      return "primary";
-    case RoleRef::kSecondary:
-      return "secondary";
-    case RoleRef::kMainSupport:
-      return "support(main)";
-    case RoleRef::kPrimarySupport:
-      return "support(primary)";
-    case RoleRef::kSecondarySupport:
-      return "support(secondary)";
-    case RoleRef::kMainContent:
-      return "content(main)";
-    case RoleRef::kGlobal:
-      return "global";
-    case RoleRef::kPiece:
-      return "piece";
+  for (const auto& [ref, name] : kRoleNames) {
+    if (ref == r) return std::string(name);
   }
   return "?";
+}
+
+std::string role_ref_names() {
+  std::string names;
+  for (const auto& [ref, name] : kRoleNames) names.append(names.empty() ? "" : ", ").append(name);
+  return names;
 }
 
 bool Effect::changes_objects() const {

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -9,6 +10,7 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
+#include "json_input.hpp"
 
 #ifndef APLOOP_DEFAULT_DATA_DIR
 #define APLOOP_DEFAULT_DATA_DIR "data"
@@ -20,11 +22,7 @@ namespace {
 using nlohmann::json;
 
 json parse_json(std::string_view text, const std::string& source) {
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for number overflow
-    throw Error(source + ": malformed JSON: " + std::string(e.what()));
-  }
+  return detail::parse_json_input(text, source);
 }
 
 void check_keys(const json& j, const std::set<std::string>& allowed,
@@ -76,10 +74,10 @@ ShapeCells parse_cells(const json& j, const std::string& key, const std::string&
 RoleRef parse_role(const json& j, const std::string& where) {
   require(j.is_string(), where + ": a role must be a string, got " + j.dump());
   RoleRef r{};
-  require(parse_role_ref(j.get<std::string>(), r),
-          where + ": unknown role '" + j.get<std::string>() +
-              "' (known: main, primary, secondary, support(main), support(primary), "
-              "support(secondary), content(main), global, piece)");
+  require(parse_role_ref(j.get<std::string>(), r), [&] {
+    return where + ": unknown role '" + j.get<std::string>() + "' (known: " + role_ref_names() +
+           ")";
+  });
   return r;
 }
 
@@ -248,8 +246,10 @@ void check_effect(const ActionDef& a, const std::string& where) {
 
 }  // namespace
 
+// A function-try-block: a value of an unexpected JSON type that a check
+// missed still ends as one line naming the files, not as a nlohmann exception.
 Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc,
-                         std::string_view effects_json, const std::string& esrc) {
+                         std::string_view effects_json, const std::string& esrc) try {
   const json doc = parse_json(ontology_json, osrc);
   check_keys(doc, {"format", "comment", "actions"}, {"format", "actions"}, osrc);
   require(doc["format"] == "aploop.ontology/1",
@@ -271,8 +271,8 @@ Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc
     ActionDef a;
     a.name = get_string(j, "name", where);
     where = osrc + ": action '" + a.name + "'";
-    require(j["number"].is_number_integer(), where + ": 'number' must be an integer");
-    a.number = j["number"].get<int>();
+    a.number = static_cast<int>(detail::json_integer(
+        j["number"], 1, std::numeric_limits<int>::max(), where + ": 'number'"));
     require(numbers.insert(a.number).second,
             where + ": number " + std::to_string(a.number) + " is used twice");
     require(names.insert(a.name).second, where + ": the name is used twice");
@@ -368,6 +368,8 @@ Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc
     require(defined.count(a.name) > 0, esrc + ": action '" + a.name + "' has no effect definition");
   }
   return ont;
+} catch (const json::exception& e) {
+  throw Error(osrc + " / " + esrc + ": " + std::string(e.what()));
 }
 
 Ontology Ontology::load(const std::filesystem::path& dir) {

@@ -1,6 +1,7 @@
 #include "aploop/sec/pddl.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -422,20 +423,41 @@ PddlTexts to_pddl(const Scene& scene, const Goal& goal, const Ontology& ontology
   return t;
 }
 
+std::vector<std::string> stage_pddl(const std::filesystem::path& dir, const PddlTexts& t,
+                                    StagedFiles& files) {
+  std::vector<std::string> out;
+  auto stage = [&](const char* name, const std::string& text) {
+    const auto target = dir / name;
+    const auto tmp = files.stage(target);
+    std::ofstream file(tmp, std::ios::binary);
+    file << text;
+    file.close();
+    require(static_cast<bool>(file), [&] { return target.string() + ": write failed"; });
+    out.push_back(target.string());
+  };
+  stage("domain.pddl", t.domain);
+  stage("problem.pddl", t.problem);
+  if (!t.plan.empty()) stage("plan.txt", t.plan);
+  return out;
+}
+
 std::vector<std::string> write_pddl(const std::filesystem::path& dir, const Scene& scene,
                                     const Goal& goal, const Ontology& ontology, const Plan* best) {
   const auto t = to_pddl(scene, goal, ontology, best);
-  std::filesystem::create_directories(dir);
-  std::vector<std::string> out;
-  write_text_atomically(dir / "domain.pddl", t.domain);
-  out.push_back((dir / "domain.pddl").string());
-  write_text_atomically(dir / "problem.pddl", t.problem);
-  out.push_back((dir / "problem.pddl").string());
-  if (!t.plan.empty()) {
-    write_text_atomically(dir / "plan.txt", t.plan);
-    out.push_back((dir / "plan.txt").string());
+  std::error_code ec;
+  require(!std::filesystem::exists(dir, ec) || std::filesystem::is_directory(dir, ec),
+          [&] { return dir.string() + ": exists and is not a folder"; });
+  const bool created = std::filesystem::create_directories(dir, ec);
+  require(!ec, [&] { return dir.string() + ": cannot create folder (" + ec.message() + ")"; });
+  try {
+    StagedFiles files;
+    auto out = stage_pddl(dir, t, files);
+    files.commit();
+    return out;
+  } catch (...) {
+    if (created) std::filesystem::remove(dir, ec);  // empty again: nothing was committed
+    throw;
   }
-  return out;
 }
 
 }  // namespace aploop::sec

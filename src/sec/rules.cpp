@@ -8,6 +8,7 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
+#include "json_input.hpp"
 
 namespace aploop::sec {
 namespace {
@@ -35,13 +36,10 @@ TargetRole parse_target_role(const std::string& s, const std::string& where) {
 
 }  // namespace
 
-RuleSet RuleSet::parse(std::string_view text, const std::string& source, const Ontology& ont) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for number overflow
-    throw Error(source + ": malformed JSON: " + std::string(e.what()));
-  }
+// A function-try-block: a value of an unexpected JSON type that a check
+// missed still ends as one line naming the file.
+RuleSet RuleSet::parse(std::string_view text, const std::string& source, const Ontology& ont) try {
+  json doc = detail::parse_json_input(text, source);
   check_keys(doc, {"format", "comment", "rules", "recipes"}, source);
   require(doc.contains("format") && doc["format"] == "aploop.rules/1",
           source + ": missing or unsupported 'format' (expected \"aploop.rules/1\")");
@@ -150,6 +148,8 @@ RuleSet RuleSet::parse(std::string_view text, const std::string& source, const O
     for (const auto& [name, items] : set.recipes_) (void)set.expand_recipe(name);
   }
   return set;
+} catch (const json::exception& e) {
+  throw Error(source + ": " + std::string(e.what()));
 }
 
 RuleSet RuleSet::load(const std::filesystem::path& path, const Ontology& ontology) {

@@ -109,14 +109,16 @@ void Scene::validate(const std::string& where) const {
   for (std::size_t i = 0; i < n; ++i) {
     const std::string oi = where + ": object '" + name(i) + "'";
     for (std::size_t j = i + 1; j < n; ++j) {
-      require(rel(i, j) == rel(j, i), where + ": relation matrix is not symmetric at '" + name(i) +
-                                          "'-'" + name(j) + "' (" + to_char(rel(i, j)) + " vs " +
-                                          to_char(rel(j, i)) + ")");
+      // Messages are built only on failure: this loop runs n^2 / 2 times.
+      require(rel(i, j) == rel(j, i), [&] {
+        return where + ": relation matrix is not symmetric at '" + name(i) + "'-'" + name(j) +
+               "' (" + to_char(rel(i, j)) + " vs " + to_char(rel(j, i)) + ")";
+      });
       const bool both = present(i) && present(j);
-      require(
-          both ? rel(i, j) != Rel::kA : rel(i, j) == Rel::kA,
-          where + ": relation '" + name(i) + "'-'" + name(j) + "' is " + to_char(rel(i, j)) +
-              (both ? " between two present objects" : " but one of them is absent (must be A)"));
+      require(both ? rel(i, j) != Rel::kA : rel(i, j) == Rel::kA, [&] {
+        return where + ": relation '" + name(i) + "'-'" + name(j) + "' is " + to_char(rel(i, j)) +
+               (both ? " between two present objects" : " but one of them is absent (must be A)");
+      });
     }
     const int s = support(i);
     if (!present(i)) {

@@ -1,6 +1,7 @@
 #include "aploop/sec/scene_json.hpp"
 
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
 #include "aploop/core/text.hpp"
+#include "json_input.hpp"
 
 namespace aploop::sec {
 namespace {
@@ -30,7 +32,8 @@ std::size_t resolve(const Scene& scene, const json& ref, const std::string& wher
   if (ref.is_string()) {
     i = scene.find(ref.get<std::string>());
   } else if (ref.is_number_integer()) {
-    i = scene.find_id(ref.get<int>());
+    i = scene.find_id(static_cast<int>(
+        detail::json_integer(ref, 0, std::numeric_limits<int>::max(), where + ": object id")));
   } else {
     throw Error(where + ": an object reference must be a name or an id, got " + ref.dump());
   }
@@ -68,15 +71,18 @@ void read_sem(Scene& scene, const json& sem, const std::string& where) {
         continue;
       }
       const auto parsed = cells[j].size() == 1 ? rel_from_char(cells[j][0]) : std::nullopt;
-      require(parsed.has_value(),
-              rw + ", column " + std::to_string(j) + ": '" + cells[j] + "' is not T, N or A");
+      require(parsed.has_value(), [&] {
+        return rw + ", column " + std::to_string(j) + ": '" + printable(cells[j]) +
+               "' is not T, N or A";
+      });
       const Rel r = parsed.value_or(Rel::kN);
       if (j > i) {
         scene.set_rel(i, j, r);
       } else {
-        require(scene.rel(i, j) == r, where + ": relation matrix is not symmetric at '" +
-                                          scene.name(i) + "'-'" + scene.name(j) + "' (" + cells[j] +
-                                          " vs " + to_char(scene.rel(j, i)) + ")");
+        require(scene.rel(i, j) == r, [&] {
+          return where + ": relation matrix is not symmetric at '" + scene.name(i) + "'-'" +
+                 scene.name(j) + "' (" + cells[j] + " vs " + to_char(scene.rel(j, i)) + ")";
+        });
       }
     }
   }
@@ -99,13 +105,7 @@ Scene parse_scene(std::string_view text, const std::string& source) {
 
 namespace {
 Scene parse_scene_checked(std::string_view text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for number overflow
-    // nlohmann's message names the byte; keep it on one line.
-    throw Error(source + ": malformed JSON: " + std::string(e.what()));
-  }
+  json doc = detail::parse_json_input(text, source);
   require(doc.is_object(), source + ": a scene must be a JSON object");
   check_keys(doc, {"format", "objects", "sem", "touching", "esec", "comment"}, source);
   require(doc.contains("format") && doc["format"].is_string(),
@@ -115,6 +115,11 @@ Scene parse_scene_checked(std::string_view text, const std::string& source) {
                                              std::string(kSceneFormat) + "\")");
   require(doc.contains("objects") && doc["objects"].is_array() && !doc["objects"].empty(),
           source + ": 'objects' must be a non-empty array");
+  require(doc["objects"].size() <= kMaxSceneObjects, [&] {
+    return source + ": " + std::to_string(doc["objects"].size()) +
+           " objects; a scene holds at most " + std::to_string(kMaxSceneObjects) +
+           " (docs/sec.md, \"Limits\")";
+  });
   require(!(doc.contains("sem") && doc.contains("touching")),
           source + ": give either 'sem' or 'touching', not both");
 
@@ -128,9 +133,9 @@ Scene parse_scene_checked(std::string_view text, const std::string& source) {
     require(o.contains("id") && o["id"].is_number_integer(), w + ": missing integer 'id'");
     require(o.contains("name") && o["name"].is_string(), w + ": missing string 'name'");
     ObjectInfo info;
-    info.id = o["id"].get<int>();
+    info.id = static_cast<int>(
+        detail::json_integer(o["id"], 0, std::numeric_limits<int>::max(), w + ": 'id'"));
     info.name = o["name"].get<std::string>();
-    require(info.id >= 0, w + ": id must be >= 0");
     require(!scene.find_id(info.id), w + ": id " + std::to_string(info.id) + " is used twice");
     require(!scene.find(info.name), w + ": name '" + info.name + "' is used twice");
     if (o.contains("kinds")) {

@@ -33,6 +33,52 @@ TEST(Scene, LoadsScenarioWithSupportsAndAbsentContent) {
   EXPECT_EQ(sem_row(s, 1), "T 1 T N A");
 }
 
+// Deep nesting crashed `aploop scene` (nlohmann dumps values recursively);
+// it must be refused while parsing, wherever it sits.
+TEST(Scene, DeeplyNestedJsonIsRefusedWherever) {
+  const std::string deep = std::string(100'000, '[') + std::string(100'000, ']');
+  for (
+      const std::string& text : {
+          R"({"format": "aploop.scene/1", "objects": [{"id": 0, "name": "t", "properties": {"p": )" +
+              deep + "}}]}",
+          R"({"format": "aploop.scene/1", "objects": [{"id": 0, "name": "t", "on": )" + deep +
+              "}]}",
+          R"({"format": "aploop.scene/1", "objects": [{"id": 0, "name": "t"}], "sem": [[)" + deep +
+              "]]}",
+          R"({"format": "aploop.scene/1", "objects": [{"id": 0, "name": "t"}], "touching": [)" +
+              deep + "]}",
+      }) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("bad.json: JSON nested deeper than 64"), std::string::npos) << e;
+  }
+}
+
+TEST(Scene, IdsBeyondIntAreNamedNotWrapped) {
+  const std::string e =
+      error_of(R"({"format": "aploop.scene/1", "objects": [{"id": 4294967296, "name": "table"}]})");
+  EXPECT_NE(e.find("objects[0]: 'id': must be an integer in [0, 2147483647], got 4294967296"),
+            std::string::npos)
+      << e;
+  const std::string r = error_of(
+      R"({"format": "aploop.scene/1", "objects": [{"id": 1, "name": "table", "kinds": ["global support"]}, {"id": 2, "name": "cup", "on": 4294967297}]})");
+  EXPECT_NE(r.find("object id: must be an integer"), std::string::npos) << r;
+}
+
+TEST(Scene, MoreObjectsThanTheLimitAreRefused) {
+  std::string text = R"({"format": "aploop.scene/1", "objects": [)";
+  for (std::size_t k = 0; k <= kMaxSceneObjects; ++k)
+    text += (k ? "," : "") + std::string(R"({"id": )") + std::to_string(k) + R"(, "name": "o)" +
+            std::to_string(k) + ""
+}
+";
+    text += "]}";
+const std::string e = error_of(text);
+EXPECT_NE(e.find("bad.json: " + std::to_string(kMaxSceneObjects + 1) +
+                 " objects; a scene holds at most " + std::to_string(kMaxSceneObjects)),
+          std::string::npos)
+    << e;
+}
+
 TEST(Scene, JsonRoundTripKeepsState) {
   const Scene s = load_scene(kDir + "scenario4.json");
   const Scene t = parse_scene(scene_to_json(s), "roundtrip");

@@ -28,9 +28,11 @@ enum class RoleRef {
   kPiece,             ///< the object created by the action's spawn event
 };
 
-/// Parses "main", "support(secondary)", ...; nullopt for anything else.
+/// Parses "main", "support(secondary)", ... into `out`; false for anything else.
 bool parse_role_ref(const std::string& text, RoleRef& out);
 std::string to_string(RoleRef r);
+/// Every role name, comma-separated, for "known: ..." in error messages.
+std::string role_ref_names();
 
 /// One start constraint (the action's first SEM).
 struct StartConstraint {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "aploop/core/output.hpp"
 #include "aploop/sec/ontology.hpp"
 #include "aploop/sec/planner.hpp"
 
@@ -35,7 +36,14 @@ struct PddlTexts {
 /// Builds domain, problem and (if `best` is given) plan texts.
 PddlTexts to_pddl(const Scene& scene, const Goal& goal, const Ontology& ontology, const Plan* best);
 
-/// Writes <dir>/domain.pddl, problem.pddl and plan.txt atomically; returns the paths.
+/// Stages <dir>/domain.pddl, problem.pddl and (if any) plan.txt into `files`,
+/// which the caller commits together with its other outputs; `dir` must
+/// exist. Returns the target paths.
+std::vector<std::string> stage_pddl(const std::filesystem::path& dir, const PddlTexts& texts,
+                                    StagedFiles& files);
+
+/// Writes <dir>/domain.pddl, problem.pddl and plan.txt, all or none (a
+/// folder it had to create is removed again on failure); returns the paths.
 std::vector<std::string> write_pddl(const std::filesystem::path& dir, const Scene& scene,
                                     const Goal& goal, const Ontology& ontology, const Plan* best);
 

@@ -32,6 +32,10 @@ namespace aploop::sec {
 
 /// "No object" for support and content slots.
 inline constexpr int kNone = -1;
+/// Most objects a scene file may hold (docs/sec.md, "Limits"): the relation
+/// matrix has n^2 cells and the planner's successors grow with n^2 per
+/// expanded scene; tabletop scenes have tens of objects.
+inline constexpr std::size_t kMaxSceneObjects = 256;
 /// k ≤ 8 in the thesis's experiments (spec "Enriched SEC").
 inline constexpr std::size_t kMaxEsecVectors = 8;
 
