@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/output.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
 #include "aploop/eval/trajectory.hpp"
@@ -13,6 +14,7 @@ namespace {
 struct EvalArgs {
   std::string gt, est, align = "se3", out;
   double max_dt = 0.02, offset = 0.0;
+  bool overwrite = false;
 };
 
 void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
@@ -34,6 +36,7 @@ void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
   cmd->add_option("--offset", args->offset, "Added to the estimate's stamps [s]")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Write summary.json, summary.md and PNG plots here");
+  cmd->add_flag("--overwrite", args->overwrite, "Replace an --out folder that aploop wrote");
   cmd->callback([args, &ctx]() {
     aploop::eval::EvalOptions options;
     options.alignment = aploop::eval::parse_alignment(args->align);
@@ -41,9 +44,17 @@ void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
     options.time_offset = args->offset;
     const std::string problem = options.validate();
     aploop::require(problem.empty(), "eval: " + problem);
+    const aploop::OutputRules rules{{args->gt, args->est}, args->overwrite};
+    if (!args->out.empty()) aploop::check_output_folder(args->out, rules);  // before the work
     const auto gt = aploop::eval::read_trajectory(args->gt);
     const auto est = aploop::eval::read_trajectory(args->est);
-    const auto result = aploop::eval::evaluate(gt, est, options);
+    aploop::eval::EvalResult result;
+    try {
+      result = aploop::eval::evaluate(gt, est, options);
+    } catch (const aploop::Error& e) {
+      // What the data cannot give (a scale from a point): name the estimate.
+      throw aploop::Error(args->est + ": " + e.what());
+    }
     if (result.status != aploop::eval::EvalStatus::ok) {
       std::cerr << "aploop eval: " << result.message << "\n";
       ctx.exit_code = aploop::cli::kExitNegative;
@@ -51,7 +62,7 @@ void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
     }
     std::cout << aploop::eval::format_summary(result);
     if (!args->out.empty()) {
-      aploop::eval::write_report(result, args->out);
+      aploop::eval::write_report_folder(result, args->out, rules);
       std::cout << "wrote " << args->out
                 << "/{summary.json,summary.md,top_view.png,error_over_distance.png}\n";
     }

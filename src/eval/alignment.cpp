@@ -77,7 +77,9 @@ Similarity align(const Points& src, const Points& dst, Alignment alignment) {
   if (var_s <= 1e-18) {
     // A hovering estimate: rotation and scale are unobservable. SE(3) keeps
     // the identity rotation and matches the means; Sim(3) cannot proceed.
-    require(alignment != Alignment::sim3, "align: the estimate's positions are all the same point");
+    require(alignment != Alignment::sim3,
+            "sim3 alignment: the estimate's matched positions are all the same point, so no "
+            "scale can be fitted (align with se3 or none)");
     s.translation = mu_d - mu_s;
     return s;
   }

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/image_io.hpp"
 #include "aploop/core/output.hpp"
 
 namespace aploop::eval {
@@ -28,6 +28,30 @@ double tick_step(double range, int target) {
   return 10 * p;
 }
 
+// Calls `draw(v)` for each multiple of `step` in [lo, hi], at most 64 times.
+// The ticks are counted as integers: stepping a coordinate far from the
+// origin (1e9 + 1e-7 == 1e9 in double) never reached the end and hung.
+template <class Draw>
+void for_each_tick(double lo, double hi, double step, Draw&& draw) {
+  if (!(std::isfinite(lo) && std::isfinite(hi) && step > 0 && std::isfinite(step))) return;
+  const double first = std::ceil(lo / step), last = std::floor(hi / step);
+  if (!(last >= first && last - first <= 64)) return;
+  const auto count = static_cast<int>(last - first);
+  for (int i = 0; i <= count; ++i) draw((first + i) * step);
+}
+
+// A range wide enough to plot: a flat range (one value, or values that differ
+// only in their last bits far from the origin) gets a width of at least
+// 1e-9 and at least 1e-9 of its magnitude.
+void widen_flat_range(double& lo, double& hi) {
+  const double min_width = std::max(1e-9, 1e-9 * std::max(std::abs(lo), std::abs(hi)));
+  if (hi - lo < min_width) {
+    const double mid = 0.5 * (lo + hi);
+    lo = mid - std::max(0.5, 0.5 * min_width);
+    hi = mid + std::max(0.5, 0.5 * min_width);
+  }
+}
+
 // Maps data coordinates to a plot area with margins, draws a frame, ticks
 // and labels. With `equal` the two axes share one scale (top views).
 struct Axes {
@@ -45,14 +69,8 @@ Axes draw_axes(cv::Mat& img, double x0, double x1, double y0, double y1, bool eq
   const int left = 80, right = 20, top = 40, bottom = 60;
   Axes ax;
   ax.area = cv::Rect(left, top, img.cols - left - right, img.rows - top - bottom);
-  if (x1 - x0 < 1e-9) {
-    x0 -= 0.5;
-    x1 += 0.5;
-  }
-  if (y1 - y0 < 1e-9) {
-    y0 -= 0.5;
-    y1 += 0.5;
-  }
+  widen_flat_range(x0, x1);
+  widen_flat_range(y0, y1);
   const double px = 0.05 * (x1 - x0), py = 0.05 * (y1 - y0);
   x0 -= px;
   x1 += px;
@@ -74,18 +92,18 @@ Axes draw_axes(cv::Mat& img, double x0, double x1, double y0, double y1, bool eq
   const cv::Scalar grid(225, 225, 225), ink(40, 40, 40);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   const double sx = tick_step(x1 - x0, 8), sy = tick_step(y1 - y0, 8);
-  for (double x = std::ceil(x0 / sx) * sx; x <= x1; x += sx) {
+  for_each_tick(x0, x1, sx, [&](double x) {
     const cv::Point p = ax.to_px(x, y0);
     cv::line(img, {p.x, ax.area.y}, {p.x, ax.area.y + ax.area.height}, grid, 1);
     cv::putText(img, fixed(std::abs(x) < 1e-12 ? 0.0 : x, sx < 1 ? (sx < 0.1 ? 2 : 1) : 0),
                 {p.x - 15, ax.area.y + ax.area.height + 20}, font, 0.45, ink, 1, cv::LINE_AA);
-  }
-  for (double y = std::ceil(y0 / sy) * sy; y <= y1; y += sy) {
+  });
+  for_each_tick(y0, y1, sy, [&](double y) {
     const cv::Point p = ax.to_px(x0, y);
     cv::line(img, {ax.area.x, p.y}, {ax.area.x + ax.area.width, p.y}, grid, 1);
     cv::putText(img, fixed(std::abs(y) < 1e-12 ? 0.0 : y, sy < 1 ? (sy < 0.1 ? 3 : 2) : 0),
                 {8, p.y + 5}, font, 0.45, ink, 1, cv::LINE_AA);
-  }
+  });
   cv::rectangle(img, ax.area, ink, 1);
   cv::putText(img, xlabel, {ax.area.x + ax.area.width / 2 - 40, img.rows - 15}, font, 0.55, ink, 1,
               cv::LINE_AA);
@@ -231,16 +249,19 @@ cv::Mat plot_error_over_distance(const EvalResult& r, int width, int height) {
 }
 
 void write_report(const EvalResult& r, const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
   write_text_atomically(dir / "summary.json", format_json(r));
   write_text_atomically(dir / "summary.md", "# Trajectory evaluation\n\n" + format_markdown(r));
-  auto png = [&](const std::string& name, const cv::Mat& img) {
-    write_atomically(dir / name, [&](const std::filesystem::path& tmp) {
-      require(cv::imwrite(tmp.string(), img), (dir / name).string() + ": cannot write PNG");
-    });
-  };
-  png("top_view.png", plot_top_view(r));
-  png("error_over_distance.png", plot_error_over_distance(r));
+  write_image_in_staged_folder(dir / "top_view.png", plot_top_view(r));
+  write_image_in_staged_folder(dir / "error_over_distance.png", plot_error_over_distance(r));
+}
+
+void write_report_folder(const EvalResult& r, const std::filesystem::path& dir,
+                         const OutputRules& rules) {
+  // The whole folder or nothing: a failure (or a kill) while plotting leaves
+  // no summary without its plots.
+  StagedFolder staged(dir, rules);
+  write_report(r, staged.path());
+  staged.commit();
 }
 
 }  // namespace aploop::eval

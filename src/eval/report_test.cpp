@@ -11,6 +11,17 @@
 namespace aploop::eval {
 namespace {
 
+// Pixels of the estimate's colour (red): the curve was drawn.
+int red_pixels(const cv::Mat& img) {
+  int red = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const auto p = img.at<cv::Vec3b>(y, x);
+      red += p[2] > 180 && p[1] < 90 && p[0] < 90;
+    }
+  return red;
+}
+
 TEST(Report, WritesJsonMarkdownAndPlots) {
   namespace fs = std::filesystem;
   const Trajectory gt = testing::wavy_flight();
@@ -18,7 +29,7 @@ TEST(Report, WritesJsonMarkdownAndPlots) {
   for (std::size_t k = 0; k < est.size(); ++k) est.poses[k].translation().y() += 0.002 * k;
   const EvalResult r = evaluate(gt, est, {});
   const fs::path dir = fs::temp_directory_path() / ("aploop_report_" + std::to_string(::getpid()));
-  write_report(r, dir);
+  write_report_folder(r, dir);
   std::ifstream in(dir / "summary.json");
   const auto j = nlohmann::json::parse(in);
   for (const char* key :
@@ -32,19 +43,31 @@ TEST(Report, WritesJsonMarkdownAndPlots) {
     const cv::Mat img = cv::imread((dir / png).string());
     ASSERT_FALSE(img.empty()) << png;
     // Both curves were drawn: red (estimate) pixels exist.
-    int red = 0;
-    for (int y = 0; y < img.rows; ++y)
-      for (int x = 0; x < img.cols; ++x) {
-        const auto p = img.at<cv::Vec3b>(y, x);
-        red += p[2] > 180 && p[1] < 90 && p[0] < 90;
-      }
-    EXPECT_GT(red, 100) << png;
+    EXPECT_GT(red_pixels(img), 100) << png;
   }
   std::ifstream md(dir / "summary.md");
   const std::string text((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(text.find("| ATE RMSE [m] |"), std::string::npos);
   EXPECT_NE(format_summary(r).find("ATE RMSE"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// Far from the origin the tick loop added a step that no longer changed the
+// coordinate and never ended; the plot must finish and still show the curves.
+TEST(Report, PlotsTrajectoriesFarFromTheOrigin) {
+  for (const double offset : {1e9, 1e15, -3e17}) {
+    Trajectory gt = testing::wavy_flight();
+    for (auto& pose : gt.poses) pose.translation() += Eigen::Vector3d(offset, -offset, 0.0);
+    Trajectory est = gt;
+    for (std::size_t k = 0; k < est.size(); ++k) est.poses[k].translation().y() += 0.002 * k;
+    EvalOptions o;
+    o.alignment = Alignment::none;
+    const EvalResult r = evaluate(gt, est, o);
+    for (const cv::Mat& img : {plot_top_view(r), plot_error_over_distance(r)}) {
+      ASSERT_FALSE(img.empty()) << offset;
+      EXPECT_GT(red_pixels(img), 0) << "offset " << offset;
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "aploop/core/output.hpp"
 #include "aploop/eval/metrics.hpp"
 
 namespace aploop::eval {
@@ -20,7 +21,14 @@ cv::Mat plot_top_view(const EvalResult& result, int width = 800, int height = 80
 cv::Mat plot_error_over_distance(const EvalResult& result, int width = 900, int height = 450);
 
 /// Writes summary.json, summary.md, top_view.png, error_over_distance.png
-/// into `dir` (created), each file atomically.
+/// into the existing folder `dir`, for a caller that stages the folder
+/// itself (StagedFolder::path(), as `vo run` does).
 void write_report(const EvalResult& result, const std::filesystem::path& dir);
+
+/// The same files as the folder `dir` of their own, all or nothing (a
+/// StagedFolder: `rules` name the inputs and whether an earlier report may
+/// be replaced).
+void write_report_folder(const EvalResult& result, const std::filesystem::path& dir,
+                         const OutputRules& rules = {});
 
 }  // namespace aploop::eval
