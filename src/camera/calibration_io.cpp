@@ -52,14 +52,26 @@ cv::FileNode need(const cv::FileStorage& fs, const std::string& key, const std::
   return n;
 }
 
+// A matrix under `key`; OpenCV throws on a malformed one (a "data" list
+// shorter than rows x cols, an unknown "dt"): that is bad input, so it is
+// rethrown as one line naming the file and the key.
+cv::Mat matrix(const cv::FileNode& n, const std::string& key, const std::string& source) {
+  cv::Mat m;
+  try {
+    n >> m;
+  } catch (const cv::Exception& e) {
+    throw Error(source + ": key '" + key + "' is not a valid matrix (" + e.err + ")");
+  }
+  return m;
+}
+
 double number(const cv::FileStorage& fs, const std::string& key, const std::string& source) {
   cv::FileNode n = need(fs, key, source);
   double v = 0.0;
   if (n.isReal() || n.isInt()) {
     v = static_cast<double>(n);
   } else if (n.isMap() || n.isSeq()) {
-    cv::Mat m;
-    n >> m;  // e.g. xi stored as a 1x1 matrix
+    cv::Mat m = matrix(n, key, source);  // e.g. xi stored as a 1x1 matrix
     require(m.total() == 1, source + ": key '" + key + "' must be a number");
     m.convertTo(m, CV_64F);
     v = m.at<double>(0);
@@ -203,11 +215,17 @@ OmnidirCalibration read_omnidir_yaml(const std::filesystem::path& path,
   cv::FileStorage fs = open_yaml(path);
   OmnidirCalibration out;
   auto& p = out.params;
-  cv::Mat K, D;
-  need(fs, "camera_matrix", source) >> K;
-  need(fs, "distortion_coefficients", source) >> D;
-  require(K.rows == 3 && K.cols == 3, source + ": camera_matrix must be 3x3");
-  require(D.total() == 4, source + ": distortion_coefficients must hold k1 k2 p1 p2");
+  cv::Mat K = matrix(need(fs, "camera_matrix", source), "camera_matrix", source);
+  cv::Mat D =
+      matrix(need(fs, "distortion_coefficients", source), "distortion_coefficients", source);
+  require(K.rows == 3 && K.cols == 3 && K.channels() == 1, [&] {
+    return source + ": camera_matrix must be 3x3, found " + std::to_string(K.rows) + "x" +
+           std::to_string(K.cols);
+  });
+  require(D.total() == 4 && D.channels() == 1, [&] {
+    return source + ": distortion_coefficients must hold 4 values (k1 k2 p1 p2), found " +
+           std::to_string(D.total() * D.channels());
+  });
   K.convertTo(K, CV_64F);
   D.convertTo(D, CV_64F);
   p.fx = K.at<double>(0, 0);

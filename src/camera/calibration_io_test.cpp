@@ -150,6 +150,33 @@ TEST(Omnidir, MissingKeysAreNamed) {
   fs::remove_all(dir);
 }
 
+TEST(Omnidir, MalformedMatricesAreNamedOnOneLine) {
+  // A "data" list shorter than rows x cols made OpenCV throw its own
+  // multi-line exception; it must be an Error naming the file and the key.
+  const fs::path dir = temp_dir("omni_short");
+  const fs::path file = dir / "c.yaml";
+  const std::string tail =
+      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: d\n"
+      "   data: [ 0, 0, 0, 0 ]\nxi: 1.0\nimage_width: 10\nimage_height: 10\n";
+  for (const std::string& matrix :
+       {std::string("camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                    "   data: [ 500., 0., 5. ]\n"),
+        std::string("camera_matrix: !!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n"
+                    "   data: [ 500., 0., 5., 1. ]\n")}) {
+    std::ofstream(file) << "%YAML:1.0\n---\n" << matrix << tail;
+    try {
+      read_omnidir_yaml(file);
+      ADD_FAILURE() << "no error for " << matrix;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+      EXPECT_NE(what.find("camera_matrix"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  fs::remove_all(dir);
+}
+
 class SaveLoadTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SaveLoadTest, EveryCatalogCameraRoundTripsThroughItsNativeFile) {
