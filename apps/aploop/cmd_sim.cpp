@@ -1,11 +1,12 @@
 // aploop sim: render a synthetic flight into an EuRoC dataset folder.
+#include <algorithm>
 #include <iostream>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/core/image_io.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
@@ -96,6 +97,14 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
       return;
     }
     aploop::require(!a->out.empty(), "sim: --out is required");
+    const auto scenes = aploop::sim::scene_names();
+    aploop::require(std::find(scenes.begin(), scenes.end(), a->scene) != scenes.end(), [&] {
+      return "sim: --scene '" + a->scene + "': unknown scene (known: " + join(scenes) + ")";
+    });
+    const auto cameras = aploop::camera::camera_names();
+    aploop::require(std::find(cameras.begin(), cameras.end(), a->camera) != cameras.end(), [&] {
+      return "sim: --camera '" + a->camera + "': unknown camera (known: " + join(cameras) + ")";
+    });
     const auto preset = aploop::sim::parse_preset(a->preset);
     const auto camera = aploop::camera::make_camera(a->camera);
     // Validate the cheap options before building the scene.
@@ -136,12 +145,11 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
                           std::to_string(spec.duration) + " s)");
       aploop::require(std::filesystem::path(a->out).extension() == ".png",
                       "sim: --snapshot writes a .png file");
+      aploop::check_output_file(a->out, {});
       const aploop::sim::FlightTrajectory traj(spec.design, spec.duration);
       const aploop::sim::Renderer renderer(spec.scene, camera, o.render);
       const auto frame = renderer.render(traj, a->snapshot, 0);
-      aploop::write_atomically(a->out, [&](const std::filesystem::path& tmp) {
-        aploop::require(cv::imwrite(tmp.string(), frame.image), a->out + ": cannot write");
-      });
+      aploop::write_image(a->out, frame.image);
       std::cout << "wrote " << a->out << "\n";
       return;
     }
