@@ -4,6 +4,7 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/validate.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
 #include "aploop/eval/trajectory.hpp"
@@ -42,8 +43,7 @@ void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
     options.alignment = aploop::eval::parse_alignment(args->align);
     options.max_time_difference = args->max_dt;
     options.time_offset = args->offset;
-    const std::string problem = options.validate();
-    aploop::require(problem.empty(), "eval: " + problem);
+    aploop::require_valid(options.validate());
     const aploop::OutputRules rules{{args->gt, args->est}, args->overwrite};
     if (!args->out.empty()) aploop::check_output_folder(args->out, rules);  // before the work
     const auto gt = aploop::eval::read_trajectory(args->gt);
