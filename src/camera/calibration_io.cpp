@@ -13,6 +13,7 @@
 #include "aploop/core/file_io.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/core/text.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::camera {
 namespace {
@@ -52,14 +53,26 @@ cv::FileNode need(const cv::FileStorage& fs, const std::string& key, const std::
   return n;
 }
 
+// A matrix under `key`; OpenCV throws on a malformed one (a "data" list
+// shorter than rows x cols, an unknown "dt"): that is bad input, so it is
+// rethrown as one line naming the file and the key.
+cv::Mat matrix(const cv::FileNode& n, const std::string& key, const std::string& source) {
+  cv::Mat m;
+  try {
+    n >> m;
+  } catch (const cv::Exception& e) {
+    throw Error(source + ": key '" + key + "' is not a valid matrix (" + e.err + ")");
+  }
+  return m;
+}
+
 double number(const cv::FileStorage& fs, const std::string& key, const std::string& source) {
   cv::FileNode n = need(fs, key, source);
   double v = 0.0;
   if (n.isReal() || n.isInt()) {
     v = static_cast<double>(n);
   } else if (n.isMap() || n.isSeq()) {
-    cv::Mat m;
-    n >> m;  // e.g. xi stored as a 1x1 matrix
+    cv::Mat m = matrix(n, key, source);  // e.g. xi stored as a 1x1 matrix
     require(m.total() == 1, source + ": key '" + key + "' must be a number");
     m.convertTo(m, CV_64F);
     v = m.at<double>(0);
@@ -82,7 +95,7 @@ std::optional<Annulus> read_annulus(const cv::FileStorage& fs, const std::string
   a.inner_radius = number(fs, "mask_inner_radius", source);
   a.outer_radius = number(fs, "mask_outer_radius", source);
   const std::string problem = a.validate();
-  require(problem.empty(), source + ": " + problem);
+  require(problem.empty(), [&] { return source + ": " + problem; });
   return a;
 }
 
@@ -162,11 +175,11 @@ OcamCalibration parse_ocamcalib(std::string_view text, const std::string& source
     a.inner_radius = lines[5].values[2];
     a.outer_radius = lines[5].values[3];
     const std::string problem = a.validate();
-    require(problem.empty(), where(source, lines[5].line) + ": " + problem);
+    require(problem.empty(), [&] { return where(source, lines[5].line) + ": " + problem; });
     out.annulus = a;
   }
   const std::string problem = p.validate();
-  require(problem.empty(), source + ": " + problem);
+  require(problem.empty(), [&] { return source + ": " + problem; });
   return out;
 }
 
@@ -203,11 +216,17 @@ OmnidirCalibration read_omnidir_yaml(const std::filesystem::path& path,
   cv::FileStorage fs = open_yaml(path);
   OmnidirCalibration out;
   auto& p = out.params;
-  cv::Mat K, D;
-  need(fs, "camera_matrix", source) >> K;
-  need(fs, "distortion_coefficients", source) >> D;
-  require(K.rows == 3 && K.cols == 3, source + ": camera_matrix must be 3x3");
-  require(D.total() == 4, source + ": distortion_coefficients must hold k1 k2 p1 p2");
+  cv::Mat K = matrix(need(fs, "camera_matrix", source), "camera_matrix", source);
+  cv::Mat D =
+      matrix(need(fs, "distortion_coefficients", source), "distortion_coefficients", source);
+  require(K.rows == 3 && K.cols == 3 && K.channels() == 1, [&] {
+    return source + ": camera_matrix must be 3x3, found " + std::to_string(K.rows) + "x" +
+           std::to_string(K.cols);
+  });
+  require(D.total() == 4 && D.channels() == 1, [&] {
+    return source + ": distortion_coefficients must hold 4 values (k1 k2 p1 p2), found " +
+           std::to_string(D.total() * D.channels());
+  });
   K.convertTo(K, CV_64F);
   D.convertTo(D, CV_64F);
   p.fx = K.at<double>(0, 0);
@@ -229,7 +248,7 @@ OmnidirCalibration read_omnidir_yaml(const std::filesystem::path& path,
   }
   out.annulus = read_annulus(fs, source);
   const std::string problem = p.validate();
-  require(problem.empty(), source + ": " + problem);
+  require(problem.empty(), [&] { return source + ": " + problem; });
   return out;
 }
 
@@ -282,7 +301,7 @@ std::unique_ptr<CameraModel> load_camera(const std::filesystem::path& path) {
     p.inner_radius = number(fs, "inner_radius", source);
     p.outer_radius = number(fs, "outer_radius", source);
     const std::string problem = p.validate();
-    require(problem.empty(), source + ": " + problem);
+    require(problem.empty(), [&] { return source + ": " + problem; });
     return std::make_unique<HyperbolicCamera>(p);
   } else if (model == "pinhole") {
     PinholeParams p{number(fs, "fx", source),
@@ -292,7 +311,7 @@ std::unique_ptr<CameraModel> load_camera(const std::filesystem::path& path) {
                     width,
                     height};
     const std::string problem = p.validate();
-    require(problem.empty(), source + ": " + problem);
+    require(problem.empty(), [&] { return source + ": " + problem; });
     cam = std::make_unique<PinholeCamera>(p);
   } else if (model == "equidistant") {
     EquidistantParams p{number(fs, "fx", source),
@@ -303,7 +322,7 @@ std::unique_ptr<CameraModel> load_camera(const std::filesystem::path& path) {
                         width,
                         height};
     const std::string problem = p.validate();
-    require(problem.empty(), source + ": " + problem);
+    require(problem.empty(), [&] { return source + ": " + problem; });
     cam = std::make_unique<EquidistantCamera>(p);
   } else if (model == "equirectangular") {
     cam = std::make_unique<EquirectangularCamera>(EquirectangularParams{width, height});

@@ -4,5 +4,5 @@ aploop_module(sim
   TESTS flight_trajectory_test.cpp imu_test.cpp scene_test.cpp renderer_test.cpp
         euroc_writer_test.cpp
   DEPS aploop::core aploop::camera Eigen3::Eigen OpenCV::core
-  PRIVATE_DEPS OpenCV::imgproc OpenCV::imgcodecs nlohmann_json::nlohmann_json
-  TEST_DEPS OpenCV::imgproc OpenCV::imgcodecs)
+  PRIVATE_DEPS OpenCV::imgproc OpenCV::imgcodecs nlohmann_json::nlohmann_json yaml-cpp
+  TEST_DEPS OpenCV::imgproc OpenCV::imgcodecs yaml-cpp)

@@ -1,4 +1,6 @@
 #pragma once
+// Private to the vo module (Ceres types stay out of include/).
+//
 // The image-space error of the thesis's motion-and-depth estimation (spec
 // vo.md, "inverse estimation"): a feature seen first in its anchor frame a
 // with unit bearing b_a is a world point at depth d = 1/rho along b_a; its
@@ -29,18 +31,6 @@
 
 namespace aploop::vo {
 
-/// Camera pose in the VO world: p_world = rotation * p_cam + translation.
-struct CameraPose {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  [[nodiscard]] Eigen::Vector3d to_world(const Eigen::Vector3d& p_cam) const {
-    return rotation * p_cam + translation;
-  }
-  [[nodiscard]] Eigen::Vector3d to_camera(const Eigen::Vector3d& p_world) const {
-    return rotation.transpose() * (p_world - translation);
-  }
-};
-
 /// Residual value returned when the point falls outside the camera's domain:
 /// large (so robust losses treat it as an outlier) but finite, with zero
 /// Jacobians, so one bad feature cannot poison the solve.
@@ -48,8 +38,8 @@ inline constexpr double kInvalidResidual = 50.0;
 
 class FixedFrameCost : public ceres::SizedCostFunction<2, 1> {
  public:
-  FixedFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,
-                 const Eigen::Vector3d& anchor_bearing, const CameraPose& frame,
+  FixedFrameCost(const camera::CameraModel& camera, const Eigen::Isometry3d& anchor,
+                 const Eigen::Vector3d& anchor_bearing, const Eigen::Isometry3d& frame,
                  const Eigen::Vector2d& observed, double sigma_px);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -64,8 +54,8 @@ class FixedFrameCost : public ceres::SizedCostFunction<2, 1> {
 
 class CurrentFrameCost : public ceres::SizedCostFunction<2, 3, 3, 1> {
  public:
-  CurrentFrameCost(const camera::CameraModel& camera, const CameraPose& anchor,
-                   const Eigen::Vector3d& anchor_bearing, const CameraPose& predicted,
+  CurrentFrameCost(const camera::CameraModel& camera, const Eigen::Isometry3d& anchor,
+                   const Eigen::Vector3d& anchor_bearing, const Eigen::Isometry3d& predicted,
                    const Eigen::Vector2d& observed, double sigma_px);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -74,13 +64,13 @@ class CurrentFrameCost : public ceres::SizedCostFunction<2, 3, 3, 1> {
   const camera::CameraModel* camera_;
   Eigen::Vector3d anchor_point_;   ///< R_a b_a
   Eigen::Vector3d anchor_origin_;  ///< t_a
-  CameraPose predicted_;
+  Eigen::Isometry3d predicted_;
   Eigen::Vector2d observed_;
   double inv_sigma_;
 };
 
 /// The pose of the current frame for a given increment (w, dt).
-CameraPose apply_increment(const CameraPose& predicted, const Eigen::Vector3d& w,
-                           const Eigen::Vector3d& dt);
+Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& predicted, const Eigen::Vector3d& w,
+                                  const Eigen::Vector3d& dt);
 
 }  // namespace aploop::vo
