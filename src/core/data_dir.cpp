@@ -31,7 +31,7 @@ fs::path find_data_dir(const char* env, const fs::path& program, const fs::path&
   std::string looked;
   if (!program.empty()) {
     // <prefix>/bin/<program> -> <prefix>/share/aploop/data
-    const fs::path installed = program.parent_path().parent_path() / "share" / "aploop" / "data";
+    fs::path installed = program.parent_path().parent_path() / "share" / "aploop" / "data";
     if (is_folder(installed)) return installed;
     looked += installed.string() + ", ";
   }
