@@ -33,7 +33,7 @@ fi
 "$cmake" --build "$tmp/consumer" >"$tmp/build.log" 2>&1 || { cat "$tmp/build.log"; fail "consumer build"; }
 out=$("$tmp/consumer/plan_scenario2") || fail "consumer run (exit $?): $out"
 echo "$out"
-grep -q "put on top cutting board" <<<"$out" || fail "consumer printed no plan step for the cutting board"
+grep -qF "put on top: cutting board -> plate" <<<"$out" || fail "consumer printed no step putting the cutting board on the plate"
 
 # 2. The installed CLI, run from elsewhere, finds the data of its own prefix.
 scene="$p/share/aploop/data/scenarios/scenario2.json"
