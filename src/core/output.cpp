@@ -5,7 +5,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
-#include <ranges>
 
 #include "aploop/core/error.hpp"
 
@@ -110,7 +109,10 @@ StagedFolder::StagedFolder(const fs::path& target, const OutputRules& rules) : r
     missing.push_back(p);
     if (p == p.parent_path()) break;
   }
-  for (const fs::path& p : std::views::reverse(missing)) {
+  // Reverse iterators, not std::views::reverse: clang 14 with libstdc++ 12
+  // (the fuzz preset) cannot compile the view.
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    const fs::path& p = *it;
     std::error_code ec;
     fs::create_directory(p, ec);
     require(!ec, [&] { return p.string() + ": cannot create folder (" + ec.message() + ")"; });
@@ -126,8 +128,8 @@ StagedFolder::~StagedFolder() {
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
-  for (const fs::path& p : std::views::reverse(created_parents_)) {
-    if (is_empty_folder(p)) fs::remove(p, ec);
+  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) {
+    if (is_empty_folder(*it)) fs::remove(*it, ec);
   }
 }
 

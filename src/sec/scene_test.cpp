@@ -66,17 +66,16 @@ TEST(Scene, IdsBeyondIntAreNamedNotWrapped) {
 
 TEST(Scene, MoreObjectsThanTheLimitAreRefused) {
   std::string text = R"({"format": "aploop.scene/1", "objects": [)";
-  for (std::size_t k = 0; k <= kMaxSceneObjects; ++k)
+  for (std::size_t k = 0; k <= kMaxSceneObjects; ++k) {
     text += (k ? "," : "") + std::string(R"({"id": )") + std::to_string(k) + R"(, "name": "o)" +
-            std::to_string(k) + ""
-}
-";
-    text += "]}";
-const std::string e = error_of(text);
-EXPECT_NE(e.find("bad.json: " + std::to_string(kMaxSceneObjects + 1) +
-                 " objects; a scene holds at most " + std::to_string(kMaxSceneObjects)),
-          std::string::npos)
-    << e;
+            std::to_string(k) + R"("})";
+  }
+  text += "]}";
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("bad.json: " + std::to_string(kMaxSceneObjects + 1) +
+                   " objects; a scene holds at most " + std::to_string(kMaxSceneObjects)),
+            std::string::npos)
+      << e;
 }
 
 TEST(Scene, JsonRoundTripKeepsState) {

@@ -193,7 +193,7 @@ import json, sys
 objs = [{"id": 0, "name": "table", "kinds": ["support"]}] + [{"id": k, "name": "o%d" % k, "on": "table"} for k in range(1, 3000)]
 json.dump({"format": "aploop.scene/1", "objects": objs, "touching": [["table", "o%d" % k] for k in range(1, 3000)]}, open(sys.argv[1], "w"))
 ' "$tmp/many.json"
-expect_error "scene with 3000 objects" "many.json: 3000 objects; a scene holds at most 256" -- "$bin" scene "$tmp/many.json"
+expect_error "scene with 3000 objects" "many.json: 3000 objects; a scene holds at most 64" -- "$bin" scene "$tmp/many.json"
 expect_error "plan with 3000 objects" "many.json: 3000 objects" -- "$bin" plan "$tmp/many.json" --action "put on top" --main o1 --secondary o2
 
 # --- plan: unbounded --max-plans, partial outputs, --emit-pddl with a recipe -------------
