@@ -8,6 +8,7 @@
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/lie.hpp"
 #include "reprojection_cost.hpp"
+#include "test_pose.hpp"
 
 namespace aploop::vo {
 namespace {
@@ -32,23 +33,24 @@ Eigen::MatrixXd numeric_jacobian(const ceres::CostFunction& cost, std::vector<do
   return J;
 }
 
-Eigen::Isometry3d pose_of(const Eigen::Vector3d& rotation_vector,
-                          const Eigen::Vector3d& translation) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = so3::exp(rotation_vector);
-  T.translation() = translation;
-  return T;
-}
+using testing::pose_of;
+
+// One feature of the cost tests: anchor, an older fixed frame, the predicted
+// current frame, a bearing the camera sees (a pixel in the annulus) and an
+// observation.
+struct CostSetup {
+  camera::MountedCamera cam = camera::make_camera("cata480");
+  Eigen::Isometry3d anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
+  Eigen::Isometry3d older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
+  Eigen::Isometry3d predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
+  camera::Bearing bearing = cam.model->unproject({330.0, 200.0});
+  Eigen::Vector2d obs{320.0, 210.0};
+};
 
 TEST(ReprojectionCost, AnalyticJacobiansMatchNumeric) {
-  const auto cam = camera::make_camera("cata480");
-  const Eigen::Isometry3d anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
-  const Eigen::Isometry3d older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
-  const Eigen::Isometry3d predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
-  // A bearing the camera sees: unproject a pixel in the annulus.
-  const auto bearing = cam.model->unproject({330.0, 200.0});
+  const CostSetup c;
+  const auto& [cam, anchor, older, predicted, bearing, obs] = c;
   ASSERT_TRUE(bearing.valid);
-  const Eigen::Vector2d obs(320.0, 210.0);
   double rho = 0.4;
   {
     FixedFrameCost cost(*cam.model, anchor, bearing.bearing, older, obs, 0.7);
@@ -87,13 +89,9 @@ TEST(ReprojectionCost, AnalyticJacobiansMatchNumeric) {
 // Ceres' own check of the analytic Jacobians (central differences of its
 // NumericDiff, relative error per entry), at several rho and increments.
 TEST(ReprojectionCost, CeresGradientCheckerAcceptsBothCosts) {
-  const auto cam = camera::make_camera("cata480");
-  const Eigen::Isometry3d anchor = pose_of({0.05, -0.1, 0.3}, {0.2, -0.1, 0.05});
-  const Eigen::Isometry3d older = pose_of({0.02, 0.05, 0.1}, {0.35, 0.0, 0.1});
-  const Eigen::Isometry3d predicted = pose_of({-0.04, 0.08, 0.25}, {0.5, 0.1, 0.0});
-  const auto bearing = cam.model->unproject({330.0, 200.0});
+  const CostSetup c;
+  const auto& [cam, anchor, older, predicted, bearing, obs] = c;
   ASSERT_TRUE(bearing.valid);
-  const Eigen::Vector2d obs(320.0, 210.0);
   ceres::NumericDiffOptions numeric;
   const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
   for (double rho : {0.05, 0.4, 1.5}) {

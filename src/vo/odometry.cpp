@@ -36,17 +36,6 @@ std::string OdometryOptions::validate(std::string_view owner) const {
   return v.message();
 }
 
-namespace {
-
-Eigen::Isometry3d make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = rotation;
-  T.translation() = translation;
-  return T;
-}
-
-}  // namespace
-
 // Composes the stages, each its own class: FrameGate (which frames are
 // used), TrackSet (features), Initialiser (segment start), MotionModel
 // (prediction), FrameHistory (the poses of the window), body_motion (the
@@ -126,9 +115,10 @@ struct Odometry::Impl {
     const Eigen::Isometry3d step = T_world_ref.inverse() * init.T_world_cam;
     // Constant-velocity model: the average motion per frame since the reference.
     const double k = 1.0 / init.frames;
-    motion_model.observe(
-        make_pose(so3::exp(k * so3::log(Eigen::Matrix3d(step.linear()))), k * step.translation()),
-        (history.stamps[frame()] - history.stamps[ref]) * k);
+    Eigen::Isometry3d per_frame = Eigen::Isometry3d::Identity();
+    per_frame.linear() = so3::exp(k * so3::log(Eigen::Matrix3d(step.linear())));
+    per_frame.translation() = k * step.translation();
+    motion_model.observe(per_frame, (history.stamps[frame()] - history.stamps[ref]) * k);
     result.pose_valid = true;
     result.pose = init.T_world_cam * T_cam_body;
     result.motion = body_motion(T_body_cam, T_cam_body, T_world_ref, init.T_world_cam,

@@ -26,10 +26,10 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& predicted, const Eige
   // Re-orthonormalised: poses feed the next prediction (constant velocity
   // uses R_prev^T R_cur), which would amplify round-off frame after frame.
   const Eigen::Quaterniond q(predicted.linear() * so3::exp(w));
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = predicted.translation() + dt;
-  return T;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = q.normalized().toRotationMatrix();
+  pose.translation() = predicted.translation() + dt;
+  return pose;
 }
 
 FixedFrameCost::FixedFrameCost(const camera::CameraModel& camera, const Eigen::Isometry3d& anchor,

@@ -6,6 +6,7 @@
 #include "aploop/core/lie.hpp"
 #include "aploop/vo/depth_filter.hpp"
 #include "aploop/vo/two_view_init.hpp"
+#include "test_pose.hpp"
 
 namespace aploop::vo {
 namespace {
@@ -15,13 +16,7 @@ struct Scene {
   std::vector<double> depth;  // along the first bearing
 };
 
-Eigen::Isometry3d pose_of(const Eigen::Vector3d& rotation_vector,
-                          const Eigen::Vector3d& translation) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = so3::exp(rotation_vector);
-  T.translation() = translation;
-  return T;
-}
+using testing::pose_of;
 
 // Points all around the camera (an omnidirectional view), 1..6 m away.
 Scene make_scene(const Eigen::Isometry3d& second_pose, double noise_rad, unsigned seed,
