@@ -203,7 +203,7 @@ TEST(CameraProperties, ValidationNamesTheModelFieldAndValue) {
   }
   PolynomialParams p;
   p.pol = {70.0, 0.0, 1e-3};
-  EXPECT_EQ(p.validate(), "polynomial.pol[0] = 70: must be < 0 (the centre sees -z)");
+  EXPECT_EQ(p.validate(), "polynomial.pol[0] = 70: must be < 0 (a0: the centre sees -z)");
   p.pol = {-70.0};
   EXPECT_EQ(p.validate(), "polynomial.pol.size() = 1: must be >= 2 (a0 and a1)");
   HyperbolicParams h;

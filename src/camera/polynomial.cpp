@@ -15,7 +15,7 @@ std::string PolynomialParams::validate(std::string_view owner) const {
   for (std::size_t i = 0; i < pol.size() && v.ok(); ++i) {
     v.finite("pol[" + std::to_string(i) + "]", pol[i]);
   }
-  if (v.ok()) v.check(pol[0] < 0.0, "pol[0]", pol[0], "< 0 (the centre sees -z)");
+  if (v.ok()) v.check(pol[0] < 0.0, "pol[0]", pol[0], "< 0 (a0: the centre sees -z)");
   for (std::size_t i = 0; i < invpol.size() && v.ok(); ++i) {
     v.finite("invpol[" + std::to_string(i) + "]", invpol[i]);
   }
