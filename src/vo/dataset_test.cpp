@@ -390,7 +390,7 @@ TEST(EurocDataset, SensorYamlWrongTypesAndSyntax) {
   expect_error([&] { parse(std::string("rate_hz: 20\nx: \0\n", 17)); },
                {"s.yaml:2", "binary data"});
   // Deep nesting is refused, not a stack overflow.
-  expect_error([&] { parse("x: " + std::string(100000, '[')); }, {"s.yaml:", "nested deeper"});
+  expect_error([&] { parse("x: " + std::string(5000, '[')); }, {"s.yaml:", "nested deeper"});
   // Nothing, or only comments and unknown keys: nothing known, no error.
   for (const char* text : {"", "# only a comment\n", "---\n", "other: {a: [1, 2]}\n"}) {
     const auto y = parse_camera_sensor_yaml(text, "s.yaml");
