@@ -6,10 +6,10 @@
 // Monocular: the baseline has unit length; the caller fixes the scale.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
+#include <string_view>
 #include <vector>
-
-#include "aploop/vo/reprojection_cost.hpp"
 
 namespace aploop::vo {
 
@@ -21,14 +21,16 @@ struct TwoViewOptions {
   /// Median rotation-compensated parallax needed: too little baseline leaves
   /// the translation direction and the depths undetermined.
   double min_parallax_deg = 2.0;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "two_view") const;
 };
 
 struct TwoViewResult {
   bool ok = false;
   std::string failure;
-  /// Second camera in the first camera's frame, |translation| = 1.
-  CameraPose relative;
+  /// Second camera in the first camera's frame (p_first = T * p_second),
+  /// |translation| = 1.
+  Eigen::Isometry3d T_first_second = Eigen::Isometry3d::Identity();
   std::vector<char> inlier;
   std::vector<double> depth;  ///< Along the first bearing, baseline units (0 if not inlier).
   double median_parallax_deg = 0;
