@@ -144,7 +144,7 @@ TEST(Omnidir, MissingKeysAreNamed) {
 TEST(Omnidir, MalformedMatricesAreNamedOnOneLine) {
   // A "data" list shorter than rows x cols made OpenCV throw its own
   // multi-line exception; it must be an Error naming the file and the key.
-  const fs::path dir = temp_dir("omni_short");
+  const aploop::testing::TempDir dir("calib-omni_short");
   const fs::path file = dir / "c.yaml";
   const std::string tail =
       "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: d\n"
