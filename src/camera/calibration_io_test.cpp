@@ -165,7 +165,6 @@ TEST(Omnidir, MalformedMatricesAreNamedOnOneLine) {
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
   }
-  fs::remove_all(dir);
 }
 
 class SaveLoadTest : public ::testing::TestWithParam<std::string> {};
