@@ -44,7 +44,7 @@ expect_error "not an image" "fake.png: cannot decode" "$tmp/x.png" -- "$bin" den
 : >"$tmp/empty.png"
 expect_error "empty file" "empty.png" "$tmp/x.png" -- "$bin" denoise image "$tmp/empty.png" "$tmp/x.png"
 expect_error "window 0" "--window" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --window 0
-expect_error "window too large" "larger than the data" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --window 5000
+expect_error "window too large" "must be <= the data's size" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --window 5000
 expect_error "tau negative" "--tau" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --tau -1
 expect_error "tau NaN" "--tau" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --tau nan
 expect_error "bad window text" "--window" "$tmp/x.png" -- "$bin" denoise image "$photo" "$tmp/x.png" --window 3xz
@@ -74,7 +74,7 @@ expect_error "CSV ragged" "ragged.csv:3: ragged" "$tmp/o.csv" -- "$bin" denoise 
 printf 't,x\n0,1\n1,abc\n' >"$tmp/text.csv"
 expect_error "CSV non-numeric" "text.csv:3" "$tmp/o.csv" -- "$bin" denoise signal "$tmp/text.csv" "$tmp/o.csv"
 expect_error "CSV unknown column" "no column 'gz'" "$tmp/o.csv" -- "$bin" denoise signal "$tmp/imu.csv" "$tmp/o.csv" --columns gz
-expect_error "signal shorter than window" "larger than the data" "$tmp/o.csv" -- "$bin" denoise signal "$tmp/imu.csv" "$tmp/o.csv" --window 500
+expect_error "signal shorter than window" "must be <= the data's size" "$tmp/o.csv" -- "$bin" denoise signal "$tmp/imu.csv" "$tmp/o.csv" --window 500
 
 # --- stream -----------------------------------------------------------------
 "$bin" denoise stream --noise-sigma 0.5 <"$tmp/imu.csv" >"$tmp/stream.csv"
