@@ -4,32 +4,33 @@
 #include <numbers>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/validate.hpp"
 
 namespace aploop::vo {
 
-std::string DepthFilterOptions::validate() const {
-  if (!(angle_sigma_rad > 0)) return "angle_sigma_rad must be positive";
-  if (!(min_parallax_deg >= 0)) return "min_parallax_deg must not be negative";
-  if (!(outlier_sigmas > 0)) return "outlier_sigmas must be positive";
-  if (max_outlier_votes < 1) return "max_outlier_votes must be at least 1";
-  if (!(converged_ratio > 0)) return "converged_ratio must be positive";
-  if (!(window_correlation >= 1)) return "window_correlation must be at least 1";
-  return {};
+std::string DepthFilterOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("angle_sigma_rad", angle_sigma_rad)
+      .non_negative("min_parallax_deg", min_parallax_deg)
+      .positive("outlier_sigmas", outlier_sigmas)
+      .at_least("max_outlier_votes", max_outlier_votes, 1)
+      .positive("converged_ratio", converged_ratio)
+      .at_least("window_correlation", window_correlation, 1.0);
+  return v.message();
 }
 
 DepthFilter::DepthFilter(const DepthFilterOptions& options) : options_(options) {
-  const std::string problem = options.validate();
-  require(problem.empty(), "depth filter: " + problem);
+  require_valid(options.validate());
 }
 
-std::optional<InverseDepth> DepthFilter::triangulate(const CameraPose& anchor,
+std::optional<InverseDepth> DepthFilter::triangulate(const Eigen::Isometry3d& T_world_anchor,
                                                      const Eigen::Vector3d& anchor_bearing,
-                                                     const CameraPose& other,
+                                                     const Eigen::Isometry3d& T_world_other,
                                                      const Eigen::Vector3d& bearing) const {
   // Closest points of the rays t_a + d a and t_o + e f (least squares in d, e).
-  const Eigen::Vector3d a = anchor.rotation * anchor_bearing;
-  const Eigen::Vector3d f = other.rotation * bearing;
-  const Eigen::Vector3d c = other.translation - anchor.translation;
+  const Eigen::Vector3d a = T_world_anchor.linear() * anchor_bearing;
+  const Eigen::Vector3d f = T_world_other.linear() * bearing;
+  const Eigen::Vector3d c = T_world_other.translation() - T_world_anchor.translation();
   const double cos_beta = std::clamp(a.dot(f), -1.0, 1.0);
   const double beta = std::acos(cos_beta);
   InverseDepth out;
@@ -39,8 +40,8 @@ std::optional<InverseDepth> DepthFilter::triangulate(const CameraPose& anchor,
   const double d = (a.dot(c) - cos_beta * f.dot(c)) / denom;
   const double e = (cos_beta * a.dot(c) - f.dot(c)) / denom;
   if (!(d > 0) || !(e > 0) || !std::isfinite(d)) return std::nullopt;
-  const Eigen::Vector3d point = anchor.translation + d * a;
-  const double range = (point - other.translation).norm();
+  const Eigen::Vector3d point = T_world_anchor.translation() + d * a;
+  const double range = (point - T_world_other.translation()).norm();
   const double sigma_d = range * options_.angle_sigma_rad / std::sin(beta);
   out.rho = 1.0 / d;
   const double sigma_rho = sigma_d / (d * d);

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/lie.hpp"
 #include "aploop/sim/imu.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 #include "aploop/vo/imu_integration.hpp"
@@ -34,12 +34,12 @@ EkfState random_state(std::mt19937& rng) {
   EkfState x;
   x.p = random_vector(rng, 2.0);
   x.v = random_vector(rng, 1.5);
-  x.q = so3_exp(random_vector(rng, 1.0));
+  x.q = so3::exp_quaternion(random_vector(rng, 1.0));
   x.gyro_bias = random_vector(rng, 0.05);
   x.accel_bias = random_vector(rng, 0.3);
   x.log_scale = -0.8;
   x.p_clone = x.p - random_vector(rng, 0.3);
-  x.q_clone = x.q * so3_exp(random_vector(rng, 0.2));
+  x.q_clone = x.q * so3::exp_quaternion(random_vector(rng, 0.2));
   return x;
 }
 
@@ -102,7 +102,7 @@ TEST(EkfJacobian, VoMeasurementMatchesFiniteDifferences) {
       const VoPrediction p = predict_vo(xs);
       Vector6 m;
       m.head<3>() = p.translation - z0.translation;
-      m.tail<3>() = so3_log(z0.rotation.conjugate() * p.rotation);
+      m.tail<3>() = so3::log(z0.rotation.conjugate() * p.rotation);
       return m;
     };
     for (int j = 0; j < kEkfErrorDim; ++j) {
@@ -136,7 +136,7 @@ Eigen::Matrix<double, 9, 1> pose_velocity_error(const Ekf& ekf, const sim::Fligh
   e.segment<3>(0) = s.T_world_body.translation() - ekf.position();
   e.segment<3>(3) = s.velocity_world - ekf.velocity();
   e.segment<3>(6) =
-      so3_log(ekf.orientation().conjugate() * Eigen::Quaterniond(s.T_world_body.linear()));
+      so3::log(ekf.orientation().conjugate() * Eigen::Quaterniond(s.T_world_body.linear()));
   return e;
 }
 
@@ -178,7 +178,7 @@ TEST(EkfPropagation, IdealImuReproducesTheFlight) {
 TEST(EkfPropagation, AtRestWithSettableGravityStaysPut) {
   // A tilted IMU at rest under a gravity of 9.80665: the filter with that
   // gravity stays put; with the default 9.81 it sinks by g_err t^2 / 2.
-  const Eigen::Quaterniond q = so3_exp(Eigen::Vector3d(0.2, -0.1, 0.5));
+  const Eigen::Quaterniond q = so3::exp_quaternion(Eigen::Vector3d(0.2, -0.1, 0.5));
   const double g = 9.80665;
   auto run = [&](const EkfOptions& options) {
     Ekf ekf(options);
@@ -222,8 +222,8 @@ class VoSource {
     z.translation =
         Ra.transpose() * (b.T_world_body.translation() - a.T_world_body.translation()) / lambda_ +
         n.head<3>();
-    z.rotation =
-        Eigen::Quaterniond(Ra.transpose() * b.T_world_body.linear()) * so3_exp(n.tail<3>());
+    z.rotation = Eigen::Quaterniond(Ra.transpose() * b.T_world_body.linear()) *
+                 so3::exp_quaternion(n.tail<3>());
     z.covariance = cov_;
     return z;
   }
@@ -567,6 +567,17 @@ TEST(EkfScale, ResetScaleFollowsAVoRestartWithANewScale) {
 // ---------------------------------------------------------------------------
 // Options and cost.
 
+TEST(EkfOptions, ValidateReturnsTheFirstProblemWithOwnerAndValue) {
+  EkfOptions o;
+  EXPECT_EQ(o.validate(), "");
+  o.gyro_noise_density = -1;
+  EXPECT_EQ(o.validate(), "ekf.gyro_noise_density = -1: must be >= 0");
+  EXPECT_EQ(o.validate("run.ekf"), "run.ekf.gyro_noise_density = -1: must be >= 0");
+  o = {};
+  o.max_gyro = 0;
+  EXPECT_EQ(o.validate(), "ekf.max_gyro = 0: must be > 0");
+}
+
 TEST(EkfOptions, InvalidFieldsAreNamed) {
   auto message = [](EkfOptions o) {
     try {
@@ -601,33 +612,30 @@ TEST(EkfOptions, InvalidFieldsAreNamed) {
   EXPECT_EQ(ekf.update(VoMotion{}).reason, VoStatus::kNotInitialised);
 }
 
-TEST(EkfPropagation, CostPerImuSampleAndPerUpdate) {
+// Speed is measured in bench/ekf_bench.cpp (build/bench/ekf_bench), not here:
+// this checks that the same long runs are accepted and keep a valid covariance.
+TEST(EkfPropagation, LongRunsOfSamplesAndUpdatesAreAccepted) {
   const Flight f = make_flight("office", sim::ImuNoise{}, 6);
   Ekf ekf;
   ekf.initialise(0.0, Eigen::Quaterniond(f.traj.attitude(0)), f.traj.position(0),
                  Eigen::Vector3d::Zero(), 1.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const ImuSample& m : f.imu) ekf.propagate(m);
-  const auto t1 = std::chrono::steady_clock::now();
-  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / f.imu.size();
+  for (const ImuSample& m : f.imu) ASSERT_EQ(ekf.propagate(m), ImuStatus::kAccepted);
+  EXPECT_EQ(ekf.counters().imu_rejected(), 0);
   VoMotion z;
   ekf.reclone();
   z.t_prev = ekf.clone_time();
   z.covariance *= 1e6;  // uninformative, always accepted
   const int n = 2000;
-  const auto t2 = std::chrono::steady_clock::now();
   for (int k = 0; k < n; ++k) {
     z.t = z.t_prev + 1e-3;
-    ekf.propagate_to(z.t);
+    ASSERT_TRUE(ekf.propagate_to(z.t));
     ekf.update(z);
     z.t_prev = z.t;
   }
-  const auto t3 = std::chrono::steady_clock::now();
-  const double us_update = std::chrono::duration<double, std::micro>(t3 - t2).count() / n;
-  std::printf("[ figures  ] cost: %.2f us per IMU sample, %.2f us per hold step + VO update\n", us,
-              us_update);
-  EXPECT_LT(us, 200.0);  // 200 Hz needs < 5000 us; loose for loaded machines
   EXPECT_EQ(ekf.counters().vo_accepted, n);
+  const EkfCovariance& P = ekf.covariance();
+  EXPECT_TRUE(P.allFinite());
+  EXPECT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
 }
 
 }  // namespace

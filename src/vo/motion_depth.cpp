@@ -5,17 +5,20 @@
 #include <cmath>
 #include <memory>
 
-#include "so3.hpp"
+#include "aploop/core/lie.hpp"
+#include "aploop/core/validate.hpp"
+#include "reprojection_cost.hpp"
 
 namespace aploop::vo {
 
-std::string MotionDepthOptions::validate() const {
-  if (!(sigma_px > 0) || !std::isfinite(sigma_px)) return "sigma_px must be positive";
-  if (!(huber_sigmas > 0)) return "huber_sigmas must be positive";
-  if (max_iterations < 1) return "max_iterations must be at least 1";
-  if (min_features < 3) return "min_features must be at least 3";
-  if (!(outlier_px > 0)) return "outlier_px must be positive";
-  return {};
+std::string MotionDepthOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("sigma_px", sigma_px)
+      .positive("huber_sigmas", huber_sigmas)
+      .positive("max_iterations", max_iterations)
+      .at_least("min_features", min_features, 3)
+      .positive("outlier_px", outlier_px);
+  return v.message();
 }
 
 namespace {
@@ -83,16 +86,18 @@ class FeatureCost : public ceres::CostFunction {
 
 }  // namespace
 
-MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const CameraPose& predicted,
+MotionDepthResult solve_motion_depth(const camera::CameraModel& camera,
+                                     const Eigen::Isometry3d& T_world_predicted,
                                      const std::vector<WindowFeature>& features,
                                      const MotionDepthOptions& options) {
+  require_valid(options.validate());
   MotionDepthResult result;
   const auto n = features.size();
   result.inverse_depth.resize(n);
   result.inverse_depth_variance.assign(n, 1e6);
   result.inlier.assign(n, 0);
   result.current_error_px.assign(n, 1e9);
-  result.pose = predicted;
+  result.T_world_cam = T_world_predicted;
 
   // Per-feature residual blocks; built once and used for the solve and the covariance.
   std::vector<std::vector<Block>> blocks(n);
@@ -104,14 +109,14 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
     result.inverse_depth[i] = rho[i];
     for (const auto& obs : f.observations) {
       Block b;
-      b.current = obs.pose == nullptr;
+      b.current = obs.T_world_cam == nullptr;
       if (b.current) {
         current_index[i] = static_cast<int>(blocks[i].size());
-        b.cost = std::make_unique<CurrentFrameCost>(camera, f.anchor, f.anchor_bearing, predicted,
-                                                    obs.pixel, options.sigma_px);
+        b.cost = std::make_unique<CurrentFrameCost>(camera, f.T_world_anchor, f.anchor_bearing,
+                                                    T_world_predicted, obs.pixel, options.sigma_px);
       } else {
-        b.cost = std::make_unique<FixedFrameCost>(camera, f.anchor, f.anchor_bearing, *obs.pose,
-                                                  obs.pixel, options.sigma_px);
+        b.cost = std::make_unique<FixedFrameCost>(camera, f.T_world_anchor, f.anchor_bearing,
+                                                  *obs.T_world_cam, obs.pixel, options.sigma_px);
       }
       blocks[i].push_back(std::move(b));
     }
@@ -182,7 +187,7 @@ MotionDepthResult solve_motion_depth(const camera::CameraModel& camera, const Ca
     result.failure = "non-finite motion";
     return result;
   }
-  result.pose = apply_increment(predicted, w_sol, dt_sol);
+  result.T_world_cam = apply_increment(T_world_predicted, w_sol, dt_sol);
 
   // Gauss-Newton Hessian at the solution with the Huber weights (IRLS), then
   // the Schur complement on the pose: S = H_pp - sum_i h_i h_i^T / H_ii.

@@ -6,10 +6,10 @@
 // keep disagreeing is dropped rather than averaged in.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
-
-#include "aploop/vo/reprojection_cost.hpp"
+#include <string_view>
 
 namespace aploop::vo {
 
@@ -22,7 +22,8 @@ struct DepthFilterOptions {
   /// Measurements from the sliding window reuse the same pixels frame after
   /// frame; their variance is multiplied by this to avoid overconfidence.
   double window_correlation = 3.0;
-  [[nodiscard]] std::string validate() const;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "depth_filter") const;
 };
 
 struct DepthEstimate {
@@ -48,9 +49,9 @@ class DepthFilter {
   /// front of both cameras or the parallax is below min_parallax_deg. The
   /// variance follows from the bearing noise: sigma_d = r sigma / sin(beta)
   /// (r: range from the second camera, beta: parallax), sigma_rho = sigma_d / d^2.
-  [[nodiscard]] std::optional<InverseDepth> triangulate(const CameraPose& anchor,
+  [[nodiscard]] std::optional<InverseDepth> triangulate(const Eigen::Isometry3d& T_world_anchor,
                                                         const Eigen::Vector3d& anchor_bearing,
-                                                        const CameraPose& other,
+                                                        const Eigen::Isometry3d& T_world_other,
                                                         const Eigen::Vector3d& bearing) const;
 
   /// Fuses a measurement (rho, variance) into `estimate`: Gaussian product
