@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/stats.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/eval/association.hpp"
 
@@ -75,9 +76,7 @@ EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptio
   const double n = static_cast<double>(src.size());
   r.ate_rmse_m = std::sqrt(sum2 / n);
   r.ate_mean_m = sum / n;
-  std::vector<double> sorted = r.error_m;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  r.ate_median_m = sorted[sorted.size() / 2];
+  r.ate_median_m = median(r.error_m);
   r.path_length_m = dist;
   r.final_displacement_global_m = r.error_m.back();
   // Final displacement: estimate aligned at its first pose (scale from the
