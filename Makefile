@@ -2,7 +2,13 @@
 # missing Debian packages first (scripts/install-deps skips what is present).
 JOBS ?= $(shell nproc)
 # Sanitizer runs stop at the first finding, with a stack trace (`make test-asan`).
-SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0 \
+# OpenCV's gphoto2 video backend, probed whenever a VideoCapture fails to
+# open, leaks inside libgphoto2/libltdl/libusb from a driver module it has
+# already unloaded, so LeakSanitizer cannot even name it for a suppression:
+# the sanitizer run leaves that backend out (scripts/lsan.supp holds the rest).
+SANITIZER_ENV = OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0 \
+                ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0 \
+                LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp:print_suppressions=0 \
                 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 # Tests left out of the ASan run (ctest -LE regex); see docs/development.md.
 ASAN_EXCLUDE ?= slow|install

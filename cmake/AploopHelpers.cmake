@@ -18,6 +18,16 @@ if(APLOOP_SANITIZE)
     # A UB finding fails the test instead of printing a line and going on.
     target_compile_options(aploop_warnings INTERFACE -fno-sanitize-recover=all)
   endif()
+  if(APLOOP_SANITIZE MATCHES "address")
+    # Eigen switches to its own aligned malloc when it sees ASan
+    # (__SANITIZE_ADDRESS__), while the Debian libraries built without ASan
+    # (Ceres) use plain malloc: an Eigen matrix allocated inside libceres and
+    # freed in our code (ceres::GradientChecker::ProbeResults) is then freed
+    # with the wrong function and ASan reports a heap-buffer-overflow. glibc's
+    # and ASan's malloc both align to 16 bytes, Eigen's default without AVX,
+    # so telling Eigen so keeps one allocator on both sides.
+    target_compile_definitions(aploop_warnings INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 
 # aploop_module(<name> SOURCES ... [TESTS ...] [DEPS ...] [PRIVATE_DEPS ...] [TEST_DEPS ...])
