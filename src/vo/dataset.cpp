@@ -14,18 +14,16 @@
 #include "aploop/core/csv.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::vo {
 namespace fs = std::filesystem;
 namespace {
 
-// Cells are echoed in messages; keep them short and printable so a binary file
-// still gives a one-line message.
+// Cells are echoed in messages through core's printable (short, so a binary
+// file still gives a one-line message); "..." says a long cell was cut.
 std::string printable(std::string_view cell) {
-  std::string out;
-  for (char c : cell.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';
-  if (cell.size() > 40) out += "...";
-  return out;
+  return aploop::printable(cell) + (cell.size() > 40 ? "..." : "");
 }
 
 std::string at_line(const std::string& source, std::size_t line) {
