@@ -1,0 +1,26 @@
+# The fleet (issue 13): a transport for the robot graph over Cyclone DDS with
+# ROS 2 wire-compatible names and types, map sharing and merging between
+# robots, MCAP recordings. Cyclone DDS's headers stay in the dds_*.cpp files.
+
+# Names: ROS 2 topic names and their DDS topics.
+set(FLEET_NAME_SOURCES topic_names.cpp)
+set(FLEET_NAME_TESTS topic_names_test.cpp)
+
+# Transport over DDS: ROS 2 message types (our IDL), QoS, discovery.
+set(FLEET_TRANSPORT_SOURCES)
+set(FLEET_TRANSPORT_TESTS)
+
+# Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
+set(FLEET_MAP_SOURCES)
+set(FLEET_MAP_TESTS)
+
+# Recording: CDR encoding, MCAP writer and reader.
+set(FLEET_RECORD_SOURCES)
+set(FLEET_RECORD_TESTS)
+
+aploop_module(fleet
+  SOURCES ${FLEET_NAME_SOURCES} ${FLEET_TRANSPORT_SOURCES} ${FLEET_MAP_SOURCES}
+          ${FLEET_RECORD_SOURCES}
+  TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS} ${FLEET_RECORD_TESTS}
+  DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
+  PRIVATE_DEPS)
