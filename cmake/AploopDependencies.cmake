@@ -31,6 +31,10 @@ find_package(mujoco 2.2 REQUIRED)
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiodcxx)
 find_library(APLOOP_I2C_LIBRARY NAMES i2c REQUIRED)
 find_package(CycloneDDS REQUIRED)
+# fleet's MCAP files: CRC32 from zlib, zstd-compressed chunks (what Foxglove
+# and rosbag2 read).
+find_package(ZLIB REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 if(APLOOP_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
