@@ -15,7 +15,7 @@ SANITIZER_ENV = OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0 \
 # robot and exec are numeric and threaded code checked by the release run.
 # Building only these keeps a fresh CI run near 30 minutes
 # (docs/development.md, "CI").
-ASAN_MODULES ?= core epf camera sim eval sec geometry
+ASAN_MODULES ?= core epf camera sim eval sec geometry fleet_record
 ASAN_LABELS = $(subst $(eval) ,|,$(strip $(ASAN_MODULES) cli))
 # Tests left out of the ASan run (ctest -LE regex).
 ASAN_EXCLUDE ?= slow|install

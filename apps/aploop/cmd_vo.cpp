@@ -18,6 +18,8 @@
 #include "aploop/core/progress.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
+#include "aploop/fleet/ros2_bag.hpp"
+#include "aploop/fleet/ros2_convert.hpp"
 #include "aploop/vo/dataset.hpp"
 #include "aploop/vo/frame_source.hpp"
 #include "aploop/vo/point_cloud.hpp"
@@ -32,7 +34,7 @@ struct VoArgs {
   std::string dataset, images, video, camera, imu = "on", out;
   double rate = 0;
   int max_features = 200, window = 5;
-  bool denoise = false, overwrite = false, quiet = false, gyro_prior = false;
+  bool denoise = false, overwrite = false, quiet = false, gyro_prior = false, mcap = false;
 };
 
 // The stages of timing.json and report.md, in pipeline order.
@@ -48,6 +50,61 @@ std::string timing_json(const aploop::vo::StageTimer& timer) {
   j["detail"] = nlohmann::ordered_json::parse(timer.to_json());
   j["unit"] = "median milliseconds per frame (wall clock)";
   return j.dump(2) + "\n";
+}
+
+// run.mcap (--mcap): the run as a ROS 2 recording, in time order, for
+// Foxglove / ros2 bag: /imu (sensor_msgs/Imu), /evo/pose and /tf (the
+// output trajectory in "world"), /evo/vo_pose (the VO poses, when fused),
+// /groundtruth/pose, and /evo/points (the final cloud, at the last pose).
+void write_recording(const fs::path& path, const aploop::vo::RunResult& r,
+                     const std::vector<aploop::vo::ImuSample>& imu,
+                     const std::optional<aploop::eval::Trajectory>& truth) {
+  using namespace aploop::fleet;
+  struct Sample {
+    double t;
+    std::string topic;
+    std::string_view type;
+    std::vector<std::uint8_t> cdr;
+  };
+  std::vector<Sample> samples;
+  auto add = [&samples](double t, std::string topic, const auto& m) {
+    samples.push_back(
+        {t, std::move(topic), ros2_type_name<std::decay_t<decltype(m)>>().ros, to_cdr(m)});
+  };
+  for (const auto& s : imu) {
+    msg::Imu m;
+    m.header = {to_ros_time(s.t), "imu"};
+    m.orientation_covariance[0] = -1.0;  // no orientation estimate (sensor_msgs/Imu convention)
+    m.angular_velocity = {s.gyro.x(), s.gyro.y(), s.gyro.z()};
+    m.linear_acceleration = {s.accel.x(), s.accel.y(), s.accel.z()};
+    add(s.t, "/imu", m);
+  }
+  auto poses = [&](const aploop::eval::Trajectory& tr, const std::string& topic,
+                   const std::string& frame, bool tf) {
+    for (std::size_t i = 0; i < tr.size(); ++i) {
+      const msg::Header h{to_ros_time(tr.stamps[i]), frame};
+      add(tr.stamps[i], topic, msg::PoseStamped{h, to_ros_pose(tr.poses[i])});
+      if (tf)
+        add(tr.stamps[i], "/tf", msg::TFMessage{{{h, "evo_body", to_ros_transform(tr.poses[i])}}});
+    }
+  };
+  poses(r.trajectory, "/evo/pose", "world", true);
+  if (r.fused) poses(r.vo_trajectory, "/evo/vo_pose", "vo_world", false);
+  if (truth) poses(*truth, "/groundtruth/pose", "world", false);
+  if (!r.trajectory.empty()) {
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(r.cloud.points.size());
+    for (const auto& p : r.cloud.points) points.push_back(p.position);
+    const double t = r.trajectory.stamps.back();
+    add(t, "/evo/points", to_point_cloud2(points, {to_ros_time(t), "world"}));
+  }
+  std::stable_sort(samples.begin(), samples.end(),
+                   [](const Sample& a, const Sample& b) { return a.t < b.t; });
+  Ros2BagWriter bag(path);
+  for (const auto& s : samples) {
+    bag.write_cdr(s.topic, s.type, s.cdr, to_nanoseconds(to_ros_time(std::max(s.t, 0.0))));
+  }
+  bag.close();
 }
 
 std::string report_markdown(const VoArgs& args, const aploop::vo::RunResult& r,
@@ -180,6 +237,11 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
     }
   }
   write_text_atomically(dir / "report.md", report_markdown(args, result, evaluation));
+  if (args.mcap) {
+    std::optional<eval::Trajectory> truth;
+    if (groundtruth) truth = eval::read_trajectory(*groundtruth);
+    write_recording(dir / "run.mcap", result, imu, truth);
+  }
   staging.commit();
 
   std::cout << "EVO: " << result.frames << " frames, " << result.trajectory.size() << " poses, "
@@ -195,7 +257,8 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
               << " m = drift " << evaluation->drift_percent << " %\n";
   }
   std::cout << "wrote " << args.out << "/{trajectory.tum,points.ply,timing.json,report.md"
-            << (evaluation ? ",summary.json,top_view.png,error_over_distance.png" : "") << "}\n";
+            << (evaluation ? ",summary.json,top_view.png,error_over_distance.png" : "")
+            << (args.mcap ? ",run.mcap" : "") << "}\n";
   // Without an initialisation the trajectory holds at most the origin pose.
   if (result.counters.initialisations == 0) {
     std::cerr << "aploop vo run: tracking never initialised (no pose estimated)\n";
@@ -217,7 +280,8 @@ void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
       "cam0/sensor.yaml), an image folder with stamps (data.csv, times.txt, numeric file\n"
       "names in ns, or --rate) or a live camera / video (--video 0, file or URL).\n"
       "Output folder: trajectory.tum, points.ply, timing.json, report.md, events.log and,\n"
-      "with ground truth, summary.json, top_view.png, error_over_distance.png.\n"
+      "with ground truth, summary.json, top_view.png, error_over_distance.png; with\n"
+      "--mcap, run.mcap (a ROS 2 recording: aploop mcap info run.mcap).\n"
       "Example: aploop sim --scene indoor --preset short --out out/indoor &&\n"
       "         aploop vo run --dataset out/indoor --out out/indoor-vo");
   run->add_option("--dataset", args->dataset, "EuRoC dataset folder");
@@ -239,6 +303,9 @@ void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
   run->add_option("--out", args->out, "Output folder")->required();
   run->add_flag("--overwrite", args->overwrite, "Replace an existing output folder");
   run->add_flag("--quiet", args->quiet, "No progress output");
+  run->add_flag("--mcap", args->mcap,
+                "Also write run.mcap: IMU, poses, /tf, ground truth and the cloud as a ROS 2 "
+                "recording (Foxglove, ros2 bag)");
   run->callback([args, &ctx]() { run_command(*args, ctx); });
 }
 

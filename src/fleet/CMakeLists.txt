@@ -14,13 +14,18 @@ set(FLEET_TRANSPORT_TESTS)
 set(FLEET_MAP_SOURCES)
 set(FLEET_MAP_TESTS)
 
-# Recording: CDR encoding, MCAP writer and reader.
-set(FLEET_RECORD_SOURCES)
-set(FLEET_RECORD_TESTS)
+# Recordings: CDR encoding of the ROS 2 messages, MCAP writer and reader. A
+# library of its own (core only, no middleware, no robot), so the recorder and
+# its fuzzers build without the rest of the fleet.
+aploop_module(fleet_record
+  SOURCES cdr.cpp ros2_cdr.cpp ros2_schemas.cpp ros2_convert.cpp mcap_format.cpp mcap_writer.cpp
+          mcap_reader.cpp ros2_bag.cpp
+  TESTS mcap_test.cpp cdr_test.cpp
+  DEPS aploop::core Eigen3::Eigen
+  PRIVATE_DEPS ZLIB::ZLIB PkgConfig::ZSTD)
 
 aploop_module(fleet
   SOURCES ${FLEET_NAME_SOURCES} ${FLEET_TRANSPORT_SOURCES} ${FLEET_MAP_SOURCES}
-          ${FLEET_RECORD_SOURCES}
-  TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS} ${FLEET_RECORD_TESTS}
-  DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
+  TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS}
+  DEPS aploop::core aploop::fleet_record aploop::robot Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS)

@@ -69,7 +69,7 @@ ds="$tmp/ds"
   --quiet --out "$ds" >/dev/null || { echo "FAIL: sim"; exit 1; }
 frames=$(tail -n +2 "$ds/mav0/cam0/data.csv" | wc -l)
 
-if vo --dataset "$ds" --out "$tmp/fused" >"$tmp/fused.txt" 2>&1; then
+if vo --dataset "$ds" --mcap --out "$tmp/fused" >"$tmp/fused.txt" 2>&1; then
   check_run "fused run" "$tmp/fused" $((frames / 2))
   if grep -q "mode: fused" "$tmp/fused/report.md" && grep -q "fused with the IMU" "$tmp/fused.txt" \
      && grep -q "(se3)" "$tmp/fused.txt" && [ -s "$tmp/fused/vo_trajectory.tum" ]; then
@@ -77,6 +77,34 @@ if vo --dataset "$ds" --out "$tmp/fused" >"$tmp/fused.txt" 2>&1; then
 else
   bad "fused run failed: $(cat "$tmp/fused.txt")"
 fi
+
+# --mcap: run.mcap is a ROS 2 recording that our reader checks end to end
+# (framing, CRCs, indexes) with one message per pose on /evo/pose and /tf.
+mcap="$tmp/fused/run.mcap"
+if "$bin" mcap info "$mcap" >"$tmp/info.txt" 2>&1 && grep -q "^profile:   ros2$" "$tmp/info.txt" \
+   && grep -q "/evo/pose .* $(grep -vc '^#' "$tmp/fused/trajectory.tum") msgs .*geometry_msgs/msg/PoseStamped (ros2msg) \[cdr\]" "$tmp/info.txt" \
+   && grep -q "/imu .*sensor_msgs/msg/Imu" "$tmp/info.txt" && grep -q "/tf .*tf2_msgs/msg/TFMessage" "$tmp/info.txt" \
+   && grep -q "/groundtruth/pose " "$tmp/info.txt" && grep -q "/evo/points .* 1 msgs .*sensor_msgs/msg/PointCloud2" "$tmp/info.txt"; then
+  ok "vo run --mcap: $(grep '^messages' "$tmp/info.txt")"
+else
+  bad "vo run --mcap: $(cat "$tmp/info.txt")"
+fi
+# A damaged recording: exit 2, one line naming the file and the byte.
+mcap_error() {
+  local name="$1" needle="$2" file="$3"
+  "$bin" mcap info "$file" >/dev/null 2>"$tmp/err.txt"
+  local rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err.txt")" -eq 1 ] && grep -q "^aploop: error: $file: .*$needle" "$tmp/err.txt"; then
+    ok "$name"; else bad "$name: exit $rc: $(cat "$tmp/err.txt")"; fi
+}
+size=$(stat -c %s "$mcap")
+head -c $((size / 2)) "$mcap" >"$tmp/half.mcap"
+mcap_error "truncated mcap" "byte [0-9]*: the trailing magic is missing" "$tmp/half.mcap"
+cp "$mcap" "$tmp/flip.mcap"
+printf '\x5a' | dd of="$tmp/flip.mcap" bs=1 seek=$((size / 3)) conv=notrunc 2>/dev/null
+mcap_error "corrupt mcap" "byte [0-9]*: " "$tmp/flip.mcap"
+mcap_error "not an mcap" "not an MCAP file" "$tmp/fused/report.md"
+mcap_error "missing mcap" "cannot open" "$tmp/none.mcap"
 
 if vo --dataset "$ds" --imu off --out "$tmp/vo" >"$tmp/vo.txt" 2>&1; then
   check_run "VO-only run" "$tmp/vo" $((frames / 2))
