@@ -7,8 +7,10 @@ set(FLEET_NAME_SOURCES topic_names.cpp)
 set(FLEET_NAME_TESTS topic_names_test.cpp)
 
 # Transport over DDS: ROS 2 message types (our IDL), QoS, discovery.
-set(FLEET_TRANSPORT_SOURCES)
-set(FLEET_TRANSPORT_TESTS)
+set(FLEET_TRANSPORT_SOURCES qos.cpp transport.cpp in_process_transport.cpp dds_transport.cpp
+    dds_codec.cpp)
+set(FLEET_TRANSPORT_TESTS transport_test.cpp)
+set(FLEET_TRANSPORT_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs)
 
 # Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
 set(FLEET_MAP_SOURCES)
@@ -23,4 +25,19 @@ aploop_module(fleet
           ${FLEET_RECORD_SOURCES}
   TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS} ${FLEET_RECORD_TESTS}
   DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS)
+  PRIVATE_DEPS CycloneDDS::ddsc)
+
+# The C types of our IDL (idlc at build time), compiled into aploop_fleet
+# itself rather than linked as a separate target, so the exported package
+# carries no extra library (idlc_generate comes with find_package(CycloneDDS)). Final extensibility: ROS 2 types are final and
+# XCDR1-encoded; the generated C is not ours to warn about.
+enable_language(C)
+list(TRANSFORM FLEET_TRANSPORT_IDL PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/idl/)
+list(TRANSFORM FLEET_TRANSPORT_IDL APPEND .idl)
+idlc_generate(TARGET aploop_fleet_idl FILES ${FLEET_TRANSPORT_IDL} DEFAULT_EXTENSIBILITY final
+              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl)
+get_target_property(_fleet_idl_sources aploop_fleet_idl INTERFACE_SOURCES)
+target_sources(aploop_fleet PRIVATE ${_fleet_idl_sources})
+set_source_files_properties(${_fleet_idl_sources} PROPERTIES COMPILE_OPTIONS -w)
+target_include_directories(aploop_fleet PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(aploop_fleet aploop_fleet_idl_generate)
