@@ -65,6 +65,12 @@ class QosHandle {
     dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(q.depth));
     dds_qset_durability(q_, q.durability == Durability::kVolatile ? DDS_DURABILITY_VOLATILE
                                                                   : DDS_DURABILITY_TRANSIENT_LOCAL);
+    // Cyclone keeps for late joiners what the durability-service history
+    // says (default: the last sample only); rmw_cyclonedds_cpp sets it to
+    // the history depth, so does this.
+    if (q.durability == Durability::kTransientLocal)
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(q.depth),
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
     const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
     dds_qset_data_representation(q_, 1, &xcdr1);
   }
