@@ -8,9 +8,9 @@ set(FLEET_NAME_TESTS topic_names_test.cpp)
 
 # Transport over DDS: ROS 2 message types (our IDL), QoS, discovery.
 set(FLEET_TRANSPORT_SOURCES qos.cpp transport.cpp in_process_transport.cpp dds_transport.cpp
-    dds_codec.cpp)
+    dds_codec.cpp message_yaml.cpp)
 set(FLEET_TRANSPORT_TESTS transport_test.cpp transport_peer_test.cpp messages_test.cpp
-    cdr_layout_test.cpp topic_bridge_test.cpp)
+    cdr_layout_test.cpp topic_bridge_test.cpp message_yaml_test.cpp)
 set(FLEET_TRANSPORT_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs)
 
 # Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
@@ -26,7 +26,7 @@ aploop_module(fleet
           ${FLEET_RECORD_SOURCES}
   TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS} ${FLEET_RECORD_TESTS}
   DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS CycloneDDS::ddsc)
+  PRIVATE_DEPS CycloneDDS::ddsc yaml-cpp)
 
 # The C types of our IDL (idlc at build time), compiled into aploop_fleet
 # itself rather than linked as a separate target, so the exported package
