@@ -26,11 +26,11 @@ using Keep = std::deque<std::shared_ptr<void>>;
 char* borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
 std::string own(const char* s) { return s ? std::string(s) : std::string(); }
 
-dds_sequence_octet borrow(const std::vector<std::uint8_t>& v) {
+dds_sequence_uint8 borrow(const std::vector<std::uint8_t>& v) {
   return {static_cast<std::uint32_t>(v.size()), static_cast<std::uint32_t>(v.size()),
           const_cast<std::uint8_t*>(v.data()), false};
 }
-std::vector<std::uint8_t> own(const dds_sequence_octet& s) {
+std::vector<std::uint8_t> own(const dds_sequence_uint8& s) {
   return s._length ? std::vector<std::uint8_t>(s._buffer, s._buffer + s._length)
                    : std::vector<std::uint8_t>();
 }

@@ -305,6 +305,12 @@ std::unique_ptr<Transport> make_dds_transport(const DdsOptions& options) {
   return std::make_unique<DdsTransport>(options);
 }
 
+DdsTypeFacts dds_type_facts(const std::type_info& type) {
+  const DdsCodec* c = find_dds_codec(type);
+  APLOOP_CHECK(c != nullptr, std::string("no IDL for ") + type.name());
+  return {c->descriptor->m_typename, c->descriptor->m_nkeys};
+}
+
 std::vector<std::uint8_t> dds_serialized(const MessageType& type, const void* message, int domain) {
   DdsOptions o;
   o.domain = domain;

@@ -5,6 +5,8 @@
 // included. Private to the fleet module and its tests; DDS-free.
 
 #include <cstdint>
+#include <string>
+#include <typeinfo>
 #include <vector>
 
 #include "aploop/fleet/transport.hpp"
@@ -19,5 +21,14 @@ template <class T>
 std::vector<std::uint8_t> dds_serialized(const T& message, int domain) {
   return dds_serialized(MessageType::of<T>(), &message, domain);
 }
+
+/// What the idlc-generated topic descriptor of a type declares: its DDS type
+/// name and the number of key fields (ROS 2 types have none).
+struct DdsTypeFacts {
+  std::string type_name;
+  std::uint32_t keys = 0;
+};
+/// Throws InternalError for a type without IDL.
+DdsTypeFacts dds_type_facts(const std::type_info& type);
 
 }  // namespace aploop::fleet

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "aploop/fleet/message_types.hpp"
 #include "aploop/fleet/transport.hpp"
+#include "dds_wire.hpp"
 
 namespace aploop::fleet {
 namespace {
@@ -28,6 +30,23 @@ TEST(Ros2TypeNames, DdsNamesMapBackToRosNames) {
   EXPECT_EQ(ros_type_from_dds("std_srvs::srv::dds_::Trigger_Request_"),
             "std_srvs/srv/Trigger_Request");
   EXPECT_EQ(ros_type_from_dds("HelloWorldData::Msg"), "HelloWorldData::Msg");
+}
+
+// The IDL compiled here declares, for every type, the DDS type name of
+// rmw_cyclonedds_cpp and no key (ROS 2 topics are keyless: one instance).
+TEST(Ros2TypeNames, IdlDescriptorsAreKeylessWithTheRosDdsNames) {
+  std::apply(
+      [](auto... tag) {
+        (
+            [&] {
+              using T = decltype(tag);
+              const DdsTypeFacts facts = dds_type_facts(typeid(T));
+              EXPECT_EQ(facts.type_name, ros2_type_name<T>().dds);
+              EXPECT_EQ(facts.keys, 0u) << facts.type_name;
+            }(),
+            ...);
+      },
+      MessageTypes{});
 }
 
 // Defaults of the .msg files: zeros, the identity quaternion.
