@@ -1,8 +1,8 @@
 // The Cyclone DDS transport. One participant per transport; one DDS topic
 // per ROS 2 topic ("rt/<name>", created once per participant); writers and
-// readers with ROS 2's QoS mapping (rmw_cyclonedds_cpp: reliability with a
-// 100 ms max blocking time, keep-last history, durability) and XCDR1 data
-// representation, the one ROS 2 uses. Discovery reads the built-in
+// readers with ROS 2's QoS (reliability, keep-last history, durability;
+// a 100 ms max blocking time of reliable writers is our choice) and XCDR1
+// data representation, the one ROS 2 uses. Discovery reads the built-in
 // DCPSPublication and DCPSSubscription topics, whose readers exist from the
 // start so that discover() sees everything announced since.
 
