@@ -28,15 +28,17 @@ aploop_module(fleet
   DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS CycloneDDS::ddsc yaml-cpp)
 
-# The C types of our IDL (idlc at build time), compiled into aploop_fleet
-# itself rather than linked as a separate target, so the exported package
-# carries no extra library (idlc_generate comes with find_package(CycloneDDS)). Final extensibility: ROS 2 types are final and
-# XCDR1-encoded; the generated C is not ours to warn about.
+# The C types of our IDL (idlc at build time; idlc_generate comes with
+# find_package(CycloneDDS)), compiled into aploop_fleet itself rather than
+# linked as a separate target, so the exported package carries no extra
+# library. Final extensibility: ROS 2 types are final and XCDR1-encoded.
+# Every file depends on all IDL files, since they include each other. The
+# generated C is not ours to warn about.
 enable_language(C)
 list(TRANSFORM FLEET_TRANSPORT_IDL PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/idl/)
 list(TRANSFORM FLEET_TRANSPORT_IDL APPEND .idl)
 idlc_generate(TARGET aploop_fleet_idl FILES ${FLEET_TRANSPORT_IDL} DEFAULT_EXTENSIBILITY final
-              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl)
+              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl DEPENDS ${FLEET_TRANSPORT_IDL})
 get_target_property(_fleet_idl_sources aploop_fleet_idl INTERFACE_SOURCES)
 target_sources(aploop_fleet PRIVATE ${_fleet_idl_sources})
 set_source_files_properties(${_fleet_idl_sources} PROPERTIES COMPILE_OPTIONS -w)
