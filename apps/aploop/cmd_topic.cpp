@@ -1,5 +1,5 @@
-// aploop topic: ROS 2's `ros2 topic` on our DDS transport — list, echo, hz
-// and pub on the domain of ROS_DOMAIN_ID, without a ROS installation.
+// aploop topic: ROS 2's `ros2 topic` on our DDS transport — list, info,
+// echo, hz and pub on the domain of ROS_DOMAIN_ID, without a ROS installation.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -50,6 +50,14 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
+// ROS time as rclcpp's system clock gives it: seconds and nanoseconds since 1970.
+fleet::msg::Time wall_time() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
+}
+
 double seconds_since(Steady::time_point t) {
   return std::chrono::duration<double>(Steady::now() - t).count();
 }
@@ -59,7 +67,7 @@ struct TopicArgs {
   double timeout = 0.0, rate = 1.0, duration = 0.0;
   long long count = 0;
   std::size_t window = 10000, wait_matching = 0;
-  bool show_types = false, verbose = false, all = false, full_arrays = false;
+  bool show_types = false, verbose = false, all = false, full_arrays = false, stamp = false;
 };
 
 std::unique_ptr<fleet::Transport> open_transport() {
@@ -132,6 +140,32 @@ void setup_list(CLI::App& parent, aploop::cli::Context& ctx) {
       std::cout << "\n";
     }
     (void)ctx;
+  });
+}
+
+void setup_info(CLI::App& parent, aploop::cli::Context& ctx) {
+  auto a = std::make_shared<TopicArgs>();
+  a->timeout = 1.0;
+  auto* cmd = parent.add_subcommand("info", "Type and endpoint counts of one topic");
+  cmd->footer(
+      "Prints 'Type:', 'Publisher count:' and 'Subscription count:' as ros2 topic info, after\n"
+      "--timeout seconds of discovery; exits 1 when the topic is not on the domain.\n"
+      "Example: aploop topic info /wheelpi1/pose");
+  cmd->add_option("TOPIC", a->topic, "ROS 2 topic name")->required();
+  cmd->add_option("--timeout", a->timeout, "Seconds of discovery")->capture_default_str();
+  cmd->callback([a, &ctx] {
+    aploop::require(std::isfinite(a->timeout) && a->timeout >= 0, "--timeout: must be >= 0");
+    auto t = open_transport();
+    const std::string name = t->resolve(a->topic);
+    for (const fleet::TopicInfo& info : t->discover(a->timeout)) {
+      if (info.name != name) continue;
+      std::cout << "Type: " << join(info.types) << "\n"
+                << "Publisher count: " << info.publishers << "\n"
+                << "Subscription count: " << info.subscribers << "\n";
+      return;
+    }
+    std::cerr << "aploop topic info: " << name << " is not on " << t->describe() << "\n";
+    ctx.exit_code = aploop::cli::kExitNegative;
   });
 }
 
@@ -301,6 +335,8 @@ void setup_pub(CLI::App& parent, aploop::cli::Context& ctx) {
                   "Wait for this many matched subscriptions before publishing")
       ->capture_default_str();
   cmd->add_option("--qos-profile", a->qos, "default or sensor_data")->default_str("default");
+  cmd->add_flag("--stamp", a->stamp,
+                "Set header.stamp of each message to the wall-clock time (types with a header)");
   cmd->callback([a, &ctx] {
     aploop::require(std::isfinite(a->rate) && a->rate > 0 && a->rate <= 1e5,
                     "--rate: must be in (0, 100000]");
@@ -309,7 +345,9 @@ void setup_pub(CLI::App& parent, aploop::cli::Context& ctx) {
     auto t = open_transport();
     const std::string name = t->resolve(a->topic);
     const bool known = with_type(a->type, [&]<class T>() {
-      const T message = fleet::from_yaml<T>(a->values, "VALUES");
+      T message = fleet::from_yaml<T>(a->values, "VALUES");
+      constexpr bool has_header = requires { message.header.stamp; };
+      aploop::require(has_header || !a->stamp, "--stamp: " + a->type + " has no header");
       auto pub = t->advertise<T>(name, qos);
       SigintScope sigint;
       while (!g_interrupted && pub.matched() < a->wait_matching)
@@ -318,6 +356,9 @@ void setup_pub(CLI::App& parent, aploop::cli::Context& ctx) {
           std::chrono::duration<double>(1.0 / a->rate));
       auto next = Steady::now();
       for (long long i = 1; !g_interrupted && (a->count == 0 || i <= a->count); ++i) {
+        if constexpr (has_header) {
+          if (a->stamp) message.header.stamp = wall_time();
+        }
         pub.publish(message);
         std::cout << "publishing #" << i << " on " << name << std::endl;
         next += period;
@@ -335,13 +376,14 @@ void setup_pub(CLI::App& parent, aploop::cli::Context& ctx) {
 }
 
 void setup_topic(CLI::App& app, aploop::cli::Context& ctx) {
-  auto* cmd = app.add_subcommand("topic", "ROS 2 topics over DDS: list, echo, hz, pub");
+  auto* cmd = app.add_subcommand("topic", "ROS 2 topics over DDS: list, info, echo, hz, pub");
   cmd->require_subcommand(1);
   cmd->footer(
       "Talks to ROS 2 nodes that use rmw_cyclonedds_cpp on the same ROS_DOMAIN_ID, and to\n"
       "other aploop processes. CYCLONEDDS_URI configures Cyclone DDS (interface, peers).\n"
       "Example: aploop topic list -t");
   setup_list(*cmd, ctx);
+  setup_info(*cmd, ctx);
   setup_echo(*cmd, ctx);
   setup_hz(*cmd, ctx);
   setup_pub(*cmd, ctx);

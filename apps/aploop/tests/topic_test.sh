@@ -16,13 +16,13 @@ trap cleanup EXIT
 export ROS_DOMAIN_ID=$(( ($$ % 200) + 1 ))
 ns="/cli$$"
 
-for sub in list echo hz pub; do
+for sub in list info echo hz pub; do
   "$bin" topic "$sub" --help >"$tmp/help.txt"
   grep -q "Example: aploop topic $sub" "$tmp/help.txt" || { echo "no example in topic $sub --help"; exit 1; }
 done
 
 "$bin" topic pub "$ns/pose" geometry_msgs/msg/PoseStamped \
-  '{header: {frame_id: map}, pose: {position: {x: 1.5, y: -2}}}' --rate 20 >"$tmp/pub.txt" &
+  '{header: {frame_id: map}, pose: {position: {x: 1.5, y: -2}}}' --rate 20 --stamp >"$tmp/pub.txt" &
 pids+=($!)
 
 "$bin" topic list -t --timeout 2 >"$tmp/list.txt"
@@ -35,6 +35,13 @@ grep -q '^  frame_id: map$' "$tmp/echo.txt"
 grep -q '^    x: 1.5$' "$tmp/echo.txt"
 grep -q '^    y: -2.0$' "$tmp/echo.txt"
 grep -q '^    w: 1.0$' "$tmp/echo.txt"
+# --stamp: wall-clock seconds since 1970 (after 2020-01-01).
+sec="$(grep -m1 '^    sec: ' "$tmp/echo.txt" | awk '{print $2}')"
+test "$sec" -gt 1577836800 || { echo "--stamp gave sec $sec"; exit 1; }
+
+"$bin" topic info "$ns/pose" >"$tmp/info.txt"
+grep -qx 'Type: geometry_msgs/msg/PoseStamped' "$tmp/info.txt"
+grep -qx 'Publisher count: 1' "$tmp/info.txt"
 
 "$bin" topic hz "$ns/pose" --duration 2.5 --timeout 5 >"$tmp/hz.txt"
 rate="$(grep -m1 '^average rate: ' "$tmp/hz.txt" | awk '{print $3}')"
@@ -85,5 +92,7 @@ expect_bad "bad topic" "must not contain" "$bin" topic pub 'a//b' geometry_msgs/
 expect_bad "bad rate" "rate" "$bin" topic pub /p geometry_msgs/msg/Point --rate 0
 expect_bad "bad domain" "ROS_DOMAIN_ID = '233'" env ROS_DOMAIN_ID=233 "$bin" topic list --timeout 0
 expect_bad "bad qos" "unknown profile 'fast'" "$bin" topic echo /p --qos-profile fast --timeout 0.1
+expect_bad "stamp without header" "has no header" \
+  "$bin" topic pub /p geometry_msgs/msg/Point --stamp --count 1
 expect_bad "bad echo type" "unknown message type" "$bin" topic echo /p --type nope/msg/X
 echo "topic CLI ok"
