@@ -9,6 +9,13 @@ namespace aploop::fleet {
 
 CdrWriter::CdrWriter() { bytes_ = {0x00, 0x01, 0x00, 0x00}; }
 
+std::vector<std::uint8_t> CdrWriter::take() {
+  const std::size_t pad = (4 - bytes_.size() % 4) % 4;
+  bytes_.insert(bytes_.end(), pad, 0);
+  bytes_[3] = static_cast<std::uint8_t>(pad);
+  return std::move(bytes_);
+}
+
 void CdrWriter::align(std::size_t n) {
   // Alignment counts from the end of the encapsulation header.
   while ((bytes_.size() - 4) % n != 0) bytes_.push_back(0);

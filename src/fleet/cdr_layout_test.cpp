@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "aploop/fleet/messages.hpp"
+#include "aploop/fleet/ros2_cdr.hpp"
 #include "dds_wire.hpp"
 #include "transport_test_support.hpp"
 
@@ -126,6 +127,63 @@ TEST(CdrLayout, ImageAlignsAfterTheByteFieldAndCountsTheSequence) {
   e.u32(4).u8(1).u8(2).u8(3).u8(4);
   const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
   EXPECT_EQ(hex(got), hex(e.bytes()));
+}
+
+}  // namespace
+}  // namespace aploop::fleet
+
+namespace aploop::fleet {
+namespace {
+
+// fleet_record's own CDR encoder (used for MCAP recordings) against
+// Cyclone's serializer, for every message type the issue names: the two
+// were written independently, so equal bytes check both.
+template <class T>
+void expect_same_bytes(const T& m) {
+  EXPECT_EQ(to_cdr(m), dds_serialized(m, testing::test_domain())) << ros2_type_name<T>().ros;
+  EXPECT_EQ(from_cdr<T>(dds_serialized(m, testing::test_domain()), "cyclone sample"), m);
+}
+
+TEST(CdrLayout, RecordingEncoderWritesCyclonesBytes) {
+  msg::PoseStamped pose;
+  pose.header = {{5, 6}, "odom"};
+  pose.pose.position = {1, 2, 3};
+  expect_same_bytes(pose);
+  msg::Imu imu;
+  imu.header.frame_id = "imu0";
+  imu.orientation_covariance[0] = -1;
+  imu.linear_acceleration.z = 9.81;
+  expect_same_bytes(imu);
+  msg::Image image;
+  image.header.frame_id = "cam";
+  image.height = 2;
+  image.width = 2;
+  image.encoding = "mono8";
+  image.step = 2;
+  image.data = {1, 2, 3, 4};
+  expect_same_bytes(image);
+  msg::PointCloud2 cloud;
+  cloud.width = 1;
+  cloud.height = 1;
+  cloud.fields = {{"x", 0, msg::PointField::FLOAT32, 1},
+                  {"intensity", 4, msg::PointField::UINT8, 1}};
+  cloud.point_step = 5;
+  cloud.row_step = 5;
+  cloud.data = {0, 0, 128, 63, 9};
+  cloud.is_dense = true;
+  expect_same_bytes(cloud);
+  msg::Odometry odom;
+  odom.header.frame_id = "odom";
+  odom.child_frame_id = "base_link";
+  odom.pose.covariance[0] = 0.1;
+  odom.twist.covariance[35] = 0.2;
+  expect_same_bytes(odom);
+  msg::TFMessage tf;
+  tf.transforms.resize(2);
+  tf.transforms[0].child_frame_id = "a";
+  tf.transforms[1].header.frame_id = "map";
+  tf.transforms[1].child_frame_id = "bc";
+  expect_same_bytes(tf);
 }
 
 }  // namespace

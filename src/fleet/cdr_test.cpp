@@ -27,6 +27,14 @@ struct Expect {
     b.insert(b.end(), s.begin(), s.end());
     b.push_back(0);
   }
+  // The whole sample: padded to 4 bytes, the count in the options byte.
+  std::vector<std::uint8_t> sample() const {
+    std::vector<std::uint8_t> out = b;
+    const std::size_t pad = (4 - out.size() % 4) % 4;
+    out.insert(out.end(), pad, 0);
+    out[3] = static_cast<std::uint8_t>(pad);
+    return out;
+  }
 };
 
 msg::PoseStamped pose(const std::string& frame) {
@@ -46,7 +54,7 @@ TEST(Ros2Cdr, PoseStampedHasTheRos2Layout) {
     e.le(345, 4);
     e.str(frame);
     for (const double v : {1.5, -2.0, 3.25, 0.0, 0.0, std::sqrt(0.5), std::sqrt(0.5)}) e.f64(v);
-    EXPECT_EQ(to_cdr(p), e.b) << "frame '" << frame << "'";
+    EXPECT_EQ(to_cdr(p), e.sample()) << "frame '" << frame << "'";
     // "map\0" ends at body offset 16, already 8-aligned: 72 body bytes.
     if (frame == "map") {
       EXPECT_EQ(e.b.size(), 4u + 72u);
@@ -77,7 +85,7 @@ TEST(Ros2Cdr, ImuHasTheRos2Layout) {
   for (const double v : {0.0, 0.0, 9.81}) e.f64(v);
   for (const double v : m.linear_acceleration_covariance) e.f64(v);
   EXPECT_EQ(e.b.size(), 4u + 16u + 37u * 8u);
-  EXPECT_EQ(to_cdr(m), e.b);
+  EXPECT_EQ(to_cdr(m), e.sample());
   EXPECT_EQ(from_cdr<msg::Imu>(e.b, "imu"), m);
 }
 
@@ -100,7 +108,8 @@ TEST(Ros2Cdr, ImageAndPointCloudCarryTheirSequences) {
   e.le(3, 4);
   e.le(6, 4);
   e.b.insert(e.b.end(), img.data.begin(), img.data.end());
-  EXPECT_EQ(to_cdr(img), e.b);
+  EXPECT_EQ(to_cdr(img), e.sample());
+  EXPECT_EQ(e.sample()[3], 2);  // 46 body bytes + 2 of padding
   EXPECT_EQ(from_cdr<msg::Image>(e.b, "image"), img);
 
   msg::PointCloud2 cloud;

@@ -5,7 +5,8 @@
 // counted from the first byte after the header; strings are a uint32 length
 // that includes the terminating NUL, then the bytes and the NUL; sequences
 // are a uint32 element count, then the elements; fixed arrays are the
-// elements alone (OMG DDS-XTypes 1.3, 7.4.3 "Plain CDR").
+// elements alone (OMG DDS-XTypes 1.3, 7.4.3 "Plain CDR"). A sample ends padded
+// to 4 bytes, the pad count in the low bits of the encapsulation options.
 //
 // The reader checks every length against what is left, so a truncated or
 // malformed sample is an aploop::Error naming the field and the offset, never
@@ -22,8 +23,9 @@ namespace aploop::fleet {
 class CdrWriter {
  public:
   CdrWriter();
-  [[nodiscard]] const std::vector<std::uint8_t>& bytes() const { return bytes_; }
-  std::vector<std::uint8_t> take() { return std::move(bytes_); }
+  /// The sample, padded to a multiple of 4 bytes with the padding count in
+  /// the encapsulation options (XTypes 1.3, 7.6.3.1.2), as Cyclone DDS sends it.
+  std::vector<std::uint8_t> take();
 
   void boolean(bool v) { u8(v ? 1 : 0); }
   void u8(std::uint8_t v) { bytes_.push_back(v); }
