@@ -57,6 +57,10 @@ function(aploop_module name)
     target_include_directories(aploop_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(aploop_${name}_tests PRIVATE aploop_${name} ${M_TEST_DEPS}
                                                        GTest::gtest GTest::gtest_main aploop_warnings)
+    # GoogleTest's header is the heaviest thing every test file includes:
+    # parse it once per test program (a fresh CI build compiles ~170 test
+    # files twice, release and sanitizers).
+    target_precompile_headers(aploop_${name}_tests PRIVATE <gtest/gtest.h>)
     target_compile_definitions(aploop_${name}_tests PRIVATE
                                APLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(aploop_${name}_tests DISCOVERY_TIMEOUT 120

@@ -7,6 +7,9 @@ target_link_libraries(aploop PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json O
 foreach(module IN LISTS APLOOP_ENABLED_MODULES)
   target_link_libraries(aploop PRIVATE aploop::${module})
 endforeach()
+# CLI11 and nlohmann/json are header-only and slow to parse; every cmd_*.cpp
+# includes both, so they are parsed once for the program.
+target_precompile_headers(aploop PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 install(TARGETS aploop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # End-to-end CLI checks (exit codes, one-line errors, no partial outputs):
