@@ -16,26 +16,16 @@
 #include "aploop/fleet/message_types.hpp"
 #include "aploop/fleet/message_yaml.hpp"
 #include "command.hpp"
+#include "fleet_cli.hpp"
 
 namespace {
 
 namespace fleet = aploop::fleet;
 using Steady = std::chrono::steady_clock;
 
-// SIGINT only sets a flag; the loops below poll it at least every 100 ms.
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_topic_sigint(int) { g_interrupted = 1; }
-
-class SigintScope {
- public:
-  SigintScope() : previous_(std::signal(SIGINT, on_topic_sigint)) { g_interrupted = 0; }
-  ~SigintScope() { std::signal(SIGINT, previous_); }
-  SigintScope(const SigintScope&) = delete;
-  SigintScope& operator=(const SigintScope&) = delete;
-
- private:
-  void (*previous_)(int);
-};
+using aploop::cli::g_interrupted;
+using aploop::cli::SigintScope;
+using aploop::cli::wall_time;
 
 std::string join(const std::vector<std::string>& parts) {
   std::string s;
@@ -48,14 +38,6 @@ std::string fixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
   return buf;
-}
-
-// ROS time as rclcpp's system clock gives it: seconds and nanoseconds since 1970.
-fleet::msg::Time wall_time() {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::system_clock::now().time_since_epoch())
-                      .count();
-  return {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
 }
 
 double seconds_since(Steady::time_point t) {
@@ -74,15 +56,7 @@ std::unique_ptr<fleet::Transport> open_transport() {
   return fleet::make_dds_transport({});  // domain from ROS_DOMAIN_ID
 }
 
-// Readers of echo and hz default to best-effort, which DDS matches with
-// every writer (a reliable reader would not see best-effort sensor topics),
-// with a history long enough not to drop a burst between two polls.
-fleet::Qos reader_qos(const std::string& profile) {
-  if (!profile.empty()) return fleet::Qos::profile(profile);
-  fleet::Qos q = fleet::Qos::sensor_data();
-  q.depth = 100;
-  return q;
-}
+fleet::Qos reader_qos(const std::string& profile) { return aploop::cli::listener_qos(profile); }
 
 // The topic's type: --type, else what discovery reports (waiting up to
 // `timeout`, 0: until Ctrl-C). "" when not found.
