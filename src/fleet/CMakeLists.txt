@@ -22,8 +22,8 @@ set(FLEET_MAP_TESTS)
 # its fuzzers build without the rest of the fleet.
 aploop_module(fleet_record
   SOURCES cdr.cpp ros2_cdr.cpp ros2_schemas.cpp ros2_convert.cpp mcap_format.cpp mcap_writer.cpp
-          mcap_reader.cpp ros2_bag.cpp
-  TESTS mcap_test.cpp cdr_test.cpp
+          mcap_reader.cpp ros2_bag.cpp message_checks.cpp
+  TESTS mcap_test.cpp cdr_test.cpp message_checks_test.cpp
   DEPS aploop::core Eigen3::Eigen
   PRIVATE_DEPS ZLIB::ZLIB PkgConfig::ZSTD)
 

@@ -132,7 +132,7 @@ class DdsReader final : public detail::ReaderBase {
     checked(dds_waitset_attach(waitset_.get(), cond, 0), "dds: waitset attach");
   }
 
-  std::size_t take(std::size_t max, const std::function<void(const void*)>& sink) override {
+  std::size_t take(std::size_t max, const Sink& sink) override {
     constexpr std::size_t kBatch = 16;
     std::size_t total = 0;
     while (total < max) {
@@ -146,7 +146,8 @@ class DdsReader final : public detail::ReaderBase {
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
         try {
-          codec_.deliver(samples[i], sink);
+          const std::string& from = sender(infos[i].publication_handle);
+          codec_.deliver(samples[i], [&](const void* m) { sink(m, from); });
           ++total;
         } catch (...) {
           failure = std::current_exception();
@@ -171,6 +172,24 @@ class DdsReader final : public detail::ReaderBase {
   }
 
  private:
+  // "participant <12-byte GUID prefix>": the sending process, as DDS names it
+  // (cached per writer; discovery may not know the writer yet).
+  const std::string& sender(dds_instance_handle_t writer) {
+    if (auto it = senders_.find(writer); it != senders_.end()) return it->second;
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), writer)) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      std::string name = "participant ";
+      for (int i = 0; i < 12; ++i) {
+        name += kHex[ep->participant_key.v[i] >> 4];
+        name += kHex[ep->participant_key.v[i] & 15];
+      }
+      dds_builtintopic_free_endpoint(ep);  // frees the struct too
+      return senders_.emplace(writer, name).first->second;
+    }
+    static const std::string unknown = "an unknown writer";
+    return unknown;
+  }
+  std::map<dds_instance_handle_t, std::string> senders_;
   const DdsCodec& codec_;
   Entity reader_;
   Entity waitset_;

@@ -131,7 +131,7 @@ class InProcessReader final : public detail::ReaderBase {
     bus_->forget_if_unused(topic_);
   }
 
-  std::size_t take(std::size_t max, const std::function<void(const void*)>& sink) override {
+  std::size_t take(std::size_t max, const Sink& sink) override {
     std::deque<std::shared_ptr<const void>> batch;
     {
       std::lock_guard lock(bus_->mutex);
@@ -140,7 +140,8 @@ class InProcessReader final : public detail::ReaderBase {
         state_.history.pop_front();
       }
     }
-    for (const auto& m : batch) sink(m.get());
+    static const std::string kSender = "in-process";
+    for (const auto& m : batch) sink(m.get(), kSender);
     return batch.size();
   }
 

@@ -61,8 +61,10 @@ std::string pose_problem(const msg::Pose& pose) {
   for (const double v : {o.x, o.y, o.z, o.w}) {
     if (!std::isfinite(v)) return "orientation is not finite";
   }
-  const double norm = std::sqrt(o.x * o.x + o.y * o.y + o.z * o.z + o.w * o.w);
-  if (std::abs(norm - 1.0) > 1e-3) {
+  // tf2's rule (TF_DENORMALIZED_QUATERNION): |norm^2 - 1| at most 0.01.
+  const double norm2 = o.x * o.x + o.y * o.y + o.z * o.z + o.w * o.w;
+  const double norm = std::sqrt(norm2);
+  if (std::abs(norm2 - 1.0) > 0.01) {
     return "orientation is not a unit quaternion (norm " + format_number(norm) + ")";
   }
   return "";

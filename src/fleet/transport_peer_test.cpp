@@ -54,9 +54,10 @@ SampleSet sample_set() {
   SampleSet s;
   for (int i = 0; i < 5; ++i) s.poses.push_back(pose_sample(i));
   s.imu.header.frame_id = "imu_link";
-  s.imu.orientation = {0.1, 0.2, 0.3, 0.9};
+  s.imu.orientation = {0.1 / 0.974679434, 0.2 / 0.974679434, 0.3 / 0.974679434,
+                       0.9 / 0.974679434};  // unit
   s.imu.linear_acceleration = {0.0, 0.0, 9.81};
-  for (int i = 0; i < 9; ++i) s.imu.angular_velocity_covariance[i] = 0.1 * i;
+  for (int i = 0; i < 3; ++i) s.imu.angular_velocity_covariance[4 * i] = 0.1 * (i + 1);
   s.image.header.frame_id = "camera";
   s.image.height = 4;
   s.image.width = 6;

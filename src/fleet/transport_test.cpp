@@ -77,14 +77,18 @@ TEST_P(BothTransports, DeliverTheSameMessagesOfEveryType) {
 
   msg::Imu imu;
   imu.header = header(7, "imu_link");
-  imu.orientation = {0.1, 0.2, 0.3, 0.9};
+  imu.orientation = {0.1 / 0.974679434, 0.2 / 0.974679434, 0.3 / 0.974679434,
+                     0.9 / 0.974679434};  // unit
   imu.angular_velocity = {0.01, -0.02, 0.03};
   imu.linear_acceleration = {0.0, 0.0, 9.81};
-  for (int i = 0; i < 9; ++i) {
-    imu.orientation_covariance[i] = i;
-    imu.angular_velocity_covariance[i] = 10 + i;
-    imu.linear_acceleration_covariance[i] = -i;
+  // Real covariances (symmetric, positive definite): anything else is
+  // dropped on arrival (DropsUnsoundSamplesAndCountsThem).
+  for (int i = 0; i < 3; ++i) {
+    imu.orientation_covariance[4 * i] = 1 + i;
+    imu.angular_velocity_covariance[4 * i] = 11 + i;
+    imu.linear_acceleration_covariance[4 * i] = 21 + i;
   }
+  imu.angular_velocity_covariance[1] = imu.angular_velocity_covariance[3] = 0.5;
   EXPECT_EQ(round_trip(s, ns + "/imu", std::vector{imu}), std::vector{imu});
 
   msg::Image image;
@@ -192,6 +196,33 @@ TEST_P(BothTransports, RefusesASecondTypeOnATopic) {
   const std::string topic = test_namespace() + "/typed";
   auto pub = s.w().advertise<msg::PoseStamped>(topic);
   EXPECT_THROW(s.w().advertise<msg::Imu>(topic), Error);
+}
+
+// A robot sending NaN poses or a broken covariance must not reach the others:
+// the sample is dropped and counted, the good ones around it still arrive.
+TEST_P(BothTransports, DropsUnsoundSamplesAndCountsThem) {
+  Sides s = make_sides(GetParam());
+  const std::string topic = test_namespace() + "/odom";
+  auto sub = s.r().subscribe<msg::Odometry>(topic);
+  auto pub = s.w().advertise<msg::Odometry>(topic);
+  ASSERT_TRUE(pub.wait_for_matched(1, 5.0));
+  msg::Odometry good;
+  good.pose.covariance[0] = good.pose.covariance[7] = 0.01;
+  msg::Odometry nan_pose = good;
+  nan_pose.pose.pose.position.x = std::nan("");
+  msg::Odometry asymmetric = good;
+  asymmetric.pose.covariance[1] = 0.5;  // (0,1) without (1,0)
+  msg::Odometry indefinite = good;
+  indefinite.twist.covariance[0] = -1.0;
+  for (const msg::Odometry& m : {good, nan_pose, asymmetric, indefinite, good}) pub.publish(m);
+  EXPECT_TRUE(pub.wait_for_acknowledgments(5.0));
+  std::vector<msg::Odometry> got;
+  for (int i = 0; i < 50 && got.size() + sub.dropped() < 5; ++i) {
+    sub.wait(0.1);
+    for (auto& m : sub.take()) got.push_back(m);
+  }
+  EXPECT_EQ(got.size(), 2u);
+  EXPECT_EQ(sub.dropped(), 3u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Fleet, BothTransports, ::testing::Values(false, true),

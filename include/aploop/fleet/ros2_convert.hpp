@@ -19,8 +19,8 @@ msg::Transform to_ros_transform(const Eigen::Isometry3d& T);
 msg::PointCloud2 to_point_cloud2(std::span<const Eigen::Vector3d> points,
                                  const msg::Header& header);
 
-/// "" when every number of the pose is finite and the quaternion is unit
-/// within 1e-3; else what is wrong ("orientation is not a unit quaternion
+/// "" when every number of the pose is finite and the quaternion is unit as
+/// tf2 requires (|norm² - 1| <= 0.01); else what is wrong ("orientation is not a unit quaternion
 /// (norm 0.2)"). Received poses are checked before they are used.
 std::string pose_problem(const msg::Pose& pose);
 

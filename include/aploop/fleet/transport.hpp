@@ -17,12 +17,15 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <typeinfo>
 #include <utility>
 #include <vector>
 
+#include "aploop/core/log.hpp"
+#include "aploop/fleet/message_checks.hpp"
 #include "aploop/fleet/messages.hpp"
 #include "aploop/fleet/qos.hpp"
 
@@ -71,8 +74,10 @@ class ReaderBase {
  public:
   virtual ~ReaderBase() = default;
   /// Removes up to `max` samples, oldest first, passing each to `sink` (as
-  /// a pointer to the reader's message type); returns how many.
-  virtual std::size_t take(std::size_t max, const std::function<void(const void*)>& sink) = 0;
+  /// a pointer to the reader's message type, with its sender: "participant
+  /// <GUID prefix>" over DDS, "in-process" otherwise); returns how many.
+  using Sink = std::function<void(const void* message, const std::string& sender)>;
+  virtual std::size_t take(std::size_t max, const Sink& sink) = 0;
   /// True when a sample is waiting, after at most `timeout_s`.
   virtual bool wait(double timeout_s) = 0;
   [[nodiscard]] virtual std::size_t matched() const = 0;
@@ -113,17 +118,31 @@ class Subscription {
   Subscription(std::string topic, std::unique_ptr<detail::ReaderBase> reader)
       : topic_(std::move(topic)), reader_(std::move(reader)) {}
 
-  /// Everything that arrived (up to `max`), oldest first.
+  /// Everything sound that arrived (up to `max` samples), oldest first.
+  /// A sample that fails message_problem() (a NaN pose, a broken covariance,
+  /// an image shorter than its header says) is dropped and counted; the
+  /// first one from each sender is logged (warn) with the sender and why.
   std::vector<T> take(std::size_t max = std::numeric_limits<std::size_t>::max()) {
     std::vector<T> out;
-    reader_->take(max, [&](const void* m) { out.push_back(*static_cast<const T*>(m)); });
+    reader_->take(max, [&](const void* m, const std::string& sender) {
+      if (accept(*static_cast<const T*>(m), sender)) out.push_back(*static_cast<const T*>(m));
+    });
     return out;
   }
   std::optional<T> take_one() {
     std::optional<T> out;
-    reader_->take(1, [&](const void* m) { out = *static_cast<const T*>(m); });
+    while (!out) {
+      bool any = false;
+      reader_->take(1, [&](const void* m, const std::string& sender) {
+        any = true;
+        if (accept(*static_cast<const T*>(m), sender)) out = *static_cast<const T*>(m);
+      });
+      if (!any) break;
+    }
     return out;
   }
+  /// Samples dropped because they failed message_problem().
+  [[nodiscard]] std::size_t dropped() const { return dropped_; }
   /// True when a sample is waiting, after at most `timeout_s`.
   bool wait(double timeout_s) { return reader_->wait(timeout_s); }
   [[nodiscard]] std::size_t matched() const { return reader_->matched(); }
@@ -133,8 +152,20 @@ class Subscription {
   [[nodiscard]] const std::string& topic() const { return topic_; }
 
  private:
+  bool accept(const T& m, const std::string& sender) {
+    const std::string problem = message_problem(m);
+    if (problem.empty()) return true;
+    ++dropped_;
+    if (warned_.insert(sender).second) {
+      APLOOP_LOG(warn, "fleet: " + topic_ + ": dropped a sample from " + sender + ": " + problem +
+                           " (further bad samples from it are dropped and counted, not logged)");
+    }
+    return false;
+  }
   std::string topic_;
   std::unique_ptr<detail::ReaderBase> reader_;
+  std::size_t dropped_ = 0;
+  std::set<std::string> warned_;
 };
 
 struct TransportOptions {
