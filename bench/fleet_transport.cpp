@@ -142,9 +142,8 @@ template <class T>
 std::vector<double> with_pong_process(const Args& args) {
   auto t = dds(args.domain);
   const std::string domain = std::to_string(args.domain);
-  std::vector<std::string> argv_s{"fleet_transport", "--role",    "pong",
-                                  "--domain",        domain,      "--payload",
-                                  args.payload};
+  std::vector<std::string> argv_s{"fleet_transport", "--role",    "pong", "--domain", domain,
+                                  "--payload",       args.payload};
   std::vector<char*> argv;
   for (auto& s : argv_s) argv.push_back(s.data());
   argv.push_back(nullptr);

@@ -86,8 +86,9 @@ void record(const RecordArgs& a) {
   if (!a.quiet) std::cerr << "record: " << transport->describe() << ", Ctrl-C stops\n";
   while (!g_interrupted && (a.duration == 0 || since(start) < a.duration) &&
          (a.max_messages == 0 || total < static_cast<std::uint64_t>(a.max_messages))) {
-    // Topics come and go: look again every second for ones not yet recorded.
-    if (since(last_discovery) >= 1.0) {
+    // Topics come and go: look again four times a second for new ones (a
+    // topic found late loses its first samples).
+    if (since(last_discovery) >= 0.25) {
       last_discovery = Steady::now();
       for (const fleet::TopicInfo& info :
            transport->discover(recorded.empty() ? a.discovery : 0.0)) {

@@ -34,10 +34,10 @@ else
 fi
 
 # 2. Play it back (rate 2) while recording again: the same 40 samples.
-"$bin" record --all --duration 4 --quiet --out "$tmp/b.mcap" >"$tmp/rec_b.txt" 2>&1 &
+"$bin" record --all --duration 5 --quiet --out "$tmp/b.mcap" >"$tmp/rec_b.txt" 2>&1 &
 rec=$!
 sleep 1.5
-"$bin" play "$tmp/a.mcap" --rate 2 --quiet >"$tmp/play.txt" 2>&1
+"$bin" play "$tmp/a.mcap" --rate 2 --delay 1 --quiet >"$tmp/play.txt" 2>&1
 wait $rec
 bytes() { "$bin" mcap info "$1" | grep "$ns/pose" | awk '{print $3, $7}'; }
 if grep -q "played 40 of 40 messages" "$tmp/play.txt" && [ -n "$(bytes "$tmp/a.mcap")" ] \

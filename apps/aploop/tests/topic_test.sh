@@ -50,8 +50,11 @@ test -n "$rate" || { echo "hz printed no rate:"; cat "$tmp/hz.txt"; exit 1; }
 awk -v r="$rate" 'BEGIN { exit !(r > 10 && r < 40) }' || { echo "hz rate $rate for 20 Hz"; exit 1; }
 grep -q 'std dev: .*window: ' "$tmp/hz.txt"
 
-# A one-shot publish that waits for the echo started before it.
-"$bin" topic echo "$ns/tf" --type tf2_msgs/msg/TFMessage --count 1 --timeout 15 >"$tmp/tf.txt" &
+# A one-shot publish that waits for the echo started before it. The echo is
+# reliable: a best-effort reader may match the writer a moment after the
+# writer matched it, and lose a single sample sent in between (seen once
+# under load); reliable delivery resends it.
+"$bin" topic echo "$ns/tf" --type tf2_msgs/msg/TFMessage --qos-profile default --count 1 --timeout 15 >"$tmp/tf.txt" &
 echo_pid=$!
 "$bin" topic pub "$ns/tf" tf2_msgs/TFMessage \
   '{transforms: [{header: {frame_id: world}, child_frame_id: robot1/map, transform: {translation: {x: 4}}}]}' \
