@@ -4,7 +4,7 @@
 # up) feeds EVO in parallel. The waypoint follower sees only the odometry.
 # Run: aploop robot run robots/wheelpi-sim.yaml --sim indoor --duration 40 --out out/wheelpi
 format: aploop-robot 1
-name: wheelpi-sim
+name: wheelpi_sim
 devices:
   base: {type: sim_diff_drive, wheel_radius_m: 0.033, wheel_base_m: 0.14,
          counts_per_revolution: 1440}
@@ -22,6 +22,9 @@ nodes:
   truth: {type: trajectory}
   odometry_trajectory: {type: trajectory}
   evo_trajectory: {type: trajectory}
+  # The poses as ROS 2 topics on ROS_DOMAIN_ID (aploop topic echo /wheelpi_sim/odom_pose):
+  odom_out: {type: ros_publish, message: pose, topic: odom_pose, frame_id: odom}
+  evo_out: {type: ros_publish, message: pose, topic: evo/pose, frame_id: evo_world}
 connections:
   - {from: base_sim.left, to: odometry.left, policy: latest}
   - {from: base_sim.right, to: odometry.right, policy: latest}
@@ -31,3 +34,5 @@ connections:
   - {from: odometry.pose, to: odometry_trajectory.pose, policy: fifo, capacity: 64}
   - {from: camera_reader.image, to: evo.image, policy: latest}
   - {from: evo.pose, to: evo_trajectory.pose, policy: fifo, capacity: 64}
+  - {from: odometry.pose, to: odom_out.in, policy: fifo, capacity: 64}
+  - {from: evo.pose, to: evo_out.in, policy: fifo, capacity: 64}

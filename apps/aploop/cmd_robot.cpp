@@ -10,6 +10,8 @@
 #include "aploop/core/log.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/eval/trajectory.hpp"
+#include "aploop/fleet/dds_transport.hpp"
+#include "aploop/fleet/robot_nodes.hpp"
 #include "aploop/robot/description.hpp"
 #include "aploop/robot/robot.hpp"
 #include "aploop/robot/run_report.hpp"
@@ -23,6 +25,30 @@ namespace robot = aploop::robot;
 // thread turns it into the graph's stop request.
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_sigint(int) { g_interrupted = 1; }
+
+// The transport of a robot file's topic bridges (the fleet's ros_publish and
+// ros_subscribe nodes): Cyclone DDS on ROS_DOMAIN_ID for `run`, opened with
+// the first such node; an in-process bus for `check`, which sends nothing.
+// Declared before the robot it serves, so it outlives the robot's graph.
+class FleetLink {
+ public:
+  explicit FleetLink(bool dds) : dds_(dds) {}
+  robot::BuildOptions options(std::shared_ptr<robot::Clock> clock, const robot::SimWorld* world) {
+    robot::BuildOptions o{std::move(clock), world, {}};
+    aploop::fleet::add_node_types(o.node_types, [this]() -> aploop::fleet::Transport& {
+      if (!transport_) {
+        transport_ = dds_ ? aploop::fleet::make_dds_transport({})
+                          : aploop::fleet::make_in_process_transport();
+      }
+      return *transport_;
+    });
+    return o;
+  }
+
+ private:
+  bool dds_;
+  std::unique_ptr<aploop::fleet::Transport> transport_;
+};
 
 struct RobotArgs {
   std::string file, world, out, preset = "full";
@@ -63,7 +89,9 @@ void setup_check(CLI::App& parent, aploop::cli::Context& ctx) {
   add_robot_and_world(*cmd, *args);
   cmd->callback([args, &ctx] {
     const auto world = make_world(*args);
-    auto r = robot::Robot::load(args->file, {std::make_shared<robot::SteadyClock>(), world.get()});
+    FleetLink fleet(false);
+    auto r = robot::Robot::load(args->file,
+                                fleet.options(std::make_shared<robot::SteadyClock>(), world.get()));
     if (!print_devices(*r)) ctx.exit_code = aploop::cli::kExitNegative;
   });
 }
@@ -103,7 +131,8 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
     aploop::check_output_folder(args->out, rules);  // before any device is touched
     const auto world = make_world(*args);
     auto clock = std::make_shared<robot::SteadyClock>();
-    auto r = robot::Robot::load(args->file, {clock, world.get()});
+    FleetLink fleet(true);
+    auto r = robot::Robot::load(args->file, fleet.options(clock, world.get()));
     if (!r->devices().all_ok()) {
       print_devices(*r);
       for (const auto& d : r->devices().all())

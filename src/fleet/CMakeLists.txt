@@ -8,7 +8,7 @@ set(FLEET_NAME_TESTS topic_names_test.cpp)
 
 # Transport over DDS: ROS 2 message types (our IDL), QoS, discovery.
 set(FLEET_TRANSPORT_SOURCES qos.cpp transport.cpp in_process_transport.cpp dds_transport.cpp
-    dds_codec.cpp message_yaml.cpp)
+    dds_codec.cpp message_yaml.cpp robot_nodes.cpp)
 set(FLEET_TRANSPORT_TESTS transport_test.cpp transport_peer_test.cpp messages_test.cpp
     cdr_layout_test.cpp topic_bridge_test.cpp message_yaml_test.cpp)
 set(FLEET_TRANSPORT_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs)

@@ -9,12 +9,18 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "aploop/fleet/dds_transport.hpp"
+#include "aploop/fleet/robot_nodes.hpp"
+#include "aploop/robot/clock.hpp"
 #include "aploop/robot/graph.hpp"
+#include "aploop/robot/robot.hpp"
+#include "aploop/robot/sim_world.hpp"
 #include "transport_test_support.hpp"
 
 namespace aploop::fleet {
@@ -93,6 +99,100 @@ TEST_P(TopicBridge, CarriesAGraphEdgeBetweenTwoGraphs) {
 
 INSTANTIATE_TEST_SUITE_P(Fleet, TopicBridge, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "dds" : "in_process"; });
+
+}  // namespace
+}  // namespace aploop::fleet
+
+namespace aploop::fleet {
+namespace {
+
+// A robot file that relays a pose topic through its graph with the fleet's
+// node types: ros_subscribe -> trajectory recorder, and -> ros_publish.
+TEST(RobotFileNodes, RelayPosesBetweenTopics) {
+  auto bus = make_in_process_transport();
+  robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), nullptr, {}};
+  add_node_types(o.node_types, [&]() -> Transport& { return *bus; });
+  auto r = robot::Robot::build(R"(format: aploop-robot 1
+name: relay
+devices: {}
+nodes:
+  in: {type: ros_subscribe, message: pose, topic: /leader/pose, rate_hz: 200}
+  out: {type: ros_publish, message: pose, topic: pose, frame_id: map}
+  log: {type: trajectory}
+connections:
+  - {from: in.out, to: out.in, policy: fifo, capacity: 64}
+  - {from: in.out, to: log.pose, policy: fifo, capacity: 64}
+)",
+                               "relay.yaml", o);
+  auto sub = bus->subscribe<msg::PoseStamped>("/relay/pose");
+  auto pub = bus->advertise<msg::PoseStamped>("/leader/pose");
+  std::jthread runner([&](std::stop_token stop) { r->graph().run({1.0}, stop); });
+  std::vector<msg::PoseStamped> got;
+  for (int i = 0; i < 10; ++i) {
+    msg::PoseStamped p;
+    p.pose.position.x = i;
+    pub.publish(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int i = 0; i < 50 && got.size() < 10; ++i) {
+    sub.wait(0.05);
+    for (auto& m : sub.take()) got.push_back(m);
+  }
+  runner.request_stop();
+  runner.join();
+  ASSERT_EQ(got.size(), 10u);
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(got[static_cast<std::size_t>(i)].pose.position.x, i);
+    EXPECT_EQ(got[static_cast<std::size_t>(i)].header.frame_id, "map");
+  }
+  ASSERT_EQ(r->recorders().size(), 1u);
+}
+
+TEST(RobotFileNodes, ReportBadParametersWithTheOtherProblems) {
+  robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), nullptr, {}};
+  bool opened = false;
+  auto bus = make_in_process_transport();
+  add_node_types(o.node_types, [&]() -> Transport& {
+    opened = true;
+    return *bus;
+  });
+  try {
+    (void)robot::Robot::build(R"(format: aploop-robot 1
+name: bad
+devices: {}
+nodes:
+  a: {type: ros_subscribe, message: pose, topic: /x}
+  b: {type: ros_publish, message: lidar, topic: y}
+  c: {type: ros_publish, message: pose, topic: a//b}
+  d: {type: ros_publish, message: pose, topic: z, qos: fast}
+connections: []
+)",
+                              "bad.yaml", o);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("rate_hz"), std::string::npos) << w;
+    EXPECT_NE(w.find("'lidar' is not one of: pose, imu"), std::string::npos) << w;
+    EXPECT_NE(w.find("must not contain"), std::string::npos) << w;
+    EXPECT_NE(w.find("fast"), std::string::npos) << w;
+  }
+  EXPECT_FALSE(opened);  // nothing built: no transport opened
+}
+
+// The shipped simulated robots build completely once the fleet's node types
+// are known (every device answers, every node is built, every edge typed).
+TEST(RobotFileNodes, ShippedSimRobotsBuild) {
+  const std::filesystem::path dir = std::filesystem::path(APLOOP_SOURCE_DIR) / "robots";
+  const robot::SimWorld office("office", sim::Preset::kShort);
+  auto bus = make_in_process_transport();
+  for (const char* name : {"flypi-sim.yaml", "wheelpi-sim.yaml"}) {
+    robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), &office, {}};
+    add_node_types(o.node_types, [&]() -> Transport& { return *bus; });
+    auto r = robot::Robot::load(dir / name, o);
+    EXPECT_TRUE(r->devices().all_ok()) << name;
+    EXPECT_EQ(r->graph().size(), r->description().nodes.size()) << name;
+  }
+}
 
 }  // namespace
 }  // namespace aploop::fleet

@@ -134,8 +134,11 @@ TEST(RobotFiles, ShippedFilesAreValid) {
     EXPECT_FALSE(d.nodes.empty()) << name;
     EXPECT_NE(description_dot(d).find("digraph"), std::string::npos);
   }
+  // wheelpi-sim.yaml also publishes ROS 2 topics (the fleet's node types):
+  // the fleet tests build it (RobotFileNodes.ShippedSimRobotsBuild).
+  EXPECT_FALSE(read_robot_description(dir / "wheelpi-sim.yaml").nodes.empty());
   const SimWorld office("office", sim::Preset::kShort);
-  for (const char* name : {"flypi-sim.yaml", "wheelpi-sim.yaml"}) {
+  for (const char* name : {"flypi-sim.yaml"}) {
     auto robot = Robot::load(dir / name, {std::make_shared<SteadyClock>(), &office});
     EXPECT_TRUE(robot->devices().all_ok()) << name;
     EXPECT_EQ(robot->graph().size(), robot->description().nodes.size()) << name;

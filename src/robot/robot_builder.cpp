@@ -19,6 +19,7 @@ struct RobotBuilder {
   Robot& robot;
   Problems& problems;
   std::shared_ptr<const SimWorld> world_;  ///< Not owned (aliasing pointer), may be null.
+  const std::map<std::string, NodeType>& extra_types;
 
   // Nothing when the options are invalid (reported: the node is not built).
   std::optional<NodeOptions> node_options(Params& p) {
@@ -181,13 +182,18 @@ struct RobotBuilder {
       p.report_unread();
       if (valid)
         robot.recorders_.push_back(&g.add(std::make_unique<TrajectoryRecorder>(spec.name)));
+    } else if (auto extra = extra_types.find(t); extra != extra_types.end()) {
+      NodeTypeContext ctx{robot.description_.name, spec.name, o, p, g, valid};
+      extra->second(ctx);
+      p.report_unread();
     } else {
-      p.problem(
-          "type",
-          "unknown node type '" + t +
-              "' (known: battery, camera, encoder, evo, imu, motors, pose_fix, pose_imu_filter, "
-              "quad_controller, quad_mixer, sim_ground_vehicle, sim_vehicle, sonar, "
-              "trajectory, waypoint_follower, wheel_odometry)");
+      std::string others;
+      for (const auto& [name, type] : extra_types) others += ", " + name;
+      p.problem("type", "unknown node type '" + t +
+                            "' (known: battery, camera, encoder, evo, imu, motors, pose_fix, "
+                            "pose_imu_filter, quad_controller, quad_mixer, sim_ground_vehicle, "
+                            "sim_vehicle, sonar, trajectory, waypoint_follower, wheel_odometry" +
+                            others + ")");
     }
   }
 };
@@ -205,7 +211,8 @@ std::unique_ptr<Robot> Robot::build(const std::string& text, const std::filesyst
   RobotBuilder builder{*robot, problems,
                        options.world
                            ? std::shared_ptr<const SimWorld>(std::shared_ptr<void>(), options.world)
-                           : nullptr};
+                           : nullptr,
+                       options.node_types};
   std::set<std::string> node_names;
   for (ComponentSpec& n : robot->description_.nodes) {
     builder.make_node(n);

@@ -8,6 +8,8 @@
 // check` prints them; `robot run` refuses to start).
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,9 +22,25 @@
 
 namespace aploop::robot {
 
+/// What a node type added by another module sees when a robot file names it.
+struct NodeTypeContext {
+  const std::string& robot;    ///< The description's name (its topics' namespace).
+  const std::string& name;     ///< The node's name.
+  const NodeOptions& options;  ///< rate_hz, deadline_s, ... (already read).
+  Params& params;              ///< Read the rest; report problems here.
+  Graph& graph;                ///< Add the node here ...
+  bool build;                  ///< ... only when true (false: its options were invalid).
+};
+/// Builds one node of a type another module defines (the fleet's topic
+/// bridges): robot knows nothing of them, the program that links both
+/// passes them in BuildOptions::node_types.
+using NodeType = std::function<void(NodeTypeContext&)>;
+
 struct BuildOptions {
   std::shared_ptr<Clock> clock;     ///< Required.
   const SimWorld* world = nullptr;  ///< Required by the sim_* devices.
+  /// Node types beyond robot's own, by the `type` robot files give them.
+  std::map<std::string, NodeType> node_types;
 };
 
 class Robot {
