@@ -6,8 +6,9 @@ set(VO_IO_SOURCES dataset.cpp frame_source.cpp point_cloud.cpp)
 set(VO_IO_TESTS dataset_test.cpp frame_source_test.cpp point_cloud_test.cpp)
 
 # EKF fusion of the VO motion with the IMU.
-set(VO_EKF_SOURCES imu_integration.cpp imu_preintegration.cpp ekf.cpp)
-set(VO_EKF_TESTS imu_integration_test.cpp imu_preintegration_test.cpp ekf_test.cpp)
+set(VO_EKF_SOURCES imu_integration.cpp imu_preintegration.cpp vi_initialisation.cpp ekf.cpp)
+set(VO_EKF_TESTS imu_integration_test.cpp imu_preintegration_test.cpp vi_initialisation_test.cpp
+    ekf_test.cpp)
 
 # Front end, initialisation, motion and depth, depth filter, pipeline.
 set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
