@@ -93,11 +93,13 @@ int main(int argc, char** argv) try {
   bool assume_hyperbolic = false;
   std::optional<double> scale_walk;
   bool gyro_prior = aploop::vo::RunOptions{}.gyro_prior;
+  bool rotation_warp = aploop::vo::TrackerOptions{}.rotation_warp;
   std::vector<std::string> modes = {"vo", "fused"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help") {
       std::cout << "usage: vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]\n"
+                   "       [--gyro-prior | --no-gyro-prior] [--no-rotation-warp] [--scale-walk S]\n"
                    "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
                    "                               dataset's camera: the thesis's mismatch)\n"
                    "example: build/bench/vo_accuracy --out out/vo-bench out/indoor-1 out/line-1\n";
@@ -111,6 +113,8 @@ int main(int argc, char** argv) try {
       gyro_prior = false;
     } else if (a == "--gyro-prior") {
       gyro_prior = true;
+    } else if (a == "--no-rotation-warp") {
+      rotation_warp = false;  // translation-only LK, as before issue 14
     } else if (a == "--assume-hyperbolic") {
       assume_hyperbolic = true;
     } else if (a == "--camera" && i + 1 < argc) {
@@ -157,6 +161,7 @@ int main(int argc, char** argv) try {
       options.use_imu = mode == "fused";
       if (scale_walk) options.ekf.log_scale_random_walk = *scale_walk;
       options.gyro_prior = gyro_prior;
+      options.odometry.tracker.rotation_warp = rotation_warp;
       std::fprintf(stderr, "vo_accuracy: %s %s ...\n", row.dataset.c_str(), mode.c_str());
       const auto r = aploop::vo::run_vo(frames, *dataset.camera, dataset.T_body_cam,
                                         dataset.imu.samples, options);

@@ -16,7 +16,7 @@ set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
     frame_gate.cpp track_set.cpp initialiser.cpp body_motion.cpp odometry.cpp
     ekf_feeder.cpp run_collector.cpp run.cpp)
 set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp two_view_depth_test.cpp odometry_test.cpp
-    odometry_robustness_test.cpp run_test.cpp test_flights.cpp)
+    odometry_robustness_test.cpp run_test.cpp rotation_warp_test.cpp test_flights.cpp)
 
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}

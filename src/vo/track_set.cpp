@@ -40,16 +40,35 @@ void TrackSet::track(const Pyramid& pyramid, const Eigen::Matrix3d& R_prev_cur, 
     return;
   }
   std::vector<cv::Point2f> from, to;
+  std::vector<cv::Matx22f> warps;
   from.reserve(tracks_.size());
   to.reserve(tracks_.size());
+  warps.reserve(tracks_.size());
+  const Eigen::Matrix3d R_cur_prev = R_prev_cur.transpose();
+  const bool warp = tracker_->options().rotation_warp;
   for (const auto& t : tracks_) {
     from.emplace_back(static_cast<float>(t.pixel.x()), static_cast<float>(t.pixel.y()));
-    const auto pr = camera_->project(R_prev_cur.transpose() * t.bearing);
+    // The patch's local map under the predicted rotation: d(pixel') /
+    // d(pixel) = J_project(R^T b) R^T J_unproject(pixel), both Jacobians
+    // analytic in the camera model.
+    camera::JacobianBearingPixel J_b;
+    camera::JacobianPixelPoint J_p;
+    const auto b = warp ? camera_->unproject(t.pixel, &J_b) : camera::Bearing{};
+    const auto pr = camera_->project(R_cur_prev * t.bearing, warp && b.valid ? &J_p : nullptr);
     to.push_back(
         pr.valid ? cv::Point2f(static_cast<float>(pr.pixel.x()), static_cast<float>(pr.pixel.y()))
                  : from.back());
+    cv::Matx22f A = cv::Matx22f::eye();
+    if (warp && b.valid && pr.valid) {
+      const Eigen::Matrix2d M = J_p * R_cur_prev * J_b;
+      if (M.allFinite()) {
+        A = cv::Matx22f(static_cast<float>(M(0, 0)), static_cast<float>(M(0, 1)),
+                        static_cast<float>(M(1, 0)), static_cast<float>(M(1, 1)));
+      }
+    }
+    warps.push_back(A);
   }
-  const auto keep = tracker_->track(previous_, pyramid, from, to);
+  const auto keep = tracker_->track(previous_, pyramid, from, to, warp ? &warps : nullptr);
   std::vector<Track> kept;
   kept.reserve(tracks_.size());
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
