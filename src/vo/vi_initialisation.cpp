@@ -178,4 +178,110 @@ ViInitResult initialise_visual_inertial(std::span<const ViKeyframe> kf,
   return out;
 }
 
+std::string ViRefineOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.positive("iterations", iterations)
+      .positive("gyro_bias_sigma", gyro_bias_sigma)
+      .positive("accel_bias_sigma", accel_bias_sigma);
+  return v.message();
+}
+
+ViRefineResult refine_visual_inertial(std::span<const ViKeyframe> kf,
+                                      std::span<const ImuSample> imu, const ViInitResult& init,
+                                      const ViInitOptions& options, const ViRefineOptions& refine) {
+  require_valid(options.validate());
+  require_valid(refine.validate());
+  require(kf.size() >= 3 && init.velocities.size() == kf.size(),
+          "vi_refine: needs the initialisation of the same (>= 3) keyframes");
+  const int n = static_cast<int>(kf.size());
+  // The deltas stay linearised at the initial biases; the first-order bias
+  // update of the residual follows the estimate.
+  const std::vector<ImuPreintegration> pre = preintegrate(kf, imu, init.gyro_bias, options.noise);
+  std::vector<Eigen::Matrix<double, 9, 9>> info;
+  for (const auto& P : pre) {
+    // The covariance is singular only for a noise-free IMU; a floor keeps
+    // the weights finite then.
+    const Matrix9d S = P.covariance() + 1e-12 * Matrix9d::Identity();
+    info.push_back(S.inverse());
+  }
+  // Unknowns: [v_0 .. v_n-1 | w (gravity tangent, 2) | s | bg | ba].
+  const int iw = 3 * n, is = iw + 2, ibg = is + 1, iba = ibg + 3, dim = iba + 3;
+  std::vector<Eigen::Vector3d> v = init.velocities;
+  Eigen::Vector3d g = init.gravity_vo.normalized() * options.gravity;
+  double s = init.scale;
+  Eigen::Vector3d bg = init.gyro_bias, ba = Eigen::Vector3d::Zero();
+  auto state = [&](int k) {
+    NavState x;
+    x.R = kf[static_cast<std::size_t>(k)].R_vo_body;
+    x.p = s * kf[static_cast<std::size_t>(k)].p_vo_body;
+    x.v = v[static_cast<std::size_t>(k)];
+    x.bg = bg;
+    x.ba = ba;
+    return x;
+  };
+  const double wg = 1.0 / (refine.gyro_bias_sigma * refine.gyro_bias_sigma);
+  const double wa = 1.0 / (refine.accel_bias_sigma * refine.accel_bias_sigma);
+  auto cost = [&] {
+    double c = wg * (bg - init.gyro_bias).squaredNorm() + wa * ba.squaredNorm();
+    for (int k = 0; k + 1 < n; ++k) {
+      const Vector9d r = pre[static_cast<std::size_t>(k)].residual(state(k), state(k + 1), g).r;
+      c += r.dot(info[static_cast<std::size_t>(k)] * r);
+    }
+    return c;
+  };
+  ViRefineResult out;
+  out.cost_before = cost();
+  for (int it = 0; it < refine.iterations; ++it) {
+    const Eigen::Matrix<double, 3, 2> B = tangent_basis(g);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(dim);
+    for (int k = 0; k + 1 < n; ++k) {
+      const ImuPreintegration& P = pre[static_cast<std::size_t>(k)];
+      const PreintegrationResidual res = P.residual(state(k), state(k + 1), g);
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(9, dim);
+      J.block<9, 3>(0, 3 * k) = res.J_i.block<9, 3>(0, 3);
+      J.block<9, 3>(0, 3 * (k + 1)) += res.J_j.block<9, 3>(0, 3);
+      // Gravity: r_v = R_i^T (.. - g dt), r_p = R_i^T (.. - g dt^2 / 2).
+      const Eigen::Matrix3d RiT = kf[static_cast<std::size_t>(k)].R_vo_body.transpose();
+      const double dt = P.dt();
+      Eigen::Matrix<double, 9, 3> Jg = Eigen::Matrix<double, 9, 3>::Zero();
+      Jg.block<3, 3>(3, 0) = -RiT * dt;
+      Jg.block<3, 3>(6, 0) = -0.5 * RiT * dt * dt;
+      J.block<9, 2>(0, iw) = Jg * options.gravity * B;
+      J.col(is) = res.J_i.block<9, 3>(0, 6) * kf[static_cast<std::size_t>(k)].p_vo_body +
+                  res.J_j.block<9, 3>(0, 6) * kf[static_cast<std::size_t>(k + 1)].p_vo_body;
+      J.block<9, 3>(0, ibg) = res.J_i.block<9, 3>(0, 9);
+      J.block<9, 3>(0, iba) = res.J_i.block<9, 3>(0, 12);
+      const Eigen::MatrixXd JtW = J.transpose() * info[static_cast<std::size_t>(k)];
+      H += JtW * J;
+      b += JtW * res.r;
+    }
+    H.block<3, 3>(ibg, ibg) += wg * Eigen::Matrix3d::Identity();
+    b.segment<3>(ibg) += wg * (bg - init.gyro_bias);
+    H.block<3, 3>(iba, iba) += wa * Eigen::Matrix3d::Identity();
+    b.segment<3>(iba) += wa * ba;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+    const Eigen::VectorXd dx = ldlt.solve(-b);
+    require(dx.allFinite(), "vi_refine: the normal equations are singular");
+    out.scale_sigma = std::sqrt(std::max(0.0, ldlt.solve(Eigen::VectorXd::Unit(dim, is))(is)));
+    for (int k = 0; k < n; ++k) v[static_cast<std::size_t>(k)] += dx.segment<3>(3 * k);
+    g = (g / options.gravity + B * dx.segment<2>(iw)).normalized() * options.gravity;
+    s += dx(is);
+    bg += dx.segment<3>(ibg);
+    ba += dx.segment<3>(iba);
+    if (dx.norm() < 1e-10) break;
+  }
+  require(std::isfinite(s) && s > 0, "vi_refine: the refinement gave a non-positive scale");
+  out.cost_after = cost();
+  out.state = init;
+  out.state.velocities = v;
+  out.state.gravity_vo = g;
+  out.state.scale = s;
+  out.state.gyro_bias = bg;
+  out.state.R_world_vo =
+      Eigen::Quaterniond::FromTwoVectors(g, Eigen::Vector3d(0, 0, -1)).toRotationMatrix();
+  out.accel_bias = ba;
+  return out;
+}
+
 }  // namespace aploop::vo

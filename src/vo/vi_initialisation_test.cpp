@@ -30,12 +30,14 @@ struct Case {
 // Keyframes every `step` seconds over [t0, t0 + span] of `scene`, VO units =
 // metres / scale, IMU at 200 Hz with a constant gyro bias.
 Case make_case(const char* scene, double t0, double span, double step, double scale,
-               const Eigen::Vector3d& gyro_bias) {
+               const Eigen::Vector3d& gyro_bias,
+               const Eigen::Vector3d& accel_bias = Eigen::Vector3d::Zero(),
+               const sim::ImuNoise& noise = sim::ImuNoise::none(), unsigned seed = 1) {
   const auto spec = sim::make_scene(scene, sim::Preset::kFull, 4, false);
   const sim::FlightTrajectory traj(spec.design, spec.duration);
   Case c;
-  for (const auto& m : sim::synthesize_imu(traj, 200.0, sim::ImuNoise::none(), 1)) {
-    c.imu.push_back({m.t, m.gyro + gyro_bias, m.accel});
+  for (const auto& m : sim::synthesize_imu(traj, 200.0, noise, seed)) {
+    c.imu.push_back({m.t, m.gyro + gyro_bias, m.accel + accel_bias});
   }
   const sim::FlightState s0 = traj.state(t0);
   const Eigen::Matrix3d R0 = s0.T_world_body.linear();
@@ -134,6 +136,54 @@ TEST(ViInitialisation, ConstantVelocityLeavesScaleUnobservable) {
   const Case c = make_case("office", 6.0, 2.4, 0.2, 1.0, Eigen::Vector3d::Zero());
   EXPECT_GT(initialise_visual_inertial(c.keyframes, c.imu).conditioning,
             ViInitOptions{}.min_conditioning);
+}
+
+TEST(ViInitialisation, RefinementEstimatesTheAccelerometerBias) {
+  // An accelerometer bias of 0.1-0.15 m/s^2 (2-3 MEMS sigmas) that the
+  // linear steps ignore; 4 s of the office flight.
+  const double scale = 2.0;
+  const Eigen::Vector3d bg(0.01, -0.015, 0.008), ba(0.1, -0.08, 0.12);
+  const Case c = make_case("office", 6.0, 4.0, 0.2, scale, bg, ba);
+  const ViInitResult lin = initialise_visual_inertial(c.keyframes, c.imu);
+  const ViRefineResult ref = refine_visual_inertial(c.keyframes, c.imu, lin);
+  const double lin_err = std::abs(lin.scale / scale - 1);
+  const double ref_err = std::abs(ref.state.scale / scale - 1);
+  std::printf(
+      "[ figures  ] accel bias %.3f m/s^2: linear scale error %.3f %%, gravity %.3f deg;"
+      " refined %.3f %%, %.3f deg, accel bias error %.4f m/s^2, gyro bias error %.1e,"
+      " cost %.3g -> %.3g\n",
+      ba.norm(), 100 * lin_err, angle_deg(lin.gravity_vo, c.gravity_vo), 100 * ref_err,
+      angle_deg(ref.state.gravity_vo, c.gravity_vo), (ref.accel_bias - ba).norm(),
+      (ref.state.gyro_bias - bg).norm(), ref.cost_before, ref.cost_after);
+  EXPECT_LT(ref.cost_after, ref.cost_before);
+  EXPECT_LT(ref_err, 0.01);
+  EXPECT_LT(ref_err, lin_err);
+  EXPECT_LT(angle_deg(ref.state.gravity_vo, c.gravity_vo), 1.0);
+  EXPECT_LT((ref.accel_bias - ba).norm(), 0.5 * ba.norm());
+  EXPECT_LT(worst_velocity_error(ref.state, c), worst_velocity_error(lin, c));
+}
+
+TEST(ViInitialisation, NoisyImuScaleErrorWithinItsOwnUncertainty) {
+  // The simulator's MEMS IMU (white noise, random-walk biases drawn with
+  // sigma 0.005 rad/s and 0.05 m/s^2) over 4 s, three seeds: the refined
+  // scale error is within 3 of its own predicted sigmas, gravity within 1
+  // degree, and refinement beats the linear solve.
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const double scale = 1.5;
+    const Case c = make_case("office", 6.0, 4.0, 0.2, scale, Eigen::Vector3d::Zero(),
+                             Eigen::Vector3d::Zero(), sim::ImuNoise{}, seed);
+    const ViInitResult lin = initialise_visual_inertial(c.keyframes, c.imu);
+    const ViRefineResult ref = refine_visual_inertial(c.keyframes, c.imu, lin);
+    const double err = ref.state.scale - scale;
+    std::printf(
+        "[ figures  ] noisy IMU seed %u, 4 s: linear scale error %.3f %%, refined %.3f %%"
+        " (predicted sigma %.3f %%), gravity %.3f deg\n",
+        seed, 100 * std::abs(lin.scale / scale - 1), 100 * std::abs(err) / scale,
+        100 * ref.scale_sigma / scale, angle_deg(ref.state.gravity_vo, c.gravity_vo));
+    EXPECT_LT(std::abs(err), 3 * ref.scale_sigma) << seed;
+    EXPECT_LT(std::abs(err), std::abs(lin.scale - scale)) << seed;
+    EXPECT_LT(angle_deg(ref.state.gravity_vo, c.gravity_vo), 1.0) << seed;
+  }
 }
 
 TEST(ViInitialisation, RejectsTooFewOrUnorderedKeyframes) {

@@ -10,9 +10,14 @@
 //     from s p_k (p_k the VO positions, metric = s * VO units);
 //  3. gravity refined on the sphere of its known magnitude (two tangent
 //     parameters), re-solving velocities and scale each time.
-// The accelerometer bias is taken as zero here (as VINS-Mono does): over a
-// few seconds it is hard to tell from gravity's direction, and the window
-// estimator refines it.
+// The accelerometer bias is taken as zero in these linear steps (as
+// VINS-Mono does): over a few seconds it is hard to tell from gravity's
+// direction. refine_visual_inertial() then estimates it with everything
+// else in the inertial-only maximum a posteriori problem of ORB-SLAM3
+// (Campos, Montiel, Tardos, "Inertial-Only Optimization for Visual-Inertial
+// Initialization", ICRA 2020): the VO poses fixed up to scale, the
+// preintegration residuals weighted by their covariance, priors on the
+// biases.
 
 #include <Eigen/Core>
 #include <span>
@@ -60,6 +65,32 @@ struct ViInitResult {
   /// World (z up, gravity -z) <- VO world, with the VO world's yaw kept.
   Eigen::Matrix3d R_world_vo = Eigen::Matrix3d::Identity();
 };
+
+struct ViRefineOptions {
+  int iterations = 10;            ///< Gauss-Newton steps.
+  double gyro_bias_sigma = 0.01;  ///< Prior around the linear estimate [rad/s].
+  double accel_bias_sigma = 0.1;  ///< Prior around zero [m/s^2].
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "vi_refine") const;
+};
+
+/// Refinement of initialise_visual_inertial's result: scale, gravity
+/// direction (magnitude kept), velocities, gyro and accelerometer biases
+/// (one of each for the window) by Gauss-Newton on the covariance-weighted
+/// preintegration residuals (imu_preintegration.hpp, analytic Jacobians).
+struct ViRefineResult {
+  ViInitResult state;  ///< Refined; R_world_vo follows the refined gravity.
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();
+  double cost_before = 0, cost_after = 0;  ///< Weighted squared residuals.
+  /// Standard deviation of the scale from the inverse Gauss-Newton Hessian
+  /// of the last step (the IMU noise model's; VO poses taken as exact).
+  double scale_sigma = 0;
+};
+
+ViRefineResult refine_visual_inertial(std::span<const ViKeyframe> keyframes,
+                                      std::span<const ImuSample> imu, const ViInitResult& init,
+                                      const ViInitOptions& options = {},
+                                      const ViRefineOptions& refine = {});
 
 /// Needs at least 3 keyframes with increasing stamps inside the samples'
 /// span and motion that excites the scale (conditioning >=
