@@ -40,6 +40,7 @@ int main(int argc, char** argv) try {
     std::cout << "usage: vo_timing DATASET [--frames N] [--imu on|off] [--repeat R]\n"
                  "       [--lk-window W] [--lk-levels L] [--lk-iterations I]\n"
                  "       [--solver-iterations I] [--max-features N] [--window L]\n"
+                 "       [--rotation-warp on|off]\n"
                  "example: build/bench/vo_timing out/indoor --frames 300\n";
     return argc < 2 ? 2 : 0;
   }
@@ -52,6 +53,7 @@ int main(int argc, char** argv) try {
   int lk_iterations = defaults.tracker.max_iterations;
   int solver_iterations = defaults.motion.max_iterations;
   int max_features = defaults.detector.max_features, window = defaults.window;
+  bool rotation_warp = defaults.tracker.rotation_warp;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--frames") {
@@ -72,6 +74,8 @@ int main(int argc, char** argv) try {
       max_features = std::stoi(v);
     } else if (a == "--window") {
       window = std::stoi(v);
+    } else if (a == "--rotation-warp") {
+      rotation_warp = v == "on";
     } else {
       throw aploop::Error("vo_timing: unknown option " + a);
     }
@@ -90,6 +94,7 @@ int main(int argc, char** argv) try {
   options.odometry.tracker.window_px = lk_window;
   options.odometry.tracker.levels = lk_levels;
   options.odometry.tracker.max_iterations = lk_iterations;
+  options.odometry.tracker.rotation_warp = rotation_warp;
   options.odometry.motion.max_iterations = solver_iterations;
   options.odometry.detector.max_features = max_features;
   options.odometry.window = window;
