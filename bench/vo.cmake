@@ -4,7 +4,7 @@ if(NOT TARGET aploop::vo)
   message(STATUS "bench/vo.cmake: aploop::vo not available, EVO bench programs skipped")
   return()
 endif()
-foreach(prog vo_timing vo_accuracy)
+foreach(prog vo_timing vo_accuracy vo_vi_init)
   if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/${prog}.cpp)
     add_executable(${prog} ${CMAKE_CURRENT_LIST_DIR}/${prog}.cpp)
     target_link_libraries(${prog} PRIVATE aploop::vo aploop::camera aploop::eval aploop::core
