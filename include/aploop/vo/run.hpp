@@ -27,10 +27,12 @@ struct RunOptions {
   EkfOptions ekf;
   bool use_imu = true;  ///< Fuse when IMU samples are given.
   /// Predict each frame's rotation from the gyro (tracker and solver start).
-  /// Off by default: measured on the rendered flights it made the turning
-  /// sequences worse (square-heading fused drift 4.6 % without, 29.9 % with;
-  /// urban 1.9 % / 4.0 %), though it keeps tracking through sudden rotations
-  /// (OdometryRobustness); see docs/vo.md, known limits.
+  /// Off by default. With the translation-only LK of issue 4 it made the
+  /// turning flights worse (square-heading fused drift 4.6 % without, 29.9 %
+  /// with). With the rotation-warped LK (issue 14) it helps circle-heading
+  /// and the urban canyon but not every square-heading seed
+  /// (docs/benchmarks.md, EVO). It keeps tracking through sudden rotations
+  /// (OdometryRobustness).
   bool gyro_prior = false;
   /// The EKF starts at rest: roll/pitch (and a first gyro bias) from the IMU
   /// samples of this long a window around the first frame.
