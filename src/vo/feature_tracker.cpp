@@ -49,6 +49,38 @@ float sample(const cv::Mat& img, float x, float y) {
   return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
 }
 
+// Calls f(k, I(q + u) - T(u)) for the window's pixels u (k = row-major
+// index, T with a one-pixel border of width ext). Every pixel of the window
+// shares the fractional part of q, so inside the image the bilinear weights
+// are computed once; near the border each sample is clamped.
+template <typename F>
+void window_difference(const cv::Mat& img, const cv::Point2f& q, int half,
+                       const std::vector<float>& T, int ext, F&& f) {
+  const int side = 2 * half + 1;
+  const float x = q.x - static_cast<float>(half), y = q.y - static_cast<float>(half);
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  auto tmpl = [&](int u, int v) { return T[static_cast<std::size_t>((v + 1) * ext + u + 1)]; };
+  if (x0 >= 0 && y0 >= 0 && x0 + side < img.cols && y0 + side < img.rows) {
+    const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+    const float w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
+    for (int v = 0; v < side; ++v) {
+      const unsigned char* r0 = img.ptr<unsigned char>(y0 + v) + x0;
+      const unsigned char* r1 = img.ptr<unsigned char>(y0 + v + 1) + x0;
+      for (int u = 0; u < side; ++u) {
+        const float i = w00 * r0[u] + w01 * r0[u + 1] + w10 * r1[u] + w11 * r1[u + 1];
+        f(static_cast<std::size_t>(v * side + u), i - tmpl(u, v));
+      }
+    }
+    return;
+  }
+  for (int v = 0; v < side; ++v) {
+    for (int u = 0; u < side; ++u) {
+      const float i = sample(img, x + static_cast<float>(u), y + static_cast<float>(v));
+      f(static_cast<std::size_t>(v * side + u), i - tmpl(u, v));
+    }
+  }
+}
+
 float max_off_identity(const cv::Matx22f& A) {
   return std::max(
       {std::abs(A(0, 0) - 1), std::abs(A(0, 1)), std::abs(A(1, 0)), std::abs(A(1, 1) - 1)});
@@ -102,16 +134,10 @@ bool FeatureTracker::track_warped(const Pyramid& a, const Pyramid& b, const cv::
     // step finds d with T(u + d) ~ I_b(q + u) and moves q by -d.
     for (int it = 0; it < options_.max_iterations; ++it) {
       double b1 = 0, b2 = 0;
-      for (int v = 0; v < side; ++v) {
-        for (int u = 0; u < side; ++u) {
-          const std::size_t k = static_cast<std::size_t>(v * side + u);
-          const float e =
-              sample(Ib, ql.x + static_cast<float>(u - half), ql.y + static_cast<float>(v - half)) -
-              T[static_cast<std::size_t>((v + 1) * ext + u + 1)];
-          b1 += gx[k] * e;
-          b2 += gy[k] * e;
-        }
-      }
+      window_difference(Ib, ql, half, T, ext, [&](std::size_t k, float e) {
+        b1 += gx[k] * e;
+        b2 += gy[k] * e;
+      });
       const double dx = (h22 * b1 - h12 * b2) / hdet, dy = (h11 * b2 - h12 * b1) / hdet;
       ql.x -= static_cast<float>(dx);
       ql.y -= static_cast<float>(dy);
@@ -121,13 +147,7 @@ bool FeatureTracker::track_warped(const Pyramid& a, const Pyramid& b, const cv::
     if (l > 0) ql *= 2.0f;
     if (l == 0) {
       double sum = 0;
-      for (int v = 0; v < side; ++v) {
-        for (int u = 0; u < side; ++u) {
-          sum += std::abs(
-              sample(Ib, ql.x + static_cast<float>(u - half), ql.y + static_cast<float>(v - half)) -
-              T[static_cast<std::size_t>((v + 1) * ext + u + 1)]);
-        }
-      }
+      window_difference(Ib, ql, half, T, ext, [&](std::size_t, float e) { sum += std::abs(e); });
       error = static_cast<float>(sum / (side * side));
       if (ql.x < 0 || ql.y < 0 || ql.x > static_cast<float>(Ib.cols - 1) ||
           ql.y > static_cast<float>(Ib.rows - 1)) {
