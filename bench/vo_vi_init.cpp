@@ -4,6 +4,7 @@
 // refine_visual_inertial; scale and gravity against the ground truth.
 //
 //   build/bench/vo_vi_init DATASET... [--seconds 2,3,5] [--rotation-warp on|off]
+//                          [--accel-bias-sigma S]  (the refinement's prior)
 //
 // The true scale is the least-squares s of s R (p_vo - p_vo0) = p_gt - p_gt0
 // with R aligning the first keyframe's body attitudes; the true gravity in
@@ -42,10 +43,12 @@ int main(int argc, char** argv) try {
   std::vector<std::string> datasets;
   std::vector<double> seconds = {2, 3, 5};
   bool warp = aploop::vo::TrackerOptions{}.rotation_warp;
+  aploop::vo::ViRefineOptions refine;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help") {
       std::cout << "usage: vo_vi_init DATASET... [--seconds 2,3,5] [--rotation-warp on|off]\n"
+                   "       [--accel-bias-sigma S]\n"
                    "example: build/bench/vo_vi_init out/data/square-heading-1\n";
       return 0;
     }
@@ -53,6 +56,8 @@ int main(int argc, char** argv) try {
       seconds.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) seconds.push_back(std::stod(s));
+    } else if (a == "--accel-bias-sigma" && i + 1 < argc) {
+      refine.accel_bias_sigma = std::stod(argv[++i]);
     } else if (a == "--rotation-warp" && i + 1 < argc) {
       warp = std::string(argv[++i]) == "on";
     } else if (!a.empty() && a[0] == '-') {
@@ -106,7 +111,8 @@ int main(int argc, char** argv) try {
       const Eigen::Vector3d g_true = R_gt_vo.transpose() * Eigen::Vector3d(0, 0, -9.81);
       try {
         const auto lin = aploop::vo::initialise_visual_inertial(kf, dataset.imu.samples);
-        const auto ref = aploop::vo::refine_visual_inertial(kf, dataset.imu.samples, lin);
+        const auto ref =
+            aploop::vo::refine_visual_inertial(kf, dataset.imu.samples, lin, {}, refine);
         const double g_err =
             std::acos(
                 std::clamp(ref.state.gravity_vo.normalized().dot(g_true.normalized()), -1.0, 1.0)) *
