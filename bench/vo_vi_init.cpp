@@ -5,6 +5,7 @@
 //
 //   build/bench/vo_vi_init DATASET... [--seconds 2,3,5] [--rotation-warp on|off]
 //                          [--accel-bias-sigma S]  (the refinement's prior)
+//                          [--vo-position-sigma M] (VO position noise in the refinement)
 //
 // The true scale is the least-squares s of s R (p_vo - p_vo0) = p_gt - p_gt0
 // with R aligning the first keyframe's body attitudes; the true gravity in
@@ -48,7 +49,7 @@ int main(int argc, char** argv) try {
     const std::string a = argv[i];
     if (a == "--help") {
       std::cout << "usage: vo_vi_init DATASET... [--seconds 2,3,5] [--rotation-warp on|off]\n"
-                   "       [--accel-bias-sigma S]\n"
+                   "       [--accel-bias-sigma S] [--vo-position-sigma M]\n"
                    "example: build/bench/vo_vi_init out/data/square-heading-1\n";
       return 0;
     }
@@ -56,6 +57,8 @@ int main(int argc, char** argv) try {
       seconds.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) seconds.push_back(std::stod(s));
+    } else if (a == "--vo-position-sigma" && i + 1 < argc) {
+      refine.vo_position_sigma = std::stod(argv[++i]);
     } else if (a == "--accel-bias-sigma" && i + 1 < argc) {
       refine.accel_bias_sigma = std::stod(argv[++i]);
     } else if (a == "--rotation-warp" && i + 1 < argc) {

@@ -182,7 +182,8 @@ std::string ViRefineOptions::validate(std::string_view owner) const {
   Validator v(owner);
   v.positive("iterations", iterations)
       .positive("gyro_bias_sigma", gyro_bias_sigma)
-      .positive("accel_bias_sigma", accel_bias_sigma);
+      .positive("accel_bias_sigma", accel_bias_sigma)
+      .non_negative("vo_position_sigma", vo_position_sigma);
   return v.message();
 }
 
@@ -201,7 +202,9 @@ ViRefineResult refine_visual_inertial(std::span<const ViKeyframe> kf,
   for (const auto& P : pre) {
     // The covariance is singular only for a noise-free IMU; a floor keeps
     // the weights finite then.
-    const Matrix9d S = P.covariance() + 1e-12 * Matrix9d::Identity();
+    Matrix9d S = P.covariance() + 1e-12 * Matrix9d::Identity();
+    S.block<3, 3>(6, 6).diagonal().array() +=
+        2 * refine.vo_position_sigma * refine.vo_position_sigma;
     info.push_back(S.inverse());
   }
   // Unknowns: [v_0 .. v_n-1 | w (gravity tangent, 2) | s | bg | ba].

@@ -70,6 +70,10 @@ struct ViRefineOptions {
   int iterations = 10;            ///< Gauss-Newton steps.
   double gyro_bias_sigma = 0.01;  ///< Prior around the linear estimate [rad/s].
   double accel_bias_sigma = 0.1;  ///< Prior around zero [m/s^2].
+  /// Noise of each VO keyframe position [m] added to the preintegrated
+  /// position's covariance (2 sigma^2 per pair: both ends). 0 takes the VO
+  /// positions as exact, which lets their errors decide the scale.
+  double vo_position_sigma = 0.0;
   /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
   [[nodiscard]] std::string validate(std::string_view owner = "vi_refine") const;
 };
