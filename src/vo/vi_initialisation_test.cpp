@@ -161,6 +161,20 @@ TEST(ViInitialisation, RefinementEstimatesTheAccelerometerBias) {
   EXPECT_LT(angle_deg(ref.state.gravity_vo, c.gravity_vo), 1.0);
   EXPECT_LT((ref.accel_bias - ba).norm(), 0.5 * ba.norm());
   EXPECT_LT(worst_velocity_error(ref.state, c), worst_velocity_error(lin, c));
+  // Declaring VO position noise widens the scale's uncertainty and, on
+  // exact poses, still finds the bias.
+  ViRefineOptions noisy_vo;
+  noisy_vo.vo_position_sigma = 0.02;
+  const ViRefineResult wide = refine_visual_inertial(c.keyframes, c.imu, lin, {}, noisy_vo);
+  std::printf(
+      "[ figures  ] with vo_position_sigma 0.02 m: scale error %.3f %% (sigma %.3f %%),"
+      " accel bias error %.4f m/s^2\n",
+      100 * std::abs(wide.state.scale / scale - 1), 100 * wide.scale_sigma / scale,
+      (wide.accel_bias - ba).norm());
+  EXPECT_GT(wide.scale_sigma, 2 * ref.scale_sigma);
+  EXPECT_LT(std::abs(wide.state.scale - scale), 3 * wide.scale_sigma);
+  noisy_vo.vo_position_sigma = -1;
+  EXPECT_EQ(noisy_vo.validate(), "vi_refine.vo_position_sigma = -1: must be >= 0");
 }
 
 TEST(ViInitialisation, NoisyImuScaleErrorWithinItsOwnUncertainty) {
