@@ -6,16 +6,18 @@ set(VO_IO_SOURCES dataset.cpp frame_source.cpp point_cloud.cpp)
 set(VO_IO_TESTS dataset_test.cpp frame_source_test.cpp point_cloud_test.cpp)
 
 # EKF fusion of the VO motion with the IMU.
-set(VO_EKF_SOURCES imu_integration.cpp ekf.cpp)
-set(VO_EKF_TESTS imu_integration_test.cpp ekf_test.cpp)
+set(VO_EKF_SOURCES imu_integration.cpp imu_preintegration.cpp vi_initialisation.cpp ekf.cpp)
+set(VO_EKF_TESTS imu_integration_test.cpp imu_preintegration_test.cpp vi_initialisation_test.cpp
+    ekf_test.cpp)
 
 # Front end, initialisation, motion and depth, depth filter, pipeline.
 set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
     feature_detector.cpp feature_tracker.cpp depth_filter.cpp two_view_init.cpp
     frame_gate.cpp track_set.cpp initialiser.cpp body_motion.cpp odometry.cpp
-    ekf_feeder.cpp run_collector.cpp run.cpp)
+    ekf_feeder.cpp run_collector.cpp run.cpp imu_factor.cpp)
 set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp two_view_depth_test.cpp odometry_test.cpp
-    odometry_robustness_test.cpp run_test.cpp test_flights.cpp)
+    odometry_robustness_test.cpp run_test.cpp rotation_warp_test.cpp imu_factor_test.cpp
+    test_flights.cpp)
 
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}
