@@ -11,8 +11,10 @@ set(FLEET_TRANSPORT_SOURCES)
 set(FLEET_TRANSPORT_TESTS)
 
 # Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
-set(FLEET_MAP_SOURCES)
-set(FLEET_MAP_TESTS)
+set(FLEET_MAP_SOURCES keyframe.cpp sim3.cpp place_recognition.cpp sim3_ransac.cpp pose_graph.cpp
+    merger.cpp synthetic_keyframes.cpp)
+set(FLEET_MAP_TESTS sim3_ransac_test.cpp place_recognition_test.cpp pose_graph_test.cpp
+    merger_test.cpp)
 
 # Recording: CDR encoding, MCAP writer and reader.
 set(FLEET_RECORD_SOURCES)
@@ -23,4 +25,6 @@ aploop_module(fleet
           ${FLEET_RECORD_SOURCES}
   TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS} ${FLEET_RECORD_TESTS}
   DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS)
+  PRIVATE_DEPS
+  Ceres::ceres
+  )

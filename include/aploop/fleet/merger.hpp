@@ -1,0 +1,172 @@
+#pragma once
+// The map merger (issue 13): takes keyframes as they come, in any order and
+// from any robot, finds overlaps between robots' maps, estimates each robot
+// session's Sim(3) to a common frame (the first session it hears of defines
+// it) and keeps the merged map. It is a plain object with no transport and
+// no threads, so a merging node can run on any robot or a laptop, and
+// several mergers fed the same keyframes agree.
+//
+// Per keyframe: validate -> place candidates (PlaceIndex) among other
+// sessions' keyframes -> descriptor matches with depth -> Sim(3) RANSAC ->
+// a verified constraint between two sessions. What a constraint may change:
+// - both sessions in the common frame: it must agree with the current
+//   estimate (rotation, scale, and where it puts the keyframe) or it is
+//   rejected and counted; accepted ones join the pose graph (Ceres);
+// - one session not yet in the common frame: it is a hypothesis for that
+//   session's frame. A session is first accepted only when two verified
+//   matches from places at least min_independent_distance apart (on both
+//   robots' paths) agree on the same frame: one similar-looking room cannot
+//   place a robot, it would have to look alike all along the path.
+// Robots joining late are merged when they first overlap; a robot that
+// leaves keeps its frame and map; a restart (new session id) is a new
+// unknown, merged again like a new robot (its earlier sessions' keyframes
+// are candidates too).
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "aploop/fleet/keyframe.hpp"
+#include "aploop/fleet/place_recognition.hpp"
+#include "aploop/fleet/pose_graph.hpp"
+#include "aploop/fleet/sim3.hpp"
+#include "aploop/fleet/sim3_ransac.hpp"
+
+namespace aploop::fleet {
+
+struct MergerOptions {
+  PlaceIndexOptions place;
+  MatchOptions match;
+  Sim3RansacOptions ransac;
+  PoseGraphOptions graph;
+  /// Features whose depth sigma / depth exceeds this carry no 3-D point for
+  /// the verification (a poorly triangulated depth would only add noise).
+  double max_relative_depth_sigma = 0.25;
+  int min_point_matches = 20;  ///< Descriptor matches with depth needed to try RANSAC.
+  /// Agreement of two estimates of a session's frame (two hypotheses, or a
+  /// new constraint against the current estimate): rotation [deg], |log
+  /// scale|, and the distance [common units] between where the two put the
+  /// keyframe cameras involved.
+  double agree_rotation_deg = 3.0;
+  double agree_log_scale = 0.05;
+  double agree_distance = 0.25;
+  /// Two hypotheses count as independent only when their keyframes are this
+  /// far apart [common units] on both robots' paths.
+  double min_independent_distance = 1.0;
+  /// Once a session is merged, verify its keyframes against others only
+  /// every this many keyframes (the constraints keep the graph up to date;
+  /// verifying every keyframe costs time and adds little).
+  int merged_verify_every = 3;
+  [[nodiscard]] std::string validate(std::string_view owner = "merger") const;
+};
+
+/// One session's frame in the common frame.
+struct SessionFrame {
+  SessionKey key;
+  bool merged = false;
+  Sim3 T_common_session;  ///< Valid when merged.
+  double first_stamp = 0;
+  std::optional<double> merged_stamp;  ///< Stamp of the keyframe that merged it.
+  std::size_t keyframes = 0;
+  std::size_t constraints = 0;  ///< Accepted constraints touching the session.
+};
+
+struct MergeEvent {
+  SessionKey key;
+  double stamp = 0;        ///< Sequence time of the keyframe that completed the merge.
+  bool reference = false;  ///< The session that defines the common frame.
+  Sim3 T_common_session;   ///< At the time of the merge.
+};
+
+struct MergerCounters {
+  std::size_t keyframes = 0, invalid = 0, duplicates = 0;
+  std::size_t candidates = 0, verifications = 0, verified = 0;
+  std::size_t hypotheses = 0, accepted = 0, rejected_inconsistent = 0;
+  std::size_t optimisations = 0;
+};
+
+/// What add() did with one keyframe.
+struct AddResult {
+  bool used = false;
+  std::string reason;  ///< Why not used ("" when used).
+  std::size_t candidates = 0, verified = 0, accepted = 0;
+  std::vector<SessionKey> merged;  ///< Sessions merged by this keyframe.
+};
+
+struct MergedPoint {
+  SessionKey key;
+  std::int64_t id = -1;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Common frame.
+  double sigma = 0;                                    ///< Common units.
+};
+
+struct MergedPath {
+  SessionKey key;
+  std::vector<std::pair<double, Eigen::Vector3d>> positions;  ///< (stamp, body position, common).
+};
+
+struct MergedMap {
+  std::vector<MergedPoint> points;
+  std::vector<MergedPath> paths;
+};
+
+class Merger {
+ public:
+  explicit Merger(const MergerOptions& options = {});
+
+  /// Takes one keyframe. An invalid keyframe (Keyframe::validate) or a
+  /// repeated (robot, session, id) is counted and dropped, never thrown.
+  AddResult add(const Keyframe& keyframe);
+
+  [[nodiscard]] std::vector<SessionFrame> frames() const;
+  [[nodiscard]] std::optional<SessionFrame> frame(const SessionKey& key) const;
+  [[nodiscard]] const std::vector<MergeEvent>& events() const { return events_; }
+  [[nodiscard]] const MergerCounters& counters() const { return counters_; }
+  /// Every merged session's map points (the latest observation of each id)
+  /// and keyframe path, in the common frame.
+  [[nodiscard]] MergedMap merged_map() const;
+
+ private:
+  struct Constraint {
+    std::size_t a = 0, b = 0;  ///< Session indices; T_a_b maps b's frame into a's.
+    std::size_t kf_a = 0, kf_b = 0;
+    Sim3 T_a_b;
+    std::vector<PointPair> pairs;
+    double stamp = 0;
+  };
+  struct Session {
+    SessionFrame frame;
+    std::optional<std::size_t> node;  ///< Pose-graph node when merged.
+    std::vector<std::size_t> keyframes;
+  };
+
+  std::size_t session_index(const Keyframe& kf);
+  std::optional<Constraint> verify(std::size_t query, std::size_t train);
+  [[nodiscard]] bool agrees(const Sim3& x, const Sim3& y,
+                            const std::vector<Eigen::Vector3d>& probe) const;
+  [[nodiscard]] Eigen::Vector3d camera_position(std::size_t kf) const;
+  void accept(const Constraint& c);
+  void merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result);
+  /// Moves pending constraints into the graph or the bin until nothing changes.
+  void resolve(AddResult& result);
+
+  MergerOptions options_;
+  PlaceIndex index_;
+  std::vector<Keyframe> keyframes_;
+  std::vector<std::size_t> keyframe_session_;
+  std::vector<Session> sessions_;
+  std::map<SessionKey, std::size_t> session_of_;
+  std::map<std::pair<std::size_t, std::uint64_t>, std::size_t> seen_ids_;
+  std::vector<Constraint> pending_;
+  PoseGraph graph_;
+  std::vector<MergeEvent> events_;
+  MergerCounters counters_;
+  std::set<std::string> logged_robots_;  ///< Senders of invalid keyframes already logged.
+};
+
+}  // namespace aploop::fleet

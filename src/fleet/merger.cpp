@@ -1,0 +1,287 @@
+#include "aploop/fleet/merger.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "aploop/core/log.hpp"
+#include "aploop/core/validate.hpp"
+
+namespace aploop::fleet {
+
+std::string MergerOptions::validate(std::string_view owner) const {
+  Validator v(owner);
+  v.nested(place.validate(v.child("place")))
+      .nested(match.validate(v.child("match")))
+      .nested(ransac.validate(v.child("ransac")))
+      .nested(graph.validate(v.child("graph")))
+      .positive("max_relative_depth_sigma", max_relative_depth_sigma)
+      .at_least("min_point_matches", min_point_matches, 3)
+      .positive("agree_rotation_deg", agree_rotation_deg)
+      .positive("agree_log_scale", agree_log_scale)
+      .positive("agree_distance", agree_distance)
+      .non_negative("min_independent_distance", min_independent_distance)
+      .at_least("merged_verify_every", merged_verify_every, 1);
+  return v.message();
+}
+
+Merger::Merger(const MergerOptions& options) : options_(options), index_(options.place) {
+  require_valid(options.validate());
+}
+
+std::size_t Merger::session_index(const Keyframe& kf) {
+  const SessionKey key{kf.robot, kf.session};
+  if (auto it = session_of_.find(key); it != session_of_.end()) return it->second;
+  const std::size_t s = sessions_.size();
+  Session session;
+  session.frame.key = key;
+  session.frame.first_stamp = kf.stamp;
+  sessions_.push_back(std::move(session));
+  session_of_[key] = s;
+  if (s == 0) {
+    // The first session heard of defines the common frame; it is fixed in
+    // the pose graph, so nothing a later match says can move it.
+    Session& ref = sessions_[0];
+    ref.node = graph_.add_node(Sim3{}, true);
+    ref.frame.merged = true;
+    ref.frame.merged_stamp = kf.stamp;
+    events_.push_back({key, kf.stamp, true, Sim3{}});
+  }
+  return s;
+}
+
+AddResult Merger::add(const Keyframe& kf) {
+  AddResult result;
+  ++counters_.keyframes;
+  if (std::string problem = kf.validate(); !problem.empty()) {
+    ++counters_.invalid;
+    // One line per sender, not per sample: a broken robot would flood the log.
+    if (logged_robots_.insert(kf.robot).second) APLOOP_LOG(warn, "merger: dropped " + problem);
+    result.reason = problem;
+    return result;
+  }
+  const std::size_t s = session_index(kf);
+  if (!seen_ids_.emplace(std::make_pair(s, kf.id), keyframes_.size()).second) {
+    ++counters_.duplicates;
+    result.reason =
+        "duplicate keyframe " + sessions_[s].frame.key.str() + "/" + std::to_string(kf.id);
+    return result;
+  }
+  const std::size_t k = keyframes_.size();
+  keyframes_.push_back(kf);
+  keyframe_session_.push_back(s);
+  Session& session = sessions_[s];
+  session.keyframes.push_back(k);
+  ++session.frame.keyframes;
+  result.used = true;
+
+  const bool verify_now =
+      !session.frame.merged ||
+      session.keyframes.size() % static_cast<std::size_t>(options_.merged_verify_every) == 0;
+  if (verify_now) {
+    const auto candidates =
+        index_.query(kf, [&](std::size_t i) { return keyframe_session_[i] != s; });
+    result.candidates = candidates.size();
+    counters_.candidates += candidates.size();
+    for (const PlaceCandidate& c : candidates) {
+      ++counters_.verifications;
+      if (auto constraint = verify(k, c.keyframe)) {
+        ++counters_.verified;
+        ++result.verified;
+        pending_.push_back(std::move(*constraint));
+      }
+    }
+  }
+  index_.add(k, kf);
+  resolve(result);
+  return result;
+}
+
+std::optional<Merger::Constraint> Merger::verify(std::size_t query, std::size_t train) {
+  const Keyframe& q = keyframes_[query];
+  const Keyframe& t = keyframes_[train];
+  const auto matches = match_features(q, t, options_.match);
+  const Eigen::Isometry3d T_q = q.T_odom_cam(), T_t = t.T_odom_cam();
+  std::vector<PointPair> pairs;
+  const auto usable = [&](const KeyframeFeature& f) {
+    return f.has_depth() && f.depth_sigma() * f.rho < options_.max_relative_depth_sigma;
+  };
+  for (const FeatureMatch& m : matches) {
+    const KeyframeFeature& fq = q.features[static_cast<std::size_t>(m.query)];
+    const KeyframeFeature& ft = t.features[static_cast<std::size_t>(m.train)];
+    if (!usable(fq) || !usable(ft)) continue;
+    pairs.push_back(
+        {T_t * ft.point_cam(), T_q * fq.point_cam(), ft.depth_sigma(), fq.depth_sigma()});
+  }
+  APLOOP_LOG(debug, "merger: " + q.robot + "/" + std::to_string(q.id) + " vs " + t.robot + "/" +
+                        std::to_string(t.id) + ": " + std::to_string(matches.size()) +
+                        " matches, " + std::to_string(pairs.size()) + " with depth");
+  if (static_cast<int>(pairs.size()) < options_.min_point_matches) return std::nullopt;
+  Sim3RansacOptions ransac = options_.ransac;
+  ransac.seed = options_.ransac.seed + static_cast<unsigned>(query * 7919u + train);
+  const Sim3RansacResult r = estimate_sim3(pairs, ransac);
+  APLOOP_LOG(debug, "merger: sim3 " + r.message + ", " + std::to_string(r.inliers.size()) +
+                        " inliers, rms " + std::to_string(r.rms));
+  if (!r.success) return std::nullopt;
+  Constraint c;
+  c.a = keyframe_session_[train];
+  c.b = keyframe_session_[query];
+  c.kf_a = train;
+  c.kf_b = query;
+  c.T_a_b = r.T_a_b;
+  for (int i : r.inliers) c.pairs.push_back(pairs[static_cast<std::size_t>(i)]);
+  c.stamp = std::max(q.stamp, t.stamp);
+  return c;
+}
+
+Eigen::Vector3d Merger::camera_position(std::size_t kf) const {
+  return keyframes_[kf].T_odom_cam().translation();
+}
+
+bool Merger::agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe) const {
+  const Sim3Difference d = difference(x, y);
+  if (d.rotation_rad * 180.0 / std::numbers::pi > options_.agree_rotation_deg) return false;
+  if (d.log_scale > options_.agree_log_scale) return false;
+  for (const Eigen::Vector3d& p : probe)
+    if ((x * p - y * p).norm() > options_.agree_distance) return false;
+  return true;
+}
+
+void Merger::accept(const Constraint& c) {
+  Session& a = sessions_[c.a];
+  Session& b = sessions_[c.b];
+  graph_.add_edge({*a.node, *b.node, c.pairs, c.T_a_b.scale}, options_.graph);
+  ++a.frame.constraints;
+  ++b.frame.constraints;
+  ++counters_.accepted;
+}
+
+void Merger::merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result) {
+  Session& session = sessions_[s];
+  session.node = graph_.add_node(T, false);
+  session.frame.merged = true;
+  session.frame.T_common_session = T;
+  session.frame.merged_stamp = stamp;
+  events_.push_back({session.frame.key, stamp, false, T});
+  result.merged.push_back(session.frame.key);
+  APLOOP_LOG(info,
+             "merger: " + session.frame.key.str() + " merged at t = " + std::to_string(stamp));
+}
+
+void Merger::resolve(AddResult& result) {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    bool accepted_any = false;
+    // Constraints between sessions already in the common frame: checked
+    // against the current estimate, then into the graph or the bin.
+    std::vector<Constraint> keep;
+    for (Constraint& c : pending_) {
+      const Session& a = sessions_[c.a];
+      const Session& b = sessions_[c.b];
+      if (!a.frame.merged || !b.frame.merged) {
+        keep.push_back(std::move(c));
+        continue;
+      }
+      const Sim3 current = b.frame.T_common_session;
+      const Sim3 claimed = a.frame.T_common_session * c.T_a_b;
+      if (agrees(current, claimed, {camera_position(c.kf_b)})) {
+        accept(c);
+        ++result.accepted;
+        accepted_any = true;
+      } else {
+        ++counters_.rejected_inconsistent;
+      }
+    }
+    pending_ = std::move(keep);
+
+    // Sessions not yet in the common frame: look for two independent
+    // hypotheses that agree.
+    struct Hypothesis {
+      Sim3 T_common_u;
+      Eigen::Vector3d own;           // u's keyframe camera, u's frame
+      Eigen::Vector3d other_common;  // the merged side's keyframe camera, common frame
+      double stamp;
+    };
+    std::map<std::size_t, std::vector<Hypothesis>> hypotheses;
+    for (const Constraint& c : pending_) {
+      const Session& a = sessions_[c.a];
+      const Session& b = sessions_[c.b];
+      if (a.frame.merged && !b.frame.merged) {
+        hypotheses[c.b].push_back({a.frame.T_common_session * c.T_a_b, camera_position(c.kf_b),
+                                   a.frame.T_common_session * camera_position(c.kf_a), c.stamp});
+      } else if (b.frame.merged && !a.frame.merged) {
+        hypotheses[c.a].push_back({b.frame.T_common_session * c.T_a_b.inverse(),
+                                   camera_position(c.kf_a),
+                                   b.frame.T_common_session * camera_position(c.kf_b), c.stamp});
+      }
+    }
+    counters_.hypotheses = 0;
+    for (const auto& [u, hs] : hypotheses) counters_.hypotheses += hs.size();
+    for (const auto& [u, hs] : hypotheses) {
+      std::optional<std::pair<std::size_t, std::size_t>> found;
+      for (std::size_t i = 0; i < hs.size() && !found; ++i)
+        for (std::size_t j = i + 1; j < hs.size() && !found; ++j) {
+          const Hypothesis& x = hs[i];
+          const Hypothesis& y = hs[j];
+          const double own_apart = (x.T_common_u * x.own - x.T_common_u * y.own).norm();
+          const double other_apart = (x.other_common - y.other_common).norm();
+          if (own_apart < options_.min_independent_distance ||
+              other_apart < options_.min_independent_distance)
+            continue;
+          if (agrees(x.T_common_u, y.T_common_u, {x.own, y.own})) found = std::make_pair(i, j);
+        }
+      if (!found) continue;
+      const Hypothesis& x = hs[found->first];
+      const Hypothesis& y = hs[found->second];
+      merge_session(u, x.T_common_u, std::max(x.stamp, y.stamp), result);
+      changed = true;  // its pending constraints are checked in the next pass
+    }
+    if (accepted_any || changed) {
+      if (graph_.edges() > 0) {
+        graph_.optimise(options_.graph);
+        ++counters_.optimisations;
+        for (Session& s : sessions_)
+          if (s.node) s.frame.T_common_session = graph_.node(*s.node);
+      }
+    }
+  }
+}
+
+std::vector<SessionFrame> Merger::frames() const {
+  std::vector<SessionFrame> out;
+  out.reserve(sessions_.size());
+  for (const Session& s : sessions_) out.push_back(s.frame);
+  return out;
+}
+
+std::optional<SessionFrame> Merger::frame(const SessionKey& key) const {
+  const auto it = session_of_.find(key);
+  if (it == session_of_.end()) return std::nullopt;
+  return sessions_[it->second].frame;
+}
+
+MergedMap Merger::merged_map() const {
+  MergedMap out;
+  for (const Session& s : sessions_) {
+    if (!s.frame.merged) continue;
+    const Sim3& T = s.frame.T_common_session;
+    std::map<std::int64_t, MapPoint> latest;
+    MergedPath path;
+    path.key = s.frame.key;
+    for (std::size_t k : s.keyframes) {
+      const Keyframe& kf = keyframes_[k];
+      for (const MapPoint& p : kf.map_points) latest[p.id] = p;
+      path.positions.emplace_back(kf.stamp, T * Eigen::Vector3d(kf.T_odom_body.translation()));
+    }
+    std::sort(path.positions.begin(), path.positions.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [id, p] : latest)
+      out.points.push_back({s.frame.key, id, T * p.position, T.scale * p.sigma});
+    out.paths.push_back(std::move(path));
+  }
+  return out;
+}
+
+}  // namespace aploop::fleet

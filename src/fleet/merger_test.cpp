@@ -1,0 +1,272 @@
+// Merge tests on synthetic keyframes built from the indoor world's geometry
+// (synthetic_keyframes.hpp: visibility by ray casting the real scene,
+// random descriptors perturbed per view), not on rendered frames: rendering
+// and running EVO per robot would take minutes, the suite must stay fast.
+#include "aploop/fleet/merger.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "aploop/core/error.hpp"
+#include "aploop/fleet/synthetic_keyframes.hpp"
+#include "aploop/sim/scene_catalog.hpp"
+
+namespace aploop::fleet {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+sim::PathDesign circle(Eigen::Vector2d centre, double radius, double speed, double phase,
+                       double height) {
+  return [=](double t) {
+    const double a = phase + speed * t / radius;
+    sim::Waypoint w;
+    w.position = Eigen::Vector3d(centre.x() + radius * std::cos(a),
+                                 centre.y() + radius * std::sin(a), height);
+    w.yaw = a + std::numbers::pi / 2;
+    return w;
+  };
+}
+
+Sim3 frame(double yaw, Eigen::Vector3d t, double scale) {
+  // x_world = T_world_odom * x_odom: the odometry frame is rotated, moved
+  // and scaled (monocular: 1 odometry unit = `scale` metres).
+  Sim3 T;
+  T.R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.t = t;
+  T.scale = scale;
+  return T;
+}
+
+struct World {
+  sim::SceneSpec spec = sim::make_scene("indoor", sim::Preset::kShort, 1);
+  Landmarks landmarks;
+  SyntheticCameraOptions camera;
+};
+
+World& world() {
+  static World w = [] {
+    World out;
+    std::vector<Eigen::Vector3d> viewpoints;
+    for (double x = -3.5; x <= 3.5; x += 0.5)
+      for (double y = -2.5; y <= 2.5; y += 0.5) viewpoints.emplace_back(x, y, 1.0);
+    out.landmarks = sample_landmarks(out.spec.scene, viewpoints, 60, 6.0, 4);
+    out.camera.max_range = 4.0;
+    return out;
+  }();
+  return w;
+}
+
+SyntheticRobot robot(const std::string& name, std::uint64_t session, const sim::PathDesign& path,
+                     double t0, double t1, const Sim3& T_world_odom) {
+  SyntheticRobot r;
+  r.robot = name;
+  r.session = session;
+  r.keyframes = keyframe_poses(path, t0, t1, 0.05, 0.25, 15);
+  r.T_world_odom = T_world_odom;
+  return r;
+}
+
+double travelled(const SyntheticRobot& r) {
+  double d = 0;
+  for (std::size_t i = 1; i < r.keyframes.size(); ++i)
+    d += (r.keyframes[i].second.translation() - r.keyframes[i - 1].second.translation()).norm();
+  return d;
+}
+
+std::vector<Keyframe> interleave(std::vector<std::vector<Keyframe>> robots) {
+  std::vector<Keyframe> all;
+  for (auto& r : robots) all.insert(all.end(), r.begin(), r.end());
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Keyframe& a, const Keyframe& b) { return a.stamp < b.stamp; });
+  return all;
+}
+
+struct FrameError {
+  double rotation_deg, translation_m, scale;
+};
+
+// The estimated T_common_session against the truth, with the common frame
+// being `reference`'s odometry frame; translation in metres.
+FrameError frame_error(const Sim3& estimate, const SyntheticRobot& reference,
+                       const SyntheticRobot& robot) {
+  const Sim3 truth = reference.T_world_odom.inverse() * robot.T_world_odom;
+  const Sim3Difference d = difference(truth, estimate);
+  return {d.rotation_rad * kDeg, d.translation * reference.T_world_odom.scale,
+          std::exp(d.log_scale) - 1};
+}
+
+TEST(Merger, TwoRobotsOnAShortSequenceRecoverTheirRelativeFrame) {
+  World& w = world();
+  const SyntheticRobot a = robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 20,
+                                 frame(0.3, {-1.0, 0.5, 0.3}, 1.0));
+  const SyntheticRobot b = robot("flypi", 1, circle({1.2, 0.3}, 1.0, 0.5, 2.0, 1.2), 2, 20,
+                                 frame(-2.1, {1.5, -0.2, 1.2}, 0.45));
+  Merger merger;
+  for (const Keyframe& kf :
+       interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1),
+                   synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2)}))
+    merger.add(kf);
+  const auto fb = merger.frame({"flypi", 1});
+  ASSERT_TRUE(fb && fb->merged);
+  const FrameError e = frame_error(fb->T_common_session, a, b);
+  // Issue 13's goal: within 1 degree and 2 % of the travelled distance.
+  EXPECT_LT(e.rotation_deg, 1.0);
+  EXPECT_LT(e.translation_m, 0.02 * travelled(b));
+  EXPECT_LT(std::abs(e.scale), 0.02);
+  ASSERT_EQ(merger.events().size(), 2u);
+  EXPECT_TRUE(merger.events()[0].reference);
+  EXPECT_EQ(merger.events()[1].key.robot, "flypi");
+  // The robots see the same room from the start: merged within 5 s.
+  EXPECT_LT(merger.events()[1].stamp - 2.0, 5.0);
+  // The merged map puts both robots' points where the world has them.
+  const MergedMap map = merger.merged_map();
+  ASSERT_EQ(map.paths.size(), 2u);
+  double worst = 0;
+  std::size_t n = 0;
+  for (const MergedPoint& p : map.points) {
+    const Eigen::Vector3d world_p = a.T_world_odom * p.position;
+    worst =
+        std::max(worst, (world_p - w.landmarks.positions[static_cast<std::size_t>(p.id)]).norm() /
+                            std::max(p.sigma * a.T_world_odom.scale, 1e-3));
+    ++n;
+  }
+  EXPECT_GT(n, 200u);
+  EXPECT_LT(worst, 8.0) << "worst merged-point error in sigmas";
+}
+
+TEST(Merger, ASimilarLookingRoomDoesNotMergeAWrongFrame) {
+  World& w = world();
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 20, frame(0.0, {0, 0, 0}, 1.0));
+  SyntheticRobot b = robot("wheelpi2", 1, circle({1.2, 0.3}, 1.0, 0.5, 2.0, 0.3), 0, 20,
+                           frame(1.0, {0.5, 0.5, 0.3}, 0.7));
+  // For its first 1.5 s (0.75 m of path) b is in a room that looks exactly
+  // like the place 2.4 m further along -x, rotated by 40 degrees: its views
+  // match a's keyframes there in appearance and 3-D structure.
+  Eigen::Isometry3d T_seen_true = Eigen::Isometry3d::Identity();
+  T_seen_true.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_seen_true.translation() = Eigen::Vector3d(-2.4, 0, 0);
+  b.aliases.push_back({0, 1.5, T_seen_true});
+  // b's true views begin only after 6 s, as if it drove through a corridor
+  // with nothing in common with a.
+  const auto b_kfs_all = synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2);
+  std::vector<Keyframe> b_kfs;
+  for (const Keyframe& kf : b_kfs_all)
+    if (kf.stamp <= 1.5 || kf.stamp >= 6.0) b_kfs.push_back(kf);
+  Merger merger;
+  for (const Keyframe& kf :
+       interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1), b_kfs})) {
+    merger.add(kf);
+    // At no time may b be in the common frame with a wrong transform.
+    if (const auto f = merger.frame({"wheelpi2", 1}); f && f->merged) {
+      const FrameError e = frame_error(f->T_common_session, a, b);
+      ASSERT_LT(e.rotation_deg, 1.0) << "wrong merge at t = " << kf.stamp;
+      ASSERT_LT(e.translation_m, 0.1) << "wrong merge at t = " << kf.stamp;
+    }
+  }
+  // The distractor produced verified but wrong matches (the test exercises
+  // the consistency check, not just place recognition failing)...
+  EXPECT_GT(merger.counters().verified, 0u);
+  // ...and b is merged from its true views after 6 s.
+  const auto fb = merger.frame({"wheelpi2", 1});
+  ASSERT_TRUE(fb && fb->merged);
+  EXPECT_GE(*fb->merged_stamp, 6.0);
+  EXPECT_GT(merger.counters().rejected_inconsistent, 0u);
+}
+
+TEST(Merger, ARestartIsANewSessionThatMergesAgainAndTheOldFrameStays) {
+  World& w = world();
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 20, frame(0.0, {0, 0, 0}, 1.0));
+  const auto path_b = circle({1.2, 0.3}, 1.0, 0.5, 2.0, 1.0);
+  const SyntheticRobot b1 = robot("flypi", 7, path_b, 0, 9, frame(1.0, {0.5, 0.5, 1}, 0.7));
+  // Restarted at 10 s: a new odometry frame (where it was at the restart).
+  const SyntheticRobot b2 = robot("flypi", 8, path_b, 10, 20, frame(-0.4, {1.7, 0.9, 1}, 1.3));
+  Merger merger;
+  std::optional<Sim3> old_frame_before_restart;
+  for (const Keyframe& kf :
+       interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1),
+                   synthetic_keyframes(w.spec.scene, w.landmarks, b1, w.camera, 2),
+                   synthetic_keyframes(w.spec.scene, w.landmarks, b2, w.camera, 3)})) {
+    if (kf.session == 8 && !old_frame_before_restart)
+      old_frame_before_restart = merger.frame({"flypi", 7})->T_common_session;
+    merger.add(kf);
+  }
+  const auto f1 = merger.frame({"flypi", 7});
+  const auto f2 = merger.frame({"flypi", 8});
+  ASSERT_TRUE(f1 && f1->merged);
+  ASSERT_TRUE(f2 && f2->merged);
+  EXPECT_GE(*f2->merged_stamp, 10.0);
+  EXPECT_LT(*f2->merged_stamp, 15.0);
+  for (const auto& [f, r] : {std::pair{*f1, b1}, std::pair{*f2, b2}}) {
+    const FrameError e = frame_error(f.T_common_session, a, r);
+    EXPECT_LT(e.rotation_deg, 1.0) << f.key.str();
+    EXPECT_LT(e.translation_m, 0.02 * travelled(r)) << f.key.str();
+  }
+  // The old session keeps its frame (it left): refinement may move it a
+  // little, never far.
+  ASSERT_TRUE(old_frame_before_restart);
+  const Sim3Difference moved = difference(*old_frame_before_restart, f1->T_common_session);
+  EXPECT_LT(moved.rotation_rad * kDeg, 0.5);
+  EXPECT_EQ(merger.frames().size(), 3u);
+  EXPECT_EQ(merger.events().size(), 3u);
+}
+
+TEST(Merger, KeyframesInAnyOrderGiveTheSameRelativeFrame) {
+  World& w = world();
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 12, frame(0.3, {0, 0, 0}, 1.0));
+  const SyntheticRobot b = robot("wheelpi2", 1, circle({1.2, 0.3}, 1.0, 0.5, 2.0, 0.3), 0, 12,
+                                 frame(1.0, {0.5, 0.5, 0.3}, 0.7));
+  auto all = interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1),
+                         synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2)});
+  std::reverse(all.begin(), all.end());  // b's last keyframe first: b is the reference
+  Merger merger;
+  for (const Keyframe& kf : all) merger.add(kf);
+  EXPECT_EQ(merger.events().front().key.robot, all.front().robot);
+  const auto fa = merger.frame({"wheelpi1", 1});
+  const auto fb = merger.frame({"wheelpi2", 1});
+  ASSERT_TRUE(fa && fa->merged && fb && fb->merged);
+  const Sim3 T_a_b = fa->T_common_session.inverse() * fb->T_common_session;
+  const FrameError e = frame_error(T_a_b, a, b);
+  EXPECT_LT(e.rotation_deg, 1.0);
+  EXPECT_LT(e.translation_m, 0.02 * travelled(b));
+}
+
+TEST(Merger, InvalidAndRepeatedKeyframesAreCountedAndDropped) {
+  World& w = world();
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 2, frame(0, {0, 0, 0}, 1.0));
+  auto kfs = synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1);
+  ASSERT_GE(kfs.size(), 2u);
+  Merger merger;
+  Keyframe nan_pose = kfs[0];
+  nan_pose.T_odom_body.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  const AddResult r = merger.add(nan_pose);
+  EXPECT_FALSE(r.used);
+  EXPECT_NE(r.reason.find("T_odom_body"), std::string::npos);
+  Keyframe bad_variance = kfs[0];
+  bad_variance.features.at(0).rho_variance = -1;
+  EXPECT_FALSE(merger.add(bad_variance).used);
+  EXPECT_TRUE(merger.add(kfs[0]).used);
+  EXPECT_FALSE(merger.add(kfs[0]).used);
+  EXPECT_EQ(merger.counters().invalid, 2u);
+  EXPECT_EQ(merger.counters().duplicates, 1u);
+  EXPECT_EQ(merger.frames().size(), 1u);  // the invalid ones created nothing
+}
+
+TEST(Merger, OptionsValidateNamesNestedFields) {
+  MergerOptions o;
+  o.ransac.chi = -1;
+  EXPECT_NE(o.validate().find("merger.ransac.chi"), std::string::npos);
+  EXPECT_THROW(Merger{o}, Error);
+  EXPECT_EQ(MergerOptions{}.validate(), "");
+}
+
+}  // namespace
+}  // namespace aploop::fleet
