@@ -320,4 +320,24 @@ const OdometryCounters& Odometry::counters() const { return impl_->counters; }
 
 PointCloud Odometry::map_points() const { return impl_->tracks.map_points(); }
 
+std::vector<TrackedFeature> Odometry::tracked_features() const {
+  std::vector<TrackedFeature> out;
+  const auto& history = impl_->history.T_world_cam;
+  for (const Track& t : impl_->tracks.tracks()) {
+    TrackedFeature f;
+    f.track_id = t.id;
+    f.pixel = t.pixel;
+    f.bearing = t.bearing;
+    const auto anchor = static_cast<std::size_t>(t.anchor);
+    if (t.depth.initialised() && t.depth.rho > 0 && anchor < history.size()) {
+      f.has_depth = true;
+      f.converged = impl_->depth_filter.converged(t.depth);
+      f.position = history[anchor] * (t.anchor_bearing / t.depth.rho);
+      f.depth_sigma = std::sqrt(t.depth.variance) / (t.depth.rho * t.depth.rho);
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
 }  // namespace aploop::vo

@@ -87,6 +87,18 @@ struct FrameResult {
   std::string event;  ///< Human-readable, empty when nothing special happened.
 };
 
+/// A feature the odometry follows in the latest frame (for keyframe
+/// producers such as the fleet's map sharing).
+struct TrackedFeature {
+  std::int32_t track_id = -1;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();     ///< Latest.
+  Eigen::Vector3d bearing = Eigen::Vector3d::UnitX();  ///< Latest, unit, camera frame.
+  bool has_depth = false;                              ///< The depth filter has a measurement.
+  bool converged = false;                              ///< sigma(rho) / rho below converged_ratio.
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< VO world, from the anchor depth.
+  double depth_sigma = 0;                              ///< Along the anchor ray, VO units.
+};
+
 struct OdometryCounters {
   std::size_t frames = 0, skipped_stamp = 0, skipped_image = 0;
   std::size_t initialisations = 0, losses = 0, failed_solves = 0;
@@ -113,6 +125,8 @@ class Odometry {
   /// Converged features (still tracked and retired), in the VO world, grey
   /// from the anchor pixel; depth_sigma along the anchor ray, VO units.
   [[nodiscard]] PointCloud map_points() const;
+  /// The features tracked in the latest frame, with their depth estimates.
+  [[nodiscard]] std::vector<TrackedFeature> tracked_features() const;
 
  private:
   struct Impl;
