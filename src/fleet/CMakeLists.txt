@@ -12,7 +12,7 @@ set(FLEET_TRANSPORT_TESTS)
 
 # Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
 set(FLEET_MAP_SOURCES keyframe.cpp sim3.cpp place_recognition.cpp sim3_ransac.cpp pose_graph.cpp
-    merger.cpp synthetic_keyframes.cpp)
+    merger.cpp synthetic_keyframes.cpp keyframe_producer.cpp)
 set(FLEET_MAP_TESTS sim3_ransac_test.cpp place_recognition_test.cpp pose_graph_test.cpp
     merger_test.cpp)
 
@@ -27,4 +27,5 @@ aploop_module(fleet
   DEPS aploop::core aploop::robot Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS
   Ceres::ceres
+  OpenCV::features2d
   )

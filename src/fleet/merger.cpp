@@ -1,11 +1,13 @@
 #include "aploop/fleet/merger.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
 
 #include "aploop/core/log.hpp"
+#include "aploop/core/stats.hpp"
 #include "aploop/core/validate.hpp"
 
 namespace aploop::fleet {
@@ -22,6 +24,7 @@ std::string MergerOptions::validate(std::string_view owner) const {
       .positive("agree_log_scale", agree_log_scale)
       .positive("agree_distance", agree_distance)
       .non_negative("min_independent_distance", min_independent_distance)
+      .at_least("dominance", dominance, 1.0)
       .at_least("merged_verify_every", merged_verify_every, 1);
   return v.message();
 }
@@ -132,6 +135,26 @@ std::optional<Merger::Constraint> Merger::verify(std::size_t query, std::size_t 
   c.T_a_b = r.T_a_b;
   for (int i : r.inliers) c.pairs.push_back(pairs[static_cast<std::size_t>(i)]);
   c.stamp = std::max(q.stamp, t.stamp);
+  std::vector<double> da, db;
+  for (const PointPair& p : c.pairs) {
+    da.push_back((p.a - T_t.translation()).norm());
+    db.push_back((p.b - T_q.translation()).norm());
+  }
+  c.depth_a = median(da);
+  c.depth_b = median(db);
+  {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const PointPair& p : c.pairs) mean += p.a;
+    mean /= static_cast<double>(c.pairs.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const PointPair& p : c.pairs) cov += (p.a - mean) * (p.a - mean).transpose();
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
+    c.thickness = std::sqrt(std::max(ev(0), 0.0) / ev(2));
+    const Eigen::AngleAxisd aa(c.T_a_b.R);
+    APLOOP_LOG(debug, "merger: verified " + std::to_string(c.pairs.size()) +
+                          " inliers, thickness " + std::to_string(c.thickness) + ", rotation " +
+                          std::to_string(aa.angle() * 180 / std::numbers::pi) + " deg");
+  }
   return c;
 }
 
@@ -139,12 +162,13 @@ Eigen::Vector3d Merger::camera_position(std::size_t kf) const {
   return keyframes_[kf].T_odom_cam().translation();
 }
 
-bool Merger::agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe) const {
+bool Merger::agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe,
+                    double scene_depth) const {
   const Sim3Difference d = difference(x, y);
   if (d.rotation_rad * 180.0 / std::numbers::pi > options_.agree_rotation_deg) return false;
   if (d.log_scale > options_.agree_log_scale) return false;
   for (const Eigen::Vector3d& p : probe)
-    if ((x * p - y * p).norm() > options_.agree_distance) return false;
+    if ((x * p - y * p).norm() > options_.agree_distance * scene_depth) return false;
   return true;
 }
 
@@ -186,7 +210,8 @@ void Merger::resolve(AddResult& result) {
       }
       const Sim3 current = b.frame.T_common_session;
       const Sim3 claimed = a.frame.T_common_session * c.T_a_b;
-      if (agrees(current, claimed, {camera_position(c.kf_b)})) {
+      const double depth = a.frame.T_common_session.scale * c.depth_a;
+      if (agrees(current, claimed, {camera_position(c.kf_b)}, depth)) {
         accept(c);
         ++result.accepted;
         accepted_any = true;
@@ -203,6 +228,7 @@ void Merger::resolve(AddResult& result) {
       Eigen::Vector3d own;           // u's keyframe camera, u's frame
       Eigen::Vector3d other_common;  // the merged side's keyframe camera, common frame
       double stamp;
+      double depth;  // scene depth, common units
     };
     std::map<std::size_t, std::vector<Hypothesis>> hypotheses;
     for (const Constraint& c : pending_) {
@@ -210,31 +236,66 @@ void Merger::resolve(AddResult& result) {
       const Session& b = sessions_[c.b];
       if (a.frame.merged && !b.frame.merged) {
         hypotheses[c.b].push_back({a.frame.T_common_session * c.T_a_b, camera_position(c.kf_b),
-                                   a.frame.T_common_session * camera_position(c.kf_a), c.stamp});
+                                   a.frame.T_common_session * camera_position(c.kf_a), c.stamp,
+                                   a.frame.T_common_session.scale * c.depth_a});
       } else if (b.frame.merged && !a.frame.merged) {
         hypotheses[c.a].push_back({b.frame.T_common_session * c.T_a_b.inverse(),
                                    camera_position(c.kf_a),
-                                   b.frame.T_common_session * camera_position(c.kf_b), c.stamp});
+                                   b.frame.T_common_session * camera_position(c.kf_b), c.stamp,
+                                   b.frame.T_common_session.scale * c.depth_b});
       }
     }
     counters_.hypotheses = 0;
     for (const auto& [u, hs] : hypotheses) counters_.hypotheses += hs.size();
     for (const auto& [u, hs] : hypotheses) {
-      std::optional<std::pair<std::size_t, std::size_t>> found;
-      for (std::size_t i = 0; i < hs.size() && !found; ++i)
-        for (std::size_t j = i + 1; j < hs.size() && !found; ++j) {
+      // Which hypotheses agree with which: a cluster is one hypothesis and
+      // all that agree with it.
+      const std::size_t n = hs.size();
+      std::vector<std::vector<char>> agree(n, std::vector<char>(n, 0));
+      std::vector<std::size_t> size(n, 0);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          agree[i][j] = i == j || agrees(hs[i].T_common_u, hs[j].T_common_u, {hs[i].own, hs[j].own},
+                                         std::min(hs[i].depth, hs[j].depth));
+          size[i] += agree[i][j];
+        }
+      std::optional<std::size_t> best;
+      std::size_t best_partner = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        // Independent support: another member from a place far enough away
+        // on both robots' paths.
+        std::optional<std::size_t> partner;
+        for (std::size_t j = 0; j < n && !partner; ++j) {
+          if (j == i || !agree[i][j]) continue;
           const Hypothesis& x = hs[i];
           const Hypothesis& y = hs[j];
+          const double depth = std::min(x.depth, y.depth);
           const double own_apart = (x.T_common_u * x.own - x.T_common_u * y.own).norm();
           const double other_apart = (x.other_common - y.other_common).norm();
-          if (own_apart < options_.min_independent_distance ||
-              other_apart < options_.min_independent_distance)
-            continue;
-          if (agrees(x.T_common_u, y.T_common_u, {x.own, y.own})) found = std::make_pair(i, j);
+          if (own_apart >= options_.min_independent_distance * depth &&
+              other_apart >= options_.min_independent_distance * depth)
+            partner = j;
         }
-      if (!found) continue;
-      const Hypothesis& x = hs[found->first];
-      const Hypothesis& y = hs[found->second];
+        if (!partner) continue;
+        // A place that repeats (a symmetric room, a copied one) gives a
+        // second, self-consistent cluster: merge only when this cluster
+        // outnumbers every conflicting one by `dominance`.
+        std::size_t conflicting = 0;
+        for (std::size_t k = 0; k < n; ++k)
+          if (!agree[i][k]) conflicting = std::max(conflicting, size[k]);
+        if (static_cast<double>(size[i]) < options_.dominance * static_cast<double>(conflicting))
+          continue;
+        if (!best || size[i] > size[*best]) {
+          best = i;
+          best_partner = *partner;
+        }
+      }
+      if (!best) continue;
+      const Hypothesis& x = hs[*best];
+      const Hypothesis& y = hs[best_partner];
+      APLOOP_LOG(debug, "merger: " + sessions_[u].frame.key.str() + " cluster of " +
+                            std::to_string(size[*best]) + " of " + std::to_string(n) +
+                            " hypotheses");
       merge_session(u, x.T_common_u, std::max(x.stamp, y.stamp), result);
       changed = true;  // its pending constraints are checked in the next pass
     }

@@ -15,8 +15,11 @@
 // - one session not yet in the common frame: it is a hypothesis for that
 //   session's frame. A session is first accepted only when two verified
 //   matches from places at least min_independent_distance apart (on both
-//   robots' paths) agree on the same frame: one similar-looking room cannot
-//   place a robot, it would have to look alike all along the path.
+//   robots' paths) agree on the same frame, and that cluster of agreeing
+//   hypotheses outnumbers any conflicting cluster (dominance): one
+//   similar-looking place cannot place a robot, and a room that looks alike
+//   as a whole (symmetric walls) blocks the merge until the evidence is
+//   lopsided.
 // Robots joining late are merged when they first overlap; a robot that
 // leaves keeps its frame and map; a restart (new session id) is a new
 // unknown, merged again like a new robot (its earlier sessions' keyframes
@@ -50,14 +53,20 @@ struct MergerOptions {
   int min_point_matches = 20;  ///< Descriptor matches with depth needed to try RANSAC.
   /// Agreement of two estimates of a session's frame (two hypotheses, or a
   /// new constraint against the current estimate): rotation [deg], |log
-  /// scale|, and the distance [common units] between where the two put the
-  /// keyframe cameras involved.
+  /// scale|, and the distance between where the two put the keyframe
+  /// cameras involved, as a fraction of the scene depth (the median distance
+  /// of the matched points from the camera). Distances are relative to the
+  /// scene because a monocular robot's units are arbitrary.
   double agree_rotation_deg = 3.0;
   double agree_log_scale = 0.05;
-  double agree_distance = 0.25;
+  double agree_distance = 0.1;
   /// Two hypotheses count as independent only when their keyframes are this
-  /// far apart [common units] on both robots' paths.
-  double min_independent_distance = 1.0;
+  /// far apart on both robots' paths, as a multiple of the scene depth.
+  double min_independent_distance = 0.5;
+  /// A session's frame is accepted only when the agreeing cluster has at
+  /// least this many times the members of any conflicting cluster (a
+  /// symmetric or repeated room gives a consistent wrong cluster).
+  double dominance = 2.0;
   /// Once a session is merged, verify its keyframes against others only
   /// every this many keyframes (the constraints keep the graph up to date;
   /// verifying every keyframe costs time and adds little).
@@ -138,6 +147,8 @@ class Merger {
     Sim3 T_a_b;
     std::vector<PointPair> pairs;
     double stamp = 0;
+    double depth_a = 0, depth_b = 0;  ///< Median distance of the inliers from each camera.
+    double thickness = 0;  ///< sqrt(smallest / largest eigenvalue) of the inliers' spread.
   };
   struct Session {
     SessionFrame frame;
@@ -147,8 +158,8 @@ class Merger {
 
   std::size_t session_index(const Keyframe& kf);
   std::optional<Constraint> verify(std::size_t query, std::size_t train);
-  [[nodiscard]] bool agrees(const Sim3& x, const Sim3& y,
-                            const std::vector<Eigen::Vector3d>& probe) const;
+  [[nodiscard]] bool agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe,
+                            double scene_depth) const;
   [[nodiscard]] Eigen::Vector3d camera_position(std::size_t kf) const;
   void accept(const Constraint& c);
   void merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result);
