@@ -14,7 +14,7 @@ set(FLEET_TRANSPORT_TESTS)
 set(FLEET_MAP_SOURCES keyframe.cpp sim3.cpp place_recognition.cpp sim3_ransac.cpp pose_graph.cpp
     merger.cpp synthetic_keyframes.cpp keyframe_producer.cpp)
 set(FLEET_MAP_TESTS sim3_ransac_test.cpp place_recognition_test.cpp pose_graph_test.cpp
-    merger_test.cpp)
+    merger_test.cpp keyframe_producer_test.cpp)
 
 # Recording: CDR encoding, MCAP writer and reader.
 set(FLEET_RECORD_SOURCES)
