@@ -204,13 +204,23 @@ void first_overlaps(Robots& robots) {
       }
 }
 
+// --ablation: the consistency rules off (any two agreeing hypotheses merge a
+// frame, from anywhere, however many conflict), to show what the distractor
+// rooms would do without them.
+bool g_ablation = false;
+
 RunResult merge(const std::string& world, unsigned seed, bool e2e, Robots& robots) {
   RunResult out;
   out.world = world;
   out.seed = seed;
   out.e2e = e2e;
   const Stopwatch watch;
-  fleet::Merger merger;
+  fleet::MergerOptions options;
+  if (g_ablation) {
+    options.min_independent_distance = 0;
+    options.dominance = 1;
+  }
+  fleet::Merger merger(options);
   const auto all = interleave(robots.keyframes);
   std::map<fleet::SessionKey, const RobotTruth*> truth;
   for (const auto& t : robots.truth) truth[t.key] = &t;
@@ -288,7 +298,7 @@ WorldData make_world(const std::string& world) {
   for (double x = -xmax; x <= xmax; x += 0.5)
     for (double y = -ymax; y <= ymax; y += 0.5)
       for (double z : {0.3, 1.2}) viewpoints.emplace_back(x, y, z);
-  w.landmarks = fleet::sample_landmarks(w.spec.scene, viewpoints, 40, 6.0, 4);
+  w.landmarks = fleet::sample_landmarks(w.spec.scene, viewpoints, 20, 6.0, 4);
   return w;
 }
 
@@ -533,6 +543,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "End-to-end frame rate [Hz]");
   app.add_option("--worlds", worlds_arg, "Comma-separated worlds");
   bool verbose = false;
+  app.add_flag("--ablation", g_ablation,
+               "Consistency rules off (no independence, no dominance): what distractors do then");
   app.add_flag("--verbose", verbose, "Log every verification (stderr)");
   app.footer("Example: build/bench/fleet_merge --out /tmp/fleet --runs 100 --e2e-runs 1");
   if (auto code = bench::parse_command_line(app, argc, argv)) return *code;
