@@ -478,11 +478,11 @@ cv::Mat draw_map(const RunResult& r, const WorldData& w, const std::string& titl
                  const std::map<std::string, std::vector<Eigen::Vector3d>>& true_paths) {
   const double xmax = r.world == "office" ? 6.2 : 4.2, ymax = r.world == "office" ? 4.2 : 3.2;
   const double px = 80;  // pixels per metre
-  const int W = static_cast<int>(2 * xmax * px), H = static_cast<int>(2 * ymax * px) + 40;
+  const int W = static_cast<int>(2 * xmax * px), H = static_cast<int>(2 * ymax * px) + 44;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const auto to_px = [&](const Eigen::Vector3d& p) {
     return cv::Point(static_cast<int>((p.x() + xmax) * px),
-                     40 + static_cast<int>((ymax - p.y()) * px));
+                     44 + static_cast<int>((ymax - p.y()) * px));
   };
   for (const auto& b : w.spec.scene.boxes)
     if (b.max.z() - b.min.z() < 10 && (b.max - b.min).head<2>().maxCoeff() < 20)
@@ -511,8 +511,8 @@ cv::Mat draw_map(const RunResult& r, const WorldData& w, const std::string& titl
     cv::putText(img, p.key.str(), cv::Point(10 + 160 * static_cast<int>(index[p.key.robot]), y),
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, c, 1, cv::LINE_AA);
   }
-  cv::putText(img, title, cv::Point(W - 420, y), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, title, cv::Point(10, 34), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   return img;
 }
 
