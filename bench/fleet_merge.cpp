@@ -126,9 +126,9 @@ FrameError frame_error(const Sim3& estimate, const Sim3& T_world_ref, const Robo
   const fleet::Sim3Difference d = difference(truth, estimate);
   FrameError e;
   e.rotation_deg = d.rotation_rad * kDeg;
-  // Translation error where it matters: where the frame puts the robot,
-  // averaged over... the frame origin's error depends on the origin choice,
-  // so measure it at the robot's keyframe positions instead (below).
+  // Translation is measured where the frame puts the robot's keyframes
+  // (position_error below): the error of the frame's origin would depend on
+  // where the robot's odometry happens to have its origin.
   e.scale_pct = 100 * (std::exp(d.log_scale) - 1);
   return e;
 }

@@ -93,10 +93,15 @@ struct MergeEvent {
 };
 
 struct MergerCounters {
-  std::size_t keyframes = 0, invalid = 0, duplicates = 0;
-  std::size_t candidates = 0, verifications = 0, verified = 0;
-  std::size_t hypotheses = 0, accepted = 0, rejected_inconsistent = 0;
-  std::size_t optimisations = 0;
+  std::size_t keyframes = 0;                    ///< Received.
+  std::size_t invalid = 0;                      ///< Dropped: Keyframe::validate failed.
+  std::size_t duplicates = 0;                   ///< Dropped: (robot, session, id) seen before.
+  std::size_t candidates = 0;                   ///< Place candidates returned by the index.
+  std::size_t verifications = 0, verified = 0;  ///< Sim(3) RANSAC runs, and successes.
+  std::size_t hypotheses = 0;             ///< Currently pending hypotheses for unmerged sessions.
+  std::size_t accepted = 0;               ///< Constraints in the pose graph.
+  std::size_t rejected_inconsistent = 0;  ///< Verified but contradicting the estimate.
+  std::size_t optimisations = 0;          ///< Pose-graph solves.
 };
 
 /// What add() did with one keyframe.
