@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "aploop/core/error.hpp"
 #include "aploop/fleet/synthetic_keyframes.hpp"
@@ -177,6 +178,49 @@ TEST(Merger, ASimilarLookingRoomDoesNotMergeAWrongFrame) {
   ASSERT_TRUE(fb && fb->merged);
   EXPECT_GE(*fb->merged_stamp, 6.0);
   EXPECT_GT(merger.counters().rejected_inconsistent, 0u);
+}
+
+// A room whose two halves look alike: for its first 8 s every view of b
+// holds, beside its true features, the view from a place rotated by 180
+// degrees (a point-symmetric room). Both the true and the symmetric frame
+// get independent, self-consistent support; b may be merged only with the
+// true one. The same data with the rules off (no independence distance, no
+// dominance) must merge the wrong one at some point, or the test would
+// prove nothing.
+std::optional<double> worst_rotation_while_merged(const MergerOptions& options) {
+  World& w = world();
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 20, frame(0.0, {0, 0, 0}, 1.0));
+  SyntheticRobot b = robot("wheelpi2", 1, circle({1.2, 0.3}, 1.0, 0.5, 2.0, 0.3), 0, 20,
+                           frame(1.0, {0.5, 0.5, 0.3}, 0.7));
+  Eigen::Isometry3d T_seen_true = Eigen::Isometry3d::Identity();
+  T_seen_true.linear() =
+      Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  b.aliases.push_back({0, 8.0, T_seen_true, true});
+  Merger merger(options);
+  std::optional<double> worst;
+  for (const Keyframe& kf :
+       interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1),
+                   synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2)})) {
+    merger.add(kf);
+    if (const auto f = merger.frame({"wheelpi2", 1}); f && f->merged)
+      worst = std::max(worst.value_or(0.0), frame_error(f->T_common_session, a, b).rotation_deg);
+  }
+  return worst;
+}
+
+TEST(Merger, APointSymmetricRoomNeverMergesTheRotatedFrame) {
+  // Merged in the end (after 8 s only the true views remain, and their
+  // cluster comes to dominate), and never with the rotated frame.
+  const auto worst = worst_rotation_while_merged({});
+  ASSERT_TRUE(worst);
+  EXPECT_LT(*worst, 1.0);
+  MergerOptions off;
+  off.min_independent_distance = 0;
+  off.dominance = 1;
+  const auto worst_off = worst_rotation_while_merged(off);
+  ASSERT_TRUE(worst_off);
+  EXPECT_GT(*worst_off, 90.0) << "the symmetric views did not mislead the rules-off merger";
 }
 
 TEST(Merger, ARestartIsANewSessionThatMergesAgainAndTheOldFrameStays) {

@@ -106,55 +106,58 @@ std::vector<Keyframe> synthetic_keyframes(const sim::Scene& scene, const Landmar
     kf.id = next_id++;
     kf.stamp = stamp;
     kf.T_odom_body = T_odom_world.apply(T_world_body);
-    // Seen through an alias: the view of another place.
-    Eigen::Isometry3d T_world_view = T_world_body;
-    bool aliased = false;
+    // Seen through an alias: the view of another place, instead of the true
+    // view or (in_addition) beside it.
+    std::vector<std::pair<Eigen::Isometry3d, bool>> views{{T_world_body, false}};
     for (const SyntheticAlias& a : robot.aliases)
       if (stamp >= a.from && stamp <= a.to) {
-        T_world_view = a.T_seen_true * T_world_body;
-        aliased = true;
+        if (!a.in_addition) views.clear();
+        views.emplace_back(a.T_seen_true * T_world_body, true);
       }
-    const Eigen::Isometry3d T_view_world = T_world_view.inverse();
-    const Eigen::Vector3d centre = T_world_view.translation();
-    std::vector<std::size_t> visible;
-    for (std::size_t i = 0; i < landmarks.positions.size(); ++i) {
-      const Eigen::Vector3d d = landmarks.positions[i] - centre;
-      const double range = d.norm();
-      if (range > options.max_range || range < 0.05) continue;
-      const Eigen::Vector3d in_cam = T_view_world.linear() * d;
-      const double sin_el = in_cam.z() / range;
-      if (sin_el < sin_lo || sin_el > sin_hi) continue;
-      const auto hit = scene.intersect(centre, d / range, 1e-6, range + 1.0);
-      if (!hit || hit->t < range - 0.02) continue;  // occluded
-      visible.push_back(i);
-    }
-    std::sort(visible.begin(), visible.end(), [&](std::size_t x, std::size_t y) {
-      return landmarks.saliency[x] > landmarks.saliency[y];
-    });
-    if (visible.size() > static_cast<std::size_t>(options.max_features))
-      visible.resize(static_cast<std::size_t>(options.max_features));
-    for (std::size_t i : visible) {
-      const Eigen::Vector3d p_cam = T_view_world * landmarks.positions[i];
-      const double range = p_cam.norm();
-      KeyframeFeature f;
-      const Eigen::Vector3d noise(gauss(rng), gauss(rng), gauss(rng));
-      f.bearing = (p_cam / range + options.bearing_sigma * noise).normalized();
-      const double rho_true = 1.0 / (range * s_ow);
-      const double sigma = options.rho_relative_sigma * rho_true;
-      f.rho = std::max(rho_true + sigma * gauss(rng), 0.05 * rho_true);
-      f.rho_variance = sigma * sigma;
-      f.descriptor = landmarks.descriptors[i];
-      for (int b = 0; b < options.flipped_bits; ++b) {
-        const auto bit = static_cast<std::size_t>(rng() % 256);
-        f.descriptor[bit >> 3] ^= static_cast<std::uint8_t>(1u << (bit & 7));
+    std::size_t n_visible = 0;
+    for (const auto& [T_world_view, aliased] : views) {
+      const Eigen::Isometry3d T_view_world = T_world_view.inverse();
+      const Eigen::Vector3d centre = T_world_view.translation();
+      std::vector<std::size_t> visible;
+      for (std::size_t i = 0; i < landmarks.positions.size(); ++i) {
+        const Eigen::Vector3d d = landmarks.positions[i] - centre;
+        const double range = d.norm();
+        if (range > options.max_range || range < 0.05) continue;
+        const Eigen::Vector3d in_cam = T_view_world.linear() * d;
+        const double sin_el = in_cam.z() / range;
+        if (sin_el < sin_lo || sin_el > sin_hi) continue;
+        const auto hit = scene.intersect(centre, d / range, 1e-6, range + 1.0);
+        if (!hit || hit->t < range - 0.02) continue;  // occluded
+        visible.push_back(i);
       }
-      const auto id = static_cast<std::int64_t>(i) + (aliased ? kAliasIdOffset : 0);
-      f.track_id = static_cast<std::int32_t>(i);
-      kf.features.push_back(f);
-      kf.map_points.push_back({id, kf.T_odom_cam() * f.point_cam(), f.depth_sigma()});
+      std::sort(visible.begin(), visible.end(), [&](std::size_t x, std::size_t y) {
+        return landmarks.saliency[x] > landmarks.saliency[y];
+      });
+      const std::size_t keep = static_cast<std::size_t>(options.max_features) / views.size();
+      if (visible.size() > keep) visible.resize(keep);
+      n_visible += visible.size();
+      for (std::size_t i : visible) {
+        const Eigen::Vector3d p_cam = T_view_world * landmarks.positions[i];
+        const double range = p_cam.norm();
+        KeyframeFeature f;
+        const Eigen::Vector3d noise(gauss(rng), gauss(rng), gauss(rng));
+        f.bearing = (p_cam / range + options.bearing_sigma * noise).normalized();
+        const double rho_true = 1.0 / (range * s_ow);
+        const double sigma = options.rho_relative_sigma * rho_true;
+        f.rho = std::max(rho_true + sigma * gauss(rng), 0.05 * rho_true);
+        f.rho_variance = sigma * sigma;
+        f.descriptor = landmarks.descriptors[i];
+        for (int b = 0; b < options.flipped_bits; ++b) {
+          const auto bit = static_cast<std::size_t>(rng() % 256);
+          f.descriptor[bit >> 3] ^= static_cast<std::uint8_t>(1u << (bit & 7));
+        }
+        const auto id = static_cast<std::int64_t>(i) + (aliased ? kAliasIdOffset : 0);
+        f.track_id = static_cast<std::int32_t>(i);
+        kf.features.push_back(f);
+        kf.map_points.push_back({id, kf.T_odom_cam() * f.point_cam(), f.depth_sigma()});
+      }
     }
-    const int clutter =
-        static_cast<int>(options.clutter_fraction * static_cast<double>(visible.size()));
+    const int clutter = static_cast<int>(options.clutter_fraction * static_cast<double>(n_visible));
     for (int c = 0; c < clutter; ++c) {
       KeyframeFeature f;
       f.bearing = random_unit(rng);

@@ -58,6 +58,10 @@ struct SyntheticCameraOptions {
 struct SyntheticAlias {
   double from = 0, to = 0;
   Eigen::Isometry3d T_seen_true = Eigen::Isometry3d::Identity();
+  /// Half the features from the true view, half from the alias (a room
+  /// whose two halves look alike, e.g. point-symmetric) instead of the alias
+  /// replacing the view.
+  bool in_addition = false;
 };
 
 struct SyntheticRobot {
