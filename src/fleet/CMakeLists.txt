@@ -14,8 +14,10 @@ set(FLEET_TRANSPORT_TESTS transport_test.cpp transport_peer_test.cpp messages_te
 set(FLEET_TRANSPORT_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs)
 
 # Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
-set(FLEET_MAP_SOURCES)
-set(FLEET_MAP_TESTS)
+set(FLEET_MAP_SOURCES keyframe.cpp sim3.cpp place_recognition.cpp sim3_ransac.cpp pose_graph.cpp
+    merger.cpp synthetic_keyframes.cpp keyframe_producer.cpp)
+set(FLEET_MAP_TESTS sim3_ransac_test.cpp place_recognition_test.cpp pose_graph_test.cpp
+    merger_test.cpp keyframe_producer_test.cpp)
 
 # Recordings: CDR encoding of the ROS 2 messages, MCAP writer and reader. A
 # library of its own (core only, no middleware, no robot), so the recorder and
@@ -31,7 +33,7 @@ aploop_module(fleet
   SOURCES ${FLEET_NAME_SOURCES} ${FLEET_TRANSPORT_SOURCES} ${FLEET_MAP_SOURCES}
   TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS}
   DEPS aploop::core aploop::fleet_record aploop::robot Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS CycloneDDS::ddsc yaml-cpp)
+  PRIVATE_DEPS CycloneDDS::ddsc yaml-cpp Ceres::ceres OpenCV::features2d)
 
 # The C types of our IDL (idlc at build time; idlc_generate comes with
 # find_package(CycloneDDS)), compiled into aploop_fleet itself rather than
