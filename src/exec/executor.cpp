@@ -207,6 +207,12 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
     if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitX();
     return push(world, step.main, d, 0.06, o.primitive);
   }
+  if (action == "drop") {
+    // Released just above the secondary's top (a container's rim): the object
+    // falls the last few centimetres into it.
+    const Footprint f = footprint(world, body_named(world, step.secondary));
+    return drop(world, step.main, {f.center.x(), f.center.y(), f.top}, o.drop_height, o.primitive);
+  }
   supported = false;
   return unsupported(action);
 }
@@ -222,6 +228,7 @@ std::string ExecuteOptions::validate(std::string_view owner) const {
   v.non_negative("settle_time", settle_time);
   v.non_negative("rest_timeout", rest_timeout);
   v.in_range("free_spot_clearance", free_spot_clearance, 0.0, 0.2);
+  v.in_range("drop_height", drop_height, 0.0, 0.5);
   v.nested(faults.validate(v.child("faults")));
   return v.message();
 }

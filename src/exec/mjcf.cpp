@@ -62,23 +62,45 @@ std::string size_attribute(const Shape& s) {
   return "";
 }
 
-void write_body(std::ostringstream& out, const PhysicsBody& body) {
-  out << "    <body name=\"" << body.name << "\" " << pose_attributes(body.T_world_body) << ">\n";
-  if (!body.fixed) out << "      <freejoint/>\n";
+void write_geoms(std::ostringstream& out, const PhysicsBody& body, const std::vector<Shape>& shapes,
+                 double mass) {
   double total = 0.0;
-  for (const auto& s : body.shapes) total += volume(s);
-  const double density = total > 0.0 ? body.mass / total : 1000.0;
-  for (const auto& s : body.shapes) {
+  for (const auto& s : shapes) total += volume(s);
+  const double density = total > 0.0 ? mass / total : 1000.0;
+  for (const auto& s : shapes) {
     out << "      <geom type=\"" << to_string(s.kind) << "\" size=\"" << size_attribute(s) << "\" "
         << pose_attributes(s.T_body_shape) << " friction=\"" << num(body.friction)
         << " 0.01 0.002\" rgba=\"" << vec(body.rgb) << " 1\"";
-    // Round shapes get rolling friction (condim 6): fruit is not a perfect
-    // sphere, and a frictionless ball pushed once rolls off the table.
-    if (s.kind == ShapeKind::sphere || s.kind == ShapeKind::capsule) out << " condim=\"6\"";
+    if (!body.content.empty()) {
+      // A particle of a liquid: frictionless (one constraint row per
+      // contact, and it flows instead of piling up).
+      out << " condim=\"1\"";
+    } else if (s.kind == ShapeKind::sphere || s.kind == ShapeKind::capsule) {
+      // Round shapes get rolling friction (condim 6): fruit is not a perfect
+      // sphere, and a frictionless ball pushed once rolls off the table.
+      out << " condim=\"6\"";
+    }
     if (!body.fixed) out << " density=\"" << num(density) << "\"";
     out << "/>\n";
   }
+}
+
+void write_body(std::ostringstream& out, const PhysicsBody& body) {
+  out << "    <body name=\"" << body.name << "\" " << pose_attributes(body.T_world_body) << ">\n";
+  if (!body.fixed) out << "      <freejoint/>\n";
+  if (body.split) {
+    // The first half now; the second is a body of its own, welded to it.
+    write_geoms(out, body, body.split->kept, 0.5 * body.mass);
+  } else {
+    write_geoms(out, body, body.shapes, body.mass);
+  }
   out << "    </body>\n";
+  if (body.split) {
+    out << "    <body name=\"" << body.split->piece << "\" " << pose_attributes(body.T_world_body)
+        << ">\n      <freejoint/>\n";
+    write_geoms(out, body, body.split->piece_shapes, 0.5 * body.mass);
+    out << "    </body>\n";
+  }
 }
 
 void write_hand(std::ostringstream& out, const PhysicsOptions& o, const std::string& indent) {
@@ -108,6 +130,9 @@ void write_hand(std::ostringstream& out, const PhysicsOptions& o, const std::str
 std::string build_mjcf(const std::vector<PhysicsBody>& bodies, const ArmKinematics& arm,
                        const PhysicsOptions& o) {
   std::ostringstream out;
+  // A particle touches a few others and the walls: room for their contacts.
+  int particles = 0;
+  for (const auto& body : bodies) particles += body.content.empty() ? 0 : 1;
   // Objects collide with everything (contype 1, conaffinity 3); the arm's
   // links collide with objects but not with each other (contype 2,
   // conaffinity 1). Contacts are stiffer than MuJoCo's default (time
@@ -122,7 +147,8 @@ std::string build_mjcf(const std::vector<PhysicsBody>& bodies, const ArmKinemati
       // Shells of 32 wall boxes touching several objects make more contacts
       // than the default buffer of 100 (MuJoCo 2.2 drops the rest); the
       // constraint rows are dense in 2.2 (njmax² doubles), so not too many.
-      << "  <size nconmax=\"300\" njmax=\"1500\"/>\n"
+      << "  <size nconmax=\"" << 300 + 8 * particles << "\" njmax=\"" << 1500 + 20 * particles
+      << "\"/>\n"
       << "  <option timestep=\"" << num(o.timestep)
       << "\" integrator=\"Euler\" cone=\"elliptic\"/>\n"
       << "  <default>\n"
@@ -187,7 +213,30 @@ std::string build_mjcf(const std::vector<PhysicsBody>& bodies, const ArmKinemati
       out << "    <exclude body1=\"" << kArmBaseBody << "\" body2=\"" << body.name << "\"/>\n";
     }
   }
-  out << "  </contact>\n  <actuator>\n";
+  for (const auto& body : bodies) {
+    if (!body.split) continue;
+    for (const auto& tool : body.split->passes) {
+      for (const std::string& half : {body.name, body.split->piece}) {
+        out << "    <exclude body1=\"" << tool << "\" body2=\"" << half << "\"/>\n";
+      }
+    }
+  }
+  out << "  </contact>\n";
+  // The halves of a body to be cut, held as one until the cut separates them
+  // (PhysicsWorld::separate switches the weld off). Both bodies start at the
+  // same pose, so the relative pose to hold is the identity.
+  bool any_split = false;
+  for (const auto& body : bodies) any_split = any_split || body.split.has_value();
+  if (any_split) {
+    out << "  <equality>\n";
+    for (const auto& body : bodies) {
+      if (!body.split) continue;
+      out << "    <weld name=\"cut:" << body.name << "\" body1=\"" << body.name << "\" body2=\""
+          << body.split->piece << "\" relpose=\"0 0 0 1 0 0 0\"/>\n";
+    }
+    out << "  </equality>\n";
+  }
+  out << "  <actuator>\n";
   for (int i = 0; i < arm.dof(); ++i) {
     const DhLink& link = arm.links()[static_cast<std::size_t>(i)];
     const std::string n = std::to_string(i + 1);

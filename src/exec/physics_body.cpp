@@ -33,7 +33,27 @@ std::string validate_bodies(const std::vector<PhysicsBody>& bodies) {
       if (s.kind == ShapeKind::box) v.positive(field + ".z", s.size.z());
     }
     v.fail_if(!body.T_world_body.matrix().allFinite(), "pose is not finite");
+    v.non_negative("cavity.radius", body.cavity.radius);
+    v.fail_if(body.cavity.radius > 0.0 && body.cavity.top <= body.cavity.bottom,
+              "cavity: top must be above bottom");
+    if (body.split) {
+      v.fail_if(body.fixed, "a fixed body cannot be cut");
+      v.fail_if(body.split->piece.empty() || body.split->piece == body.name,
+                "split: the piece needs a name of its own");
+      v.fail_if(body.split->kept.empty() || body.split->piece_shapes.empty(),
+                "split: both halves need shapes");
+      v.fail_if(body.split->plane_normal.norm() < 1e-9, "split: the plane normal is zero");
+    }
+    v.fail_if(!body.content.empty() && body.content == body.name,
+              "a particle must not carry its content's name");
     if (!v.ok()) return v.message();
+  }
+  for (const auto& body : bodies) {
+    if (!body.split) continue;
+    if (seen.contains(body.split->piece) || kReserved.contains(body.split->piece)) {
+      return "physics body " + body.name + ": the piece name '" + body.split->piece + "' is taken";
+    }
+    seen.insert(body.split->piece);
   }
   return "";
 }

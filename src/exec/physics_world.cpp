@@ -82,6 +82,12 @@ struct PhysicsWorld::Impl {
   int hand_body = -1;
   std::map<std::string, int, std::less<>> body_ids;
   std::vector<std::string> logical_name;  // per MuJoCo body: object, "hand", "arm" or ""
+  struct Weld {
+    std::string body, piece;
+    int eq = -1;
+    bool active = true;
+  };
+  std::vector<Weld> welds;  // bodies to be cut
 
   int id(int type, const std::string& name) const {
     const int i = mj_name2id(model.get(), type, name.c_str());
@@ -118,7 +124,15 @@ PhysicsWorld::PhysicsWorld(std::vector<PhysicsBody> bodies, const PhysicsOptions
   for (const auto& body : w.bodies) {
     const int b = w.id(mjOBJ_BODY, body.name);
     w.body_ids[body.name] = b;
-    w.logical_name[static_cast<std::size_t>(b)] = body.name;
+    // A particle's contacts are its content's; a half still welded on is
+    // part of the body it will be cut from.
+    w.logical_name[static_cast<std::size_t>(b)] = body.content.empty() ? body.name : body.content;
+    if (body.split) {
+      const int piece = w.id(mjOBJ_BODY, body.split->piece);
+      w.body_ids[body.split->piece] = piece;
+      w.logical_name[static_cast<std::size_t>(piece)] = body.name;
+      w.welds.push_back({body.name, body.split->piece, w.id(mjOBJ_EQUALITY, "cut:" + body.name)});
+    }
   }
   for (const char* part : {detail::kHandBody, detail::kFingerLeft, detail::kFingerRight}) {
     w.logical_name[static_cast<std::size_t>(w.id(mjOBJ_BODY, part))] = "hand";
@@ -266,6 +280,44 @@ std::vector<ContactPair> PhysicsWorld::contacts() const {
   std::vector<ContactPair> out;
   for (auto& [key, pair] : nearest) out.push_back(std::move(pair));
   return out;
+}
+
+bool PhysicsWorld::separate(std::string_view body) {
+  Impl& w = *impl_;
+  for (auto& weld : w.welds) {
+    if (weld.body != body) continue;
+    if (!weld.active) return false;
+    weld.active = false;
+    w.model->eq_active[weld.eq] = 0;
+    w.logical_name[static_cast<std::size_t>(w.body_ids.at(weld.piece))] = weld.piece;
+    // From now on the world has two bodies: this one with its half, and the
+    // piece with the other, where the simulator has it.
+    for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+      if (w.bodies[i].name != body || !w.bodies[i].split) continue;
+      PhysicsBody piece = w.bodies[i];
+      const CutSplit split = *piece.split;
+      w.bodies[i].shapes = split.kept;
+      w.bodies[i].mass *= 0.5;
+      w.bodies[i].split.reset();
+      piece.name = split.piece;
+      piece.shapes = split.piece_shapes;
+      piece.mass *= 0.5;
+      piece.split.reset();
+      piece.piece_of = std::string(body);
+      piece.T_world_body = this->pose(split.piece);
+      w.bodies.push_back(std::move(piece));
+      break;
+    }
+    return true;
+  }
+  throw Error("physics: '" + std::string(body) + "' cannot be cut (it was not built in halves)");
+}
+
+bool PhysicsWorld::separated(std::string_view body) const {
+  for (const auto& weld : impl_->welds) {
+    if (weld.body == body) return !weld.active;
+  }
+  return false;
 }
 
 const ArmKinematics& PhysicsWorld::arm() const { return impl_->arm; }

@@ -253,21 +253,29 @@ BodyExtent body_extent(const PhysicsBody& body) {
   return {0.5 * (lo + hi), 0.5 * (hi - lo)};
 }
 
-PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
-                               const Eigen::Vector3d& p_world_place,
-                               const PrimitiveOptions& options) {
-  require_valid(options.validate());
-  require(p_world_place.allFinite(), "pick and place: target position not finite");
-  const PhysicsBody& body = find_body(world, object);
-  require(!body.fixed, [&] { return "pick and place: '" + body.name + "' is fixed"; });
-  const BodyExtent extent = body_extent(body);
-  require(std::min(extent.half.x(), extent.half.y()) < world.options().finger_range,
-          [&] { return "pick and place: '" + body.name + "' is wider than the open gripper"; });
-  Mover m(world, options);
-  const std::string name(object);
-  m.target(name);
+namespace {
 
-  const Eigen::Isometry3d T_world_object = world.pose(object);
+// What a grasp from above leaves behind: how wide the fingers were opened
+// (to open as wide again on release) and the object's extent.
+struct Grasp {
+  double pre_grasp = 0.0;
+  BodyExtent extent;
+};
+
+// Opens the fingers just wider than `name`, approaches it from above, descends
+// and closes; fails with the reason unless the fingers hold it.
+Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
+                       const PrimitiveOptions& options, const char* what) {
+  const PhysicsBody& body = find_body(world, name);
+  require(!body.fixed, [&] { return std::string(what) + ": '" + body.name + "' is fixed"; });
+  Grasp g;
+  g.extent = body_extent(body);
+  const BodyExtent& extent = g.extent;
+  require(std::min(extent.half.x(), extent.half.y()) < world.options().finger_range, [&] {
+    return std::string(what) + ": '" + body.name + "' is wider than the open gripper";
+  });
+  m.target(name);
+  const Eigen::Isometry3d T_world_object = world.pose(name);
   const Eigen::Vector3d center = T_world_object * extent.center_body;
   const double top = center.z() + extent.half.z();
   const double bottom = center.z() - extent.half.z();
@@ -277,9 +285,9 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
 
   // Open just wider than the object: fully open fingers would hit the walls
   // of a bowl the object lies in, or its neighbours.
-  const double pre_grasp =
+  g.pre_grasp =
       std::min(world.options().finger_range, std::min(extent.half.x(), extent.half.y()) + 0.02);
-  m.grip(pre_grasp, "opening");
+  m.grip(g.pre_grasp, "opening");
   if (const auto q = m.solve(pose_of(R, above), world.arm_q())) {
     m.joint_move(*q, "the approach to '" + name + "'");
   } else {
@@ -291,25 +299,32 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
       (!touching(world.contacts(), name, "hand") || world.gripper_opening() < 0.002)) {
     m.fail(PrimitiveStatus::grasp_missed, "the fingers closed without holding '" + name + "'");
   }
-  if (m.failed()) return m.finish();
+  return g;
+}
 
-  // Where the hand must be for the object's bottom centre to reach the place.
-  const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * world.pose(object);
+// Where the hand must be for the held object's bottom centre to be at
+// `p_world_bottom`, the object keeping its present orientation.
+Eigen::Isometry3d hand_for_bottom_at(const PhysicsWorld& world, const std::string& name,
+                                     const BodyExtent& extent,
+                                     const Eigen::Vector3d& p_world_bottom) {
+  const Eigen::Isometry3d T_world_object = world.pose(name);
+  const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * T_world_object;
   const Eigen::Vector3d bottom_offset =
-      world.pose(object).linear() * (extent.center_body - Eigen::Vector3d(0, 0, extent.half.z()));
-  Eigen::Isometry3d T_object_goal = world.pose(object);
-  T_object_goal.translation() =
-      p_world_place + Eigen::Vector3d(0, 0, options.place_clearance) - bottom_offset;
-  const Eigen::Isometry3d T_tool_goal = T_object_goal * T_tool_object.inverse();
-  const double travel_z =
-      std::max(world.hand_pose().translation().z(), T_tool_goal.translation().z()) +
-      options.approach_height;
+      T_world_object.linear() * (extent.center_body - Eigen::Vector3d(0, 0, extent.half.z()));
+  Eigen::Isometry3d T_object_goal = T_world_object;
+  T_object_goal.translation() = p_world_bottom - bottom_offset;
+  return T_object_goal * T_tool_object.inverse();
+}
 
+// Lifts the held object straight up to `travel_z` and carries it, in joint
+// space, to `over` (the hand's pose above where it goes); the injected slip
+// opens the fingers part of the way.
+void lift_and_carry(Mover& m, PhysicsWorld& world, const std::string& name, Eigen::Isometry3d over,
+                    double travel_z, const PrimitiveOptions& options) {
   m.hold(name);
   Eigen::Isometry3d lifted = world.hand_pose();
   lifted.translation().z() = travel_z;
   m.line_move(lifted, "the lift of '" + name + "'");
-  Eigen::Isometry3d over = T_tool_goal;
   over.translation().z() = travel_z;
   if (const auto q = m.solve(over, world.arm_q())) {
     if (options.slip_fraction >= 0.0) {
@@ -321,12 +336,64 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
     }
     m.joint_move(*q, "the transport of '" + name + "'");
   } else if (!m.failed()) {
-    m.fail(PrimitiveStatus::unreachable, "no joint solution above the place for '" + name + "'");
+    m.fail(PrimitiveStatus::unreachable, "no joint solution above the goal for '" + name + "'");
   }
+}
+
+}  // namespace
+
+PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
+                               const Eigen::Vector3d& p_world_place,
+                               const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  require(p_world_place.allFinite(), "pick and place: target position not finite");
+  Mover m(world, options);
+  const std::string name(object);
+  const Grasp g = grasp_from_above(m, world, name, options, "pick and place");
+  if (m.failed()) return m.finish();
+
+  const Eigen::Isometry3d T_tool_goal = hand_for_bottom_at(
+      world, name, g.extent, p_world_place + Eigen::Vector3d(0, 0, options.place_clearance));
+  const double travel_z =
+      std::max(world.hand_pose().translation().z(), T_tool_goal.translation().z()) +
+      options.approach_height;
+  lift_and_carry(m, world, name, T_tool_goal, travel_z, options);
   m.setting_down();
   m.line_move(T_tool_goal, "the descent with '" + name + "'");
   m.release();
-  m.grip(pre_grasp, "the release of '" + name + "'");
+  m.grip(g.pre_grasp, "the release of '" + name + "'");
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + name + "'");
+  return m.finish();
+}
+
+PrimitiveResult drop(PhysicsWorld& world, std::string_view object,
+                     const Eigen::Vector3d& p_world_over, double drop_height,
+                     const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  require(p_world_over.allFinite(), "drop: target position not finite");
+  require(std::isfinite(drop_height) && drop_height >= 0.0 && drop_height <= 0.5, [&] {
+    return "drop: height " + format_number(drop_height) + " m must be in [0, 0.5] m";
+  });
+  Mover m(world, options);
+  const std::string name(object);
+  const Grasp g = grasp_from_above(m, world, name, options, "drop");
+  if (m.failed()) return m.finish();
+
+  // Carried high enough for the bottom to pass over the target's rim, then
+  // lowered to `drop_height` above the target point and let go.
+  const Eigen::Isometry3d T_tool_release =
+      hand_for_bottom_at(world, name, g.extent, p_world_over + Eigen::Vector3d(0, 0, drop_height));
+  const double travel_z =
+      std::max(world.hand_pose().translation().z(), T_tool_release.translation().z()) +
+      options.approach_height;
+  lift_and_carry(m, world, name, T_tool_release, travel_z, options);
+  m.line_move(T_tool_release, "the descent with '" + name + "'");
+  // Open wide at once: the object falls under gravity, not guided down.
+  m.release();
+  m.grip(std::min(world.options().finger_range, g.pre_grasp + 0.02),
+         "the release of '" + name + "'");
   Eigen::Isometry3d retreat = world.hand_pose();
   retreat.translation().z() += options.approach_height;
   m.line_move(retreat, "the retreat from '" + name + "'");

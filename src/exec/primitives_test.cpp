@@ -45,6 +45,46 @@ TEST(Primitives, PickAndPlacePutsOneCubeOnTheOther) {
   EXPECT_GT(r.duration, 1.0);
 }
 
+// An open tray: a base and four walls, 0.16 m square outside, 0.05 m tall.
+PhysicsBody tray(const std::string& name, const Eigen::Vector3d& p) {
+  PhysicsBody b = testing::box_body(name, {0.08, 0.08, 0.004}, p, false, 0.3);
+  b.shapes.front().T_body_shape.translation() = Eigen::Vector3d(0, 0, -0.021);
+  for (int k = 0; k < 4; ++k) {
+    const bool along_x = k < 2;
+    const double sign = k % 2 == 0 ? 1.0 : -1.0;
+    Shape wall{ShapeKind::box,
+               along_x ? Eigen::Vector3d(0.08, 0.004, 0.025) : Eigen::Vector3d(0.004, 0.08, 0.025),
+               Eigen::Isometry3d::Identity()};
+    wall.T_body_shape.translation() =
+        along_x ? Eigen::Vector3d(0, sign * 0.076, 0) : Eigen::Vector3d(sign * 0.076, 0, 0);
+    b.shapes.push_back(wall);
+  }
+  return b;
+}
+
+TEST(Primitives, DropLetsTheCubeFallIntoTheTray) {
+  PhysicsWorld world({table(), box_body("a", {0.025, 0.025, 0.025}, {0.5, -0.15, 0.025}),
+                      tray("tray", {0.55, 0.15, 0.025})});
+  world.step(0.3);
+  const sec::Scene ref = sec::parse_scene(R"({"format": "aploop.scene/1", "objects": [
+      {"id": 0, "name": "table", "kinds": ["support"]},
+      {"id": 1, "name": "a", "on": "table"}, {"id": 2, "name": "tray", "on": "table"}],
+    "sem": ["0 T T", "T 1 N", "T N 2"]})",
+                                          "test");
+  const Eigen::Vector3d rim = world.pose("tray").translation() + Eigen::Vector3d(0, 0, 0.025);
+  const PrimitiveResult r = drop(world, "a", rim, 0.03);
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  world.step(0.5);
+  const Observation o = observe_contacts(world, ref);
+  ASSERT_TRUE(o.at_rest());
+  EXPECT_TRUE(o.scene.touching(1, 2));
+  EXPECT_FALSE(o.scene.touching(1, 0));
+  EXPECT_EQ(o.scene.support(1), 2);
+  EXPECT_TRUE(o.held.empty());
+  // It fell: at release its bottom was above the rim, now it lies on the base.
+  EXPECT_LT(world.pose("a").translation().z(), rim.z());
+}
+
 TEST(Primitives, PushTogetherMakesTheCubesTouch) {
   PhysicsWorld world(two_cubes());
   world.step(0.2);

@@ -34,6 +34,7 @@ struct ExecuteOptions {
   std::uint64_t seed = 1;     ///< of the faults
   double free_spot_clearance =
       0.06;  ///< around a spot an object is set down on: the open fingers reach that far [m]
+  double drop_height = 0.03;  ///< drop: the object's bottom above the target's top at release [m]
   std::string validate(std::string_view owner = "execute") const;
 };
 

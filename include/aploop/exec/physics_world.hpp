@@ -70,10 +70,19 @@ class PhysicsWorld {
 
   /// T_world_tool of the hand (between the fingertips), from the simulator.
   [[nodiscard]] Eigen::Isometry3d hand_pose() const;
-  /// T_world_body of a named body; throws Error for an unknown name.
+  /// T_world_body of a named body (a half still welded on included); throws
+  /// Error for an unknown name.
   [[nodiscard]] Eigen::Isometry3d pose(std::string_view body) const;
   /// Every pair of distinct bodies in contact or within the margin, sorted.
   [[nodiscard]] std::vector<ContactPair> contacts() const;
+
+  /// Cuts a body built in halves (PhysicsBody::split): the weld between them
+  /// is switched off and the second half becomes the body `split->piece`
+  /// (in bodies() from now on, its piece_of naming this one). Returns false
+  /// when already cut; throws Error for a body without halves.
+  bool separate(std::string_view body);
+  /// True once separate(body) has cut it.
+  [[nodiscard]] bool separated(std::string_view body) const;
 
   [[nodiscard]] const ArmKinematics& arm() const;
   [[nodiscard]] const PhysicsOptions& options() const;

@@ -55,6 +55,14 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
                                const Eigen::Vector3d& p_world_place,
                                const PrimitiveOptions& options = {});
 
+/// Picks `object` from above like pick_and_place, carries it over
+/// `p_world_over` (a point above the target, e.g. the centre of a container's
+/// rim), lowers it until its bottom centre is `drop_height` above that point
+/// and opens the fingers: the object falls under physics, unguided.
+PrimitiveResult drop(PhysicsWorld& world, std::string_view object,
+                     const Eigen::Vector3d& p_world_over, double drop_height = 0.03,
+                     const PrimitiveOptions& options = {});
+
 /// Pushes `object` horizontally along `direction` by `distance` with the
 /// closed fingers against its side, then retreats. With `until` naming
 /// another object, the push stops as soon as the two touch (push together),
