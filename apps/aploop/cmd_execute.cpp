@@ -50,6 +50,25 @@ sec::Scene reference_for(const ExecuteArgs& a, const sim::TabletopWorld& world) 
   return exec::reference_scene(world);
 }
 
+// The physics bodies of the world; for a cut, the object to be cut is built
+// in two welded halves (MuJoCo cannot fracture), the second named as the
+// planner names the piece its cut spawns ("{main} piece"), and the tool
+// passes through it.
+std::vector<exec::PhysicsBody> bodies_for(const sim::TabletopWorld& world, const sec::Target& t,
+                                          const sec::Ontology& ontology) {
+  std::vector<exec::PhysicsBody> bodies = exec::physics_bodies(world);
+  const sec::ActionDef* action = ontology.find(t.action);
+  if (action == nullptr || t.action != "cut") return bodies;
+  for (const auto& e : action->effect.events) {
+    if (e.op != sec::EffectEvent::Op::kSpawn) continue;
+    std::string piece = e.name;
+    if (const auto pos = piece.find("{main}"); pos != std::string::npos)
+      piece.replace(pos, 6, t.main);
+    exec::make_cuttable(bodies, t.main, piece, t.secondary);
+  }
+  return bodies;
+}
+
 std::string fixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -63,6 +82,9 @@ std::string step_line(const exec::ExecStep& s) {
   if (!s.primary.empty()) out << " (from " << s.primary << ")";
   out << " — " << exec::to_string(s.primitive.status);
   if (!s.primitive.message.empty()) out << ": " << s.primitive.message;
+  if (s.primitive.content_in_target >= 0.0)
+    out << " (" << fixed(100.0 * s.primitive.content_in_target, 0) << " % of the content inside)";
+  if (s.action == "cut") out << (s.primitive.separated ? " (came apart)" : " (did not come apart)");
   char t[64];
   std::snprintf(t, sizeof t, "  [t %.1f–%.1f s]", s.t_start, s.t_end);
   out << t;
@@ -98,6 +120,7 @@ nlohmann::json run_json(const exec::ExecutionResult& r) {
   j["wall_time_s"] = r.wall_time;
   j["truth_agrees"] = r.truth_agrees;
   j["silent_failure"] = r.achieved() && !r.truth_agrees;
+  if (r.poured_fraction >= 0.0) j["poured_fraction"] = r.poured_fraction;
   return j;
 }
 
@@ -140,7 +163,7 @@ void run(const ExecuteArgs& a, Context& ctx) {
   double replans = 0.0;
   exec::ExecutionResult first;
   for (long long t = 0; t < runs; ++t) {
-    exec::PhysicsWorld physics(exec::physics_bodies(world), exec::physics_options(world));
+    exec::PhysicsWorld physics(bodies_for(world, target, ontology), exec::physics_options(world));
     options.seed = static_cast<std::uint64_t>(a.seed + t);
     int keyframe = 0;
     const bool pictures = a.pictures && t == 0;

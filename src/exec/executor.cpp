@@ -213,6 +213,12 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
     const Footprint f = footprint(world, body_named(world, step.secondary));
     return drop(world, step.main, {f.center.x(), f.center.y(), f.top}, o.drop_height, o.primitive);
   }
+  if (action == "pour") {
+    return pour(world, step.main, step.secondary, o.primitive);
+  }
+  if (action == "cut") {
+    return cut(world, step.main, step.secondary, o.primitive);
+  }
   supported = false;
   return unsupported(action);
 }
@@ -329,11 +335,28 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       fault_log = &record.faults;
       ExecuteOptions step_options = options;
       step_options.primitive.slip_fraction = faults.draw_slip();
+      if (step.action->name == "cut") {
+        const CutFault cf = faults.draw_cut();
+        if (cf.miss) {
+          // Beyond the object's end along the cut plane's normal.
+          const PhysicsBody& b = body_named(world, step.main);
+          const BodyExtent e = body_extent(b);
+          step_options.primitive.cut_offset = std::min(0.5, e.half.maxCoeff() + 0.03);
+          record.faults.push_back("cut-miss: the stroke passes beside '" + step.main + "'");
+        }
+        if (cf.fail) {
+          step_options.primitive.cut_fails = true;
+          record.faults.push_back("cut-fail: '" + step.main + "' does not come apart");
+        }
+      }
       bool supported = true;
       record.primitive = run_step(world, step, observed.scene, step_options, supported);
       if (step_options.primitive.slip_fraction >= 0.0 &&
           record.primitive.status == PrimitiveStatus::slipped) {
         record.faults.push_back("slip: the grasp opened during the transport");
+      }
+      if (record.primitive.content_in_target >= 0.0) {
+        result.poured_fraction = record.primitive.content_in_target;
       }
       if (const std::string pushed = faults.maybe_push(world); !pushed.empty()) {
         record.faults.push_back(pushed);

@@ -16,6 +16,8 @@ std::string FaultRates::validate(std::string_view owner) const {
   v.in_range("push", push, 0.0, 1.0);
   v.in_range("dropout", dropout, 0.0, 1.0);
   v.in_range("spurious", spurious, 0.0, 1.0);
+  v.in_range("cut_miss", cut_miss, 0.0, 1.0);
+  v.in_range("cut_fail", cut_fail, 0.0, 1.0);
   return v.message();
 }
 
@@ -27,7 +29,7 @@ FaultRates parse_faults(std::string_view text) {
     require(eq != std::string_view::npos, [&] {
       return "--faults: '" + printable(field) +
              "' is not NAME=RATE (names: slip, push, dropout, "
-             "spurious, all)";
+             "spurious, cut-miss, cut-fail, all)";
     });
     const std::string_view name = field.substr(0, eq);
     const std::string_view value = field.substr(eq + 1);
@@ -44,11 +46,15 @@ FaultRates parse_faults(std::string_view text) {
       r.dropout = rate;
     } else if (name == "spurious") {
       r.spurious = rate;
+    } else if (name == "cut-miss") {
+      r.cut_miss = rate;
+    } else if (name == "cut-fail") {
+      r.cut_fail = rate;
     } else if (name == "all") {
-      r = {rate, rate, rate, rate};
+      r = {rate, rate, rate, rate, rate, rate};
     } else {
       throw Error("--faults: unknown fault '" + printable(name) +
-                  "' (names: slip, push, dropout, spurious, all)");
+                  "' (names: slip, push, dropout, spurious, cut-miss, cut-fail, all)");
     }
   }
   return r;
@@ -65,6 +71,8 @@ std::string to_string(const FaultRates& r) {
   add("push", r.push);
   add("dropout", r.dropout);
   add("spurious", r.spurious);
+  add("cut-miss", r.cut_miss);
+  add("cut-fail", r.cut_fail);
   return out.empty() ? "none" : out;
 }
 
@@ -84,6 +92,13 @@ double FaultInjector::draw_slip() {
   const bool slip = draw(rates_.slip);
   const double where = std::uniform_real_distribution<double>(0.2, 0.8)(rng_);
   return slip ? where : -1.0;
+}
+
+CutFault FaultInjector::draw_cut() {
+  CutFault f;
+  f.miss = draw(rates_.cut_miss);
+  f.fail = draw(rates_.cut_fail);
+  return f;
 }
 
 std::string FaultInjector::maybe_push(PhysicsWorld& world) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/validate.hpp"
@@ -26,10 +27,32 @@ double top_of(const PhysicsBody& body) {
   return top;
 }
 
+bool inside(const PhysicsWorld& world, const PhysicsBody& holder, const Eigen::Vector3d& p) {
+  return holder.cavity.valid() && holder.cavity.contains(world.pose(holder.name).inverse() * p);
+}
+
 }  // namespace
+
+double content_fraction_in(const PhysicsWorld& world, std::string_view content,
+                           std::string_view holder) {
+  const PhysicsBody* h = nullptr;
+  for (const auto& b : world.bodies()) {
+    if (b.name == holder) h = &b;
+  }
+  require(h != nullptr, [&] { return "observe: unknown holder '" + std::string(holder) + "'"; });
+  int n = 0, in = 0;
+  for (const auto& b : world.bodies()) {
+    if (b.content != content) continue;
+    ++n;
+    in += inside(world, *h, world.pose(b.name).translation()) ? 1 : 0;
+  }
+  return n > 0 ? static_cast<double>(in) / n : 0.0;
+}
 
 std::string ObserveOptions::validate(std::string_view owner) const {
   Validator v(owner);
+  v.in_range("content_hidden", content_hidden, 0.0, 1.0);
+  v.in_range("content_touch", content_touch, 0.0, 1.0);
   v.in_range("min_support_cosine", min_support_cosine, 0.0, 1.0);
   v.positive("fallen_depth", fallen_depth);
   return v.message();
@@ -68,6 +91,23 @@ Observation observe_contacts(const PhysicsWorld& world, const sec::Scene& refere
     }
     scene.add_object(reference.object(i), present);
   }
+  // Pieces cut off a present object join under their own name, as the
+  // planner's spawn names them.
+  for (const auto& b : world.bodies()) {
+    if (b.piece_of.empty() || scene.find(b.name)) continue;
+    const auto origin = scene.find(b.piece_of);
+    if (!origin || !scene.present(*origin)) continue;
+    sec::ObjectInfo info;
+    int id = 0;
+    for (std::size_t i = 0; i < scene.size(); ++i) id = std::max(id, scene.object(i).id + 1);
+    info.id = id;
+    info.name = b.name;
+    info.kinds = scene.object(*origin).kinds;
+    info.properties = scene.object(*origin).properties;
+    info.origin = static_cast<int>(*origin);
+    const bool present = world.pose(b.name).translation().z() > table_top - options.fallen_depth;
+    scene.add_object(std::move(info), present);
+  }
   // Contents (hidden objects) stay with their container while still unseen.
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const int c = reference.content(i);
@@ -102,6 +142,62 @@ Observation observe_contacts(const PhysicsWorld& world, const sec::Scene& refere
     };
     consider(*ib, *ia, cos_ab);
     consider(*ia, *ib, -cos_ab);
+  }
+  // Contents as particles: where are they? (see the header for the mapping)
+  std::map<std::string, std::vector<Eigen::Vector3d>, std::less<>> particles;
+  for (const auto& b : world.bodies()) {
+    if (!b.content.empty()) particles[b.content].push_back(world.pose(b.name).translation());
+  }
+  for (const auto& [content, points] : particles) {
+    const auto k = scene.find(content);
+    if (!k) continue;
+    std::vector<std::pair<std::string, double>> where;
+    std::map<std::string, int> count;
+    for (const auto& p : points) {
+      std::string holder;
+      for (const auto& b : world.bodies()) {
+        if (b.cavity.valid() && inside(world, b, p)) {
+          holder = b.name;
+          break;
+        }
+      }
+      if (holder.empty() && p.z() > table_top - 0.01) {
+        for (std::size_t i = 0; i < scene.size(); ++i) {
+          if (scene.is_global_support(i)) holder = scene.name(i);
+        }
+      }
+      if (!holder.empty()) ++count[holder];
+    }
+    const double n = static_cast<double>(points.size());
+    for (const auto& [holder, c] : count) where.emplace_back(holder, c / n);
+    out.contents.emplace_back(content, where);
+    const auto container = reference.container_of(*k);
+    const auto fraction = [&](const std::string& holder) {
+      const auto it = count.find(holder);
+      return it == count.end() ? 0.0 : it->second / n;
+    };
+    if (container && scene.present(*container) &&
+        fraction(scene.name(*container)) >= options.content_hidden) {
+      continue;  // still inside, unseen
+    }
+    // Appeared: touching its holders, resting on the main one.
+    std::optional<std::size_t> main_holder;
+    double best = 0.0;
+    std::vector<std::size_t> holders;
+    for (const auto& [holder, c] : count) {
+      const auto h = scene.find(holder);
+      if (!h || !scene.present(*h) || c / n < options.content_touch) continue;
+      holders.push_back(*h);
+      if (c / n > best) {
+        best = c / n;
+        main_holder = *h;
+      }
+    }
+    if (!main_holder) continue;  // gone (off the table)
+    if (container) scene.set_content(*container, sec::kNone);
+    scene.set_present(*k, true);
+    for (const std::size_t h : holders) scene.set_rel(*k, h, sec::Rel::kT);
+    scene.set_support(*k, static_cast<int>(*main_holder));
   }
   for (std::size_t i = 0; i < scene.size(); ++i) {
     if (scene.present(i) && !scene.is_global_support(i) && scene.support(i) == sec::kNone) {

@@ -11,6 +11,7 @@
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/exec/inverse_kinematics.hpp"
+#include "aploop/exec/observe.hpp"
 
 namespace aploop::exec {
 namespace {
@@ -49,6 +50,10 @@ class Mover {
 
   // The one object the hand may touch; touching any other is a collision.
   void target(std::string object) { target_ = std::move(object); }
+  // Also harmless to touch: a content's particles (a poured sauce).
+  void allow(std::string name) { allowed_.push_back(std::move(name)); }
+  // Called once per control period while moving (the cut watches the blade).
+  void each_period(std::function<void()> f) { each_period_ = std::move(f); }
   // What is checked at every control period; empty = nothing held.
   void hold(std::string object) { held_ = std::move(object); }
   void release() {
@@ -152,8 +157,13 @@ class Mover {
   bool advance(double seconds, std::string_view what) {
     for (double t = 0.0; t < seconds - 1e-9; t += kControlPeriod) {
       world_.step(std::min(kControlPeriod, seconds - t));
+      if (each_period_) each_period_();
       const auto contacts = world_.contacts();
       for (const auto& c : contacts) {
+        if (std::find(allowed_.begin(), allowed_.end(), c.a) != allowed_.end() ||
+            std::find(allowed_.begin(), allowed_.end(), c.b) != allowed_.end()) {
+          continue;
+        }
         if (c.a == "arm" || c.b == "arm") {
           return fail(PrimitiveStatus::collided,
                       std::string(what) + ": the arm touched '" + (c.a == "arm" ? c.b : c.a) + "'");
@@ -188,6 +198,8 @@ class Mover {
   PrimitiveOptions o_;
   double start_;
   std::string target_;
+  std::vector<std::string> allowed_;
+  std::function<void()> each_period_;
   std::string held_;
   bool setting_down_ = false;
   std::function<bool(const std::vector<ContactPair>&)> stop_when_;
@@ -222,6 +234,12 @@ std::string PrimitiveOptions::validate(std::string_view owner) const {
   v.non_negative("settle_time", settle_time);
   v.positive("grip_time", grip_time);
   v.in_range("place_clearance", place_clearance, 0.0, 0.05);
+  v.in_range("pour_angle", pour_angle, 0.5, 2.8);
+  v.in_range("pour_height", pour_height, 0.0, 0.3);
+  v.non_negative("pour_hold", pour_hold);
+  v.positive("pour_speed", pour_speed);
+  v.positive("cut_speed", cut_speed);
+  v.in_range("cut_offset", cut_offset, -0.5, 0.5);
   v.check(slip_fraction < 0.0 || slip_fraction <= 1.0, "slip_fraction", slip_fraction,
           "< 0 (none) or in [0, 1]");
   return v.message();
@@ -398,6 +416,256 @@ PrimitiveResult drop(PhysicsWorld& world, std::string_view object,
   retreat.translation().z() += options.approach_height;
   m.line_move(retreat, "the retreat from '" + name + "'");
   return m.finish();
+}
+
+namespace {
+
+// The world position of a body's top centre (its extent's), e.g. a rim.
+Eigen::Vector3d top_centre(const PhysicsWorld& world, const PhysicsBody& body) {
+  const BodyExtent e = body_extent(body);
+  const Eigen::Isometry3d T = body.fixed ? body.T_world_body : world.pose(body.name);
+  const Eigen::Vector3d c = T * e.center_body;
+  return {c.x(), c.y(), c.z() + (T.linear().cwiseAbs() * e.half).z()};
+}
+
+// Radius of a body's extent seen from above, turned as it is now.
+double footprint_radius(const PhysicsWorld& world, const PhysicsBody& body) {
+  const BodyExtent e = body_extent(body);
+  const Eigen::Isometry3d T = body.fixed ? body.T_world_body : world.pose(body.name);
+  return (T.linear().cwiseAbs() * e.half).head<2>().maxCoeff();
+}
+
+// The contents whose particles a container holds now (inside its cavity).
+std::vector<std::string> contents_in(const PhysicsWorld& world, const PhysicsBody& container) {
+  std::vector<std::string> out;
+  const Eigen::Isometry3d T_body_world = world.pose(container.name).inverse();
+  for (const auto& b : world.bodies()) {
+    if (b.content.empty() || std::find(out.begin(), out.end(), b.content) != out.end()) continue;
+    if (container.cavity.contains(T_body_world * world.pose(b.name).translation())) {
+      out.push_back(b.content);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::string_view target,
+                     const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  const std::string name(container);
+  const std::string into(target);
+  const PhysicsBody source = find_body(world, name);
+  require(source.cavity.valid(),
+          [&] { return "pour: '" + name + "' is no open container (it has no inside)"; });
+  const PhysicsBody target_body = find_body(world, into);
+  const std::vector<std::string> contents = contents_in(world, source);
+  require(!contents.empty(), [&] { return "pour: '" + name + "' holds no content"; });
+  Mover m(world, options);
+  for (const auto& c : contents) m.allow(c);
+  const Eigen::Isometry3d T_world_start = world.pose(name);
+  const Grasp g = grasp_from_above(m, world, name, options, "pour");
+  if (m.failed()) return m.finish();
+  const Eigen::Vector3d start_bottom =
+      T_world_start * (g.extent.center_body - Eigen::Vector3d(0, 0, g.extent.half.z()));
+
+  // The pour point: above the centre of the target's rim. The container
+  // tilts about the horizontal axis across the fingers (the pads resist that
+  // torque with their length, not by torsional friction), its mouth moving
+  // toward the target from the arm's side.
+  const Eigen::Vector3d rim = top_centre(world, target_body);
+  const Eigen::Vector3d goal = rim + Eigen::Vector3d(0, 0, options.pour_height);
+  Eigen::Vector3d v = goal - world.options().T_world_base.translation();
+  v.z() = 0.0;
+  v = v.norm() > 1e-6 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d axis = up.cross(v);
+  // The carried orientation: hand down with tool x along the tilt axis.
+  const Eigen::Matrix3d R_carry = hand_down(std::atan2(axis.y(), axis.x()));
+  // The mouth in the tool frame, and the container's length below it.
+  const Eigen::Isometry3d T_world_tool = world.hand_pose();
+  const Eigen::Isometry3d T_tool_object = T_world_tool.inverse() * world.pose(name);
+  const Eigen::Vector3d mouth_tool =
+      T_tool_object * (g.extent.center_body + Eigen::Vector3d(0, 0, g.extent.half.z()));
+  // The hand's yaw changes for the carry; the container turns with it.
+  const double length = 2.0 * g.extent.half.z();
+  const double beside =
+      footprint_radius(world, target_body) + std::max(g.extent.half.x(), g.extent.half.y()) + 0.02;
+  // Mouth path: from beside and above the target (the container upright,
+  // its bottom above the rim) straight to the pour point while tilting to
+  // 90°, then on the spot to the full pour angle.
+  const auto hand_at = [&](double theta) {
+    const double s = std::max(0.0, 1.0 - theta / (0.5 * std::numbers::pi));
+    const Eigen::Vector3d mouth = goal + s * (-beside * v + (length + 0.01) * up);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, axis).toRotationMatrix() * R_carry;
+    return pose_of(R, mouth - R * mouth_tool);
+  };
+  const Eigen::Isometry3d T_pre = hand_at(0.0);
+  const double travel_z = std::max(world.hand_pose().translation().z(), T_pre.translation().z()) +
+                          options.approach_height;
+  lift_and_carry(m, world, name, T_pre, travel_z, options);
+  m.line_move(T_pre, "the descent to the pour of '" + name + "'");
+  const int steps = std::max(2, static_cast<int>(std::ceil(options.pour_angle / 0.087)));
+  const bool slip = options.slip_fraction >= 0.0;
+  for (int k = 1; k <= steps && !m.failed(); ++k) {
+    if (slip && k == std::max(1, static_cast<int>(std::lround(options.slip_fraction * steps)))) {
+      // The injected slip: the container slides out of the opening fingers.
+      world.set_gripper(world.options().finger_range);
+    }
+    m.line_move(hand_at(options.pour_angle * k / steps), "the pour of '" + name + "'",
+                options.pour_speed);
+  }
+  m.grip(0.0, "holding '" + name + "' tilted");
+  if (!m.failed()) m.line_move(world.hand_pose(), "the pour of '" + name + "'");  // hold
+  for (double t = 0.0; t < options.pour_hold && !m.failed(); t += 0.25) {
+    m.line_move(hand_at(options.pour_angle), "the pour of '" + name + "'");
+  }
+  for (int k = steps - 1; k >= 0 && !m.failed(); --k) {
+    m.line_move(hand_at(options.pour_angle * k / steps), "the return upright of '" + name + "'",
+                options.pour_speed);
+  }
+  // Back where it stood, upright (turned about its axis by the carry's yaw).
+  if (!m.failed()) {
+    const Eigen::Isometry3d T_back = hand_for_bottom_at(
+        world, name, g.extent, start_bottom + Eigen::Vector3d(0, 0, options.place_clearance));
+    PrimitiveOptions no_slip = options;
+    no_slip.slip_fraction = -1.0;
+    lift_and_carry(m, world, name, T_back, travel_z, no_slip);
+    m.setting_down();
+    m.line_move(T_back, "the descent with '" + name + "'");
+  }
+  m.release();
+  m.grip(g.pre_grasp, "the release of '" + name + "'");
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + name + "'");
+  PrimitiveResult r = m.finish();
+  r.content_in_target = content_fraction_in(world, contents.front(), into);
+  return r;
+}
+
+PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_view knife,
+                    const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  const std::string name(object);
+  const std::string tool(knife);
+  const PhysicsBody obj = find_body(world, name);
+  require(obj.split.has_value() || world.separated(name),
+          [&] { return "cut: '" + name + "' was not built to be cut (in two welded halves)"; });
+  const PhysicsBody knife_body = find_body(world, tool);
+  Mover m(world, options);
+  const Eigen::Isometry3d T_world_knife_start = world.pose(tool);
+  const Grasp g = grasp_from_above(m, world, tool, options, "cut");
+  if (m.failed()) return m.finish();
+  const Eigen::Isometry3d T_tool_knife = world.hand_pose().inverse() * world.pose(tool);
+
+  // The blade: the knife's lowest shape; its thinnest axis is the normal of
+  // the blade's plane, its edge the shape's lowest line.
+  const Eigen::Isometry3d T_world_knife = world.pose(tool);
+  const Shape* blade = nullptr;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& sh : knife_body.shapes) {
+    PhysicsBody one;
+    one.shapes = {sh};
+    const BodyExtent e = body_extent(one);
+    const Eigen::Isometry3d T = T_world_knife * sh.T_body_shape;
+    const double bottom =
+        (T_world_knife * e.center_body).z() - (T_world_knife.linear().cwiseAbs() * e.half).z();
+    (void)T;
+    if (bottom < lowest) {
+      lowest = bottom;
+      blade = &sh;
+    }
+  }
+  require(blade != nullptr && blade->kind == ShapeKind::box,
+          [&] { return "cut: the tool '" + tool + "' has no box-shaped blade at its bottom"; });
+  int thin = 0;
+  blade->size.minCoeff(&thin);
+  const Eigen::Isometry3d T_knife_blade = blade->T_body_shape;
+  // The edge's centre in the knife frame: the blade's centre less its
+  // extent toward the knife's present down direction.
+  const Eigen::Vector3d down_knife = T_world_knife.linear().transpose() * -Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d down_blade = T_knife_blade.linear().transpose() * down_knife;
+  const Eigen::Vector3d edge_blade = blade->size.cwiseProduct(down_blade.cwiseSign());
+  Eigen::Vector3d edge_blade_z = Eigen::Vector3d::Zero();
+  int tall = 0;
+  down_blade.cwiseAbs().maxCoeff(&tall);
+  edge_blade_z[tall] = edge_blade[tall];
+  const Eigen::Vector3d edge_knife = T_knife_blade * edge_blade_z;
+  const Eigen::Vector3d edge_tool = T_tool_knife * edge_knife;
+  const auto edge_world = [&] { return Eigen::Vector3d(world.pose(tool) * edge_knife); };
+
+  // The cut plane, in the world, vertical through the plane point.
+  const Eigen::Isometry3d T_obj = world.pose(name);
+  const CutSplit& split = obj.split ? *obj.split : CutSplit{};
+  Eigen::Vector3d n = T_obj.linear() * split.plane_normal;
+  n.z() = 0.0;
+  n = n.norm() > 1e-6 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d plane = T_obj * split.plane_point;
+  const Eigen::Vector3d stroke_plane = plane + options.cut_offset * n;
+  const BodyExtent oe = body_extent(obj);
+  const Eigen::Vector3d oc = T_obj * oe.center_body;
+  const Eigen::Vector3d oh = T_obj.linear().cwiseAbs() * oe.half;
+  const double top = oc.z() + oh.z();
+  const double bottom = oc.z() - oh.z();
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(n);
+  const double width = oh.cwiseProduct(across.cwiseAbs()).sum();
+
+  // Turn the hand about the vertical so the blade's normal lies along n.
+  Eigen::Vector3d nb = T_world_knife.linear() * T_knife_blade.linear().col(thin);
+  nb.z() = 0.0;
+  double phi = std::atan2(nb.cross(n).z(), nb.dot(n));
+  if (phi > std::numbers::pi / 2) phi -= std::numbers::pi;
+  if (phi < -std::numbers::pi / 2) phi += std::numbers::pi;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            world.hand_pose().linear();
+  const auto hand_for_edge = [&](const Eigen::Vector3d& p) {
+    return pose_of(R, p - R * edge_tool);
+  };
+  const Eigen::Vector3d edge_start =
+      stroke_plane - width * across + Eigen::Vector3d(0, 0, top + 0.01 - stroke_plane.z());
+  const Eigen::Vector3d edge_end =
+      stroke_plane + width * across + Eigen::Vector3d(0, 0, bottom + 0.001 - stroke_plane.z());
+  const Eigen::Isometry3d T_start = hand_for_edge(edge_start);
+  const double travel_z =
+      std::max(world.hand_pose().translation().z() + (lowest < top ? top - lowest : 0.0),
+               T_start.translation().z()) +
+      options.approach_height;
+  lift_and_carry(m, world, tool, T_start, travel_z, options);
+  m.line_move(T_start, "the descent of '" + tool + "' to '" + name + "'");
+
+  // The stroke: the blade edge goes down through the object along the cut
+  // plane; reaching its bottom there cuts it.
+  bool separated = false;
+  m.each_period([&] {
+    if (separated || options.cut_fails || world.separated(name)) return;
+    const Eigen::Vector3d e = edge_world();
+    if (e.z() <= bottom + 0.002 && std::abs(n.dot(e - plane)) <= 0.005) {
+      separated = world.separate(name);
+    }
+  });
+  m.line_move(hand_for_edge(edge_end), "the cut of '" + name + "'", options.cut_speed);
+  m.each_period(nullptr);
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() = travel_z;
+  m.line_move(up, "the lift of '" + tool + "' out of '" + name + "'");
+
+  // The knife back where it was, as it was.
+  Eigen::Isometry3d T_back = T_world_knife_start * T_tool_knife.inverse();
+  T_back.translation().z() += options.place_clearance;
+  PrimitiveOptions no_slip = options;
+  no_slip.slip_fraction = -1.0;
+  if (!m.failed()) lift_and_carry(m, world, tool, T_back, travel_z, no_slip);
+  m.setting_down();
+  m.line_move(T_back, "putting back '" + tool + "'");
+  m.release();
+  m.grip(g.pre_grasp, "the release of '" + tool + "'");
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + tool + "'");
+  PrimitiveResult r = m.finish();
+  r.separated = separated;
+  return r;
 }
 
 PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::Vector3d& direction,

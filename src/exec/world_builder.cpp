@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "aploop/core/error.hpp"
+
 namespace aploop::exec {
 namespace {
 
@@ -63,6 +65,7 @@ Material material_of(const std::string& kind) {
   if (contains(kind, "tool") || contains(kind, "knife")) return {2000.0, 0.5};
   if (contains(kind, "board")) return {700.0, 0.7};
   if (contains(kind, "holder")) return {800.0, 0.7};
+  if (contains(kind, "liquid")) return {1000.0, 0.1};
   if (contains(kind, "container") || contains(kind, "cup") || contains(kind, "bowl") ||
       contains(kind, "plate")) {
     return {900.0, 0.6};
@@ -98,9 +101,119 @@ std::vector<PhysicsBody> physics_bodies(const sim::TabletopWorld& world) {
       v += volume(part);
     }
     b.mass = std::clamp(m.density * v, 0.02, 1.5);
+    if (object.shape.type == sim::ShapeType::kShell) {
+      // The inner shell: inside the wall ring's inner faces, above the base.
+      b.cavity.radius = object.shape.radius - object.shape.wall;
+      b.cavity.bottom = -0.5 * object.shape.height + object.shape.base;
+      b.cavity.top = 0.5 * object.shape.height;
+    }
     out.push_back(std::move(b));
+    if (object.content) {
+      for (auto& p : content_particles(object)) out.push_back(std::move(p));
+    }
   }
   return out;
+}
+
+std::vector<PhysicsBody> content_particles(const sim::TabletopObject& container) {
+  require(container.content.has_value() && container.shape.type == sim::ShapeType::kShell,
+          [&] { return "world: '" + container.name + "' has no content in an open container"; });
+  const sim::Content& c = *container.content;
+  const sim::Shape& shell = container.shape;
+  // A cubic grid of spacing 2.1 r from the base up, inside the inner
+  // cylinder: the particles start apart and settle in the first steps.
+  const double r = c.radius;
+  const double pitch = 2.1 * r;
+  const double inner = shell.radius - shell.wall - r;
+  const double z0 = -0.5 * shell.height + shell.base + r + 0.0005;
+  const double z1 = 0.5 * shell.height - r;
+  const Material m = material_of(c.kind);
+  std::vector<PhysicsBody> out;
+  for (double z = z0; z <= z1 + 1e-12 && static_cast<int>(out.size()) < c.particles; z += pitch) {
+    for (double x = -inner; x <= inner + 1e-12; x += pitch) {
+      for (double y = -inner; y <= inner + 1e-12; y += pitch) {
+        if (x * x + y * y > inner * inner || static_cast<int>(out.size()) >= c.particles) continue;
+        PhysicsBody p;
+        p.name = c.name + "#" + std::to_string(out.size() + 1);
+        p.content = c.name;
+        p.shapes = {{ShapeKind::sphere, Eigen::Vector3d(r, 0, 0), Eigen::Isometry3d::Identity()}};
+        p.T_world_body = Eigen::Isometry3d::Identity();
+        p.T_world_body.translation() = container.T_world_object * Eigen::Vector3d(x, y, z);
+        p.mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        p.friction = m.friction;
+        p.rgb = Eigen::Vector3d(0.7, 0.15, 0.05);
+        out.push_back(std::move(p));
+      }
+    }
+  }
+  require(static_cast<int>(out.size()) == c.particles,
+          [&] { return "world: the content of '" + container.name + "' does not fit in it"; });
+  return out;
+}
+
+void make_cuttable(std::vector<PhysicsBody>& bodies, const std::string& object,
+                   const std::string& piece, const std::string& tool, double gap) {
+  require(gap > 0.0 && gap < 0.01, "cut: the gap between the halves must be in (0, 0.01) m");
+  PhysicsBody* body = nullptr;
+  bool tool_found = false;
+  for (auto& b : bodies) {
+    if (b.name == object) body = &b;
+    tool_found = tool_found || b.name == tool;
+  }
+  require(body != nullptr, [&] { return "cut: unknown object '" + object + "'"; });
+  require(tool_found, [&] { return "cut: unknown tool '" + tool + "'"; });
+  require(!body->fixed, [&] { return "cut: '" + object + "' is fixed"; });
+  require(body->shapes.size() == 1 && body->shapes.front().kind != ShapeKind::sphere, [&] {
+    return "cut: '" + object + "' must be one box, cylinder or capsule to be cut in two";
+  });
+  const Shape& whole = body->shapes.front();
+  // Cut across the shape's longest axis, through its centre; each half keeps
+  // the shape's kind and spans its side less half the gap.
+  int axis = 2;
+  double half_length = 0.0;  // of the whole along the axis
+  switch (whole.kind) {
+    case ShapeKind::box:
+      whole.size.maxCoeff(&axis);
+      half_length = whole.size[axis];
+      break;
+    case ShapeKind::cylinder:
+      half_length = whole.size.y();
+      break;
+    case ShapeKind::capsule:
+      half_length = whole.size.y() + whole.size.x();
+      break;
+    case ShapeKind::sphere:
+      break;
+  }
+  const double half_piece = 0.5 * (half_length - 0.5 * gap);
+  const double centre = 0.5 * (half_length + 0.5 * gap);
+  CutSplit split;
+  split.piece = piece;
+  split.passes = {tool};
+  const Eigen::Vector3d u = whole.T_body_shape.linear().col(axis);
+  split.plane_point = whole.T_body_shape.translation();
+  split.plane_normal = u;
+  for (const double side : {-1.0, 1.0}) {
+    Shape h = whole;
+    h.T_body_shape.translation() += side * centre * u;
+    switch (whole.kind) {
+      case ShapeKind::box:
+        h.size[axis] = half_piece;
+        break;
+      case ShapeKind::cylinder:
+        h.size.y() = half_piece;
+        break;
+      case ShapeKind::capsule:
+        // A capsule of the half's length: its cut face is rounded.
+        h.size.y() = half_piece - whole.size.x();
+        require(h.size.y() > 0.0, [&] { return "cut: '" + object + "' is too short to cut"; });
+        break;
+      case ShapeKind::sphere:
+        break;
+    }
+    (side < 0 ? split.kept : split.piece_shapes).push_back(h);
+  }
+  body->split = std::move(split);
 }
 
 Eigen::Isometry3d arm_mount(const sim::TabletopWorld& world) {

@@ -227,6 +227,37 @@ std::string TabletopWorld::validate(const std::string& where) const {
     const auto m = o.shape.validate(what + ": shape");
     if (!m.empty()) return m;
   }
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const auto& o = objects[i];
+    if (!o.content) continue;
+    const Content& c = *o.content;
+    Validator cv(where + ": objects[" + std::to_string(i) + "] '" + o.name + "': content");
+    cv.fail_if(c.name.empty(), "empty name");
+    cv.fail_if(names.count(c.name) > 0, "name '" + c.name + "' is an object's");
+    cv.in_range("particles", c.particles, 1, 500);
+    cv.in_range("radius", c.radius, 0.002, 0.03);
+    cv.fail_if(o.shape.type != ShapeType::kShell,
+               "needs an open container (shape 'shell') to hold its particles");
+    if (cv.ok()) {
+      // Packed on a cubic grid of spacing 2.1 r inside the shell's inner
+      // cylinder: does the content fit?
+      const double inner = o.shape.radius - o.shape.wall - c.radius;
+      const double depth = o.shape.height - o.shape.base - 2.0 * c.radius;
+      const double pitch = 2.1 * c.radius;
+      int per_layer = 0;
+      for (double x = -inner; x <= inner + 1e-12; x += pitch) {
+        for (double y = -inner; y <= inner + 1e-12; y += pitch) {
+          per_layer += x * x + y * y <= inner * inner ? 1 : 0;
+        }
+      }
+      const int layers = depth >= 0.0 ? static_cast<int>(depth / pitch) + 1 : 0;
+      cv.fail_if(per_layer * layers < c.particles,
+                 std::to_string(c.particles) + " particles do not fit in the container (room for " +
+                     std::to_string(per_layer * layers) + ")");
+    }
+    if (!cv.ok()) return cv.message();
+    names.insert(c.name);
+  }
   return "";
 }
 

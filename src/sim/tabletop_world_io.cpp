@@ -1,5 +1,6 @@
 #include "aploop/sim/tabletop_world_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -213,9 +214,11 @@ TabletopWorld parse_tabletop_world(std::string_view text, const std::string& whe
   const json j = detail::parse_json(text, where);
   Fields top(j, where, {"format", "name", "comment", "table", "objects"});
   const std::string format = detail::text(top.required("format"), where + ": format");
-  require(format == kTabletopFormat, [&] {
-    return where + ": format '" + printable(format) + "': must be '" + kTabletopFormat + "'";
+  require(format == kTabletopFormat || format == kTabletopFormat2, [&] {
+    return where + ": format '" + printable(format) + "': must be '" + kTabletopFormat + "' or '" +
+           kTabletopFormat2 + "'";
   });
+  const bool v2 = format == kTabletopFormat2;
   TabletopWorld w;
   if (const json* n = top.optional("name")) w.name = detail::text(*n, where + ": name");
   if (const json* c = top.optional("comment")) w.comment = detail::text(*c, where + ": comment");
@@ -230,13 +233,30 @@ TabletopWorld parse_tabletop_world(std::string_view text, const std::string& whe
   require(objects.is_array(), [&] { return where + ": objects: must be an array"; });
   for (std::size_t i = 0; i < objects.size(); ++i) {
     std::string ow = where + ": objects[" + std::to_string(i) + "]";
-    Fields f(objects[i], ow, {"name", "kind", "shape", "pose"});
+    Fields f = v2 ? Fields(objects[i], ow, {"name", "kind", "shape", "pose", "content"})
+                  : Fields(objects[i], ow, {"name", "kind", "shape", "pose"});
     TabletopObject o;
     o.name = detail::text(f.required("name"), ow + ".name");
     ow += " '" + printable(o.name) + "'";
     if (const json* k = f.optional("kind")) o.kind = detail::text(*k, ow + ".kind");
     o.shape = read_shape(f.required("shape"), ow + ".shape");
     o.T_world_object = read_pose(f.required("pose"), ow + ".pose");
+    if (const json* c = v2 ? f.optional("content") : nullptr) {
+      const std::string cw = ow + ".content";
+      Fields cf(*c, cw, {"name", "kind", "particles", "radius"});
+      Content content;
+      content.name = detail::text(cf.required("name"), cw + ".name");
+      if (const json* k = cf.optional("kind")) content.kind = detail::text(*k, cw + ".kind");
+      if (const json* n = cf.optional("particles")) {
+        require(n->is_number_integer(), [&] { return cw + ".particles: must be an integer"; });
+        content.particles = n->get<int>();
+      }
+      if (const json* r = cf.optional("radius")) {
+        require(r->is_number(), [&] { return cw + ".radius: must be a number"; });
+        content.radius = r->get<double>();
+      }
+      o.content = content;
+    }
     w.objects.push_back(std::move(o));
   }
   require_valid(w.validate(where));
@@ -248,16 +268,25 @@ TabletopWorld read_tabletop_world(const std::filesystem::path& path) {
 }
 
 std::string tabletop_world_to_json(const TabletopWorld& w) {
-  ojson j = {{"format", kTabletopFormat}, {"name", w.name}};
+  const bool v2 = std::any_of(w.objects.begin(), w.objects.end(),
+                              [](const TabletopObject& o) { return o.content.has_value(); });
+  ojson j = {{"format", v2 ? kTabletopFormat2 : kTabletopFormat}, {"name", w.name}};
   if (!w.comment.empty()) j["comment"] = w.comment;
   j["table"] = {
       {"name", w.table.name}, {"kind", w.table.kind}, {"size", detail::vec3_json(w.table.size)}};
   j["objects"] = ojson::array();
   for (const auto& o : w.objects) {
-    j["objects"].push_back({{"name", o.name},
-                            {"kind", o.kind},
-                            {"shape", detail::shape_to_json(o.shape)},
-                            {"pose", detail::pose_to_json(o.T_world_object)}});
+    ojson oj = {{"name", o.name},
+                {"kind", o.kind},
+                {"shape", detail::shape_to_json(o.shape)},
+                {"pose", detail::pose_to_json(o.T_world_object)}};
+    if (o.content) {
+      oj["content"] = {{"name", o.content->name},
+                       {"kind", o.content->kind},
+                       {"particles", o.content->particles},
+                       {"radius", o.content->radius}};
+    }
+    j["objects"].push_back(std::move(oj));
   }
   return j.dump(2) + "\n";
 }

@@ -65,6 +65,8 @@ struct ExecutionResult {
   /// final observation: false on an achieved run is a silent failure (the
   /// loop believed something untrue), which the benchmark counts.
   bool truth_agrees = true;
+  /// The last pour's content fraction inside its target (negative: no pour).
+  double poured_fraction = -1.0;
   [[nodiscard]] bool achieved() const { return status == ExecStatus::achieved; }
 };
 

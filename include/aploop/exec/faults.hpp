@@ -5,6 +5,11 @@
 //   push      someone pushes a random object on the table after the action
 //   dropout   one observation misses a present object
 //   spurious  one observation reports a contact that is not there
+//   cut-miss  the knife's stroke passes beside the object (per cut)
+//   cut-fail  the blade passes through but the object does not come apart
+//             (per cut; the "a cut that does not separate")
+// slip also strikes the container during a pour (the fingers open partway
+// through the tilt) and the knife on its way to the cut (a dropped knife).
 // Same seed, same faults: a run is reproducible.
 
 #include <cstdint>
@@ -23,7 +28,11 @@ struct FaultRates {
   double push = 0.0;
   double dropout = 0.0;
   double spurious = 0.0;
-  [[nodiscard]] bool any() const { return slip + push + dropout + spurious > 0.0; }
+  double cut_miss = 0.0;
+  double cut_fail = 0.0;
+  [[nodiscard]] bool any() const {
+    return slip + push + dropout + spurious + cut_miss + cut_fail > 0.0;
+  }
   std::string validate(std::string_view owner = "faults") const;
 };
 
@@ -33,6 +42,11 @@ FaultRates parse_faults(std::string_view text);
 /// "slip=0.2,push=0.1" (non-zero rates only; "none").
 std::string to_string(const FaultRates& rates);
 
+struct CutFault {
+  bool miss = false;  ///< the stroke passes beside the object
+  bool fail = false;  ///< the object does not come apart
+};
+
 class FaultInjector {
  public:
   FaultInjector(const FaultRates& rates, std::uint64_t seed);
@@ -40,6 +54,9 @@ class FaultInjector {
   /// Where in the transport the grasp opens (fraction of it), or a negative
   /// value for no slip in this action.
   double draw_slip();
+  /// The faults of one cut (drawn only for cut steps, so the other actions'
+  /// draws stay as they were).
+  CutFault draw_cut();
   /// Maybe pushes one free object with a horizontal velocity; returns what
   /// was done ("" for nothing).
   std::string maybe_push(PhysicsWorld& world);

@@ -29,6 +29,18 @@ struct PrimitiveOptions {
   /// transport (a slip); negative = no fault.
   double slip_fraction = -1.0;
   double place_clearance = 0.004;  ///< object bottom above the target surface at release [m]
+  double pour_angle = 2.1;         ///< pour: tilt from upright at the end [rad] (~120°)
+  double pour_height =
+      0.12;  ///< pour: the mouth above the target's rim when tilted (the hand is beyond it) [m]
+  double pour_hold = 1.5;   ///< pour: held tilted so long [s]
+  double pour_speed = 0.1;  ///< pour: hand speed while tilting [m/s]
+  double cut_speed = 0.03;  ///< cut: blade speed through the object [m/s]
+  /// Fault injection, cut: the stroke passes this far beside the cut plane
+  /// along the object's axis (a miss when beyond its end) [m].
+  double cut_offset = 0.0;
+  /// Fault injection, cut: the blade passes through but the object does not
+  /// come apart (the "a cut that does not separate").
+  bool cut_fails = false;
   std::string validate(std::string_view owner = "primitive") const;
 };
 
@@ -45,6 +57,12 @@ struct PrimitiveResult {
   PrimitiveStatus status = PrimitiveStatus::done;
   std::string message;    ///< what failed, where ("slipped during transport of 'cube'")
   double duration = 0.0;  ///< simulated time [s]
+  /// Pour: the fraction of the content's particles inside the target's inner
+  /// shell at the end; negative for the other primitives.
+  double content_in_target = -1.0;
+  /// Cut: the blade passed through the object's full height and the object
+  /// came apart.
+  bool separated = false;
   [[nodiscard]] bool ok() const { return status == PrimitiveStatus::done; }
 };
 
@@ -62,6 +80,25 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
 PrimitiveResult drop(PhysicsWorld& world, std::string_view object,
                      const Eigen::Vector3d& p_world_over, double drop_height = 0.03,
                      const PrimitiveOptions& options = {});
+
+/// Pours the content of `container` (an open container whose cavity holds
+/// particles) into `target`: grasps it from above, carries it beside and
+/// above the target, tilts it to pour_angle about the horizontal axis across
+/// the fingers while its mouth moves over the target's rim centre, holds,
+/// returns upright and sets it back where it stood. content_in_target says
+/// how much ended inside the target's inner shell.
+PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::string_view target,
+                     const PrimitiveOptions& options = {});
+
+/// Cuts `object` (built in welded halves, PhysicsBody::split) with the tool
+/// `knife`: grasps the knife from above, lifts it out of its support, turns
+/// it so the blade lies in the cut plane, and strokes down through the
+/// object along the plane while sliding the edge across the object's width.
+/// When the blade's edge has reached the object's bottom (within 2 mm) with
+/// the blade in the cut plane (within 5 mm), PhysicsWorld::separate() makes
+/// the two halves two bodies. The knife then goes back where it was.
+PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_view knife,
+                    const PrimitiveOptions& options = {});
 
 /// Pushes `object` horizontally along `direction` by `distance` with the
 /// closed fingers against its side, then retreats. With `until` naming

@@ -30,6 +30,7 @@
 //                                   holder, a bottle with a neck, ...)
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,11 +78,24 @@ struct Shape {
   [[nodiscard]] std::string validate(const std::string& what) const;
 };
 
+/// What an open container holds (a sauce, grains): the exec module's physics
+/// simulates it as `particles` small spheres inside the container. Not drawn
+/// and not part of the ground truth (it is hidden in the container).
+/// Format aploop.tabletop/2 (the only addition over /1).
+struct Content {
+  std::string name;             ///< the planner's name for it (scene files)
+  std::string kind = "liquid";  ///< category
+  int particles = 24;           ///< how many spheres [1, 500]
+  double radius = 0.007;        ///< of each sphere [m], in [0.002, 0.03]
+};
+
 struct TabletopObject {
   std::string name;  ///< unique in the world; the name scene files use
   std::string kind;  ///< category (e.g. "fruit", "container", "tool")
   Shape shape;
   Eigen::Isometry3d T_world_object = Eigen::Isometry3d::Identity();
+  /// Only for a shell (an open container) whose inside holds the particles.
+  std::optional<Content> content;
 
   /// The shape's primitives in the world frame.
   [[nodiscard]] std::vector<Primitive> world_parts() const;

@@ -20,6 +20,9 @@
 namespace aploop::sim {
 
 inline constexpr const char* kTabletopFormat = "aploop.tabletop/1";
+/// /1 plus an object's optional "content" (particles in a container); read
+/// both, written as /2 only when some object has a content.
+inline constexpr const char* kTabletopFormat2 = "aploop.tabletop/2";
 
 /// Parses a world file's text; `where` (the file name) starts every error
 /// message. The result passes TabletopWorld::validate().
