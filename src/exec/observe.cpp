@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/validate.hpp"
@@ -79,11 +80,16 @@ Observation observe_contacts(const PhysicsWorld& world, const sec::Scene& refere
   }
   require(have_table, "observe: the reference scene has no global support (table)");
 
+  std::set<std::string, std::less<>> contents;  // simulated as particles
+  for (const auto& b : world.bodies()) {
+    if (!b.content.empty()) contents.insert(b.content);
+  }
   sec::Scene& scene = out.scene;
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const auto it = bodies.find(reference.name(i));
     bool present = it != bodies.end();
-    require(present || !reference.present(i), [&] {
+    // A content's presence is decided from its particles below.
+    require(present || !reference.present(i) || contents.contains(reference.name(i)), [&] {
       return "observe: '" + reference.name(i) + "' is present in the scene but not in the world";
     });
     if (present && !reference.object(i).is_global_support()) {

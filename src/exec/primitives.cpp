@@ -1,6 +1,7 @@
 #include "aploop/exec/primitives.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -217,7 +218,13 @@ const PhysicsBody& find_body(const PhysicsWorld& world, std::string_view name) {
 // The grasp yaw whose joint solution is nearest the current joints, of the
 // two that put the fingers across the object's narrower horizontal side.
 double choose_yaw(const Eigen::Isometry3d& T_world_object, const BodyExtent& extent) {
-  const int narrow = extent.half.x() <= extent.half.y() ? 0 : 1;
+  // Of the body's two most horizontal axes, the narrower: a body lying on
+  // its side (a cucumber) has a vertical axis that no finger can be across.
+  std::array<int, 3> axes = {0, 1, 2};
+  std::sort(axes.begin(), axes.end(), [&](int a, int b) {
+    return std::abs(T_world_object.linear()(2, a)) < std::abs(T_world_object.linear()(2, b));
+  });
+  const int narrow = extent.half[axes[0]] <= extent.half[axes[1]] ? axes[0] : axes[1];
   const Eigen::Vector3d axis = T_world_object.linear().col(narrow);
   return std::atan2(axis.x(), -axis.y());
 }
@@ -283,7 +290,7 @@ struct Grasp {
 // Opens the fingers just wider than `name`, approaches it from above, descends
 // and closes; fails with the reason unless the fingers hold it.
 Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
-                       const PrimitiveOptions& options, const char* what) {
+                       const PrimitiveOptions& options, const char* what, double depth = 0.8) {
   const PhysicsBody& body = find_body(world, name);
   require(!body.fixed, [&] { return std::string(what) + ": '" + body.name + "' is fixed"; });
   Grasp g;
@@ -294,10 +301,19 @@ Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
   });
   m.target(name);
   const Eigen::Isometry3d T_world_object = world.pose(name);
-  const Eigen::Vector3d center = T_world_object * extent.center_body;
+  Eigen::Vector3d center = T_world_object * extent.center_body;
+  if (body.split) {
+    // Not across the gap between two welded halves: on the middle of the
+    // first one, where the fingers meet full width.
+    PhysicsBody half;
+    half.shapes = body.split->kept;
+    const Eigen::Vector3d c = T_world_object * body_extent(half).center_body;
+    center.x() = c.x();
+    center.y() = c.y();
+  }
   const double top = center.z() + extent.half.z();
   const double bottom = center.z() - extent.half.z();
-  const double grasp_z = std::max(bottom + 0.01, top - 0.8 * kFingerLength);
+  const double grasp_z = std::max(bottom + 0.01, top - depth * kFingerLength);
   const Eigen::Matrix3d R = hand_down(choose_yaw(T_world_object, extent));
   const Eigen::Vector3d above(center.x(), center.y(), top + options.approach_height);
 
@@ -464,55 +480,90 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
   Mover m(world, options);
   for (const auto& c : contents) m.allow(c);
   const Eigen::Isometry3d T_world_start = world.pose(name);
-  const Grasp g = grasp_from_above(m, world, name, options, "pour");
+  // Not as deep as other grasps: tilted, the mouth would swing into the
+  // last link, whose housing reaches 6 cm past the flange.
+  const Grasp g = grasp_from_above(m, world, name, options, "pour", 0.62);
   if (m.failed()) return m.finish();
   const Eigen::Vector3d start_bottom =
       T_world_start * (g.extent.center_body - Eigen::Vector3d(0, 0, g.extent.half.z()));
 
-  // The pour point: above the centre of the target's rim. The container
-  // tilts about the horizontal axis across the fingers (the pads resist that
-  // torque with their length, not by torsional friction), its mouth moving
-  // toward the target from the arm's side.
+  // The pour point: above the centre of the target's rim, high enough that
+  // the palm (0.26 m long across the fingers, swinging down as the hand
+  // tilts) clears the rim. The container tilts about the horizontal axis
+  // across the fingers: the pads resist that torque along their length;
+  // about the fingers' own axis only torsional friction would, and the
+  // container turned out of the grasp.
   const Eigen::Vector3d rim = top_centre(world, target_body);
   const Eigen::Vector3d goal = rim + Eigen::Vector3d(0, 0, options.pour_height);
-  Eigen::Vector3d v = goal - world.options().T_world_base.translation();
-  v.z() = 0.0;
-  v = v.norm() > 1e-6 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitX();
+  Eigen::Vector3d radial = goal - world.options().T_world_base.translation();
+  radial.z() = 0.0;
+  radial = radial.norm() > 1e-6 ? Eigen::Vector3d(radial.normalized()) : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d axis = up.cross(v);
-  // The carried orientation: hand down with tool x along the tilt axis.
-  const Eigen::Matrix3d R_carry = hand_down(std::atan2(axis.y(), axis.x()));
   // The mouth in the tool frame, and the container's length below it.
   const Eigen::Isometry3d T_world_tool = world.hand_pose();
   const Eigen::Isometry3d T_tool_object = T_world_tool.inverse() * world.pose(name);
   const Eigen::Vector3d mouth_tool =
       T_tool_object * (g.extent.center_body + Eigen::Vector3d(0, 0, g.extent.half.z()));
-  // The hand's yaw changes for the carry; the container turns with it.
   const double length = 2.0 * g.extent.half.z();
   const double beside =
       footprint_radius(world, target_body) + std::max(g.extent.half.x(), g.extent.half.y()) + 0.02;
-  // Mouth path: from beside and above the target (the container upright,
-  // its bottom above the rim) straight to the pour point while tilting to
-  // 90°, then on the spot to the full pour angle.
-  const auto hand_at = [&](double theta) {
+  const int steps = std::max(2, static_cast<int>(std::ceil(options.pour_angle / 0.087)));
+  // The mouth moves toward the target along v; the hand keeps tool x (across
+  // the fingers) on the tilt axis up × v. Of four directions (away from the arm, sideways both
+  // ways, toward it), the first whose whole tilt has joint solutions.
+  Eigen::Vector3d v = radial;
+  Eigen::Vector3d axis;
+  Eigen::Matrix3d R_carry;
+  const auto hand_at_v = [&](const Eigen::Vector3d& dir, double theta) {
+    const Eigen::Vector3d ax = up.cross(dir);
+    const Eigen::Matrix3d Rc = hand_down(std::atan2(ax.y(), ax.x()));
+    // Mouth path: from beside and above the target (the container upright,
+    // its bottom above the rim) straight to the pour point while tilting to
+    // 90°, then on the spot to the full pour angle.
     const double s = std::max(0.0, 1.0 - theta / (0.5 * std::numbers::pi));
-    const Eigen::Vector3d mouth = goal + s * (-beside * v + (length + 0.01) * up);
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, axis).toRotationMatrix() * R_carry;
+    const Eigen::Vector3d mouth = goal + s * (-beside * dir + (length + 0.01) * up);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, ax).toRotationMatrix() * Rc;
     return pose_of(R, mouth - R * mouth_tool);
   };
+  bool found = false;
+  for (const Eigen::Vector3d& dir : {radial, Eigen::Vector3d(up.cross(radial)),
+                                     Eigen::Vector3d(-up.cross(radial)), Eigen::Vector3d(-radial)}) {
+    Eigen::VectorXd seed = world.arm_q();
+    bool ok = true;
+    for (int k = 0; k <= steps && ok; ++k) {
+      const auto q = m.solve(hand_at_v(dir, options.pour_angle * k / steps), seed);
+      ok = q.has_value();
+      if (ok) seed = *q;
+    }
+    if (ok) {
+      v = dir;
+      found = true;
+      break;
+    }
+  }
+  if (!found) {
+    m.fail(PrimitiveStatus::unreachable,
+           "no joint solutions for tilting '" + name + "' over '" + into + "'");
+    return m.finish();
+  }
+  axis = up.cross(v);
+  R_carry = hand_down(std::atan2(axis.y(), axis.x()));
+  const auto hand_at = [&](double theta) { return hand_at_v(v, theta); };
   const Eigen::Isometry3d T_pre = hand_at(0.0);
   const double travel_z = std::max(world.hand_pose().translation().z(), T_pre.translation().z()) +
                           options.approach_height;
   lift_and_carry(m, world, name, T_pre, travel_z, options);
   m.line_move(T_pre, "the descent to the pour of '" + name + "'");
-  const int steps = std::max(2, static_cast<int>(std::ceil(options.pour_angle / 0.087)));
   const bool slip = options.slip_fraction >= 0.0;
   for (int k = 1; k <= steps && !m.failed(); ++k) {
     if (slip && k == std::max(1, static_cast<int>(std::lround(options.slip_fraction * steps)))) {
       // The injected slip: the container slides out of the opening fingers.
       world.set_gripper(world.options().finger_range);
     }
-    m.line_move(hand_at(options.pour_angle * k / steps), "the pour of '" + name + "'",
+    m.line_move(hand_at(options.pour_angle * k / steps),
+                "the pour of '" + name + "' (tilted " +
+                    format_number(std::round(options.pour_angle * k / steps * 180.0 / std::numbers::pi)) +
+                    "°)",
                 options.pour_speed);
   }
   m.grip(0.0, "holding '" + name + "' tilted");
@@ -555,7 +606,9 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   const PhysicsBody knife_body = find_body(world, tool);
   Mover m(world, options);
   const Eigen::Isometry3d T_world_knife_start = world.pose(tool);
-  const Grasp g = grasp_from_above(m, world, tool, options, "cut");
+  // A shallower grasp than for objects: the handle's top would otherwise
+  // reach into the last link's housing (6 cm past the flange).
+  const Grasp g = grasp_from_above(m, world, tool, options, "cut", 0.6);
   if (m.failed()) return m.finish();
   const Eigen::Isometry3d T_tool_knife = world.hand_pose().inverse() * world.pose(tool);
 
@@ -650,13 +703,23 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   up.translation().z() = travel_z;
   m.line_move(up, "the lift of '" + tool + "' out of '" + name + "'");
 
-  // The knife back where it was, as it was.
-  Eigen::Isometry3d T_back = T_world_knife_start * T_tool_knife.inverse();
+  // The knife back where it was, as it was: the hand pose from the knife's
+  // place in the fingers now (it may have turned in them), so that the blade
+  // meets the holder's slot.
+  Eigen::Isometry3d T_back =
+      T_world_knife_start * (world.hand_pose().inverse() * world.pose(tool)).inverse();
   T_back.translation().z() += options.place_clearance;
   PrimitiveOptions no_slip = options;
   no_slip.slip_fraction = -1.0;
   if (!m.failed()) lift_and_carry(m, world, tool, T_back, travel_z, no_slip);
   m.setting_down();
+  // Down until the knife presses on something (the slot's floor, or a wall's
+  // top when it missed the slot: then it topples, and the loop sees it).
+  m.stop_when([tool](const std::vector<ContactPair>& contacts) {
+    return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
+      return (c.a == tool || c.b == tool) && c.a != "hand" && c.b != "hand" && c.distance < -0.001;
+    });
+  });
   m.line_move(T_back, "putting back '" + tool + "'");
   m.release();
   m.grip(g.pre_grasp, "the release of '" + tool + "'");

@@ -4,7 +4,9 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/exec/observe.hpp"
+#include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/scene_json.hpp"
+#include "aploop/sim/tabletop_catalog.hpp"
 #include "test_bodies.hpp"
 
 namespace aploop::exec {
@@ -125,6 +127,71 @@ TEST(Primitives, RejectsUnknownAndFixedObjects) {
   EXPECT_THROW((void)pick_and_place(world, "nothing", {0.5, 0, 0}), Error);
   EXPECT_THROW((void)pick_and_place(world, "table", {0.5, 0, 0}), Error);
   EXPECT_THROW((void)push(world, "a", {0, 0, 1}, 0.1), Error);
+}
+
+}  // namespace
+}  // namespace aploop::exec
+
+namespace aploop::exec {
+namespace {
+
+// The scenario worlds' bodies, with the object to cut built in halves.
+std::vector<PhysicsBody> scenario_bodies(const std::string& name, bool cuttable) {
+  const sim::TabletopWorld w = sim::load_tabletop_world(name);
+  std::vector<PhysicsBody> bodies = physics_bodies(w);
+  if (cuttable) make_cuttable(bodies, "cucumber", "cucumber piece", "knife");
+  return bodies;
+}
+
+TEST(Primitives, CutSeparatesTheHalvesAndPutsTheKnifeBack) {
+  const sim::TabletopWorld w = sim::load_tabletop_world("scenario4");
+  PhysicsWorld world(scenario_bodies("scenario4", true), physics_options(w));
+  world.step(0.3);
+  ASSERT_FALSE(world.separated("cucumber"));
+  const Eigen::Vector3d knife_start = world.pose("knife").translation();
+  const PrimitiveResult r = cut(world, "cucumber", "knife");
+  EXPECT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  EXPECT_TRUE(r.separated);
+  EXPECT_TRUE(world.separated("cucumber"));
+  {
+    const Eigen::Vector3d k = world.pose("knife").translation();
+    std::printf("knife after the cut: %.3f %.3f %.3f\n", k.x(), k.y(), k.z());
+  }
+  world.step(0.5);
+  const sec::Scene ref = reference_scene(w);
+  const Observation o = observe_contacts(world, ref);
+  const auto piece = o.scene.find("cucumber piece");
+  const auto cucumber = o.scene.find("cucumber");
+  ASSERT_TRUE(piece.has_value());
+  ASSERT_TRUE(cucumber.has_value());
+  EXPECT_TRUE(o.scene.present(*piece));
+  EXPECT_TRUE(o.scene.touching(*piece, *cucumber));
+  EXPECT_LT((world.pose("knife").translation() - knife_start).norm(), 0.02);
+}
+
+TEST(Primitives, CutThatMissesLeavesTheObjectWhole) {
+  const sim::TabletopWorld w = sim::load_tabletop_world("scenario4");
+  PhysicsWorld world(scenario_bodies("scenario4", true), physics_options(w));
+  world.step(0.3);
+  PrimitiveOptions o;
+  o.cut_offset = 0.14;  // beyond the cucumber's end (0.102 m from its centre)
+  const PrimitiveResult r = cut(world, "cucumber", "knife", o);
+  EXPECT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  EXPECT_FALSE(r.separated) << r.message;
+  EXPECT_FALSE(world.separated("cucumber"));
+}
+
+TEST(Primitives, PourMovesTheParticlesIntoTheBowl) {
+  const sim::TabletopWorld w = sim::load_tabletop_world("scenario3");
+  PhysicsWorld world(scenario_bodies("scenario3", false), physics_options(w));
+  world.step(0.5);
+  EXPECT_GT(content_fraction_in(world, "sauce", "bottle"), 0.99);
+  EXPECT_EQ(content_fraction_in(world, "sauce", "bowl"), 0.0);
+  const PrimitiveResult r = pour(world, "bottle", "bowl");
+  EXPECT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  std::printf("pour: %.0f %% of the particles in the bowl\n", 100.0 * r.content_in_target);
+  EXPECT_GE(r.content_in_target, 0.9);
+  EXPECT_DOUBLE_EQ(r.content_in_target, content_fraction_in(world, "sauce", "bowl"));
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ struct PrimitiveOptions {
   /// transport (a slip); negative = no fault.
   double slip_fraction = -1.0;
   double place_clearance = 0.004;  ///< object bottom above the target surface at release [m]
-  double pour_angle = 2.1;         ///< pour: tilt from upright at the end [rad] (~120°)
+  double pour_angle = 1.9;         ///< pour: tilt from upright at the end [rad] (~109°)
   double pour_height =
       0.12;  ///< pour: the mouth above the target's rim when tilted (the hand is beyond it) [m]
   double pour_hold = 1.5;   ///< pour: held tilted so long [s]
