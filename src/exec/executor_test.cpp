@@ -58,12 +58,12 @@ TEST(Execute, Scenario2ClearsTheBoardAndPutsItOnThePlate) {
 }
 
 TEST(Execute, ActionWithoutAPrimitiveEscalatesAndSaysWhy) {
-  const ScenarioRun run = run_scenario("scenario3", {"pour", "bottle", "", "bowl"});
+  // Chop (a piece off the cucumber by hand) has no movement primitive.
+  const ScenarioRun run = run_scenario("scenario4", {"chop", "cucumber", "", ""});
   print(run.result);
   EXPECT_FALSE(run.result.achieved());
-  EXPECT_NE(run.result.reason.find("pour"), std::string::npos) << run.result.reason;
-  // The bowl stayed where it was while the apple was taken out of it.
-  EXPECT_LT(run.world->pose("bowl").translation().head<2>().norm(), 0.01);
+  EXPECT_NE(run.result.reason.find("no movement primitive for 'chop'"), std::string::npos)
+      << run.result.reason;
 }
 
 }  // namespace

@@ -526,8 +526,9 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
     return pose_of(R, mouth - R * mouth_tool);
   };
   bool found = false;
-  for (const Eigen::Vector3d& dir : {radial, Eigen::Vector3d(up.cross(radial)),
-                                     Eigen::Vector3d(-up.cross(radial)), Eigen::Vector3d(-radial)}) {
+  for (const Eigen::Vector3d& dir :
+       {radial, Eigen::Vector3d(up.cross(radial)), Eigen::Vector3d(-up.cross(radial)),
+        Eigen::Vector3d(-radial)}) {
     Eigen::VectorXd seed = world.arm_q();
     bool ok = true;
     for (int k = 0; k <= steps && ok; ++k) {
@@ -560,11 +561,12 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
       // The injected slip: the container slides out of the opening fingers.
       world.set_gripper(world.options().finger_range);
     }
-    m.line_move(hand_at(options.pour_angle * k / steps),
-                "the pour of '" + name + "' (tilted " +
-                    format_number(std::round(options.pour_angle * k / steps * 180.0 / std::numbers::pi)) +
-                    "°)",
-                options.pour_speed);
+    m.line_move(
+        hand_at(options.pour_angle * k / steps),
+        "the pour of '" + name + "' (tilted " +
+            format_number(std::round(options.pour_angle * k / steps * 180.0 / std::numbers::pi)) +
+            "°)",
+        options.pour_speed);
   }
   m.grip(0.0, "holding '" + name + "' tilted");
   if (!m.failed()) m.line_move(world.hand_pose(), "the pour of '" + name + "'");  // hold
@@ -712,6 +714,20 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   PrimitiveOptions no_slip = options;
   no_slip.slip_fraction = -1.0;
   if (!m.failed()) lift_and_carry(m, world, tool, T_back, travel_z, no_slip);
+  // Measured again above the slot (the carry may have turned it further),
+  // then once more 3 cm above its place.
+  const auto back_pose = [&] {
+    Eigen::Isometry3d T =
+        T_world_knife_start * (world.hand_pose().inverse() * world.pose(tool)).inverse();
+    T.translation().z() += options.place_clearance;
+    return T;
+  };
+  if (!m.failed()) {
+    Eigen::Isometry3d above = back_pose();
+    above.translation().z() += 0.03;
+    m.line_move(above, "putting back '" + tool + "'");
+    T_back = back_pose();
+  }
   m.setting_down();
   // Down until the knife presses on something (the slot's floor, or a wall's
   // top when it missed the slot: then it topples, and the loop sees it).
