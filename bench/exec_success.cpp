@@ -7,7 +7,9 @@
 //
 //   build/bench/exec_success_bench --trials 20
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include "aploop/exec/executor.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/ontology.hpp"
+#include "aploop/sec/rules.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sim/tabletop_catalog.hpp"
 
@@ -23,6 +26,7 @@ namespace {
 struct Scenario {
   const char* world;
   aploop::sec::Target target;
+  const char* rules = nullptr;  ///< high-level rules (data/rules/...), or none
 };
 
 }  // namespace
@@ -34,11 +38,18 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   app.add_option("--trials", trials, "Trials per scenario and setting (default 20)");
   app.add_option("--seed", seed, "First seed (default 1)");
+  std::vector<std::string> only_worlds, only_settings;
+  app.add_option("--world", only_worlds, "Only these scenarios (default: all four)");
+  app.add_option("--setting", only_settings,
+                 "Only these fault settings: none, slip, push, dropout, spurious, cut-miss, "
+                 "cut-fail, all (default: all)");
   CLI11_PARSE(app, argc, argv);
 
   const std::vector<Scenario> scenarios = {
       {"scenario1", {"push together", "red apple", "", "pedestal"}},
       {"scenario2", {"put on top", "cutting board", "", "plate"}},
+      {"scenario3", {"pour", "bottle", "", "bowl"}},
+      {"scenario4", {"cut", "cucumber", "", "knife"}, "kitchen.json"},
   };
   const std::vector<std::pair<const char*, const char*>> settings = {
       {"none", "none"},
@@ -46,27 +57,49 @@ int main(int argc, char** argv) {
       {"push 20 %", "push=0.2"},
       {"dropout 20 %", "dropout=0.2"},
       {"spurious 20 %", "spurious=0.2"},
+      {"cut-miss 20 %", "cut-miss=0.2"},
+      {"cut-fail 20 %", "cut-fail=0.2"},
       {"all 10 %", "all=0.1"},
+  };
+  const auto wanted = [](const std::vector<std::string>& only, const std::string& name) {
+    return only.empty() || std::find(only.begin(), only.end(), name) != only.end();
   };
   const sec::Planner planner(sec::Ontology::builtin());
   std::printf(
       "| scenario | faults | trials | success | escalated | silent | re-plans/success | "
-      "actions/success | sim s/task | wall ms/iteration | real-time factor |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "actions/success | sim s/task | wall ms/iteration | real-time factor | poured |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& sc : scenarios) {
+    if (!wanted(only_worlds, sc.world)) continue;
     const sim::TabletopWorld world = sim::load_tabletop_world(sc.world);
     const sec::Scene reference =
         sec::load_scene(data_dir() / "scenarios" / (std::string(sc.world) + ".json"));
+    std::unique_ptr<sec::RuleSet> rules;
+    if (sc.rules != nullptr) {
+      rules = std::make_unique<sec::RuleSet>(
+          sec::RuleSet::load(data_dir() / "rules" / sc.rules, sec::Ontology::builtin()));
+    }
+    std::vector<exec::PhysicsBody> bodies = exec::physics_bodies(world);
+    if (sc.target.action == "cut") {
+      // As `aploop execute` builds it: the cucumber in welded halves.
+      exec::make_cuttable(bodies, sc.target.main, sc.target.main + " piece", sc.target.secondary);
+    }
     for (const auto& [label, faults] : settings) {
-      int successes = 0, silent = 0;
-      double replans = 0, actions = 0, sim_time = 0, wall = 0, iterations = 0;
+      const std::string key(label);
+      if (!wanted(only_settings, key.substr(0, key.find(' ')))) continue;
+      int successes = 0, silent = 0, pours = 0;
+      double replans = 0, actions = 0, sim_time = 0, wall = 0, iterations = 0, poured = 0;
       for (int t = 0; t < trials; ++t) {
-        exec::PhysicsWorld physics(exec::physics_bodies(world), exec::physics_options(world));
+        exec::PhysicsWorld physics(bodies, exec::physics_options(world));
         exec::ExecuteOptions options;
         options.faults = exec::parse_faults(faults);
         options.seed = seed + static_cast<std::uint64_t>(t);
         const exec::ExecutionResult r =
-            exec::execute(physics, planner, reference, {sc.target}, nullptr, options);
+            exec::execute(physics, planner, reference, {sc.target}, rules.get(), options);
+        if (r.poured_fraction >= 0.0) {
+          ++pours;
+          poured += r.poured_fraction;
+        }
         if (r.achieved()) {
           ++successes;
           replans += r.replans;
@@ -78,10 +111,12 @@ int main(int argc, char** argv) {
         iterations += static_cast<double>(r.steps.size());
       }
       const double s = std::max(successes, 1);
-      std::printf("| %s | %s | %d | %.0f %% | %d | %d | %.2f | %.2f | %.1f | %.0f | %.1f |\n",
+      char pour[32] = "–";
+      if (pours > 0) std::snprintf(pour, sizeof pour, "%.0f %%", 100.0 * poured / pours);
+      std::printf("| %s | %s | %d | %.0f %% | %d | %d | %.2f | %.2f | %.1f | %.0f | %.1f | %s |\n",
                   sc.world, label, trials, 100.0 * successes / trials, trials - successes, silent,
                   replans / s, actions / s, sim_time / trials,
-                  1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9));
+                  1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9), pour);
       std::fflush(stdout);
     }
   }

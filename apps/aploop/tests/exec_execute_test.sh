@@ -30,14 +30,14 @@ grep -q '"success_rate"' "$tmp/t/summary.json"
 grep -q '"silent_failures": 0' "$tmp/t/summary.json"
 diff <(grep -v wall_time "$tmp/t/summary.json") <(grep -v wall_time "$tmp/u/summary.json")
 
-# No primitive for pour yet: escalated, exit 1, the reason said.
+# No primitive for chop: escalated, exit 1, the reason said.
 set +e
-"$bin" execute scenario3 --action pour --main bottle --secondary bowl --no-pictures \
+"$bin" execute scenario4 --action chop --main cucumber --no-pictures \
   --out "$tmp/p" >"$tmp/p.txt" 2>/dev/null
 code=$?
 set -e
 test "$code" -eq 1
-grep -q "escalated: no movement primitive for 'pour'" "$tmp/p.txt"
+grep -q "escalated: no movement primitive for 'chop'" "$tmp/p.txt"
 
 # Bad input: exit 2, one line naming what, no output folder.
 check_bad() {
@@ -60,3 +60,9 @@ check_bad "unknown action" scenario1 --action "fly away" --main "red apple"
 check_bad "only 'contacts'" scenario1 --action "push together" --main "red apple" --secondary pedestal --perception cloud
 check_bad "trials" scenario1 --action "push together" --main "red apple" --secondary pedestal --trials -1
 "$bin" execute --help | grep -q "Example:"
+check_bad "rate of 'cut-miss' must be in \[0, 1\]" scenario4 --action cut --main cucumber --secondary knife --faults cut-miss=2
+# A content needs format /2 and an open container that holds it.
+sed 's|aploop.tabletop/2|aploop.tabletop/1|' "$(dirname "$0")/../../../data/tabletop/scenario3.json" >"$tmp/v1.json"
+check_bad "content" "$tmp/v1.json" --action pour --main bottle --secondary bowl
+sed 's|"particles": 24|"particles": 400|' "$(dirname "$0")/../../../data/tabletop/scenario3.json" >"$tmp/full.json"
+check_bad "do not fit" "$tmp/full.json" --action pour --main bottle --secondary bowl
