@@ -476,8 +476,13 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
           [&] { return "pour: '" + name + "' is no open container (it has no inside)"; });
   const PhysicsBody target_body = find_body(world, into);
   const std::vector<std::string> contents = contents_in(world, source);
-  require(!contents.empty(), [&] { return "pour: '" + name + "' holds no content"; });
   Mover m(world, options);
+  if (contents.empty()) {
+    // Spilled before (a push, a slip): nothing to pour, which the loop must
+    // see rather than stop on.
+    m.fail(PrimitiveStatus::empty, "'" + name + "' holds no content to pour");
+    return m.finish();
+  }
   for (const auto& c : contents) m.allow(c);
   const Eigen::Isometry3d T_world_start = world.pose(name);
   // Not as deep as other grasps: tilted, the mouth would swing into the
@@ -834,6 +839,8 @@ std::string_view to_string(PrimitiveStatus status) {
       return "collided";
     case PrimitiveStatus::missed_contact:
       return "missed contact";
+    case PrimitiveStatus::empty:
+      return "empty";
   }
   return "?";
 }

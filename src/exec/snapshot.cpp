@@ -40,6 +40,18 @@ sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld&
     moved.T_world_object = world.pose(o.name);
     out.objects.push_back(std::move(moved));
   }
+  // A content's particles (the sauce), as the spheres they are.
+  for (const auto& b : world.bodies()) {
+    if (b.content.empty() || b.shapes.empty()) continue;
+    sim::TabletopObject particle;
+    particle.name = b.name;
+    particle.kind = "particle";
+    particle.shape.type = sim::ShapeType::kSphere;
+    particle.shape.radius = b.shapes.front().size.x();
+    particle.T_world_object = Eigen::Isometry3d::Identity();
+    particle.T_world_object.translation() = world.pose(b.name).translation();
+    out.objects.push_back(std::move(particle));
+  }
   // The arm: a capsule per link between consecutive joint frames, the palm
   // and the fingers as boxes at the hand pose.
   const Eigen::Isometry3d T_world_base = world.options().T_world_base;

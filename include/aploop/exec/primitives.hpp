@@ -52,6 +52,7 @@ enum class PrimitiveStatus {
   slipped,         ///< the object left the hand during lift or transport
   collided,        ///< an arm link, or the hand, touched an object it should not
   missed_contact,  ///< a push meant to end in contact ended without it
+  empty,           ///< a pour from a container that holds no content (any more)
 };
 
 struct PrimitiveResult {
