@@ -311,8 +311,11 @@ Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
     center.x() = c.x();
     center.y() = c.y();
   }
-  const double top = center.z() + extent.half.z();
-  const double bottom = center.z() - extent.half.z();
+  // Heights from the extent turned into the world: a body lying on its side
+  // (a cucumber, its long axis z horizontal) is low, not long.
+  const double half_height = (T_world_object.linear().cwiseAbs() * extent.half).z();
+  const double top = center.z() + half_height;
+  const double bottom = center.z() - half_height;
   const double grasp_z = std::max(bottom + 0.01, top - depth * kFingerLength);
   const Eigen::Matrix3d R = hand_down(choose_yaw(T_world_object, extent));
   const Eigen::Vector3d above(center.x(), center.y(), top + options.approach_height);
@@ -344,7 +347,8 @@ Eigen::Isometry3d hand_for_bottom_at(const PhysicsWorld& world, const std::strin
   const Eigen::Isometry3d T_world_object = world.pose(name);
   const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * T_world_object;
   const Eigen::Vector3d bottom_offset =
-      T_world_object.linear() * (extent.center_body - Eigen::Vector3d(0, 0, extent.half.z()));
+      T_world_object.linear() * extent.center_body -
+      Eigen::Vector3d(0, 0, (T_world_object.linear().cwiseAbs() * extent.half).z());
   Eigen::Isometry3d T_object_goal = T_world_object;
   T_object_goal.translation() = p_world_bottom - bottom_offset;
   return T_object_goal * T_tool_object.inverse();
