@@ -165,6 +165,20 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
                          const ExecuteOptions& o, bool& supported) {
   supported = true;
   const std::string& action = step.action->name;
+  // A content (particles, the poured sauce) is no body an arm can take.
+  for (const std::string* role : {&step.main, &step.primary, &step.secondary}) {
+    if (role->empty()) continue;
+    const bool body = std::any_of(world.bodies().begin(), world.bodies().end(),
+                                  [&](const PhysicsBody& b) { return b.name == *role; });
+    if (!body) {
+      supported = false;
+      PrimitiveResult r;
+      r.status = PrimitiveStatus::unreachable;
+      r.message = "no movement primitive for '" + action + "' with '" + *role +
+                  "', which is no rigid body (a content's particles)";
+      return r;
+    }
+  }
   std::string table;
   for (std::size_t i = 0; i < scene.size(); ++i) {
     if (scene.is_global_support(i)) table = scene.name(i);
@@ -351,6 +365,9 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       }
       bool supported = true;
       record.primitive = run_step(world, step, observed.scene, step_options, supported);
+      // Stopped part-way, the hand may still hold or touch something: away
+      // from it before looking, so that the next primitive starts free.
+      if (supported && !record.primitive.ok()) (void)back_off(world, options.primitive);
       if (step_options.primitive.slip_fraction >= 0.0 &&
           record.primitive.status == PrimitiveStatus::slipped) {
         record.faults.push_back("slip: the grasp opened during the transport");

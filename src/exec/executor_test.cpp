@@ -6,6 +6,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/ontology.hpp"
+#include "aploop/sec/rules.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sim/tabletop_catalog.hpp"
 
@@ -17,13 +18,25 @@ struct ScenarioRun {
   std::unique_ptr<PhysicsWorld> world;
 };
 
-ScenarioRun run_scenario(const std::string& name, const sec::Target& target) {
+ScenarioRun run_scenario(const std::string& name, const sec::Target& target,
+                         const std::string& rules = {}, const ExecuteOptions& options = {}) {
   const sim::TabletopWorld tabletop = sim::load_tabletop_world(name);
   const sec::Scene reference = sec::load_scene(data_dir() / "scenarios" / (name + ".json"));
+  std::vector<PhysicsBody> bodies = physics_bodies(tabletop);
+  // As `aploop execute` builds a cut: the object in two welded halves, the
+  // second named as the planner's cut spawns it.
+  if (target.action == "cut")
+    make_cuttable(bodies, target.main, target.main + " piece", target.secondary);
   ScenarioRun run;
-  run.world = std::make_unique<PhysicsWorld>(physics_bodies(tabletop), physics_options(tabletop));
-  const sec::Planner planner(sec::Ontology::builtin());
-  run.result = execute(*run.world, planner, reference, {target}, nullptr);
+  run.world = std::make_unique<PhysicsWorld>(std::move(bodies), physics_options(tabletop));
+  const sec::Ontology& ontology = sec::Ontology::builtin();
+  const sec::Planner planner(ontology);
+  std::unique_ptr<sec::RuleSet> rule_set;
+  if (!rules.empty()) {
+    rule_set =
+        std::make_unique<sec::RuleSet>(sec::RuleSet::load(data_dir() / "rules" / rules, ontology));
+  }
+  run.result = execute(*run.world, planner, reference, {target}, rule_set.get(), options);
   return run;
 }
 
@@ -55,6 +68,42 @@ TEST(Execute, Scenario2ClearsTheBoardAndPutsItOnThePlate) {
   const sec::Scene& s = run.result.final_scene;
   EXPECT_EQ(s.support(*s.find("cutting board")), static_cast<int>(*s.find("plate")));
   EXPECT_GE(run.result.steps.size(), 3u);
+}
+
+// Scenario 4 with the kitchen rules: the apple off the board, the cucumber
+// onto it, the cut; the piece the planner predicts is observed, touching the
+// cucumber and the board, and the knife is back in its holder.
+TEST(Execute, Scenario4CutsTheCucumberOnTheBoard) {
+  const ScenarioRun run =
+      run_scenario("scenario4", {"cut", "cucumber", "", "knife"}, "kitchen.json");
+  print(run.result);
+  ASSERT_TRUE(run.result.achieved()) << run.result.reason;
+  const sec::Scene& s = run.result.final_scene;
+  const auto piece = s.find("cucumber piece");
+  ASSERT_TRUE(piece.has_value());
+  EXPECT_TRUE(s.touching(*piece, *s.find("cucumber")));
+  EXPECT_EQ(s.support(*piece), static_cast<int>(*s.find("cutting board")));
+  EXPECT_EQ(s.support(*s.find("knife")), static_cast<int>(*s.find("holder")));
+  EXPECT_TRUE(run.world->separated("cucumber"));
+  EXPECT_TRUE(run.result.truth_agrees);
+}
+
+// A cut that never separates: the piece is never seen, the loop cuts again
+// and finally escalates; it never claims the cut.
+TEST(Execute, CutThatNeverSeparatesIsNeverClaimed) {
+  ExecuteOptions options;
+  options.faults.cut_fail = 1.0;
+  options.max_replans = 3;  // room for "cut again" twice
+  const ScenarioRun run =
+      run_scenario("scenario4", {"cut", "cucumber", "", "knife"}, "kitchen.json", options);
+  print(run.result);
+  EXPECT_FALSE(run.result.achieved());
+  EXPECT_FALSE(run.world->separated("cucumber"));
+  int cuts = 0;
+  for (const auto& step : run.result.steps) cuts += step.action == "cut" ? 1 : 0;
+  EXPECT_GE(cuts, 2) << "the loop cuts again when no piece is seen";
+  EXPECT_FALSE(run.result.final_scene.find("cucumber piece").has_value() &&
+               run.result.final_scene.present(*run.result.final_scene.find("cucumber piece")));
 }
 
 TEST(Execute, ActionWithoutAPrimitiveEscalatesAndSaysWhy) {

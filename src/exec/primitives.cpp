@@ -818,6 +818,24 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
   return m.finish();
 }
 
+PrimitiveResult back_off(PhysicsWorld& world, const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  Mover m(world, options);
+  // Whatever the hand touches now is what it is leaving: no target to
+  // protect, only the arm's links are watched.
+  m.grip(world.options().finger_range, "opening to back off");
+  for (const auto& c : world.contacts()) {
+    if (c.a == "hand") m.allow(c.b);
+    if (c.b == "hand") m.allow(c.a);
+    if (c.a == "arm") m.allow(c.b);
+    if (c.b == "arm") m.allow(c.a);
+  }
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() += options.approach_height;
+  m.line_move(up, "backing off");
+  return m.finish();
+}
+
 PrimitiveResult retreat_home(PhysicsWorld& world, const PrimitiveOptions& options) {
   require_valid(options.validate());
   Mover m(world, options);

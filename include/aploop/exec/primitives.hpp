@@ -110,6 +110,11 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
                      double distance, const PrimitiveOptions& options = {},
                      std::string_view until = {});
 
+/// After a primitive that stopped part-way: opens the fingers and moves the
+/// hand straight up by approach_height, ignoring what it and the arm touch
+/// as they leave (the next primitive would otherwise start in contact).
+PrimitiveResult back_off(PhysicsWorld& world, const PrimitiveOptions& options = {});
+
 /// Moves the arm back to its rest posture above the base.
 PrimitiveResult retreat_home(PhysicsWorld& world, const PrimitiveOptions& options = {});
 
