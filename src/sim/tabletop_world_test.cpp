@@ -88,10 +88,43 @@ TEST(TabletopWorldIo, ShellWallsMeetAtTheCornersAndStayInTheRadius) {
   }
 }
 
+// Format /2 adds an open container's content (particles in the physics).
+TEST(TabletopWorldIo, ContentNeedsFormat2AndAShellThatHoldsIt) {
+  const std::string cup = R"({"name": "cup", "kind": "container",
+      "shape": {"type": "shell", "radius": 0.04, "height": 0.1, "wall": 0.004, "base": 0.006},
+      "pose": {"position": [0, 0, 0.05]},
+      "content": {"name": "water", "kind": "liquid", "particles": 10, "radius": 0.006}})";
+  const std::string v2 = R"({"format": "aploop.tabletop/2", "objects": [)" + cup + "]}";
+  const TabletopWorld w = parse_tabletop_world(v2, "w.json");
+  ASSERT_TRUE(w.objects.front().content.has_value());
+  EXPECT_EQ(w.objects.front().content->name, "water");
+  EXPECT_EQ(w.objects.front().content->particles, 10);
+  // Written back as /2, read back the same.
+  const std::string text = tabletop_world_to_json(w);
+  EXPECT_NE(text.find("aploop.tabletop/2"), std::string::npos);
+  EXPECT_EQ(parse_tabletop_world(text, "again").objects.front().content->radius, 0.006);
+  // /1 does not know the field; a world without contents is still written as /1.
+  EXPECT_NE(error_of(with_object(cup)).find("unknown key 'content'"), std::string::npos);
+  TabletopWorld plain = w;
+  plain.objects.front().content.reset();
+  EXPECT_NE(tabletop_world_to_json(plain).find("aploop.tabletop/1"), std::string::npos);
+  // Too many particles for the cup, a content on a solid shape, a taken name.
+  std::string full = v2;
+  full.replace(full.find("\"particles\": 10"), 15, "\"particles\": 400");
+  EXPECT_NE(error_of(full).find("do not fit"), std::string::npos);
+  const std::string solid = R"({"format": "aploop.tabletop/2", "objects": [{"name": "can",
+      "shape": {"type": "cylinder", "radius": 0.04, "height": 0.1},
+      "pose": {"position": [0, 0, 0.05]}, "content": {"name": "water"}}]})";
+  EXPECT_NE(error_of(solid).find("open container"), std::string::npos) << error_of(solid);
+  std::string taken = v2;
+  taken.replace(taken.find("\"water\""), 7, "\"cup\"");
+  EXPECT_NE(error_of(taken).find("is an object's"), std::string::npos);
+}
+
 TEST(TabletopWorldIo, BadInputNamesFileObjectAndField) {
   EXPECT_NE(error_of("{").find("w.json: malformed JSON"), std::string::npos);
   EXPECT_EQ(error_of(R"({"format": "aploop.scene/1", "objects": []})"),
-            "w.json: format 'aploop.scene/1': must be 'aploop.tabletop/1'");
+            "w.json: format 'aploop.scene/1': must be 'aploop.tabletop/1' or 'aploop.tabletop/2'");
   EXPECT_EQ(error_of(R"({"format": "aploop.tabletop/1"})"), "w.json: missing key 'objects'");
   EXPECT_EQ(error_of(R"({"format": "aploop.tabletop/1", "objects": [], "tabel": {}})"),
             "w.json: unknown key 'tabel' (known: format, name, comment, table, objects)");
