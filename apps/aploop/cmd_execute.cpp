@@ -271,7 +271,8 @@ void setup(CLI::App& app, Context& ctx) {
   cmd->add_option("--perception", args->perception, "contacts (the simulator's contact list)");
   cmd->add_option(
       "--faults", args->faults,
-      "Fault rates per step: slip=R,push=R,dropout=R,spurious=R or all=R (default none)");
+      "Fault rates per step: slip=R,push=R,dropout=R,spurious=R,cut-miss=R,cut-fail=R or all=R "
+      "(default none)");
   cmd->add_option("--seed", args->seed, "Seed of faults and random worlds (default 1)");
   cmd->add_option("--trials", args->trials, "Run N seeded trials and report the success rate");
   cmd->add_option("--max-replans", args->max_replans, "Re-plans before escalating (default 4)");
@@ -287,7 +288,10 @@ void setup(CLI::App& app, Context& ctx) {
       "  aploop execute scenario2 --action \"put on top\" --main \"cutting board\" \\\n"
       "      --secondary plate --out out/exec2\n"
       "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
-      "      --secondary pedestal --faults all=0.2 --trials 20 --out out/exec1");
+      "      --secondary pedestal --faults all=0.2 --trials 20 --out out/exec1\n"
+      "  aploop execute scenario3 --action pour --main bottle --secondary bowl --out out/exec3\n"
+      "  aploop execute scenario4 --action cut --main cucumber --secondary knife \\\n"
+      "      --rules data/rules/kitchen.json --out out/exec4");
   cmd->callback([args, &ctx]() { run(*args, ctx); });
 }
 
