@@ -30,6 +30,16 @@ grep -q '"success_rate"' "$tmp/t/summary.json"
 grep -q '"silent_failures": 0' "$tmp/t/summary.json"
 diff <(grep -v wall_time "$tmp/t/summary.json") <(grep -v wall_time "$tmp/u/summary.json")
 
+# Scenario 4 with the kitchen rules: the cut, the piece observed (scenario 3's
+# pour takes ~50 s here: run by hand and in the benchmark, docs/exec.md).
+rules="$(dirname "$0")/../../../data/rules/kitchen.json"
+"$bin" execute scenario4 --action cut --main cucumber --secondary knife --rules "$rules" \
+  --out "$tmp/c" >"$tmp/c.txt" 2>/dev/null
+grep -q "^achieved" "$tmp/c.txt"
+test -e "$tmp/c/keyframes/04_cut.png"
+grep -q "(came apart)" "$tmp/c/events.log"
+grep -q '"silent_failure": false' "$tmp/c/summary.json"
+
 # No primitive for chop: escalated, exit 1, the reason said.
 set +e
 "$bin" execute scenario4 --action chop --main cucumber --no-pictures \
