@@ -165,6 +165,20 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
                          const ExecuteOptions& o, bool& supported) {
   supported = true;
   const std::string& action = step.action->name;
+  // A content (particles, the poured sauce) is no body an arm can take.
+  for (const std::string* role : {&step.main, &step.primary, &step.secondary}) {
+    if (role->empty()) continue;
+    const bool body = std::any_of(world.bodies().begin(), world.bodies().end(),
+                                  [&](const PhysicsBody& b) { return b.name == *role; });
+    if (!body) {
+      supported = false;
+      PrimitiveResult r;
+      r.status = PrimitiveStatus::unreachable;
+      r.message = "no movement primitive for '" + action + "' with '" + *role +
+                  "', which is no rigid body (a content's particles)";
+      return r;
+    }
+  }
   std::string table;
   for (std::size_t i = 0; i < scene.size(); ++i) {
     if (scene.is_global_support(i)) table = scene.name(i);
@@ -207,6 +221,18 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
     if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitX();
     return push(world, step.main, d, 0.06, o.primitive);
   }
+  if (action == "drop") {
+    // Released just above the secondary's top (a container's rim): the object
+    // falls the last few centimetres into it.
+    const Footprint f = footprint(world, body_named(world, step.secondary));
+    return drop(world, step.main, {f.center.x(), f.center.y(), f.top}, o.drop_height, o.primitive);
+  }
+  if (action == "pour") {
+    return pour(world, step.main, step.secondary, o.primitive);
+  }
+  if (action == "cut") {
+    return cut(world, step.main, step.secondary, o.primitive);
+  }
   supported = false;
   return unsupported(action);
 }
@@ -222,6 +248,7 @@ std::string ExecuteOptions::validate(std::string_view owner) const {
   v.non_negative("settle_time", settle_time);
   v.non_negative("rest_timeout", rest_timeout);
   v.in_range("free_spot_clearance", free_spot_clearance, 0.0, 0.2);
+  v.in_range("drop_height", drop_height, 0.0, 0.5);
   v.nested(faults.validate(v.child("faults")));
   return v.message();
 }
@@ -322,11 +349,31 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       fault_log = &record.faults;
       ExecuteOptions step_options = options;
       step_options.primitive.slip_fraction = faults.draw_slip();
+      if (step.action->name == "cut") {
+        const CutFault cf = faults.draw_cut();
+        if (cf.miss) {
+          // Beyond the object's end along the cut plane's normal.
+          const PhysicsBody& b = body_named(world, step.main);
+          const BodyExtent e = body_extent(b);
+          step_options.primitive.cut_offset = std::min(0.5, e.half.maxCoeff() + 0.03);
+          record.faults.push_back("cut-miss: the stroke passes beside '" + step.main + "'");
+        }
+        if (cf.fail) {
+          step_options.primitive.cut_fails = true;
+          record.faults.push_back("cut-fail: '" + step.main + "' does not come apart");
+        }
+      }
       bool supported = true;
       record.primitive = run_step(world, step, observed.scene, step_options, supported);
+      // Stopped part-way, the hand may still hold or touch something: away
+      // from it before looking, so that the next primitive starts free.
+      if (supported && !record.primitive.ok()) (void)back_off(world, options.primitive);
       if (step_options.primitive.slip_fraction >= 0.0 &&
           record.primitive.status == PrimitiveStatus::slipped) {
         record.faults.push_back("slip: the grasp opened during the transport");
+      }
+      if (record.primitive.content_in_target >= 0.0) {
+        result.poured_fraction = record.primitive.content_in_target;
       }
       if (const std::string pushed = faults.maybe_push(world); !pushed.empty()) {
         record.faults.push_back(pushed);

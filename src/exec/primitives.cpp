@@ -1,6 +1,7 @@
 #include "aploop/exec/primitives.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/exec/inverse_kinematics.hpp"
+#include "aploop/exec/observe.hpp"
 
 namespace aploop::exec {
 namespace {
@@ -49,6 +51,10 @@ class Mover {
 
   // The one object the hand may touch; touching any other is a collision.
   void target(std::string object) { target_ = std::move(object); }
+  // Also harmless to touch: a content's particles (a poured sauce).
+  void allow(std::string name) { allowed_.push_back(std::move(name)); }
+  // Called once per control period while moving (the cut watches the blade).
+  void each_period(std::function<void()> f) { each_period_ = std::move(f); }
   // What is checked at every control period; empty = nothing held.
   void hold(std::string object) { held_ = std::move(object); }
   void release() {
@@ -152,8 +158,13 @@ class Mover {
   bool advance(double seconds, std::string_view what) {
     for (double t = 0.0; t < seconds - 1e-9; t += kControlPeriod) {
       world_.step(std::min(kControlPeriod, seconds - t));
+      if (each_period_) each_period_();
       const auto contacts = world_.contacts();
       for (const auto& c : contacts) {
+        if (std::find(allowed_.begin(), allowed_.end(), c.a) != allowed_.end() ||
+            std::find(allowed_.begin(), allowed_.end(), c.b) != allowed_.end()) {
+          continue;
+        }
         if (c.a == "arm" || c.b == "arm") {
           return fail(PrimitiveStatus::collided,
                       std::string(what) + ": the arm touched '" + (c.a == "arm" ? c.b : c.a) + "'");
@@ -188,6 +199,8 @@ class Mover {
   PrimitiveOptions o_;
   double start_;
   std::string target_;
+  std::vector<std::string> allowed_;
+  std::function<void()> each_period_;
   std::string held_;
   bool setting_down_ = false;
   std::function<bool(const std::vector<ContactPair>&)> stop_when_;
@@ -205,7 +218,13 @@ const PhysicsBody& find_body(const PhysicsWorld& world, std::string_view name) {
 // The grasp yaw whose joint solution is nearest the current joints, of the
 // two that put the fingers across the object's narrower horizontal side.
 double choose_yaw(const Eigen::Isometry3d& T_world_object, const BodyExtent& extent) {
-  const int narrow = extent.half.x() <= extent.half.y() ? 0 : 1;
+  // Of the body's two most horizontal axes, the narrower: a body lying on
+  // its side (a cucumber) has a vertical axis that no finger can be across.
+  std::array<int, 3> axes = {0, 1, 2};
+  std::sort(axes.begin(), axes.end(), [&](int a, int b) {
+    return std::abs(T_world_object.linear()(2, a)) < std::abs(T_world_object.linear()(2, b));
+  });
+  const int narrow = extent.half[axes[0]] <= extent.half[axes[1]] ? axes[0] : axes[1];
   const Eigen::Vector3d axis = T_world_object.linear().col(narrow);
   return std::atan2(axis.x(), -axis.y());
 }
@@ -222,6 +241,12 @@ std::string PrimitiveOptions::validate(std::string_view owner) const {
   v.non_negative("settle_time", settle_time);
   v.positive("grip_time", grip_time);
   v.in_range("place_clearance", place_clearance, 0.0, 0.05);
+  v.in_range("pour_angle", pour_angle, 0.5, 2.8);
+  v.in_range("pour_height", pour_height, 0.0, 0.3);
+  v.non_negative("pour_hold", pour_hold);
+  v.positive("pour_speed", pour_speed);
+  v.positive("cut_speed", cut_speed);
+  v.in_range("cut_offset", cut_offset, -0.5, 0.5);
   v.check(slip_fraction < 0.0 || slip_fraction <= 1.0, "slip_fraction", slip_fraction,
           "< 0 (none) or in [0, 1]");
   return v.message();
@@ -253,33 +278,53 @@ BodyExtent body_extent(const PhysicsBody& body) {
   return {0.5 * (lo + hi), 0.5 * (hi - lo)};
 }
 
-PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
-                               const Eigen::Vector3d& p_world_place,
-                               const PrimitiveOptions& options) {
-  require_valid(options.validate());
-  require(p_world_place.allFinite(), "pick and place: target position not finite");
-  const PhysicsBody& body = find_body(world, object);
-  require(!body.fixed, [&] { return "pick and place: '" + body.name + "' is fixed"; });
-  const BodyExtent extent = body_extent(body);
-  require(std::min(extent.half.x(), extent.half.y()) < world.options().finger_range,
-          [&] { return "pick and place: '" + body.name + "' is wider than the open gripper"; });
-  Mover m(world, options);
-  const std::string name(object);
-  m.target(name);
+namespace {
 
-  const Eigen::Isometry3d T_world_object = world.pose(object);
-  const Eigen::Vector3d center = T_world_object * extent.center_body;
-  const double top = center.z() + extent.half.z();
-  const double bottom = center.z() - extent.half.z();
-  const double grasp_z = std::max(bottom + 0.01, top - 0.8 * kFingerLength);
+// What a grasp from above leaves behind: how wide the fingers were opened
+// (to open as wide again on release) and the object's extent.
+struct Grasp {
+  double pre_grasp = 0.0;
+  BodyExtent extent;
+};
+
+// Opens the fingers just wider than `name`, approaches it from above, descends
+// and closes; fails with the reason unless the fingers hold it.
+Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
+                       const PrimitiveOptions& options, const char* what, double depth = 0.8) {
+  const PhysicsBody& body = find_body(world, name);
+  require(!body.fixed, [&] { return std::string(what) + ": '" + body.name + "' is fixed"; });
+  Grasp g;
+  g.extent = body_extent(body);
+  const BodyExtent& extent = g.extent;
+  require(std::min(extent.half.x(), extent.half.y()) < world.options().finger_range, [&] {
+    return std::string(what) + ": '" + body.name + "' is wider than the open gripper";
+  });
+  m.target(name);
+  const Eigen::Isometry3d T_world_object = world.pose(name);
+  Eigen::Vector3d center = T_world_object * extent.center_body;
+  if (body.split) {
+    // Not across the gap between two welded halves: on the middle of the
+    // first one, where the fingers meet full width.
+    PhysicsBody half;
+    half.shapes = body.split->kept;
+    const Eigen::Vector3d c = T_world_object * body_extent(half).center_body;
+    center.x() = c.x();
+    center.y() = c.y();
+  }
+  // Heights from the extent turned into the world: a body lying on its side
+  // (a cucumber, its long axis z horizontal) is low, not long.
+  const double half_height = (T_world_object.linear().cwiseAbs() * extent.half).z();
+  const double top = center.z() + half_height;
+  const double bottom = center.z() - half_height;
+  const double grasp_z = std::max(bottom + 0.01, top - depth * kFingerLength);
   const Eigen::Matrix3d R = hand_down(choose_yaw(T_world_object, extent));
   const Eigen::Vector3d above(center.x(), center.y(), top + options.approach_height);
 
   // Open just wider than the object: fully open fingers would hit the walls
   // of a bowl the object lies in, or its neighbours.
-  const double pre_grasp =
+  g.pre_grasp =
       std::min(world.options().finger_range, std::min(extent.half.x(), extent.half.y()) + 0.02);
-  m.grip(pre_grasp, "opening");
+  m.grip(g.pre_grasp, "opening");
   if (const auto q = m.solve(pose_of(R, above), world.arm_q())) {
     m.joint_move(*q, "the approach to '" + name + "'");
   } else {
@@ -291,25 +336,33 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
       (!touching(world.contacts(), name, "hand") || world.gripper_opening() < 0.002)) {
     m.fail(PrimitiveStatus::grasp_missed, "the fingers closed without holding '" + name + "'");
   }
-  if (m.failed()) return m.finish();
+  return g;
+}
 
-  // Where the hand must be for the object's bottom centre to reach the place.
-  const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * world.pose(object);
+// Where the hand must be for the held object's bottom centre to be at
+// `p_world_bottom`, the object keeping its present orientation.
+Eigen::Isometry3d hand_for_bottom_at(const PhysicsWorld& world, const std::string& name,
+                                     const BodyExtent& extent,
+                                     const Eigen::Vector3d& p_world_bottom) {
+  const Eigen::Isometry3d T_world_object = world.pose(name);
+  const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * T_world_object;
   const Eigen::Vector3d bottom_offset =
-      world.pose(object).linear() * (extent.center_body - Eigen::Vector3d(0, 0, extent.half.z()));
-  Eigen::Isometry3d T_object_goal = world.pose(object);
-  T_object_goal.translation() =
-      p_world_place + Eigen::Vector3d(0, 0, options.place_clearance) - bottom_offset;
-  const Eigen::Isometry3d T_tool_goal = T_object_goal * T_tool_object.inverse();
-  const double travel_z =
-      std::max(world.hand_pose().translation().z(), T_tool_goal.translation().z()) +
-      options.approach_height;
+      T_world_object.linear() * extent.center_body -
+      Eigen::Vector3d(0, 0, (T_world_object.linear().cwiseAbs() * extent.half).z());
+  Eigen::Isometry3d T_object_goal = T_world_object;
+  T_object_goal.translation() = p_world_bottom - bottom_offset;
+  return T_object_goal * T_tool_object.inverse();
+}
 
+// Lifts the held object straight up to `travel_z` and carries it, in joint
+// space, to `over` (the hand's pose above where it goes); the injected slip
+// opens the fingers part of the way.
+void lift_and_carry(Mover& m, PhysicsWorld& world, const std::string& name, Eigen::Isometry3d over,
+                    double travel_z, const PrimitiveOptions& options) {
   m.hold(name);
   Eigen::Isometry3d lifted = world.hand_pose();
   lifted.translation().z() = travel_z;
   m.line_move(lifted, "the lift of '" + name + "'");
-  Eigen::Isometry3d over = T_tool_goal;
   over.translation().z() = travel_z;
   if (const auto q = m.solve(over, world.arm_q())) {
     if (options.slip_fraction >= 0.0) {
@@ -321,16 +374,386 @@ PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
     }
     m.joint_move(*q, "the transport of '" + name + "'");
   } else if (!m.failed()) {
-    m.fail(PrimitiveStatus::unreachable, "no joint solution above the place for '" + name + "'");
+    m.fail(PrimitiveStatus::unreachable, "no joint solution above the goal for '" + name + "'");
   }
+}
+
+}  // namespace
+
+PrimitiveResult pick_and_place(PhysicsWorld& world, std::string_view object,
+                               const Eigen::Vector3d& p_world_place,
+                               const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  require(p_world_place.allFinite(), "pick and place: target position not finite");
+  Mover m(world, options);
+  const std::string name(object);
+  const Grasp g = grasp_from_above(m, world, name, options, "pick and place");
+  if (m.failed()) return m.finish();
+
+  const Eigen::Isometry3d T_tool_goal = hand_for_bottom_at(
+      world, name, g.extent, p_world_place + Eigen::Vector3d(0, 0, options.place_clearance));
+  const double travel_z =
+      std::max(world.hand_pose().translation().z(), T_tool_goal.translation().z()) +
+      options.approach_height;
+  lift_and_carry(m, world, name, T_tool_goal, travel_z, options);
   m.setting_down();
   m.line_move(T_tool_goal, "the descent with '" + name + "'");
   m.release();
-  m.grip(pre_grasp, "the release of '" + name + "'");
+  m.grip(g.pre_grasp, "the release of '" + name + "'");
   Eigen::Isometry3d retreat = world.hand_pose();
   retreat.translation().z() += options.approach_height;
   m.line_move(retreat, "the retreat from '" + name + "'");
   return m.finish();
+}
+
+PrimitiveResult drop(PhysicsWorld& world, std::string_view object,
+                     const Eigen::Vector3d& p_world_over, double drop_height,
+                     const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  require(p_world_over.allFinite(), "drop: target position not finite");
+  require(std::isfinite(drop_height) && drop_height >= 0.0 && drop_height <= 0.5, [&] {
+    return "drop: height " + format_number(drop_height) + " m must be in [0, 0.5] m";
+  });
+  Mover m(world, options);
+  const std::string name(object);
+  const Grasp g = grasp_from_above(m, world, name, options, "drop");
+  if (m.failed()) return m.finish();
+
+  // Carried high enough for the bottom to pass over the target's rim, then
+  // lowered to `drop_height` above the target point and let go.
+  const Eigen::Isometry3d T_tool_release =
+      hand_for_bottom_at(world, name, g.extent, p_world_over + Eigen::Vector3d(0, 0, drop_height));
+  const double travel_z =
+      std::max(world.hand_pose().translation().z(), T_tool_release.translation().z()) +
+      options.approach_height;
+  lift_and_carry(m, world, name, T_tool_release, travel_z, options);
+  m.line_move(T_tool_release, "the descent with '" + name + "'");
+  // Open wide at once: the object falls under gravity, not guided down.
+  m.release();
+  m.grip(std::min(world.options().finger_range, g.pre_grasp + 0.02),
+         "the release of '" + name + "'");
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + name + "'");
+  return m.finish();
+}
+
+namespace {
+
+// The world position of a body's top centre (its extent's), e.g. a rim.
+Eigen::Vector3d top_centre(const PhysicsWorld& world, const PhysicsBody& body) {
+  const BodyExtent e = body_extent(body);
+  const Eigen::Isometry3d T = body.fixed ? body.T_world_body : world.pose(body.name);
+  const Eigen::Vector3d c = T * e.center_body;
+  return {c.x(), c.y(), c.z() + (T.linear().cwiseAbs() * e.half).z()};
+}
+
+// Radius of a body's extent seen from above, turned as it is now.
+double footprint_radius(const PhysicsWorld& world, const PhysicsBody& body) {
+  const BodyExtent e = body_extent(body);
+  const Eigen::Isometry3d T = body.fixed ? body.T_world_body : world.pose(body.name);
+  return (T.linear().cwiseAbs() * e.half).head<2>().maxCoeff();
+}
+
+// The contents whose particles a container holds now (inside its cavity).
+std::vector<std::string> contents_in(const PhysicsWorld& world, const PhysicsBody& container) {
+  std::vector<std::string> out;
+  const Eigen::Isometry3d T_body_world = world.pose(container.name).inverse();
+  for (const auto& b : world.bodies()) {
+    if (b.content.empty() || std::find(out.begin(), out.end(), b.content) != out.end()) continue;
+    if (container.cavity.contains(T_body_world * world.pose(b.name).translation())) {
+      out.push_back(b.content);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::string_view target,
+                     const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  const std::string name(container);
+  const std::string into(target);
+  const PhysicsBody source = find_body(world, name);
+  require(source.cavity.valid(),
+          [&] { return "pour: '" + name + "' is no open container (it has no inside)"; });
+  const PhysicsBody target_body = find_body(world, into);
+  const std::vector<std::string> contents = contents_in(world, source);
+  Mover m(world, options);
+  if (contents.empty()) {
+    // Spilled before (a push, a slip): nothing to pour, which the loop must
+    // see rather than stop on.
+    m.fail(PrimitiveStatus::empty, "'" + name + "' holds no content to pour");
+    return m.finish();
+  }
+  for (const auto& c : contents) m.allow(c);
+  const Eigen::Isometry3d T_world_start = world.pose(name);
+  // Not as deep as other grasps: tilted, the mouth would swing into the
+  // last link, whose housing reaches 6 cm past the flange.
+  const Grasp g = grasp_from_above(m, world, name, options, "pour", 0.62);
+  if (m.failed()) return m.finish();
+  const Eigen::Vector3d start_bottom =
+      T_world_start * (g.extent.center_body - Eigen::Vector3d(0, 0, g.extent.half.z()));
+
+  // The pour point: above the centre of the target's rim, high enough that
+  // the palm (0.26 m long across the fingers, swinging down as the hand
+  // tilts) clears the rim. The container tilts about the horizontal axis
+  // across the fingers: the pads resist that torque along their length;
+  // about the fingers' own axis only torsional friction would, and the
+  // container turned out of the grasp.
+  const Eigen::Vector3d rim = top_centre(world, target_body);
+  const Eigen::Vector3d goal = rim + Eigen::Vector3d(0, 0, options.pour_height);
+  Eigen::Vector3d radial = goal - world.options().T_world_base.translation();
+  radial.z() = 0.0;
+  radial = radial.norm() > 1e-6 ? Eigen::Vector3d(radial.normalized()) : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  // The mouth in the tool frame, and the container's length below it.
+  const Eigen::Isometry3d T_world_tool = world.hand_pose();
+  const Eigen::Isometry3d T_tool_object = T_world_tool.inverse() * world.pose(name);
+  const Eigen::Vector3d mouth_tool =
+      T_tool_object * (g.extent.center_body + Eigen::Vector3d(0, 0, g.extent.half.z()));
+  const double length = 2.0 * g.extent.half.z();
+  const double beside =
+      footprint_radius(world, target_body) + std::max(g.extent.half.x(), g.extent.half.y()) + 0.02;
+  const int steps = std::max(2, static_cast<int>(std::ceil(options.pour_angle / 0.087)));
+  // The mouth moves toward the target along v; the hand keeps tool x (across
+  // the fingers) on the tilt axis up × v. Of four directions (away from the arm, sideways both
+  // ways, toward it), the first whose whole tilt has joint solutions.
+  Eigen::Vector3d v = radial;
+  Eigen::Vector3d axis;
+  Eigen::Matrix3d R_carry;
+  const auto hand_at_v = [&](const Eigen::Vector3d& dir, double theta) {
+    const Eigen::Vector3d ax = up.cross(dir);
+    const Eigen::Matrix3d Rc = hand_down(std::atan2(ax.y(), ax.x()));
+    // Mouth path: from beside and above the target (the container upright,
+    // its bottom above the rim) straight to the pour point while tilting to
+    // 90°, then on the spot to the full pour angle.
+    const double s = std::max(0.0, 1.0 - theta / (0.5 * std::numbers::pi));
+    const Eigen::Vector3d mouth = goal + s * (-beside * dir + (length + 0.01) * up);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, ax).toRotationMatrix() * Rc;
+    return pose_of(R, mouth - R * mouth_tool);
+  };
+  bool found = false;
+  for (const Eigen::Vector3d& dir :
+       {radial, Eigen::Vector3d(up.cross(radial)), Eigen::Vector3d(-up.cross(radial)),
+        Eigen::Vector3d(-radial)}) {
+    Eigen::VectorXd seed = world.arm_q();
+    bool ok = true;
+    for (int k = 0; k <= steps && ok; ++k) {
+      const auto q = m.solve(hand_at_v(dir, options.pour_angle * k / steps), seed);
+      ok = q.has_value();
+      if (ok) seed = *q;
+    }
+    if (ok) {
+      v = dir;
+      found = true;
+      break;
+    }
+  }
+  if (!found) {
+    m.fail(PrimitiveStatus::unreachable,
+           "no joint solutions for tilting '" + name + "' over '" + into + "'");
+    return m.finish();
+  }
+  axis = up.cross(v);
+  R_carry = hand_down(std::atan2(axis.y(), axis.x()));
+  const auto hand_at = [&](double theta) { return hand_at_v(v, theta); };
+  const Eigen::Isometry3d T_pre = hand_at(0.0);
+  const double travel_z = std::max(world.hand_pose().translation().z(), T_pre.translation().z()) +
+                          options.approach_height;
+  lift_and_carry(m, world, name, T_pre, travel_z, options);
+  m.line_move(T_pre, "the descent to the pour of '" + name + "'");
+  const bool slip = options.slip_fraction >= 0.0;
+  for (int k = 1; k <= steps && !m.failed(); ++k) {
+    if (slip && k == std::max(1, static_cast<int>(std::lround(options.slip_fraction * steps)))) {
+      // The injected slip: the container slides out of the opening fingers.
+      world.set_gripper(world.options().finger_range);
+    }
+    m.line_move(
+        hand_at(options.pour_angle * k / steps),
+        "the pour of '" + name + "' (tilted " +
+            format_number(std::round(options.pour_angle * k / steps * 180.0 / std::numbers::pi)) +
+            "°)",
+        options.pour_speed);
+  }
+  m.grip(0.0, "holding '" + name + "' tilted");
+  if (!m.failed()) m.line_move(world.hand_pose(), "the pour of '" + name + "'");  // hold
+  for (double t = 0.0; t < options.pour_hold && !m.failed(); t += 0.25) {
+    m.line_move(hand_at(options.pour_angle), "the pour of '" + name + "'");
+  }
+  for (int k = steps - 1; k >= 0 && !m.failed(); --k) {
+    m.line_move(hand_at(options.pour_angle * k / steps), "the return upright of '" + name + "'",
+                options.pour_speed);
+  }
+  // Back where it stood, upright (turned about its axis by the carry's yaw).
+  if (!m.failed()) {
+    const Eigen::Isometry3d T_back = hand_for_bottom_at(
+        world, name, g.extent, start_bottom + Eigen::Vector3d(0, 0, options.place_clearance));
+    PrimitiveOptions no_slip = options;
+    no_slip.slip_fraction = -1.0;
+    lift_and_carry(m, world, name, T_back, travel_z, no_slip);
+    m.setting_down();
+    m.line_move(T_back, "the descent with '" + name + "'");
+  }
+  m.release();
+  m.grip(g.pre_grasp, "the release of '" + name + "'");
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + name + "'");
+  PrimitiveResult r = m.finish();
+  r.content_in_target = content_fraction_in(world, contents.front(), into);
+  return r;
+}
+
+PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_view knife,
+                    const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  const std::string name(object);
+  const std::string tool(knife);
+  const PhysicsBody obj = find_body(world, name);
+  require(obj.split.has_value() || world.separated(name),
+          [&] { return "cut: '" + name + "' was not built to be cut (in two welded halves)"; });
+  const PhysicsBody knife_body = find_body(world, tool);
+  Mover m(world, options);
+  const Eigen::Isometry3d T_world_knife_start = world.pose(tool);
+  // A shallower grasp than for objects: the handle's top would otherwise
+  // reach into the last link's housing (6 cm past the flange).
+  const Grasp g = grasp_from_above(m, world, tool, options, "cut", 0.6);
+  if (m.failed()) return m.finish();
+  const Eigen::Isometry3d T_tool_knife = world.hand_pose().inverse() * world.pose(tool);
+
+  // The blade: the knife's lowest shape; its thinnest axis is the normal of
+  // the blade's plane, its edge the shape's lowest line.
+  const Eigen::Isometry3d T_world_knife = world.pose(tool);
+  const Shape* blade = nullptr;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& sh : knife_body.shapes) {
+    PhysicsBody one;
+    one.shapes = {sh};
+    const BodyExtent e = body_extent(one);
+    const Eigen::Isometry3d T = T_world_knife * sh.T_body_shape;
+    const double bottom =
+        (T_world_knife * e.center_body).z() - (T_world_knife.linear().cwiseAbs() * e.half).z();
+    (void)T;
+    if (bottom < lowest) {
+      lowest = bottom;
+      blade = &sh;
+    }
+  }
+  require(blade != nullptr && blade->kind == ShapeKind::box,
+          [&] { return "cut: the tool '" + tool + "' has no box-shaped blade at its bottom"; });
+  int thin = 0;
+  blade->size.minCoeff(&thin);
+  const Eigen::Isometry3d T_knife_blade = blade->T_body_shape;
+  // The edge's centre in the knife frame: the blade's centre less its
+  // extent toward the knife's present down direction.
+  const Eigen::Vector3d down_knife = T_world_knife.linear().transpose() * -Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d down_blade = T_knife_blade.linear().transpose() * down_knife;
+  const Eigen::Vector3d edge_blade = blade->size.cwiseProduct(down_blade.cwiseSign());
+  Eigen::Vector3d edge_blade_z = Eigen::Vector3d::Zero();
+  int tall = 0;
+  down_blade.cwiseAbs().maxCoeff(&tall);
+  edge_blade_z[tall] = edge_blade[tall];
+  const Eigen::Vector3d edge_knife = T_knife_blade * edge_blade_z;
+  const Eigen::Vector3d edge_tool = T_tool_knife * edge_knife;
+  const auto edge_world = [&] { return Eigen::Vector3d(world.pose(tool) * edge_knife); };
+
+  // The cut plane, in the world, vertical through the plane point.
+  const Eigen::Isometry3d T_obj = world.pose(name);
+  const CutSplit& split = obj.split ? *obj.split : CutSplit{};
+  Eigen::Vector3d n = T_obj.linear() * split.plane_normal;
+  n.z() = 0.0;
+  n = n.norm() > 1e-6 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d plane = T_obj * split.plane_point;
+  const Eigen::Vector3d stroke_plane = plane + options.cut_offset * n;
+  const BodyExtent oe = body_extent(obj);
+  const Eigen::Vector3d oc = T_obj * oe.center_body;
+  const Eigen::Vector3d oh = T_obj.linear().cwiseAbs() * oe.half;
+  const double top = oc.z() + oh.z();
+  const double bottom = oc.z() - oh.z();
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(n);
+  const double width = oh.cwiseProduct(across.cwiseAbs()).sum();
+
+  // Turn the hand about the vertical so the blade's normal lies along n.
+  Eigen::Vector3d nb = T_world_knife.linear() * T_knife_blade.linear().col(thin);
+  nb.z() = 0.0;
+  double phi = std::atan2(nb.cross(n).z(), nb.dot(n));
+  if (phi > std::numbers::pi / 2) phi -= std::numbers::pi;
+  if (phi < -std::numbers::pi / 2) phi += std::numbers::pi;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            world.hand_pose().linear();
+  const auto hand_for_edge = [&](const Eigen::Vector3d& p) {
+    return pose_of(R, p - R * edge_tool);
+  };
+  const Eigen::Vector3d edge_start =
+      stroke_plane - width * across + Eigen::Vector3d(0, 0, top + 0.01 - stroke_plane.z());
+  const Eigen::Vector3d edge_end =
+      stroke_plane + width * across + Eigen::Vector3d(0, 0, bottom + 0.001 - stroke_plane.z());
+  const Eigen::Isometry3d T_start = hand_for_edge(edge_start);
+  const double travel_z =
+      std::max(world.hand_pose().translation().z() + (lowest < top ? top - lowest : 0.0),
+               T_start.translation().z()) +
+      options.approach_height;
+  lift_and_carry(m, world, tool, T_start, travel_z, options);
+  m.line_move(T_start, "the descent of '" + tool + "' to '" + name + "'");
+
+  // The stroke: the blade edge goes down through the object along the cut
+  // plane; reaching its bottom there cuts it.
+  bool separated = false;
+  m.each_period([&] {
+    if (separated || options.cut_fails || world.separated(name)) return;
+    const Eigen::Vector3d e = edge_world();
+    if (e.z() <= bottom + 0.002 && std::abs(n.dot(e - plane)) <= 0.005) {
+      separated = world.separate(name);
+    }
+  });
+  m.line_move(hand_for_edge(edge_end), "the cut of '" + name + "'", options.cut_speed);
+  m.each_period(nullptr);
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() = travel_z;
+  m.line_move(up, "the lift of '" + tool + "' out of '" + name + "'");
+
+  // The knife back where it was, as it was: the hand pose from the knife's
+  // place in the fingers now (it may have turned in them), so that the blade
+  // meets the holder's slot.
+  Eigen::Isometry3d T_back =
+      T_world_knife_start * (world.hand_pose().inverse() * world.pose(tool)).inverse();
+  T_back.translation().z() += options.place_clearance;
+  PrimitiveOptions no_slip = options;
+  no_slip.slip_fraction = -1.0;
+  if (!m.failed()) lift_and_carry(m, world, tool, T_back, travel_z, no_slip);
+  // Measured again above the slot (the carry may have turned it further),
+  // then once more 3 cm above its place.
+  const auto back_pose = [&] {
+    Eigen::Isometry3d T =
+        T_world_knife_start * (world.hand_pose().inverse() * world.pose(tool)).inverse();
+    T.translation().z() += options.place_clearance;
+    return T;
+  };
+  if (!m.failed()) {
+    Eigen::Isometry3d above = back_pose();
+    above.translation().z() += 0.03;
+    m.line_move(above, "putting back '" + tool + "'");
+    T_back = back_pose();
+  }
+  m.setting_down();
+  // Down until the knife presses on something (the slot's floor, or a wall's
+  // top when it missed the slot: then it topples, and the loop sees it).
+  m.stop_when([tool](const std::vector<ContactPair>& contacts) {
+    return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
+      return (c.a == tool || c.b == tool) && c.a != "hand" && c.b != "hand" && c.distance < -0.001;
+    });
+  });
+  m.line_move(T_back, "putting back '" + tool + "'");
+  m.release();
+  m.grip(g.pre_grasp, "the release of '" + tool + "'");
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + tool + "'");
+  PrimitiveResult r = m.finish();
+  r.separated = separated;
+  return r;
 }
 
 PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::Vector3d& direction,
@@ -395,6 +818,24 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
   return m.finish();
 }
 
+PrimitiveResult back_off(PhysicsWorld& world, const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  Mover m(world, options);
+  // Whatever the hand touches now is what it is leaving: no target to
+  // protect, only the arm's links are watched.
+  m.grip(world.options().finger_range, "opening to back off");
+  for (const auto& c : world.contacts()) {
+    if (c.a == "hand") m.allow(c.b);
+    if (c.b == "hand") m.allow(c.a);
+    if (c.a == "arm") m.allow(c.b);
+    if (c.b == "arm") m.allow(c.a);
+  }
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() += options.approach_height;
+  m.line_move(up, "backing off");
+  return m.finish();
+}
+
 PrimitiveResult retreat_home(PhysicsWorld& world, const PrimitiveOptions& options) {
   require_valid(options.validate());
   Mover m(world, options);
@@ -420,6 +861,8 @@ std::string_view to_string(PrimitiveStatus status) {
       return "collided";
     case PrimitiveStatus::missed_contact:
       return "missed contact";
+    case PrimitiveStatus::empty:
+      return "empty";
   }
   return "?";
 }
