@@ -12,7 +12,7 @@ if [ ! -s "$dataset/mav0/cam0/data.csv" ] || [ ! -s "$dataset/groundtruth.tum" ]
   "$APLOOP_BIN" sim --scene indoor --camera cata480 --preset short --duration 3 --supersampling 1 \
     --seed 1 --quiet --overwrite --out "$dataset" >/dev/null
 fi
-"$APLOOP_BIN" vo run --dataset "$dataset" --quiet --overwrite --out "$out/fused" >/dev/null
+"$APLOOP_BIN" vo run --dataset "$dataset" --mcap --quiet --overwrite --out "$out/fused" >/dev/null
 "$APLOOP_BIN" vo run --dataset "$dataset" --imu off --quiet --overwrite --out "$out/vo-only" >/dev/null
 cp "$out/fused/top_view.png" "$out/trajectory.png"
 
@@ -27,5 +27,5 @@ row "fused VO + IMU" "$out/fused/summary.json"
 row "VO only" "$out/vo-only/summary.json"
 echo "  (VO only gets its scale from the ground truth through the Sim(3) alignment; fused is metric"
 echo "   on its own, SE(3) alignment; on a 3 s flight its scale has not settled yet, see docs/benchmarks.md)"
-echo "vo demo: outputs           $out/fused, $out/vo-only"
+echo "vo demo: outputs           $out/fused (with run.mcap, a ROS 2 recording), $out/vo-only"
 echo "vo demo: trajectory plot   $out/trajectory.png"
