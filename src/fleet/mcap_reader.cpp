@@ -5,6 +5,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <memory>
 #include <set>
 
 #include "aploop/core/error.hpp"
@@ -257,16 +258,40 @@ class Reader {
     auto records = c.bytes(n, "chunk records");
     std::vector<std::uint8_t> inflated;
     if (compression == "zstd") {
-      // A bound before allocating: a corrupt size must not ask for terabytes.
+      // Inflate in steps, growing the buffer only as zstd actually produces
+      // bytes: a corrupt size (or a frame claiming gigabytes) then costs what
+      // the data really holds, never the claim.
       if (uncompressed_size > std::uint64_t{1} << 32) fail(at, "chunk claims more than 4 GiB");
-      inflated.resize(static_cast<std::size_t>(uncompressed_size));
-      const std::size_t got =
-          ZSTD_decompress(inflated.data(), inflated.size(), records.data(), records.size());
-      if (ZSTD_isError(got) || got != uncompressed_size) {
-        fail(records_at,
-             "chunk does not decompress (zstd: " +
-                 std::string(ZSTD_isError(got) ? ZSTD_getErrorName(got) : "wrong size") + ")");
+      const std::unique_ptr<ZSTD_DStream, decltype(&ZSTD_freeDStream)> z(ZSTD_createDStream(),
+                                                                         &ZSTD_freeDStream);
+      if (!z) throw InternalError("zstd: cannot create a decompression stream");
+      ZSTD_inBuffer in{records.data(), records.size(), 0};
+      std::size_t produced = 0;
+      while (true) {
+        const std::size_t step = std::max<std::size_t>(ZSTD_DStreamOutSize(), produced);
+        const std::size_t room =
+            std::min<std::uint64_t>(step, uncompressed_size - produced + 1);  // +1 finds overruns
+        inflated.resize(produced + room);
+        ZSTD_outBuffer out{inflated.data() + produced, room, 0};
+        const std::size_t rc = ZSTD_decompressStream(z.get(), &out, &in);
+        if (ZSTD_isError(rc)) {
+          fail(records_at,
+               std::string("chunk does not decompress (zstd: ") + ZSTD_getErrorName(rc) + ")");
+        }
+        produced += out.pos;
+        if (produced > uncompressed_size)
+          fail(at, "chunk inflates to more than the " + std::to_string(uncompressed_size) +
+                       " bytes it claims");
+        if (rc == 0 && in.pos == in.size) break;  // the last frame is complete
+        if (out.pos == 0 && in.pos == in.size) {
+          fail(records_at, "chunk does not decompress (zstd: the data ends inside the frame)");
+        }
       }
+      if (in.pos != in.size || produced != uncompressed_size) {
+        fail(at, "chunk inflates to " + std::to_string(produced) + " bytes, it claims " +
+                     std::to_string(uncompressed_size));
+      }
+      inflated.resize(produced);
       records = inflated;
     } else if (!compression.empty()) {
       fail(at, "chunk compression '" + compression + "' is not supported (only zstd and none)");

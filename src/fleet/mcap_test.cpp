@@ -210,6 +210,27 @@ TEST(Mcap, CorruptionIsFoundByTheCrcsOrTheStructure) {
   }
 }
 
+// A chunk that claims gigabytes but holds a few hundred bytes is refused
+// for what it holds; the reader never allocates what the size field claims.
+TEST(Mcap, AChunkClaimingGigabytesIsRefusedWithoutAllocatingThem) {
+  const testing::TempDir dir("mcap");
+  auto bytes = read_binary_file(write_sample(dir.path(), McapCompression::zstd, 10));
+  // magic, then the Header record (opcode, length, content), then the chunk.
+  std::uint64_t header = 0;
+  for (int i = 0; i < 8; ++i) header |= std::uint64_t{bytes[9 + i]} << (8 * i);
+  const std::size_t chunk = 8 + 9 + header;
+  ASSERT_EQ(bytes[chunk], 0x06);
+  const std::size_t size_field = chunk + 9 + 16;  // after start and end times
+  const std::uint64_t claim = std::uint64_t{3} << 30;
+  for (int i = 0; i < 8; ++i) bytes[size_field + i] = static_cast<std::uint8_t>(claim >> (8 * i));
+  try {
+    (void)read_mcap_bytes(bytes, "bomb.mcap", {});
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("it claims 3221225472"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Mcap, ChecksItsOptions) {
   McapWriterOptions o;
   o.chunk_size = 10;
