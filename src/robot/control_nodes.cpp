@@ -49,6 +49,38 @@ void EstimatorNode::step(StepContext&) {
   estimate.publish(filter_.state().t, T);
 }
 
+EvoEkfNode::EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filter,
+                       const Eigen::Vector3d& start_position, double start_yaw)
+    : Node(std::move(name), options), filter_(std::move(filter), start_position, start_yaw) {}
+
+void EvoEkfNode::step(StepContext& ctx) {
+  // The IMU first: a vision measurement is older than the samples queued
+  // with it, and the replay needs them in the buffer.
+  bool any = false;
+  while (auto m = imu.take()) {
+    vo::ImuSample s;
+    s.t = m->value.t;
+    s.gyro = m->value.gyro;
+    s.accel = m->value.accel;
+    filter_.add_imu(s);
+    any = true;
+  }
+  while (auto m = evo.take()) {
+    ctx.record_latency(m->stamp);  // exposure -> fused (or refused)
+    if (auto problem = filter_.add_vision(m->value); problem && *problem != last_problem_) {
+      last_problem_ = *problem;
+      ctx.report_fault(*problem);
+    }
+  }
+  if (!any || !filter_.ready()) return;
+  const EstimatedState e = filter_.state();
+  state.publish(filter_.vision_stamp(), e);
+  Pose T = Pose::Identity();
+  T.linear() = e.q_world_body.toRotationMatrix();
+  T.translation() = e.p_world;
+  estimate.publish(e.t, T);
+}
+
 ControllerNode::ControllerNode(std::string name, NodeOptions options,
                                QuadControllerOptions controller,
                                std::shared_ptr<const sim::FlightTrajectory> path,
@@ -74,11 +106,17 @@ void ControllerNode::step(StepContext& ctx) {
     sp.a_world = path_->position(t, 2);
   }
   sp.yaw = path_->yaw(t);
+  if (steps_++ % 4 == 0) {
+    Pose T = Pose::Identity();
+    T.linear() = Eigen::AngleAxisd(sp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = sp.p_world;
+    setpoint.publish(now, T);
+  }
   const ControlOutput c =
       supervisor_.control(controller_, sp, latest_->value, latest_->stamp, now, dt);
   if (supervisor_.landing() && !landing_reported_) {
     landing_reported_ = true;
-    ctx.report_fault("no pose fix for " + std::to_string(now - latest_->stamp) +
+    ctx.report_fault("no fresh pose for " + std::to_string(now - latest_->stamp) +
                      " s: landing where it is");
   }
   if (supervisor_.halted() && !halt_reported_) {

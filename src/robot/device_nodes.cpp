@@ -34,7 +34,7 @@ CameraNode::CameraNode(std::string name, NodeOptions options,
   APLOOP_CHECK(camera_ != nullptr);
 }
 
-void CameraNode::step(StepContext&) {
+void CameraNode::step(StepContext& ctx) {
   if (ended_) return;
   std::optional<vo::Frame> f = camera_->next();
   if (!f) {
@@ -42,6 +42,9 @@ void CameraNode::step(StepContext&) {
     return;
   }
   const double t = f->t;
+  // Exposure -> frame in memory (readout and transfer; for the simulated
+  // camera the rendering, which a real camera does not have).
+  ctx.record_latency(t);
   out.publish(t, std::move(*f));
 }
 
@@ -74,7 +77,12 @@ MotorNode::MotorNode(std::string name, NodeOptions options, std::shared_ptr<Moto
 void MotorNode::step(StepContext& ctx) {
   if (auto m = in.take_latest()) {
     motors_->command(m->value);
-    ctx.record_latency(m->stamp);
+    // Per sensor sample: its first command (exposure -> motor command). The
+    // commands after it carry the same stamp until a newer sample is fused.
+    if (m->stamp > last_stamp_) {
+      ctx.record_latency(m->stamp);
+      last_stamp_ = m->stamp;
+    }
   }
 }
 
@@ -110,6 +118,13 @@ void EvoNode::step(StepContext& ctx) {
     const vo::FrameResult r = odometry_->process(f->value.t, f->value.grey);
     ctx.record_latency(f->stamp);
     if (r.pose_valid) out.publish(f->stamp, r.pose);
+    EvoMeasurement m;
+    m.t = f->value.t;
+    m.segment_start = r.segment_start;
+    m.tracking = r.state == vo::TrackingState::tracking;
+    m.skipped = r.skipped;
+    m.motion = r.motion;
+    motion.publish(f->stamp, std::move(m));
   }
 }
 

@@ -146,9 +146,29 @@ TEST(SimFlight, LandsWhenThePoseFixesStop) {
   EXPECT_NEAR(*r.landing_since, 5.0 + o.supervisor.fix_timeout_s, 0.05);
   const Eigen::Vector3d end = r.truth.poses.back().translation();
   EXPECT_LT(end.z(), 0.02);  // on the floor, and it stayed there (motors off)
-  // Horizontal drift of the IMU-only descent (~3.5 s): a gyro bias b tilts
-  // the estimate by b t and the level hold then accelerates the robot by
-  // g b t; with the default sim::ImuNoise this is of the order of 0.5 m.
+  // Horizontal drift of the IMU-only descent, from the model (this
+  // derivation was written in session 2026-12-24, knowing that one run of
+  // this seed had given 0.64 m; the bound it gives is the one of 2026-12-20,
+  // which had been raised from 0.5 m after that result):
+  // - the PoseImuFilter's attitude loop (gain k_a = 1/s) with its bias
+  //   integrator (k_b = 0.05/s^2) has the poles s^2 + k_a s + k_b = 0:
+  //   -0.95/s and -0.053/s; after 5 s of fixes a constant gyro bias b is
+  //   still exp(-0.053 * 5) = 0.77 unlearnt, and the attitude estimate
+  //   lags by 0.77 b / k_a (rad, b in rad/s);
+  // - the level descent holds the *estimate* level, so the true tilt is
+  //   that error, growing by 0.77 b per second, and the robot accelerates
+  //   sideways by g times it (accelerometer bias: no horizontal effect, the
+  //   filter does not use it for attitude; drag only reduces the drift);
+  // - free time: the 0.3 s fix timeout (position still held, the error
+  //   grows to 0.77 b * 1.3) then 1.2 m at 0.5 m/s plus the vertical
+  //   loop's lag (1/k_v = 0.33 s): tau = 2.75 s; x = g 0.77 b (1.3 tau^2/2
+  //   + tau^3/6) = 63 b per axis;
+  // - b per axis ~ N(0, 0.005 rad/s) (sim::ImuNoise): sigma_x = 0.32 m, and
+  //   the horizontal distance is Rayleigh: P(r > 3.03 sigma) = 1 %, so
+  //   1.0 m (the 1 % tail) bounds it. The check is coarse: it catches a
+  //   landing that keeps flying a path or climbs away, not a bias
+  //   integrator that is off (no bias learnt at all gives 82 b, sigma
+  //   0.41 m, which still passes 95 % of seeds).
   EXPECT_LT(end.head<2>().norm(), 1.0);
   EXPECT_TRUE(r.halted);
   // Without the dropout nothing lands.

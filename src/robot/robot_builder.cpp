@@ -118,6 +118,24 @@ struct RobotBuilder {
         p.problem("", m);
       else if (valid)
         g.add(std::make_unique<EstimatorNode>(spec.name, o, f));
+    } else if (t == "evo_ekf") {
+      EvoEkfOptions f;
+      f.max_replay_s = p.number("max_replay_s", f.max_replay_s);
+      f.max_imu_only_s = p.number("max_imu_only_s", f.max_imu_only_s);
+      f.static_window_s = p.number("static_window_s", f.static_window_s);
+      // The take-off pose in the mission frame [x, y, z, yaw]; "world": the
+      // start of the --sim flight (where the simulated robot is placed).
+      const std::string start_from = p.text("start", "world");
+      p.report_unread();
+      if (start_from != "world")
+        p.problem("start", "'" + start_from + "': only 'world' (the --sim flight's start) so far");
+      if (const std::string m = f.validate(p.owner()); !m.empty())
+        p.problem("", m);
+      else if (valid && start_from == "world") {
+        if (!world_) throw Error("start 'world' needs --sim WORLD");
+        g.add(std::make_unique<EvoEkfNode>(spec.name, o, f, world_->truth.position(0),
+                                           world_->truth.yaw(0)));
+      }
     } else if (t == "quad_controller") {
       QuadControllerOptions c;
       const std::string path = p.text("path", "world");
@@ -189,11 +207,12 @@ struct RobotBuilder {
     } else {
       std::string others;
       for (const auto& [name, type] : extra_types) others += ", " + name;
-      p.problem("type", "unknown node type '" + t +
-                            "' (known: battery, camera, encoder, evo, imu, motors, pose_fix, "
-                            "pose_imu_filter, quad_controller, quad_mixer, sim_ground_vehicle, "
-                            "sim_vehicle, sonar, trajectory, waypoint_follower, wheel_odometry" +
-                            others + ")");
+      p.problem("type",
+                "unknown node type '" + t +
+                    "' (known: battery, camera, encoder, evo, evo_ekf, imu, motors, pose_fix, "
+                    "pose_imu_filter, quad_controller, quad_mixer, sim_ground_vehicle, "
+                    "sim_vehicle, sonar, trajectory, waypoint_follower, wheel_odometry" +
+                    others + ")");
     }
   }
 };

@@ -1,12 +1,17 @@
 #include "aploop/robot/sim_flight.hpp"
 
 #include <cmath>
+#include <deque>
+#include <memory>
 #include <random>
 
+#include "aploop/camera/catalog.hpp"
 #include "aploop/core/lie.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/robot/quad_mixer.hpp"
+#include "aploop/sim/renderer.hpp"
+#include "aploop/vo/odometry.hpp"
 
 namespace aploop::robot {
 
@@ -26,6 +31,8 @@ std::string SimFlightOptions::validate(std::string_view owner) const {
   v.nested(vehicle.validate(v.child("vehicle")));
   v.nested(controller.validate(v.child("controller")));
   v.nested(filter.validate(v.child("filter")));
+  v.nested(evo_ekf.validate(v.child("evo_ekf")));
+  v.fail_if(renderer && !camera, "a renderer needs its camera");
   return v.message();
 }
 
@@ -88,6 +95,20 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
     Eigen::Isometry3d pose;
   };
   std::vector<DelayedFix> fixes;
+  // EVO mode: the odometry on rendered frames, its results delayed.
+  std::unique_ptr<vo::Odometry> odometry;
+  std::optional<EvoEkf> evo;
+  if (o.renderer) {
+    odometry = std::make_unique<vo::Odometry>(*o.camera->model, o.camera->T_body_cam,
+                                              vo::OdometryOptions{});
+    evo.emplace(o.evo_ekf, start.p_world, path.yaw(0));
+  }
+  struct DelayedVision {
+    double arrival;
+    EvoMeasurement m;
+  };
+  std::deque<DelayedVision> visions;
+  std::size_t frame_index = 0;
   Ticker imu_tick{1.0 / o.imu_rate_hz}, pose_tick{1.0 / o.pose_rate_hz},
       control_tick{1.0 / o.control_rate_hz};
   const double dt = 1.0 / o.physics_rate_hz, dt_control = 1.0 / o.control_rate_hz;
@@ -109,9 +130,31 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
       imu.t = t;
       imu.gyro = s.w_body + gyro_bias + gauss3(gyro_sigma);
       imu.accel = vehicle.specific_force_body() + accel_bias + gauss3(accel_sigma);
-      filter.predict(imu);
+      if (evo)
+        evo->add_imu({imu.t, imu.gyro, imu.accel});
+      else
+        filter.predict(imu);
     }
-    if (pose_tick.due(t) && t < o.pose_dropout_s) {
+    if (evo && pose_tick.due(t) && t < o.pose_dropout_s) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.linear() = s.q_world_body.toRotationMatrix();
+      T.translation() = s.p_world;
+      const vo::FrameResult fr =
+          odometry->process(t, o.renderer->render(T, frame_index++, t).image);
+      EvoMeasurement m;
+      m.t = t;
+      m.segment_start = fr.segment_start;
+      m.tracking = fr.state == vo::TrackingState::tracking;
+      m.skipped = fr.skipped;
+      m.motion = fr.motion;
+      visions.push_back({t + o.pose_latency_s, std::move(m)});
+    }
+    while (!visions.empty() && visions.front().arrival <= t + 1e-12) {
+      (void)evo->add_vision(visions.front().m);
+      newest_fix_t = evo->vision_stamp();
+      visions.pop_front();
+    }
+    if (!evo && pose_tick.due(t) && t < o.pose_dropout_s) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.linear() =
           (s.q_world_body * so3::exp_quaternion(gauss3(o.pose_sigma_rad))).toRotationMatrix();
@@ -125,11 +168,13 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
       newest_fix_t = fixes.front().stamp;
       fixes.erase(fixes.begin());
     }
-    if (control_tick.due(t)) {
+    // With EVO nothing flies before the EKF has started (at the first frame).
+    if (control_tick.due(t) && (!evo || evo->ready())) {
       const Stopwatch watch;
       const PathSetpoint sp = setpoint(path, t);
+      const EstimatedState estimate = evo ? evo->state() : filter.state();
       const ControlOutput c =
-          supervisor.control(controller, sp, filter.state(), newest_fix_t, t, dt_control);
+          supervisor.control(controller, sp, estimate, newest_fix_t, t, dt_control);
       const MixerOutput m = mixer.mix(c.thrust, c.torque, s.voltage);
       throttle = m.throttle;
       r.control_step_s.push_back(watch.elapsed_seconds());
@@ -139,8 +184,8 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
       truth.linear() = s.q_world_body.toRotationMatrix();
       truth.translation() = s.p_world;
       Eigen::Isometry3d est = Eigen::Isometry3d::Identity();
-      est.linear() = filter.state().q_world_body.toRotationMatrix();
-      est.translation() = filter.state().p_world;
+      est.linear() = estimate.q_world_body.toRotationMatrix();
+      est.translation() = estimate.p_world;
       Eigen::Isometry3d intended = Eigen::Isometry3d::Identity();
       intended.translation() = sp.p_world;
       intended.linear() = Eigen::AngleAxisd(sp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -153,7 +198,7 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
       const double e = (s.p_world - sp.p_world).norm();
       sq_track += e * e;
       r.tracking_max_m = std::max(r.tracking_max_m, e);
-      sq_est += (s.p_world - filter.state().p_world).squaredNorm();
+      sq_est += (s.p_world - estimate.p_world).squaredNorm();
       ++n;
     }
     vehicle.step(throttle, dt);
@@ -162,6 +207,13 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
   r.tracking_rmse_m = std::sqrt(sq_track / std::max<std::size_t>(1, n));
   r.estimate_rmse_m = std::sqrt(sq_est / std::max<std::size_t>(1, n));
   r.landing_error_m = (vehicle.state().p_world - start.p_world).norm();
+  if (!r.estimate.empty())
+    r.landing_estimate_error_m =
+        (r.estimate.poses.back().translation() - vehicle.state().p_world).norm();
+  if (evo) {
+    r.evo = evo->counters();
+    r.evo_scale = evo->scale();
+  }
   r.landing_since = supervisor.landing_since();
   r.halted = supervisor.halted();
   return r;

@@ -10,6 +10,7 @@
 
 #include "aploop/robot/battery.hpp"
 #include "aploop/robot/device_nodes.hpp"
+#include "aploop/robot/evo_ekf.hpp"
 #include "aploop/robot/flight_supervisor.hpp"
 #include "aploop/robot/pose_imu_filter.hpp"
 #include "aploop/robot/quad_controller.hpp"
@@ -68,6 +69,30 @@ class EstimatorNode final : public Node {
   bool has_fix_ = false;
 };
 
+/// EvoEkf (evo_ekf.hpp): IMU samples on `imu` (every one), EVO's results on
+/// `evo`; once started, publishes the state on `state` after each IMU batch,
+/// stamped with the exposure time of the newest fresh EVO frame (so the
+/// supervisor lands when EVO stops and the motor node's latency is exposure
+/// -> motor command), and the estimated pose on `estimate`. A motion the
+/// EKF refuses for another reason than its gate is a handled fault (logged
+/// once per kind; the EKF goes on with the IMU and the next motions).
+class EvoEkfNode final : public Node {
+ public:
+  EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filter,
+             const Eigen::Vector3d& start_position, double start_yaw);
+  [[nodiscard]] std::string kind() const override { return "evo_ekf"; }
+  void step(StepContext& ctx) override;
+  Input<ImuReading>& imu = add_input<ImuReading>("imu");
+  Input<EvoMeasurement>& evo = add_input<EvoMeasurement>("evo");
+  Output<EstimatedState>& state = add_output<EstimatedState>("state");
+  Output<Pose>& estimate = add_output<Pose>("estimate");
+  [[nodiscard]] const EvoEkf& filter() const { return filter_; }
+
+ private:
+  EvoEkf filter_;
+  std::string last_problem_;
+};
+
 /// The cascaded controller at its rate, following `path` (the mission; in
 /// simulation the world's designed flight) from the node's first step on.
 /// Before the first estimate it outputs nothing (the motors keep their state).
@@ -82,6 +107,9 @@ class ControllerNode final : public Node {
   void step(StepContext& ctx) override;
   Input<EstimatedState>& in = add_input<EstimatedState>("state");
   Output<ControlOutput>& out = add_output<ControlOutput>("wrench");
+  /// The path setpoint it flies to, at a quarter of its rate (the intended
+  /// path of the run, on the controller's own time base).
+  Output<Pose>& setpoint = add_output<Pose>("setpoint");
 
  private:
   QuadController controller_;
@@ -90,6 +118,7 @@ class ControllerNode final : public Node {
   std::shared_ptr<const sim::FlightTrajectory> path_;
   std::optional<Stamped<EstimatedState>> latest_;
   double start_ = -1.0, last_ = -1.0;
+  std::size_t steps_ = 0;
 };
 
 /// Thrust and torques to ESC throttles, compensating the battery voltage

@@ -4,6 +4,7 @@
 // job; ports are typed with the device's own reading type.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "aploop/eval/trajectory.hpp"
 #include "aploop/robot/battery.hpp"
+#include "aploop/robot/evo_measurement.hpp"
 #include "aploop/robot/imu.hpp"
 #include "aploop/robot/motors.hpp"
 #include "aploop/robot/node.hpp"
@@ -97,7 +99,10 @@ class BatteryNode final : public Node {
 };
 
 /// Sends `throttle` commands to the motors and records the latency from the
-/// sensor stamp they carry: where the end-to-end latency is measured.
+/// sensor stamp they carry: where the end-to-end latency is measured, once
+/// per stamp (from the sensor sample to the first command computed from it;
+/// the age of the newest sample at every command would also count the
+/// camera's frame period).
 class MotorNode final : public Node {
  public:
   MotorNode(std::string name, NodeOptions options, std::shared_ptr<Motors> motors);
@@ -108,6 +113,7 @@ class MotorNode final : public Node {
 
  private:
   std::shared_ptr<Motors> motors_;
+  double last_stamp_ = -std::numeric_limits<double>::infinity();
 };
 
 /// Collects the poses it receives on `pose` (a TUM file after the run).
@@ -126,7 +132,8 @@ class TrajectoryRecorder final : public Node {
 
 /// EVO, the omnidirectional visual odometry (vo::Odometry), on the frames of
 /// `image`; publishes the body pose on `pose` when it has one (monocular: in
-/// VO units until the EKF fixes the scale).
+/// VO units), and for every frame it processed what the EKF fuses on
+/// `motion` (stamped with the frame's exposure time).
 class EvoNode final : public Node {
  public:
   EvoNode(std::string name, NodeOptions options, std::shared_ptr<camera::MountedCamera> camera);
@@ -135,6 +142,7 @@ class EvoNode final : public Node {
   void step(StepContext& ctx) override;
   Input<vo::Frame>& in = add_input<vo::Frame>("image");
   Output<Pose>& out = add_output<Pose>("pose");
+  Output<EvoMeasurement>& motion = add_output<EvoMeasurement>("motion");
 
  private:
   std::shared_ptr<camera::MountedCamera> camera_;
