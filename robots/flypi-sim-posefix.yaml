@@ -1,12 +1,11 @@
-# FlyPi in simulation, closed loop: sim's quadrotor model flies the world's
-# designed flight under the cascaded controller, which sees only the
-# estimate (IMU + pose fixes). The pose fixes stand in for EVO + EKF (the
-# true pose with noise); EVO itself runs on the rendered camera images in
-# parallel (its CPU and latency count), but its monocular pose does not
-# close the loop yet (the EKF node that fixes its scale is not done).
-# Run: aploop robot run robots/flypi-sim.yaml --sim office --duration 40 --out out/flypi
+# FlyPi in simulation on POSE FIXES, for comparisons only: the controller
+# flies on the complementary filter (IMU + pose fixes = the true pose with
+# 1 cm / 0.005 rad noise, no processing delay), a stand-in for EVO + EKF.
+# EVO still runs on the rendered images beside it (its CPU counts), but does
+# not close the loop. The robot itself flies on EVO: robots/flypi-sim.yaml.
+# Run: aploop robot run robots/flypi-sim-posefix.yaml --sim office --duration 40 --out out/flypi-posefix
 format: aploop-robot 1
-name: flypi-sim
+name: flypi-sim-posefix
 devices:
   quad: {type: sim_quadrotor, pose_sigma_m: 0.01, pose_sigma_rad: 0.005, seed: 1}
   camera: {type: sim_camera, camera: cata480, vehicle: quad, supersampling: 1}
@@ -24,6 +23,7 @@ nodes:
   evo: {type: evo, device: camera}
   truth: {type: trajectory}
   estimate: {type: trajectory}
+  intended: {type: trajectory}
   evo_trajectory: {type: trajectory}
 connections:
   - {from: imu_reader.imu, to: estimator.imu, policy: fifo, capacity: 64}
@@ -34,5 +34,6 @@ connections:
   - {from: mixer.throttle, to: motor_out.throttle, policy: latest}
   - {from: vehicle.truth, to: truth.pose, policy: fifo, capacity: 64}
   - {from: estimator.estimate, to: estimate.pose, policy: fifo, capacity: 64}
+  - {from: controller.setpoint, to: intended.pose, policy: fifo, capacity: 64}
   - {from: camera_reader.image, to: evo.image, policy: latest}
   - {from: evo.pose, to: evo_trajectory.pose, policy: fifo, capacity: 64}

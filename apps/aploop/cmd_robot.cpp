@@ -13,6 +13,7 @@
 #include "aploop/fleet/dds_transport.hpp"
 #include "aploop/fleet/robot_nodes.hpp"
 #include "aploop/robot/description.hpp"
+#include "aploop/robot/flight_metrics.hpp"
 #include "aploop/robot/robot.hpp"
 #include "aploop/robot/run_report.hpp"
 #include "command.hpp"
@@ -118,6 +119,8 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
       "graph through the safe-state actions (motors to zero) and exits 1. Writes\n"
       "summary.txt, summary.json (per-node CPU, deadline misses, latency p50/p99, drops,\n"
       "faults), a TUM file per trajectory node and, with --sim, path.tum (the world's flight).\n"
+      "With trajectory nodes named truth and intended (and estimate), flight.txt: tracking\n"
+      "RMSE/max of the truth against the controller's setpoints, landing errors.\n"
       "Example: aploop robot run robots/flypi-sim.yaml --sim office --duration 5 --out "
       "out/flypi");
   add_robot_and_world(*cmd, *args);
@@ -163,6 +166,23 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
     for (const robot::TrajectoryRecorder* rec : r->recorders())
       aploop::write_text_atomically(out.path() / (rec->name() + ".tum"),
                                     aploop::eval::format_tum(rec->trajectory()));
+    // A closed-loop flight's figures, when the robot records its truth and
+    // the controller's setpoints (and its estimate).
+    std::string flight;
+    {
+      const robot::TrajectoryRecorder *truth = nullptr, *intended = nullptr, *estimate = nullptr;
+      for (const robot::TrajectoryRecorder* rec : r->recorders()) {
+        if (rec->name() == "truth") truth = rec;
+        if (rec->name() == "intended") intended = rec;
+        if (rec->name() == "estimate") estimate = rec;
+      }
+      if (truth && intended && truth->trajectory().size() >= 2) {
+        flight = robot::format_flight_metrics(
+            robot::flight_metrics(truth->trajectory(), intended->trajectory(),
+                                  estimate ? estimate->trajectory() : aploop::eval::Trajectory{}));
+        aploop::write_text_atomically(out.path() / "flight.txt", flight);
+      }
+    }
     if (world) {
       // The world's designed flight over the run, at 100 Hz: the truth of the
       // open-loop sim devices, the intended path of a closed loop.
@@ -175,7 +195,7 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
       aploop::write_text_atomically(out.path() / "path.tum", aploop::eval::format_tum(truth));
     }
     out.commit();
-    std::cout << text << "wrote " << args->out << "\n";
+    std::cout << text << flight << "wrote " << args->out << "\n";
     if (!summary.ok()) ctx.exit_code = aploop::cli::kExitNegative;
   });
 }

@@ -138,7 +138,7 @@ TEST(RobotFiles, ShippedFilesAreValid) {
   // the fleet tests build it (RobotFileNodes.ShippedSimRobotsBuild).
   EXPECT_FALSE(read_robot_description(dir / "wheelpi-sim.yaml").nodes.empty());
   const SimWorld office("office", sim::Preset::kShort);
-  for (const char* name : {"flypi-sim.yaml"}) {
+  for (const char* name : {"flypi-sim.yaml", "flypi-sim-posefix.yaml"}) {
     auto robot = Robot::load(dir / name, {std::make_shared<SteadyClock>(), &office});
     EXPECT_TRUE(robot->devices().all_ok()) << name;
     EXPECT_EQ(robot->graph().size(), robot->description().nodes.size()) << name;

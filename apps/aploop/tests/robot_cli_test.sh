@@ -48,7 +48,7 @@ grep -q '"camera_reader" -> "evo" \[label="image -> image\\nlatest"\]' "$tmp/fly
 
 # A short simulated closed-loop run: summary and trajectories.
 "$bin" robot run "$src/robots/flypi-sim.yaml" --sim office --duration 1.5 --out "$tmp/run" >"$tmp/run.txt"
-for f in summary.txt summary.json evo_trajectory.tum truth.tum estimate.tum path.tum .aploop-output; do
+for f in summary.txt summary.json evo_trajectory.tum truth.tum estimate.tum intended.tum path.tum flight.txt .aploop-output; do
   test -e "$tmp/run/$f" || { echo "missing $f"; exit 1; }
 done
 grep -q '"stop_reason": "duration"' "$tmp/run/summary.json"
@@ -83,11 +83,12 @@ test "$code" -eq 1 || { echo "fault run exited $code"; cat "$tmp/fault.txt"; exi
 grep -q '"stop_reason": "fault"' "$tmp/fault/summary.json"
 grep -q "fault: imu_reader at .*: simulated IMU at 200 Hz: no sample for .* s (stopped)" "$tmp/fault/summary.txt"
 
-# A handled fault: the FlyPi loses its pose fixes 6 s into the flight; the
-# controller lands where it is and stops the motors, the run goes on and
-# the summary names both events (exit 1: the mission did not complete).
+# A handled fault: the FlyPi (the pose-fix variant, no renderer: fast) loses
+# its pose fixes 6 s into the flight; the controller lands where it is and
+# stops the motors, the run goes on and the summary names both events (exit
+# 1: the mission did not complete).
 sed -e 's/  pose_fix: {type: pose_fix, device: quad, rate_hz: 30}/  pose_fix: {type: pose_fix, device: quad, rate_hz: 30, dropout_s: 6}/' \
-    -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim.yaml" >"$tmp/lost.yaml"
+    -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim-posefix.yaml" >"$tmp/lost.yaml"
 grep -q "dropout_s: 6" "$tmp/lost.yaml"
 set +e
 "$bin" robot run "$tmp/lost.yaml" --sim office --duration 12 --out "$tmp/lost" >"$tmp/lost.txt" 2>/dev/null
@@ -95,7 +96,7 @@ code=$?
 set -e
 test "$code" -eq 1 || { echo "lost-fix run exited $code"; cat "$tmp/lost.txt"; exit 1; }
 grep -q '"stop_reason": "duration"' "$tmp/lost/summary.json"
-grep -q "fault (handled): controller at .*: no pose fix for .* s: landing where it is" "$tmp/lost/summary.txt"
+grep -q "fault (handled): controller at .*: no fresh pose for .* s: landing where it is" "$tmp/lost/summary.txt"
 grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/lost/summary.txt"
 
 # Ctrl-C: SIGINT stops the run cleanly, the summary says so (exit 0). The

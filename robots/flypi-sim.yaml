@@ -1,0 +1,42 @@
+# FlyPi in simulation, closed loop on EVO: sim's quadrotor model flies the
+# world's designed flight under the cascaded controller, which sees only the
+# EKF's estimate from EVO + IMU. The camera renders the office at the
+# vehicle's true pose; EVO's relative motions (VO units) and the IMU go into
+# the EKF (vo::Ekf, metric scale from the IMU; the vision latency handled by
+# buffering and replaying the IMU from each frame's exposure time, see
+# include/aploop/robot/evo_ekf.hpp). No truth-derived pose reaches the
+# controller; `truth` only records the run. The pose-fix variant, for
+# comparisons: robots/flypi-sim-posefix.yaml.
+# Run: aploop robot run robots/flypi-sim.yaml --sim office --duration 40 --out out/flypi
+format: aploop-robot 1
+name: flypi-sim
+devices:
+  quad: {type: sim_quadrotor, seed: 1}
+  camera: {type: sim_camera, camera: cata480, vehicle: quad, supersampling: 1}
+nodes:
+  vehicle: {type: sim_vehicle, device: quad, rate_hz: 1000}
+  imu_reader: {type: imu, device: quad, rate_hz: 200, deadline_s: 0.005, timeout_s: 0.1}
+  battery_monitor: {type: battery, device: quad, rate_hz: 10}
+  camera_reader: {type: camera, device: camera, rate_hz: 30, deadline_s: 0.033}
+  evo: {type: evo, device: camera}
+  ekf: {type: evo_ekf, start: world}
+  controller: {type: quad_controller, path: world, rate_hz: 400, deadline_s: 0.0025,
+               realtime_priority: 80}
+  mixer: {type: quad_mixer}
+  motor_out: {type: motors, device: quad}
+  truth: {type: trajectory}
+  estimate: {type: trajectory}
+  intended: {type: trajectory}
+  evo_trajectory: {type: trajectory}
+connections:
+  - {from: imu_reader.imu, to: ekf.imu, policy: fifo, capacity: 64}
+  - {from: camera_reader.image, to: evo.image, policy: latest}
+  - {from: evo.motion, to: ekf.evo, policy: fifo, capacity: 8}
+  - {from: ekf.state, to: controller.state, policy: latest}
+  - {from: controller.wrench, to: mixer.wrench, policy: latest}
+  - {from: battery_monitor.battery, to: mixer.battery, policy: latest}
+  - {from: mixer.throttle, to: motor_out.throttle, policy: latest}
+  - {from: vehicle.truth, to: truth.pose, policy: fifo, capacity: 64}
+  - {from: ekf.estimate, to: estimate.pose, policy: fifo, capacity: 64}
+  - {from: controller.setpoint, to: intended.pose, policy: fifo, capacity: 64}
+  - {from: evo.pose, to: evo_trajectory.pose, policy: fifo, capacity: 64}
