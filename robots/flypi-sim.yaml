@@ -7,6 +7,11 @@
 # include/aploop/robot/evo_ekf.hpp). No truth-derived pose reaches the
 # controller; `truth` only records the run. The pose-fix variant, for
 # comparisons: robots/flypi-sim-posefix.yaml.
+# realtime_priority (SCHED_FIFO; needs root or an rtprio limit): the chain
+# from the camera to the motors above every normal process, so a shared
+# machine's other work does not starve the renderer (which stands in for
+# the camera hardware) or the 1 kHz physics; the control chain above the
+# perception chain.
 # Run: aploop robot run robots/flypi-sim.yaml --sim office --duration 40 --out out/flypi
 format: aploop-robot 1
 name: flypi-sim
@@ -14,16 +19,21 @@ devices:
   quad: {type: sim_quadrotor, seed: 1}
   camera: {type: sim_camera, camera: cata480, vehicle: quad, supersampling: 1}
 nodes:
-  vehicle: {type: sim_vehicle, device: quad, rate_hz: 1000}
-  imu_reader: {type: imu, device: quad, rate_hz: 200, deadline_s: 0.005, timeout_s: 0.1}
+  vehicle: {type: sim_vehicle, device: quad, rate_hz: 1000, realtime_priority: 70}
+  imu_reader: {type: imu, device: quad, rate_hz: 200, deadline_s: 0.005, timeout_s: 0.1,
+               realtime_priority: 70}
   battery_monitor: {type: battery, device: quad, rate_hz: 10}
-  camera_reader: {type: camera, device: camera, rate_hz: 30, deadline_s: 0.033}
-  evo: {type: evo, device: camera}
-  ekf: {type: evo_ekf, start: world}
+  camera_reader: {type: camera, device: camera, rate_hz: 30, deadline_s: 0.033,
+                  realtime_priority: 40}
+  evo: {type: evo, device: camera, realtime_priority: 50}
+  ekf: {type: evo_ekf, start: world, realtime_priority: 60}
+  # fix_timeout_s: EVO's frames reach the EKF up to ~0.2 s after exposure
+  # here (rendering on a loaded machine, 8-15 frames/s), so the default
+  # 0.3 s (tuned for undelayed 30 Hz pose fixes) would land on a late frame.
   controller: {type: quad_controller, path: world, rate_hz: 400, deadline_s: 0.0025,
-               realtime_priority: 80}
-  mixer: {type: quad_mixer}
-  motor_out: {type: motors, device: quad}
+               realtime_priority: 80, fix_timeout_s: 0.6}
+  mixer: {type: quad_mixer, realtime_priority: 80}
+  motor_out: {type: motors, device: quad, realtime_priority: 80}
   truth: {type: trajectory}
   estimate: {type: trajectory}
   intended: {type: trajectory}

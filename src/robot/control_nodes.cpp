@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "aploop/core/log.hpp"
+
 namespace aploop::robot {
 
 VehicleNode::VehicleNode(std::string name, NodeOptions options, std::shared_ptr<SimVehicle> vehicle)
@@ -72,6 +74,15 @@ void EvoEkfNode::step(StepContext& ctx) {
       ctx.report_fault(*problem);
     }
   }
+  // Gating every motion means the filter has diverged from EVO (only a
+  // restart helps); said once per run of gated motions.
+  const long gated = filter_.current().counters().vo_consecutive_gated;
+  if (gated >= 10 && !diverged_reported_) {
+    diverged_reported_ = true;
+    ctx.report_fault("EKF gated " + std::to_string(gated) + " EVO motions in a row: diverged");
+  } else if (gated == 0) {
+    diverged_reported_ = false;
+  }
   if (!any || !filter_.ready()) return;
   const EstimatedState e = filter_.state();
   state.publish(filter_.vision_stamp(), e);
@@ -79,6 +90,16 @@ void EvoEkfNode::step(StepContext& ctx) {
   T.linear() = e.q_world_body.toRotationMatrix();
   T.translation() = e.p_world;
   estimate.publish(e.t, T);
+}
+
+EvoEkfNode::~EvoEkfNode() {
+  const EvoEkfCounters& c = filter_.counters();
+  APLOOP_LOG(info, name() + ": " + std::to_string(c.vision) + " EVO results, " +
+                       std::to_string(c.motions_fused) + " motions fused, " +
+                       std::to_string(c.motions_gated) + " gated, " +
+                       std::to_string(c.motions_refused) + " refused, " + std::to_string(c.stale) +
+                       " stale, " + std::to_string(c.segments) + " segments; scale " +
+                       std::to_string(filter_.scale()));
 }
 
 ControllerNode::ControllerNode(std::string name, NodeOptions options,

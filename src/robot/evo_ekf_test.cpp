@@ -85,6 +85,9 @@ EvoEkf run(const sim::FlightTrajectory& f, double lambda, double latency) {
       ++next;
     }
   }
+  // The frames still in flight when the IMU ends (their exposures are
+  // within it).
+  for (; next < evo.size(); ++next) EXPECT_FALSE(ekf.add_vision(evo[next]).has_value());
   return ekf;
 }
 
@@ -112,8 +115,10 @@ TEST(EvoEkf, TakesItsScaleFromTheImuAndStartsAtThePad) {
   // per step) and the first scale, the IMU's 0.1 m climb over the VO's
   // (the same integration). 1 % of lambda and 1 cm over the 1.4 m flight
   // are an order above that and far below a filter that lost the scale
-  // (lambda stays at its prior 1.0: 150 % off) or the start pose.
-  EXPECT_NEAR(ekf.scale(), 1.0 / 0.4, 0.01 * 2.5);
+  // (lambda stays at its prior 1.0: 150 % off) or the start pose. (This
+  // test first expected 1 / lambda: the convention, not the bound, was
+  // wrong.)
+  EXPECT_NEAR(ekf.scale(), 0.4, 0.01 * 0.4);  // metric = lambda * VO
   const sim::FlightState end = f.state(f.duration());
   EXPECT_LT((ekf.state().p_world - end.T_world_body.translation()).norm(), 0.01);
   EXPECT_LT(ekf.state().q_world_body.angularDistance(Eigen::Quaterniond(end.T_world_body.linear())),

@@ -142,7 +142,11 @@ struct RobotBuilder {
       c.mass = p.number("mass", c.mass);
       c.position_gain = p.number("position_gain", c.position_gain);
       c.max_velocity = p.number("max_velocity", c.max_velocity);
+      FlightSupervisorOptions sup;
+      sup.fix_timeout_s = p.number("fix_timeout_s", sup.fix_timeout_s);
+      sup.descent_speed = p.number("descent_speed", sup.descent_speed);
       p.report_unread();
+      if (const std::string m = sup.validate(p.owner()); !m.empty()) p.problem("", m);
       if (path != "world")
         p.problem("path", "'" + path + "': only 'world' (the --sim flight) so far");
       if (const std::string m = c.validate(p.owner()); !m.empty())
@@ -150,7 +154,8 @@ struct RobotBuilder {
       else if (valid && path == "world") {
         if (!world_) throw Error("path 'world' needs --sim WORLD");
         g.add(std::make_unique<ControllerNode>(
-            spec.name, o, c, std::shared_ptr<const sim::FlightTrajectory>(world_, &world_->truth)));
+            spec.name, o, c, std::shared_ptr<const sim::FlightTrajectory>(world_, &world_->truth),
+            sup));
       }
     } else if (t == "quad_mixer") {
       QuadMixerOptions m;

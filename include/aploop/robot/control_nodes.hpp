@@ -80,6 +80,7 @@ class EvoEkfNode final : public Node {
  public:
   EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filter,
              const Eigen::Vector3d& start_position, double start_yaw);
+  ~EvoEkfNode() override;  ///< Logs what the filter fused.
   [[nodiscard]] std::string kind() const override { return "evo_ekf"; }
   void step(StepContext& ctx) override;
   Input<ImuReading>& imu = add_input<ImuReading>("imu");
@@ -91,6 +92,7 @@ class EvoEkfNode final : public Node {
  private:
   EvoEkf filter_;
   std::string last_problem_;
+  bool diverged_reported_ = false;
 };
 
 /// The cascaded controller at its rate, following `path` (the mission; in
