@@ -33,3 +33,8 @@ aploop_module(robot
   # renderers, cameras are vo::FrameSource.
   DEPS aploop::core aploop::sim aploop::vo Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS PkgConfig::GPIOD yaml-cpp nlohmann_json::nlohmann_json)
+
+if(APLOOP_BUILD_TESTS)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_SOURCE_DIR}/robot_test_properties.cmake)
+endif()

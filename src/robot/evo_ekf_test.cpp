@@ -200,5 +200,48 @@ TEST(SimFlight, FliesAShortFlightOnEvoAndLandsAtItsStart) {
             << r.evo->motions_gated << ", segments " << r.evo->segments << "\n";
 }
 
+// The safe reaction to losing EVO: frames stop 6 s into a hover at 1.2 m
+// over the office start; the EKF's stamp stops advancing, the supervisor
+// lands level on the IMU alone where the robot is and stops the motors.
+// Asserted: when the landing starts (the last frame's exposure plus the
+// supervisor's timeout, within one 30 Hz frame and a control period: the
+// last frame before 6 s is up to 33 ms earlier, and it is fused 30 ms after
+// its exposure) and that the robot ends on the floor with its motors off.
+// No horizontal bound: the drift depends on the EKF's bias estimate after
+// 6 s, which no model here predicts (the pose-fix filter's bound in
+// quad_control_test.cpp does not carry over).
+TEST(SimFlight, LandsWhenEvoIsLost) {
+  const sim::SceneSpec office = sim::make_scene("office", sim::Preset::kFull, 1, true);
+  const sim::FlightTrajectory eight(office.design, office.duration);
+  const Eigen::Vector3d start = eight.position(0);
+  const double yaw = eight.yaw(0);
+  const sim::FlightTrajectory hover(
+      [=](double t) {
+        return sim::Waypoint{start + Eigen::Vector3d(0, 0, 1.15 * smooth((t - 0.5) / 3.0)), yaw};
+      },
+      14.0);
+  const camera::MountedCamera camera = camera::make_camera("cata480");
+  sim::RenderOptions ro;
+  ro.supersampling = 1;
+  ro.threads = 1;
+  const sim::Renderer renderer(office.scene, camera, ro);
+  SimFlightOptions o;
+  o.renderer = &renderer;
+  o.camera = &camera;
+  o.pose_latency_s = 0.03;
+  o.pose_dropout_s = 6.0;
+  const SimFlightResult r = fly(hover, o);
+  ASSERT_TRUE(r.evo);
+  ASSERT_TRUE(r.landing_since);
+  const double expected = 6.0 + o.supervisor.fix_timeout_s;
+  EXPECT_GT(*r.landing_since, expected - 1.0 / 30 - 0.005) << *r.landing_since;
+  EXPECT_LT(*r.landing_since, expected + 0.005) << *r.landing_since;
+  EXPECT_LT(r.truth.poses.back().translation().z(), 0.1);  // on the floor (skids at 0.05 m)
+  EXPECT_TRUE(r.halted);
+  std::cout << "EVO lost at 6 s: landing from " << *r.landing_since << " s, came down "
+            << (r.truth.poses.back().translation() - start).head<2>().norm()
+            << " m (horizontal) from the start\n";
+}
+
 }  // namespace
 }  // namespace aploop::robot
