@@ -27,9 +27,10 @@ nodes:
                   realtime_priority: 40}
   evo: {type: evo, device: camera, realtime_priority: 50}
   ekf: {type: evo_ekf, start: world, realtime_priority: 60}
-  # fix_timeout_s: EVO's frames reach the EKF up to ~0.2 s after exposure
-  # here (rendering on a loaded machine, 8-15 frames/s), so the default
-  # 0.3 s (tuned for undelayed 30 Hz pose fixes) would land on a late frame.
+  # fix_timeout_s: EVO's results reach the EKF 45-60 ms after exposure with
+  # the priorities, at 23-24 frames/s here, and up to ~0.2 s late at 8
+  # frames/s without them; the default 0.3 s (tuned for undelayed 30 Hz pose
+  # fixes) landed the robot at 1.7 s on a late initialisation frame.
   controller: {type: quad_controller, path: world, rate_hz: 400, deadline_s: 0.0025,
                realtime_priority: 80, fix_timeout_s: 0.6}
   mixer: {type: quad_mixer, realtime_priority: 80}
