@@ -45,6 +45,7 @@
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/fleet/keyframe_producer.hpp"
 #include "aploop/fleet/merger.hpp"
+#include "aploop/fleet/synthetic_fleet.hpp"
 #include "aploop/fleet/synthetic_keyframes.hpp"
 #include "aploop/sim/flight_trajectory.hpp"
 #include "aploop/sim/renderer.hpp"
@@ -60,45 +61,11 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-struct Plan {
-  std::string robot;
-  sim::PathDesign path;
-  double t0 = 0, t1 = 0;
-};
-
-sim::PathDesign circle(Eigen::Vector2d c, double r, double v, double phase, double h) {
-  return [=](double t) {
-    const double a = phase + v * t / r;
-    sim::Waypoint w;
-    w.position = Eigen::Vector3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), h);
-    w.yaw = a + std::numbers::pi / 2;
-    return w;
-  };
-}
-
-sim::PathDesign ellipse(Eigen::Vector2d c, double rx, double ry, double v, double phase, double h) {
-  const double mean_r = (rx + ry) / 2;
-  return [=](double t) {
-    const double a = phase + v * t / mean_r;
-    sim::Waypoint w;
-    w.position = Eigen::Vector3d(c.x() + rx * std::cos(a), c.y() + ry * std::sin(a), h);
-    w.yaw = std::atan2(ry * std::cos(a), -rx * std::sin(a));
-    return w;
-  };
-}
-
-// Different but overlapping paths (they cross): the WheelPis circle at
-// 0.3 m (in the office around the two pillars, not overlapping each other:
-// they meet only through the FlyPi), the FlyPi flies an ellipse at 0.8 m.
-// The second robot joins after 4 s, the FlyPi after 10 s.
+// The scenario (paths, frames, distractors) is fleet/synthetic_fleet.hpp's,
+// which `aploop fleet replay` publishes too.
+using Plan = fleet::FleetPlan;
 std::vector<Plan> plans(const std::string& world, double duration) {
-  if (world == "office")
-    return {{"wheelpi1", circle({-1.8, 0.0}, 1.0, 0.5, 0.0, 0.3), 0, duration},
-            {"wheelpi2", circle({1.8, 0.0}, 1.0, 0.5, std::numbers::pi, 0.3), 4, duration},
-            {"flypi", ellipse({0.0, 0.0}, 2.6, 1.3, 0.6, 1.0, 0.8), 10, duration}};
-  return {{"wheelpi1", circle({-0.5, 0.0}, 1.2, 0.5, 0.0, 0.3), 0, duration},
-          {"wheelpi2", circle({0.6, 0.2}, 1.2, 0.5, std::numbers::pi, 0.3), 4, duration},
-          {"flypi", ellipse({0.0, 0.0}, 2.0, 1.3, 0.6, 1.0, 0.8), 10, duration}};
+  return fleet::fleet_plans(world, duration);
 }
 
 Eigen::Isometry3d pose_at(const sim::PathDesign& path, double t) {
@@ -286,58 +253,19 @@ double travelled(const std::vector<Eigen::Vector3d>& p) {
   return d;
 }
 
-struct WorldData {
-  sim::SceneSpec spec;
-  fleet::Landmarks landmarks;
-};
+using WorldData = fleet::SyntheticWorld;
+WorldData make_world(const std::string& world) { return fleet::make_synthetic_world(world); }
 
-WorldData make_world(const std::string& world) {
-  WorldData w{sim::make_scene(world, sim::Preset::kShort, 1), {}};
-  std::vector<Eigen::Vector3d> viewpoints;
-  const double xmax = world == "office" ? 5.5 : 3.5, ymax = world == "office" ? 3.5 : 2.5;
-  for (double x = -xmax; x <= xmax; x += 0.5)
-    for (double y = -ymax; y <= ymax; y += 0.5)
-      for (double z : {0.3, 1.2}) viewpoints.emplace_back(x, y, z);
-  w.landmarks = fleet::sample_landmarks(w.spec.scene, viewpoints, 20, 6.0, 4);
-  return w;
-}
-
-Robots synthetic_robots(const WorldData& w, const std::string& world, unsigned seed,
-                        bool distractors, double duration) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
+Robots synthetic_robots(const WorldData& w, unsigned seed, bool distractors, double duration) {
   Robots robots;
-  const auto ps = plans(world, duration);
-  fleet::SyntheticCameraOptions camera;
-  camera.max_range = 4.0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    fleet::SyntheticRobot r;
-    r.robot = ps[i].robot;
-    r.session = 1;
-    r.keyframes = fleet::keyframe_poses(ps[i].path, ps[i].t0, ps[i].t1, 0.05, 0.25, 15);
-    r.T_world_odom.R =
-        Eigen::AngleAxisd(std::numbers::pi * u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    r.T_world_odom.t = Eigen::Vector3d(2 * u(rng), 2 * u(rng), 0.3 * u(rng));
-    r.T_world_odom.scale = std::exp(0.7 * u(rng));
-    if (distractors && i > 0) {
-      // Once, for 1.5 s (0.75-0.9 m of path), a room that looks exactly like
-      // a random place of the first robot's path.
-      const double a = ps[i].t0 + 1.0 + 12.0 * (u(rng) + 1) / 2;
-      const double place = ps[0].t0 + (ps[0].t1 - ps[0].t0) * (u(rng) + 1) / 2;
-      const Eigen::Isometry3d T_seen_true =
-          pose_at(ps[0].path, place) * pose_at(ps[i].path, a + 0.75).inverse();
-      r.aliases.push_back({a, a + 1.5, T_seen_true});
-    }
-    robots.keyframes.push_back(fleet::synthetic_keyframes(w.spec.scene, w.landmarks, r, camera,
-                                                          seed * 31 + static_cast<unsigned>(i)));
+  for (fleet::SyntheticFleetRobot& f : fleet::synthetic_fleet(w, seed, distractors, duration)) {
     RobotTruth t;
-    t.key = {r.robot, r.session};
-    t.T_world_odom = r.T_world_odom;
-    t.start = ps[i].t0;
-    std::vector<Eigen::Vector3d> p;
-    for (const auto& [s, T] : r.keyframes) p.push_back(T.translation());
-    t.travelled = travelled(p);
+    t.key = {f.robot.robot, f.robot.session};
+    t.T_world_odom = f.robot.T_world_odom;
+    t.start = f.start;
+    t.travelled = f.travelled;
     robots.truth.push_back(t);
+    robots.keyframes.push_back(std::move(f.keyframes));
   }
   for (std::size_t i = 0; i < w.landmarks.positions.size(); ++i)
     robots.landmark_world[static_cast<std::int64_t>(i)] = w.landmarks.positions[i];
@@ -560,7 +488,7 @@ int main(int argc, char** argv) {
       std::cerr << world << ": " << w.landmarks.positions.size() << " landmarks\n";
       std::vector<RunResult> results;
       for (int s = 1; s <= runs; ++s) {
-        Robots robots = synthetic_robots(w, world, static_cast<unsigned>(s), true, duration);
+        Robots robots = synthetic_robots(w, static_cast<unsigned>(s), true, duration);
         results.push_back(merge(world, static_cast<unsigned>(s), false, robots));
         if (s == 1) {
           std::map<std::string, std::vector<Eigen::Vector3d>> true_paths;

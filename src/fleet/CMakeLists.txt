@@ -11,13 +11,15 @@ set(FLEET_TRANSPORT_SOURCES qos.cpp transport.cpp in_process_transport.cpp dds_t
     dds_codec.cpp message_yaml.cpp robot_nodes.cpp)
 set(FLEET_TRANSPORT_TESTS transport_test.cpp transport_peer_test.cpp messages_test.cpp
     cdr_layout_test.cpp topic_bridge_test.cpp message_yaml_test.cpp)
-set(FLEET_TRANSPORT_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs)
+set(FLEET_TRANSPORT_IDL builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs
+    aploop_msgs)
 
 # Maps: keyframes, place recognition, Sim(3) verification, pose graph, merge.
 set(FLEET_MAP_SOURCES keyframe.cpp sim3.cpp place_recognition.cpp sim3_ransac.cpp pose_graph.cpp
-    merger.cpp synthetic_keyframes.cpp keyframe_producer.cpp)
+    merger.cpp synthetic_keyframes.cpp synthetic_fleet.cpp keyframe_producer.cpp keyframe_msg.cpp
+    merge_node.cpp)
 set(FLEET_MAP_TESTS sim3_ransac_test.cpp place_recognition_test.cpp pose_graph_test.cpp
-    merger_test.cpp keyframe_producer_test.cpp)
+    merger_test.cpp keyframe_producer_test.cpp keyframe_msg_test.cpp merge_node_test.cpp)
 
 # Recordings: CDR encoding of the ROS 2 messages, MCAP writer and reader. A
 # library of its own (core only, no middleware, no robot), so the recorder and
@@ -33,7 +35,7 @@ aploop_module(fleet
   SOURCES ${FLEET_NAME_SOURCES} ${FLEET_TRANSPORT_SOURCES} ${FLEET_MAP_SOURCES}
   TESTS ${FLEET_NAME_TESTS} ${FLEET_TRANSPORT_TESTS} ${FLEET_MAP_TESTS}
   DEPS aploop::core aploop::fleet_record aploop::robot Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS CycloneDDS::ddsc yaml-cpp Ceres::ceres OpenCV::features2d)
+  PRIVATE_DEPS CycloneDDS::ddsc yaml-cpp Ceres::ceres OpenCV::features2d nlohmann_json::nlohmann_json)
 
 # The C types of our IDL (idlc at build time; idlc_generate comes with
 # find_package(CycloneDDS)), compiled into aploop_fleet itself rather than

@@ -6,13 +6,16 @@
 
 #include "dds_codec.hpp"
 
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <memory>
 #include <typeindex>
 #include <vector>
 
+#include "aploop/fleet/keyframe_msg.hpp"
 #include "aploop/fleet/messages.hpp"
+#include "aploop_msgs.h"
 #include "nav_msgs.h"
 #include "sensor_msgs.h"
 #include "tf2_msgs.h"
@@ -206,6 +209,31 @@ void from_c(const sensor_msgs_msg_dds__PointField_& c, msg::PointField& m) {
   m.count = c.count;
 }
 
+// aploop_msgs (ours): a keyframe's elements
+void to_c(const msg::KeyframeFeature& m, aploop_msgs_msg_dds__KeyframeFeature_& c, Keep& k) {
+  to_c(m.bearing, c.bearing, k);
+  std::copy(m.descriptor.begin(), m.descriptor.end(), c.descriptor);
+  c.rho = m.rho;
+  c.rho_variance = m.rho_variance;
+  c.track_id = m.track_id;
+}
+void from_c(const aploop_msgs_msg_dds__KeyframeFeature_& c, msg::KeyframeFeature& m) {
+  from_c(c.bearing, m.bearing);
+  std::copy(std::begin(c.descriptor), std::end(c.descriptor), m.descriptor.begin());
+  m.rho = c.rho;
+  m.rho_variance = c.rho_variance;
+  m.track_id = c.track_id;
+}
+void to_c(const msg::MapPoint& m, aploop_msgs_msg_dds__MapPoint_& c, Keep& k) {
+  c.id = m.id;
+  to_c(m.position, c.position, k);
+  c.sigma = m.sigma;
+}
+void from_c(const aploop_msgs_msg_dds__MapPoint_& c, msg::MapPoint& m) {
+  m.id = c.id;
+  from_c(c.position, m.position);
+  m.sigma = c.sigma;
+}
 // A sequence of structs: a temporary C array kept in `k`.
 template <class M, class CSeq>
 void to_c_sequence(const std::vector<M>& v, CSeq& seq, Keep& k) {
@@ -266,6 +294,28 @@ void from_c(const tf2_msgs_msg_dds__TFMessage_& c, msg::TFMessage& m) {
   from_c_sequence(c.transforms, m.transforms);
 }
 
+// aploop_msgs (ours): the keyframe
+void to_c(const msg::Keyframe& m, aploop_msgs_msg_dds__Keyframe_& c, Keep& k) {
+  to_c(m.header, c.header, k);
+  c.robot = borrow(m.robot);
+  c.session = m.session;
+  c.id = m.id;
+  to_c(m.odom_body, c.odom_body, k);
+  to_c(m.body_cam, c.body_cam, k);
+  to_c_sequence(m.features, c.features, k);
+  to_c_sequence(m.map_points, c.map_points, k);
+}
+void from_c(const aploop_msgs_msg_dds__Keyframe_& c, msg::Keyframe& m) {
+  from_c(c.header, m.header);
+  m.robot = own(c.robot);
+  m.session = c.session;
+  m.id = c.id;
+  from_c(c.odom_body, m.odom_body);
+  from_c(c.body_cam, m.body_cam);
+  from_c_sequence(c.features, m.features);
+  from_c_sequence(c.map_points, m.map_points);
+}
+
 template <class M, class C>
 dds_return_t write_as(dds_entity_t writer, const void* message) {
   C c{};
@@ -314,6 +364,7 @@ const std::map<std::type_index, DdsCodec>& codecs() {
           sensor_msgs_msg_dds__PointCloud2__desc),
       codec<msg::Odometry, nav_msgs_msg_dds__Odometry_>(nav_msgs_msg_dds__Odometry__desc),
       codec<msg::TFMessage, tf2_msgs_msg_dds__TFMessage_>(tf2_msgs_msg_dds__TFMessage__desc),
+      codec<msg::Keyframe, aploop_msgs_msg_dds__Keyframe_>(aploop_msgs_msg_dds__Keyframe__desc),
   };
   return all;
 }

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "aploop/core/error.hpp"
@@ -171,21 +172,39 @@ class DdsReader final : public detail::ReaderBase {
     return st.current_count;
   }
 
+  [[nodiscard]] std::vector<std::string> matched_senders() const override {
+    std::vector<dds_instance_handle_t> handles(64);
+    dds_return_t n = dds_get_matched_publications(reader_.get(), handles.data(), handles.size());
+    if (n > static_cast<dds_return_t>(handles.size())) {
+      handles.resize(static_cast<std::size_t>(n));
+      n = dds_get_matched_publications(reader_.get(), handles.data(), handles.size());
+    }
+    std::set<std::string> out;
+    for (dds_return_t i = 0; i < std::min<dds_return_t>(n, handles.size()); ++i)
+      if (std::optional<std::string> s = participant_of(handles[i])) out.insert(*s);
+    return {out.begin(), out.end()};
+  }
+
  private:
-  // "participant <12-byte GUID prefix>": the sending process, as DDS names it
-  // (cached per writer; discovery may not know the writer yet).
+  // "participant <12-byte GUID prefix>" of a matched writer: the sending
+  // process, as DDS names it.
+  std::optional<std::string> participant_of(dds_instance_handle_t writer) const {
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), writer);
+    if (!ep) return std::nullopt;
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string name = "participant ";
+    for (int i = 0; i < 12; ++i) {
+      name += kHex[ep->participant_key.v[i] >> 4];
+      name += kHex[ep->participant_key.v[i] & 15];
+    }
+    dds_builtintopic_free_endpoint(ep);  // frees the struct too
+    return name;
+  }
+  // Cached per writer; discovery may not know the writer yet.
   const std::string& sender(dds_instance_handle_t writer) {
     if (auto it = senders_.find(writer); it != senders_.end()) return it->second;
-    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), writer)) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      std::string name = "participant ";
-      for (int i = 0; i < 12; ++i) {
-        name += kHex[ep->participant_key.v[i] >> 4];
-        name += kHex[ep->participant_key.v[i] & 15];
-      }
-      dds_builtintopic_free_endpoint(ep);  // frees the struct too
-      return senders_.emplace(writer, name).first->second;
-    }
+    if (std::optional<std::string> name = participant_of(writer))
+      return senders_.emplace(writer, *name).first->second;
     static const std::string unknown = "an unknown writer";
     return unknown;
   }

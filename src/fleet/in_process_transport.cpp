@@ -159,6 +159,11 @@ class InProcessReader final : public detail::ReaderBase {
     }));
   }
 
+  [[nodiscard]] std::vector<std::string> matched_senders() const override {
+    if (matched() == 0) return {};
+    return {"in-process"};  // one sender: this process
+  }
+
  private:
   std::shared_ptr<Bus> bus_;
   std::string topic_;

@@ -81,6 +81,9 @@ class ReaderBase {
   /// True when a sample is waiting, after at most `timeout_s`.
   virtual bool wait(double timeout_s) = 0;
   [[nodiscard]] virtual std::size_t matched() const = 0;
+  /// The senders (as take() names them) of the writers matched now, sorted,
+  /// once each: a process that quit or lost its lease is no longer here.
+  [[nodiscard]] virtual std::vector<std::string> matched_senders() const = 0;
 };
 
 /// Polls `done` every few milliseconds until it holds or `timeout_s` passed.
@@ -129,6 +132,16 @@ class Subscription {
     });
     return out;
   }
+  /// As take(), with who sent each sample (the names of ReaderBase::take).
+  std::vector<std::pair<T, std::string>> take_with_senders(
+      std::size_t max = std::numeric_limits<std::size_t>::max()) {
+    std::vector<std::pair<T, std::string>> out;
+    reader_->take(max, [&](const void* m, const std::string& sender) {
+      if (accept(*static_cast<const T*>(m), sender))
+        out.emplace_back(*static_cast<const T*>(m), sender);
+    });
+    return out;
+  }
   std::optional<T> take_one() {
     std::optional<T> out;
     while (!out) {
@@ -146,6 +159,11 @@ class Subscription {
   /// True when a sample is waiting, after at most `timeout_s`.
   bool wait(double timeout_s) { return reader_->wait(timeout_s); }
   [[nodiscard]] std::size_t matched() const { return reader_->matched(); }
+  /// Who the matched writers are ("participant <GUID prefix>" over DDS),
+  /// to tell a restarted sender from a second live one.
+  [[nodiscard]] std::vector<std::string> matched_senders() const {
+    return reader_->matched_senders();
+  }
   bool wait_for_matched(std::size_t count, double timeout_s) const {
     return detail::wait_until([&] { return matched() >= count; }, timeout_s);
   }
