@@ -25,6 +25,8 @@ nodes:
   # The poses as ROS 2 topics on ROS_DOMAIN_ID (aploop topic echo /wheelpi_sim/odom_pose):
   odom_out: {type: ros_publish, message: pose, topic: odom_pose, frame_id: odom}
   evo_out: {type: ros_publish, message: pose, topic: evo/pose, frame_id: evo_world}
+  # EVO's keyframes for map merging on /wheelpi_sim/keyframes (aploop fleet merge):
+  keyframes_out: {type: keyframe_publish}
 connections:
   - {from: base_sim.left, to: odometry.left, policy: latest}
   - {from: base_sim.right, to: odometry.right, policy: latest}
@@ -36,3 +38,4 @@ connections:
   - {from: evo.pose, to: evo_trajectory.pose, policy: fifo, capacity: 64}
   - {from: odometry.pose, to: odom_out.in, policy: fifo, capacity: 64}
   - {from: evo.pose, to: evo_out.in, policy: fifo, capacity: 64}
+  - {from: evo.frame, to: keyframes_out.frame, policy: fifo, capacity: 16}

@@ -78,6 +78,12 @@ std::uint64_t KeyframeProducer::session() const { return impl_->session; }
 std::optional<Keyframe> KeyframeProducer::add(double t, const cv::Mat& grey,
                                               const vo::FrameResult& result,
                                               const vo::Odometry& odometry) {
+  return add(t, grey, result, odometry.tracked_features());
+}
+
+std::optional<Keyframe> KeyframeProducer::add(double t, const cv::Mat& grey,
+                                              const vo::FrameResult& result,
+                                              const std::vector<vo::TrackedFeature>& tracked) {
   Impl& m = *impl_;
   if (result.segment_start && m.have_pose) {
     // EVO restarted its frame: what follows is a new unknown for the merger.
@@ -90,7 +96,6 @@ std::optional<Keyframe> KeyframeProducer::add(double t, const cv::Mat& grey,
   m.have_pose = true;
   const Eigen::Isometry3d T_odom_body = result.pose;
   const Eigen::Isometry3d T_odom_cam = T_odom_body * m.T_body_cam;
-  const std::vector<vo::TrackedFeature> tracked = odometry.tracked_features();
   if (m.last_kf_T_odom_body) {
     const Eigen::Isometry3d d = m.last_kf_T_odom_body->inverse() * T_odom_body;
     const bool moved = d.translation().norm() >= m.options.min_distance;

@@ -1,10 +1,14 @@
 #include "aploop/fleet/robot_nodes.hpp"
 
 #include <algorithm>
+#include <chrono>
 
+#include "aploop/fleet/keyframe_msg.hpp"
+#include "aploop/fleet/keyframe_producer.hpp"
 #include "aploop/fleet/ros2_bag.hpp"
 #include "aploop/fleet/ros2_convert.hpp"
 #include "aploop/fleet/topic_names.hpp"
+#include "aploop/robot/evo_frame.hpp"
 #include "aploop/robot/imu.hpp"
 
 namespace aploop::fleet {
@@ -70,6 +74,45 @@ class PoseSubscriberNode final : public robot::Node {
   Subscription<msg::PoseStamped> sub_;
 };
 
+// EVO's frames -> keyframes (KeyframeProducer: ORB at the tracked pixels)
+// -> aploop_msgs/msg/Keyframe on the robot's keyframe topic, reliable. The
+// producer is made at the first frame, from the camera that frame names.
+// The first session id is the wall-clock time in microseconds, so a
+// restarted robot process starts another session.
+class KeyframePublisherNode final : public robot::Node {
+ public:
+  KeyframePublisherNode(std::string name, robot::NodeOptions o, Transport& t, std::string robot,
+                        const std::string& topic, const KeyframeProducerOptions& options)
+      : Node(std::move(name), o),
+        pub_(t.advertise<msg::Keyframe>(topic, Qos::defaults())),
+        robot_(std::move(robot)),
+        options_(options) {}
+  [[nodiscard]] std::string kind() const override { return "keyframe_publish " + pub_.topic(); }
+  void step(robot::StepContext&) override {
+    while (auto f = in_.take()) {
+      const robot::EvoFrame& e = f->value;
+      if (!e.camera || !e.camera->model) continue;
+      if (!producer_) {
+        const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+        producer_ =
+            std::make_unique<KeyframeProducer>(robot_, static_cast<std::uint64_t>(us),
+                                               *e.camera->model, e.camera->T_body_cam, options_);
+      }
+      if (auto kf = producer_->add(e.t, e.grey, e.result, e.tracks)) pub_.publish(to_message(*kf));
+    }
+  }
+
+ private:
+  // fifo: a keyframe decision needs every frame's parallax, not the latest only.
+  robot::Input<robot::EvoFrame>& in_ = add_input<robot::EvoFrame>("frame");
+  Publisher<msg::Keyframe> pub_;
+  std::string robot_;
+  KeyframeProducerOptions options_;
+  std::unique_ptr<KeyframeProducer> producer_;
+};
+
 // The parameters every bridge reads: topic (qualified in the robot's
 // namespace), message, qos. "" topic when a problem was reported.
 struct Bridge {
@@ -118,6 +161,31 @@ void add_node_types(std::map<std::string, robot::NodeType>& types,
       c.graph.add(std::make_unique<ImuPublisherNode>(c.name, c.options, transport(), b.topic, b.qos,
                                                      frame));
     }
+  };
+  types["keyframe_publish"] = [transport](robot::NodeTypeContext& c) {
+    KeyframeProducerOptions k;
+    const std::string topic = c.params.text("topic", "keyframes");
+    k.min_distance = c.params.number("min_distance", k.min_distance);
+    k.min_rotation_deg = c.params.number("min_rotation_deg", k.min_rotation_deg);
+    k.min_parallax_deg = c.params.number("min_parallax_deg", k.min_parallax_deg);
+    std::string name;
+    if (const std::string p = k.validate(c.params.owner()); !p.empty()) {
+      c.params.problem("", p);
+      return;
+    }
+    if (c.robot.empty()) {
+      c.params.problem("", "keyframes need the robot's name (the description's `name`)");
+      return;
+    }
+    try {
+      name = qualified_topic(c.robot, topic);
+    } catch (const Error& e) {
+      c.params.problem("topic", e.what());
+      return;
+    }
+    if (!c.build) return;
+    c.graph.add(
+        std::make_unique<KeyframePublisherNode>(c.name, c.options, transport(), c.robot, name, k));
   };
   types["ros_subscribe"] = [transport](robot::NodeTypeContext& c) {
     const Bridge b = read_bridge(c, {"pose"});

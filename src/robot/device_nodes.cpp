@@ -108,6 +108,9 @@ void EvoNode::step(StepContext& ctx) {
   // Latest-only input: a slow frame skips the backlog instead of lagging.
   if (auto f = in.take_latest()) {
     const vo::FrameResult r = odometry_->process(f->value.t, f->value.grey);
+    if (frame_.connected())
+      frame_.publish(
+          f->stamp, EvoFrame{f->value.t, f->value.grey, r, odometry_->tracked_features(), camera_});
     ctx.record_latency(f->stamp);
     if (r.pose_valid) out.publish(f->stamp, r.pose);
   }

@@ -21,6 +21,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "aploop/camera/camera_model.hpp"
 #include "aploop/fleet/keyframe.hpp"
@@ -52,6 +53,10 @@ class KeyframeProducer {
   /// keyframe when this frame is one.
   std::optional<Keyframe> add(double t, const cv::Mat& grey, const vo::FrameResult& result,
                               const vo::Odometry& odometry);
+  /// As above, with the odometry's tracked_features() taken after process()
+  /// (a robot graph passes them from its evo node).
+  std::optional<Keyframe> add(double t, const cv::Mat& grey, const vo::FrameResult& result,
+                              const std::vector<vo::TrackedFeature>& tracked);
   [[nodiscard]] std::uint64_t session() const;
 
  private:

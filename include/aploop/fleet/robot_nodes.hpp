@@ -9,6 +9,10 @@
 //       input "in" (an IMU reading) -> sensor_msgs/msg/Imu
 //   leader:   {type: ros_subscribe, message: pose, topic: /flypi/evo/pose, rate_hz: 50}
 //       geometry_msgs/msg/PoseStamped from the topic -> output "out" (a pose)
+//   keyframes_out: {type: keyframe_publish, topic: keyframes, min_distance: 0.25}
+//       input "frame" (the evo node's output "frame") -> KeyframeProducer ->
+//       aploop_msgs/msg/Keyframe on /<robot>/keyframes, reliable (for
+//       `aploop fleet merge`); min_rotation_deg and min_parallax_deg too
 //
 // Relative topics are in the robot's namespace, absolute ones are used as
 // they are. Header stamps carry the graph clock's time of the sample; a
@@ -23,7 +27,7 @@
 
 namespace aploop::fleet {
 
-/// Adds ros_publish and ros_subscribe to `types`. `transport` is called when
+/// Adds ros_publish, ros_subscribe and keyframe_publish to `types`. `transport` is called when
 /// the first such node is built (so a robot without them opens no DDS
 /// participant) and must outlive the robot's graph.
 void add_node_types(std::map<std::string, robot::NodeType>& types,

@@ -11,6 +11,7 @@
 
 #include "aploop/eval/trajectory.hpp"
 #include "aploop/robot/battery.hpp"
+#include "aploop/robot/evo_frame.hpp"
 #include "aploop/robot/imu.hpp"
 #include "aploop/robot/motors.hpp"
 #include "aploop/robot/node.hpp"
@@ -139,6 +140,8 @@ class EvoNode final : public Node {
  private:
   std::shared_ptr<camera::MountedCamera> camera_;
   std::unique_ptr<vo::Odometry> odometry_;
+  // Output "frame" (EvoFrame): filled only when something is connected.
+  Output<EvoFrame>& frame_ = add_output<EvoFrame>("frame");
 };
 
 }  // namespace aploop::robot

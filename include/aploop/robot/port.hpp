@@ -87,6 +87,8 @@ class Output final : public OutputBase {
     for (EdgeQueue<T>* q : queues_) q->push(message);
   }
   void publish(double stamp, T value) { publish(Stamped<T>{stamp, std::move(value)}); }
+  /// True when some input is linked (a costly message can be skipped otherwise).
+  [[nodiscard]] bool connected() const { return !queues_.empty(); }
 
   void link(EdgeQueueBase& queue) override {
     // The graph checked the type before linking, so the cast cannot fail.
