@@ -12,8 +12,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <thread>
 
 #include "aploop/core/error.hpp"
@@ -180,7 +180,8 @@ void replay(const ReplayArgs& a) {
     write_text_atomically(a.truth, t.dump(1) + "\n", {{}, a.overwrite});
   }
   auto transport = fleet::make_dds_transport({});
-  auto pub = transport->advertise<fleet::msg::Keyframe>(fleet::keyframe_topic(a.robot));
+  auto pub = transport->advertise<fleet::msg::Keyframe>(fleet::keyframe_topic(a.robot),
+                                                        fleet::keyframe_qos());
   SigintScope sigint;
   SigtermScope sigterm;
   if (a.wait_matching > 0 && !pub.wait_for_matched(1, a.wait_matching) && !a.quiet)

@@ -10,6 +10,8 @@ constexpr std::string_view kSuffix = "/keyframes";
 
 }  // namespace
 
+Qos keyframe_qos() { return {Reliability::kReliable, 100, Durability::kTransientLocal}; }
+
 std::string keyframe_topic(std::string_view robot) {
   return "/" + std::string(robot) + std::string(kSuffix);
 }

@@ -24,7 +24,6 @@ std::string MergeNodeOptions::validate(std::string_view owner) const {
   if (!(discovery_period_s > 0)) return o + ": discovery_period_s must be > 0";
   if (!(publish_period_s > 0)) return o + ": publish_period_s must be > 0";
   if (!(takeover_silence_s >= 0)) return o + ": takeover_silence_s must be >= 0";
-  if (reader_depth == 0) return o + ": reader_depth must be > 0";
   return "";
 }
 
@@ -65,11 +64,11 @@ struct MergeNode::Impl {
     if (robots.count(robot)) return;
     MergeNodeRobot status;
     status.robot = robot;
-    robots.emplace(robot, Watched{std::move(status),
-                                  transport.subscribe<msg::Keyframe>(keyframe_topic(robot),
-                                                                     depth(options.reader_depth)),
-                                  0.0,
-                                  {}});
+    robots.emplace(
+        robot, Watched{std::move(status),
+                       transport.subscribe<msg::Keyframe>(keyframe_topic(robot), keyframe_qos()),
+                       0.0,
+                       {}});
     APLOOP_LOG(info, "fleet merge: listening to " + keyframe_topic(robot));
   }
 

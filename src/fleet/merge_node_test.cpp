@@ -55,7 +55,7 @@ TEST(MergeNode, FindsRobotsByDiscoveryAndNumbersTheirSessions) {
   auto bus = make_in_process_transport();
   MergeNode node(*bus);
   const std::string r = robot_name("wheelpi1");
-  auto pub = bus->advertise<msg::Keyframe>(keyframe_topic(r));
+  auto pub = bus->advertise<msg::Keyframe>(keyframe_topic(r), keyframe_qos());
   double now = 0;
   node.poll(now);  // discovers the topic and subscribes
   ASSERT_EQ(node.robots().size(), 1u);
@@ -84,8 +84,8 @@ TEST(MergeNode, ASecondLiveSenderOfTheSameRobotIsCountedLoggedOnceAndIgnored) {
   MergeNode node(*node_side, o);
   const std::string r = robot_name("flypi");
   node.watch(r);
-  auto pub1 = first->advertise<msg::Keyframe>(keyframe_topic(r));
-  auto pub2 = second->advertise<msg::Keyframe>(keyframe_topic(r));
+  auto pub1 = first->advertise<msg::Keyframe>(keyframe_topic(r), keyframe_qos());
+  auto pub2 = second->advertise<msg::Keyframe>(keyframe_topic(r), keyframe_qos());
   ASSERT_TRUE(pub1.wait_for_matched(1, 5.0));
   ASSERT_TRUE(pub2.wait_for_matched(1, 5.0));
   double now = 0;
@@ -114,14 +114,14 @@ TEST(MergeNode, ARestartedRobotTakesItsNameOverAndIsANewSession) {
   double now = 0;
   {
     auto before = dds();
-    auto pub = before->advertise<msg::Keyframe>(keyframe_topic(r));
+    auto pub = before->advertise<msg::Keyframe>(keyframe_topic(r), keyframe_qos());
     ASSERT_TRUE(pub.wait_for_matched(1, 5.0));
     for (std::uint64_t id = 0; id < 3; ++id) pub.publish(keyframe(r, 1, id));
     poll_until(node, now, [&] { return node.merger().counters().keyframes >= 3; });
     ASSERT_EQ(node.merger().counters().keyframes, 3u);
   }  // the process ends: its participant leaves the domain
   auto after = dds();
-  auto pub = after->advertise<msg::Keyframe>(keyframe_topic(r));
+  auto pub = after->advertise<msg::Keyframe>(keyframe_topic(r), keyframe_qos());
   ASSERT_TRUE(pub.wait_for_matched(1, 5.0));
   // Same session id, keyframe ids from 0 again: the merger must not see repeats.
   for (std::uint64_t id = 0; id < 3; ++id) pub.publish(keyframe(r, 1, id));
@@ -134,6 +134,19 @@ TEST(MergeNode, ARestartedRobotTakesItsNameOverAndIsANewSession) {
   EXPECT_EQ(node.merger().counters().duplicates, 0u);
   ASSERT_EQ(node.sessions().size(), 2u);
   EXPECT_NE(node.sessions()[0].sender, node.sessions()[1].sender);
+}
+
+TEST(MergeNode, AMergingNodeThatStartsLateGetsTheKeyframesSentBefore) {
+  auto robot_side = dds();
+  const std::string r = robot_name("wheelpi3");
+  auto pub = robot_side->advertise<msg::Keyframe>(keyframe_topic(r), keyframe_qos());
+  for (std::uint64_t id = 0; id < 5; ++id) pub.publish(keyframe(r, 1, id));
+  auto node_side = dds();  // starts after the five were sent
+  MergeNode node(*node_side);
+  node.watch(r);
+  double now = 0;
+  poll_until(node, now, [&] { return node.merger().counters().keyframes >= 5; });
+  EXPECT_EQ(node.merger().counters().keyframes, 5u);
 }
 
 }  // namespace

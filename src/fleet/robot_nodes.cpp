@@ -84,7 +84,7 @@ class KeyframePublisherNode final : public robot::Node {
   KeyframePublisherNode(std::string name, robot::NodeOptions o, Transport& t, std::string robot,
                         const std::string& topic, const KeyframeProducerOptions& options)
       : Node(std::move(name), o),
-        pub_(t.advertise<msg::Keyframe>(topic, Qos::defaults())),
+        pub_(t.advertise<msg::Keyframe>(topic, keyframe_qos())),
         robot_(std::move(robot)),
         options_(options) {}
   [[nodiscard]] std::string kind() const override { return "keyframe_publish " + pub_.topic(); }

@@ -17,6 +17,7 @@
 
 #include "aploop/fleet/keyframe.hpp"
 #include "aploop/fleet/messages.hpp"
+#include "aploop/fleet/qos.hpp"
 
 namespace aploop::fleet::msg {
 
@@ -62,6 +63,14 @@ struct Ros2Type<msg::Keyframe> {
   static constexpr Ros2TypeName name{"aploop_msgs::msg::dds_::Keyframe_",
                                      "aploop_msgs/msg/Keyframe"};
 };
+
+/// The keyframe topic's QoS, writers and readers alike: reliable,
+/// transient-local, keep-last 100 (about 50 s of keyframes, 2-4 MB). Not
+/// ROS 2's default depth 10: a writer's keep-last history is all it can
+/// resend, and with 10 a 10 s link cut lost a third of a robot's keyframes
+/// (bench/fleet_netns_faults.sh); transient-local hands the history to a
+/// merging node that starts or restarts late.
+[[nodiscard]] Qos keyframe_qos();
 
 /// The keyframes of robot `robot`: "/<robot>/keyframes" (DDS "rt/<robot>/keyframes").
 [[nodiscard]] std::string keyframe_topic(std::string_view robot);

@@ -39,7 +39,6 @@ struct MergeNodeOptions {
   double discovery_period_s = 1.0;  ///< How often to look for new robots.
   double publish_period_s = 1.0;    ///< How often to publish /tf and the map.
   double takeover_silence_s = 3.0;  ///< Owner silent this long: another sender may take over.
-  std::size_t reader_depth = 100;   ///< Keyframes kept per robot between polls.
   [[nodiscard]] std::string validate(std::string_view owner = "merge node") const;
 };
 
