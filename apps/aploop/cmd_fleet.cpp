@@ -24,6 +24,7 @@
 #include "aploop/fleet/keyframe_msg.hpp"
 #include "aploop/fleet/merge_node.hpp"
 #include "aploop/fleet/synthetic_fleet.hpp"
+#include "aploop/fleet/topic_names.hpp"
 #include "command.hpp"
 #include "fleet_cli.hpp"
 
@@ -110,7 +111,7 @@ void merge(const MergeArgs& a) {
 // ---- replay ---------------------------------------------------------------
 
 struct ReplayArgs {
-  std::string world = "indoor", robot, truth;
+  std::string world = "indoor", robot, name, truth;
   unsigned seed = 1;
   double duration = 24, rate = 1, from = 0, until = -1, wait_matching = 10;
   std::uint64_t session = 1;
@@ -158,9 +159,14 @@ void replay(const ReplayArgs& a) {
   // A restarted process numbers its keyframes from 0 again.
   for (std::size_t i = 0; i < kfs.size(); ++i) kfs[i].id = i;
   require(!kfs.empty(), "fleet replay: no keyframes of " + a.robot + " in [--from, --until)");
+  // --name: the same path under another robot name (more robots than the scenario has).
+  const std::string name = a.name.empty() ? a.robot : a.name;
+  if (const std::string p = fleet::robot_name_problem(name); !p.empty())
+    throw Error("fleet replay: --name '" + name + "': " + p);
+  for (fleet::Keyframe& kf : kfs) kf.robot = name;
   if (!a.truth.empty()) {
     json t;
-    t["robot"] = a.robot;
+    t["robot"] = name;
     t["world"] = a.world;
     t["seed"] = a.seed;
     t["T_world_odom"] = sim3_json(me->robot.T_world_odom);
@@ -180,7 +186,7 @@ void replay(const ReplayArgs& a) {
     write_text_atomically(a.truth, t.dump(1) + "\n", {{}, a.overwrite});
   }
   auto transport = fleet::make_dds_transport({});
-  auto pub = transport->advertise<fleet::msg::Keyframe>(fleet::keyframe_topic(a.robot),
+  auto pub = transport->advertise<fleet::msg::Keyframe>(fleet::keyframe_topic(name),
                                                         fleet::keyframe_qos());
   SigintScope sigint;
   SigtermScope sigterm;
@@ -188,7 +194,7 @@ void replay(const ReplayArgs& a) {
     std::cerr << "fleet replay: no subscriber after " << a.wait_matching
               << " s; publishing anyway\n";
   if (!a.quiet)
-    std::cerr << "fleet replay: " << kfs.size() << " keyframes of " << a.robot << " (" << a.world
+    std::cerr << "fleet replay: " << kfs.size() << " keyframes of " << name << " (" << a.world
               << ", seed " << a.seed << ") on " << pub.topic() << ", rate " << a.rate << "\n";
   const auto start = Steady::now();
   std::size_t sent = 0;
@@ -202,7 +208,7 @@ void replay(const ReplayArgs& a) {
     ++sent;
   }
   pub.wait_for_acknowledgments(2.0);
-  std::cout << "fleet replay: sent " << sent << " of " << kfs.size() << " keyframes of " << a.robot
+  std::cout << "fleet replay: sent " << sent << " of " << kfs.size() << " keyframes of " << name
             << (g_interrupted ? " (interrupted)" : "") << "\n";
 }
 
@@ -346,6 +352,7 @@ void setup_fleet(CLI::App& app, Context& ctx) {
       "replay",
       "Publish one robot of the synthetic fleet scenario as keyframes (a robot stand-in)");
   rc->add_option("--robot", r->robot, "wheelpi1, wheelpi2 or flypi")->required();
+  rc->add_option("--name", r->name, "Publish as this robot name (default: --robot's)");
   rc->add_option("--world", r->world, "office or indoor")->capture_default_str();
   rc->add_option("--seed", r->seed, "Scenario seed (odometry frames, descriptors)")
       ->capture_default_str();
