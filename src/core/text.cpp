@@ -58,6 +58,10 @@ std::string format_number(float value) {
   return {buf, ptr};
 }
 
+std::string at_line(std::string_view source, std::size_t line) {
+  return std::string(source) + ":" + std::to_string(line);
+}
+
 std::string printable(std::string_view s) {
   std::string out;
   for (char c : s.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';

@@ -15,8 +15,8 @@ namespace aploop::exec {
 namespace {
 
 // Cubes of 0.15 kg.
-PhysicsBody box_body(const std::string& name, const Eigen::Vector3d& half,
-                     const Eigen::Vector3d& p) {
+PhysicsBody light_box(const std::string& name, const Eigen::Vector3d& half,
+                      const Eigen::Vector3d& p) {
   return testing::box_body(name, half, p, false, 0.15);
 }
 using testing::table;
@@ -27,8 +27,8 @@ const char* kTwoCubes = R"({"format": "aploop.scene/1", "objects": [
   "sem": ["0 T T", "T 1 N", "T N 2"]})";
 
 std::vector<PhysicsBody> two_cubes() {
-  return {table(), box_body("a", {0.025, 0.025, 0.025}, {0.5, -0.15, 0.025}),
-          box_body("b", {0.04, 0.04, 0.03}, {0.55, 0.15, 0.03})};
+  return {table(), light_box("a", {0.025, 0.025, 0.025}, {0.5, -0.15, 0.025}),
+          light_box("b", {0.04, 0.04, 0.03}, {0.55, 0.15, 0.03})};
 }
 
 TEST(Primitives, PickAndPlacePutsOneCubeOnTheOther) {
@@ -67,7 +67,7 @@ PhysicsBody tray(const std::string& name, const Eigen::Vector3d& p) {
 }
 
 TEST(Primitives, DropLetsTheCubeFallIntoTheTray) {
-  PhysicsWorld world({table(), box_body("a", {0.025, 0.025, 0.025}, {0.5, -0.15, 0.025}),
+  PhysicsWorld world({table(), light_box("a", {0.025, 0.025, 0.025}, {0.5, -0.15, 0.025}),
                       tray("tray", {0.55, 0.15, 0.025})});
   world.step(0.3);
   const sec::Scene ref = sec::parse_scene(R"({"format": "aploop.scene/1", "objects": [
@@ -117,7 +117,7 @@ TEST(Primitives, PushThatCannotReachIsAMissedContact) {
 }
 
 TEST(Primitives, ObjectOutOfReachIsReportedNotMoved) {
-  PhysicsWorld world({table(), box_body("far", {0.025, 0.025, 0.025}, {0.95, 0.55, 0.025})});
+  PhysicsWorld world({table(), light_box("far", {0.025, 0.025, 0.025}, {0.95, 0.55, 0.025})});
   world.step(0.2);
   const PrimitiveResult r = pick_and_place(world, "far", {0.5, 0.0, 0.0});
   EXPECT_EQ(r.status, PrimitiveStatus::unreachable) << r.message;

@@ -50,6 +50,9 @@ idlc_generate(TARGET aploop_fleet_idl FILES ${FLEET_TRANSPORT_IDL} DEFAULT_EXTEN
               INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl DEPENDS ${FLEET_TRANSPORT_IDL})
 get_target_property(_fleet_idl_sources aploop_fleet_idl INTERFACE_SOURCES)
 target_sources(aploop_fleet PRIVATE ${_fleet_idl_sources})
-set_source_files_properties(${_fleet_idl_sources} PROPERTIES COMPILE_OPTIONS -w)
+# idlc's C files stay out of the unity batches: each defines the same static
+# helper names for its own types.
+set_source_files_properties(${_fleet_idl_sources} PROPERTIES COMPILE_OPTIONS -w
+                                                             SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(aploop_fleet PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(aploop_fleet aploop_fleet_idl_generate)

@@ -127,9 +127,9 @@ class Writer {
   std::ostringstream out_;
 };
 
-class Reader {
+class YamlReader {
  public:
-  explicit Reader(std::string what) : what_(std::move(what)) {}
+  explicit YamlReader(std::string what) : what_(std::move(what)) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
     throw Error(what_ + ": " + (path.empty() ? "" : path + ": ") + problem);
@@ -229,7 +229,7 @@ T from_yaml(std::string_view text, std::string_view what) {
                 ", column " + std::to_string(e.mark.column + 1) + ")");
   }
   T m;
-  Reader(label).message(node, m, "");
+  YamlReader(label).message(node, m, "");
   return m;
 }
 

@@ -41,7 +41,7 @@ struct SampleSet {
   msg::TFMessage tf;
 };
 
-msg::PoseStamped pose_sample(int i) {
+msg::PoseStamped peer_pose(int i) {
   msg::PoseStamped p;
   p.header.stamp = {i, 1000u * static_cast<std::uint32_t>(i)};
   p.header.frame_id = "map";
@@ -52,7 +52,7 @@ msg::PoseStamped pose_sample(int i) {
 
 SampleSet sample_set() {
   SampleSet s;
-  for (int i = 0; i < 5; ++i) s.poses.push_back(pose_sample(i));
+  for (int i = 0; i < 5; ++i) s.poses.push_back(peer_pose(i));
   s.imu.header.frame_id = "imu_link";
   s.imu.orientation = {0.1 / 0.974679434, 0.2 / 0.974679434, 0.3 / 0.974679434,
                        0.9 / 0.974679434};  // unit
@@ -164,14 +164,14 @@ TEST(PeerProcess, Serves) {
   } else if (mode == "twenty") {
     auto pub = t->advertise<msg::PoseStamped>(ns + "/late");
     ASSERT_TRUE(pub.wait_for_matched(1, 10));
-    for (int i = 0; i < 20; ++i) pub.publish(pose_sample(i));
+    for (int i = 0; i < 20; ++i) pub.publish(peer_pose(i));
     ASSERT_TRUE(pub.wait_for_acknowledgments(5));
   } else if (mode == "latched") {
     Qos q = Qos::defaults();
     q.durability = Durability::kTransientLocal;
     q.depth = 3;
     auto pub = t->advertise<msg::PoseStamped>(ns + "/latched", q);
-    for (int i = 0; i < 5; ++i) pub.publish(pose_sample(i));
+    for (int i = 0; i < 5; ++i) pub.publish(peer_pose(i));
     detail::wait_until([&] { return pub.matched() > 0; }, 10);
     pub.wait_for_acknowledgments(5);
     detail::wait_until([&] { return pub.matched() == 0; }, 10);
@@ -254,7 +254,7 @@ TEST(CrossProcess, ReaderThatTakesLateGetsTheLastTen) {
   ASSERT_EQ(peer.finish(), 0) << "the peer could not deliver its 20 samples";
   const std::vector<msg::PoseStamped> got = sub.take();
   ASSERT_EQ(got.size(), 10u);
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(got[i], pose_sample(10 + i));
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(got[i], peer_pose(10 + i));
 }
 
 TEST(CrossProcess, TransientLocalHistoryReachesALateReader) {
@@ -282,7 +282,7 @@ TEST(CrossProcess, TransientLocalHistoryReachesALateReader) {
         return got.size() >= 3;
       },
       5.0);
-  EXPECT_EQ(got, (std::vector{pose_sample(2), pose_sample(3), pose_sample(4)}));
+  EXPECT_EQ(got, (std::vector{peer_pose(2), peer_pose(3), peer_pose(4)}));
   sub = t->subscribe<msg::PoseStamped>(ns + "/other", q);  // the peer leaves when unmatched
   EXPECT_EQ(peer.finish(), 0);
 }

@@ -9,7 +9,6 @@ namespace aploop::robot {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-constexpr double kStandardGravity = 9.80665;
 
 std::int16_t saturate(double lsb) {
   return static_cast<std::int16_t>(std::clamp(std::round(lsb), -32768.0, 32767.0));
@@ -76,7 +75,7 @@ std::array<std::uint8_t, 14> FakeMpu6050::sample_bytes() const {
   const auto st = self_test_response();
   std::array<std::uint8_t, 14> b{};
   for (int i = 0; i < 3; ++i) {
-    put16(&b[2 * i], saturate(accel_[i] / kStandardGravity * accel_lsb + st[i]));
+    put16(&b[2 * i], saturate(accel_[i] / mpu::kStandardGravity * accel_lsb + st[i]));
     put16(&b[8 + 2 * i], saturate(gyro_[i] * kRadToDeg * gyro_lsb + st[3 + i]));
   }
   const double t_lsb = model_ == MpuModel::kMpu9250 ? (temperature_c_ - 21.0) * 333.87

@@ -14,7 +14,6 @@ namespace aploop::robot {
 namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-constexpr double kStandardGravity = 9.80665;  // [m/s^2]: the datasheet's g
 // Samples per burst transfer: 18 * 14 = 252 bytes keeps every transfer under
 // the 255-byte limit of SMBus-style adapters and short on a 400 kHz bus.
 constexpr int kBurstSamples = 18;
@@ -144,7 +143,7 @@ auto Mpu6050::with_retries(F&& f) {
 ImuReading Mpu6050::decode(const std::uint8_t* b, double t) const {
   ImuReading r;
   r.t = t;
-  const double accel_scale = kStandardGravity / accel_lsb_per_g();
+  const double accel_scale = mpu::kStandardGravity / accel_lsb_per_g();
   const double gyro_scale = kDegToRad / gyro_lsb_per_dps();
   for (int i = 0; i < 3; ++i) {
     r.accel[i] = be16(b + 2 * i) * accel_scale;

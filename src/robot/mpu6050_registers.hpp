@@ -8,6 +8,9 @@
 
 namespace aploop::robot::mpu {
 
+// [m/s^2]: the datasheet's g, what one g of the range settings means.
+inline constexpr double kStandardGravity = 9.80665;
+
 inline constexpr std::uint8_t kSelfTestX = 0x0D;  // XA_TEST[4:2] | XG_TEST[4:0] (sec. 4.1)
 inline constexpr std::uint8_t kSelfTestY = 0x0E;
 inline constexpr std::uint8_t kSelfTestZ = 0x0F;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "aploop/robot/fake_mpu6050.hpp"
 #include "mpu6050_registers.hpp"
@@ -18,8 +19,6 @@ namespace aploop::robot {
 namespace {
 
 using testing::error_of;
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Emulated chip, bus and clock moving together.
 struct Rig {
@@ -65,7 +64,7 @@ TEST(Mpu6050, ReadsTheFifoInSiUnitsWithStampsOnePeriodApart) {
   const double now = rig.clock.now();
   for (std::size_t i = 0; i < r.size(); ++i) {
     // Within one LSB: 1/65.5 deg/s and 1/8192 g.
-    EXPECT_LT((r[i].gyro - gyro).cwiseAbs().maxCoeff(), kPi / 180.0 / 65.5);
+    EXPECT_LT((r[i].gyro - gyro).cwiseAbs().maxCoeff(), std::numbers::pi / 180.0 / 65.5);
     EXPECT_LT((r[i].accel - accel).cwiseAbs().maxCoeff(), 9.80665 / 8192.0);
     EXPECT_NEAR(r[i].temperature_c, 31.0, 1.0 / 340.0);
     EXPECT_NEAR(r[i].t, now - 0.005 * (9 - double(i)), 1e-12);

@@ -18,8 +18,8 @@ namespace {
 
 using testing::error_of;
 
-struct Rig {
-  explicit Rig(Pca9685Options options = {})
+struct PwmRig {
+  explicit PwmRig(Pca9685Options options = {})
       : pwm(bus, options, [this](double s) { chip.advance(s); }) {
     bus.attach(0x40, chip);
   }
@@ -39,7 +39,7 @@ TEST(Pca9685, PrescaleFollowsTheDataSheetFormula) {
 
 TEST(Pca9685, InitialisesAsleepThenWakesWithEveryChannelOff) {
   for (double f : {50.0, 100.0, 200.0, 400.0}) {
-    Rig rig(Pca9685Options{0x40, f, 25e6});
+    PwmRig rig(Pca9685Options{0x40, f, 25e6});
     EXPECT_TRUE(rig.chip.asleep());
     rig.pwm.initialise();
     EXPECT_FALSE(rig.chip.asleep());
@@ -51,7 +51,7 @@ TEST(Pca9685, InitialisesAsleepThenWakesWithEveryChannelOff) {
 }
 
 TEST(Pca9685, PulsesInMicrosecondsAtTheRealFrequency) {
-  Rig rig(Pca9685Options{0x40, 400.0, 25e6});
+  PwmRig rig(Pca9685Options{0x40, 400.0, 25e6});
   rig.pwm.initialise();
   const double count_us = 1e6 / rig.pwm.frequency_hz() / 4096;  // ~0.6 us
   for (double us : {1000.0, 1500.0, 2000.0}) {
@@ -69,7 +69,7 @@ TEST(Pca9685, PulsesInMicrosecondsAtTheRealFrequency) {
 }
 
 TEST(Pca9685, SleepAndRestartResumeThePwm) {
-  Rig rig;
+  PwmRig rig;
   rig.pwm.initialise();
   rig.pwm.set_pulse_us(0, 1500);
   rig.pwm.sleep();
@@ -83,7 +83,7 @@ TEST(Pca9685, SleepAndRestartResumeThePwm) {
 }
 
 TEST(Pca9685, RefusesBadChannelsPulsesAndAMissingChip) {
-  Rig rig(Pca9685Options{0x40, 400.0, 25e6});
+  PwmRig rig(Pca9685Options{0x40, 400.0, 25e6});
   rig.pwm.initialise();
   EXPECT_EQ(error_of([&] { rig.pwm.set_pulse_us(16, 1000); }),
             "PCA9685 at 0x40 on fake-i2c: channel 16: must be in [0, 15]");
@@ -106,7 +106,7 @@ namespace aploop::robot {
 namespace {
 
 TEST(EscMotors, MapsThrottleToPulsesAndStopsAtTheMinimum) {
-  Rig rig(Pca9685Options{0x40, 400.0, 25e6});
+  PwmRig rig(Pca9685Options{0x40, 400.0, 25e6});
   rig.pwm.initialise();
   EscMotors motors(rig.pwm, EscOptions{{0, 1, 2, 3}, 1000, 2000});
   const std::vector<double> throttle{0.0, 0.25, 0.5, 1.0};
@@ -124,7 +124,7 @@ TEST(EscMotors, MapsThrottleToPulsesAndStopsAtTheMinimum) {
 }
 
 TEST(EscMotors, ReversibleEscsStopAtTheMiddlePulse) {
-  Rig rig(Pca9685Options{0x40, 50.0, 25e6});
+  PwmRig rig(Pca9685Options{0x40, 50.0, 25e6});
   rig.pwm.initialise();
   EscOptions o{{0, 1}, 1000, 2000};
   o.reversible = true;
@@ -137,7 +137,7 @@ TEST(EscMotors, ReversibleEscsStopAtTheMiddlePulse) {
 }
 
 TEST(EscMotors, StopFallsBackToAllOffWhenThePulsesCannotBeWritten) {
-  Rig rig;
+  PwmRig rig;
   rig.pwm.initialise();
   EscMotors motors(rig.pwm, EscOptions{{0, 1}, 1000, 2000});
   motors.command(std::vector<double>{0.5, 0.5});

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "aploop/robot/waypoint_follower.hpp"
 #include "aploop/robot/wheel_odometry.hpp"
@@ -13,15 +14,14 @@
 namespace aploop::robot {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 TEST(WheelOdometry, IntegratesArcsExactlyForConstantTurns) {
   // Wheels 0.1 m apart; left 0.5 pi * 0.95, right 0.5 pi * 1.05: a quarter
   // circle of radius 1 m around (0, 1).
   WheelOdometry odo(0.1);
   odo.update(0, 0);
-  for (int k = 1; k <= 1000; ++k) odo.update(k * 0.95 * kPi / 2 / 1000, k * 1.05 * kPi / 2 / 1000);
-  EXPECT_NEAR(odo.pose().heading, kPi / 2, 1e-9);
+  for (int k = 1; k <= 1000; ++k)
+    odo.update(k * 0.95 * std::numbers::pi / 2 / 1000, k * 1.05 * std::numbers::pi / 2 / 1000);
+  EXPECT_NEAR(odo.pose().heading, std::numbers::pi / 2, 1e-9);
   EXPECT_NEAR(odo.pose().x, 1.0, 1e-6);
   EXPECT_NEAR(odo.pose().y, 1.0, 1e-6);
 }
@@ -38,7 +38,8 @@ TEST(WaypointFollower, DrivesASquareOnWheelOdometry) {
   WheelOdometry odo(P.wheel_base);
   constexpr int kCounts = 1440;  // x4 counts per wheel turn
   auto counts_to_m = [&](double angle) {
-    return std::floor(angle / (2 * kPi) * kCounts) * 2 * kPi / kCounts * P.wheel_radius;
+    return std::floor(angle / (2 * std::numbers::pi) * kCounts) * 2 * std::numbers::pi / kCounts *
+           P.wheel_radius;
   };
   double closest[4] = {1e9, 1e9, 1e9, 1e9};
   bool done = false;

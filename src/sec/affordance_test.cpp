@@ -4,22 +4,17 @@
 
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/simulate.hpp"
+#include "scenario_test_data.hpp"
 
 namespace aploop::sec {
 namespace {
 
-const std::string kDir = std::string(APLOOP_SOURCE_DIR) + "/data/scenarios/";
+using test::kScenarioDir;
 
-Binding bind(const Scene& s, const std::string& main, const std::string& second = "",
-             bool primary = false) {
-  Binding b;
-  b.main = *s.find(main);
-  if (!second.empty()) (primary ? b.primary : b.secondary) = static_cast<int>(*s.find(second));
-  return b;
-}
+using test::bind;
 
 TEST(Affordance, Scenario2BoardCarriesTwoTowers) {
-  const Scene s = load_scene(kDir + "scenario2.json");
+  const Scene s = load_scene(kScenarioDir + "scenario2.json");
   const auto& ont = Ontology::builtin();
   const auto r = check_action(s, ont.get("put on top"), bind(s, "cutting board", "plate"));
   EXPECT_FALSE(r.ok);
@@ -36,7 +31,7 @@ TEST(Affordance, Scenario2BoardCarriesTwoTowers) {
 }
 
 TEST(Affordance, Scenario1PushTogetherHoldsAndYieldsShape2) {
-  const Scene s = load_scene(kDir + "scenario1.json");
+  const Scene s = load_scene(kScenarioDir + "scenario1.json");
   const auto& a = Ontology::builtin().get("push together");
   const auto b = bind(s, "red apple", "pedestal");
   ASSERT_TRUE(check_action(s, a, b).ok);
@@ -50,7 +45,7 @@ TEST(Affordance, Scenario1PushTogetherHoldsAndYieldsShape2) {
 }
 
 TEST(Affordance, RolesAreChecked) {
-  const Scene s = load_scene(kDir + "scenario1.json");
+  const Scene s = load_scene(kScenarioDir + "scenario1.json");
   const auto& ont = Ontology::builtin();
   auto r = check_action(s, ont.get("put on top"), bind(s, "red apple"));
   EXPECT_FALSE(r.ok);
@@ -64,7 +59,7 @@ TEST(Affordance, RolesAreChecked) {
 }
 
 TEST(Affordance, TableForScenario3ListsCandidatesAndKnowledge) {
-  const Scene s = load_scene(kDir + "scenario3.json");
+  const Scene s = load_scene(kScenarioDir + "scenario3.json");
   const auto& ont = Ontology::builtin();
   const auto rows = afford_all(s, ont, *s.find("bottle"), std::nullopt, std::nullopt);
   ASSERT_EQ(rows.size(), ont.actions().size());
@@ -90,7 +85,7 @@ TEST(Affordance, TableForScenario3ListsCandidatesAndKnowledge) {
 TEST(Affordance, ApproachDirectionComesFromEsecVectors) {
   // The spec's ESEC example: table 0, main 1 on it, hand-side blocked by a
   // neighbour toward -x.
-  Scene s = load_scene(kDir + "scenario1.json");
+  Scene s = load_scene(kScenarioDir + "scenario1.json");
   s.set_vectors(3, 0, {Eigen::Vector3d(0, 0, -1)});
   s.set_vectors(3, 2, {Eigen::Vector3d(-0.6, 0, -0.8)});
   const auto d = approach_direction(s, 3);

@@ -3,18 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "aploop/sec/scene_json.hpp"
+#include "scenario_test_data.hpp"
 
 namespace aploop::sec {
 namespace {
 
-const std::string kDir = std::string(APLOOP_SOURCE_DIR) + "/data/scenarios/";
+using test::kScenarioDir;
 
-Binding bind(const Scene& s, const std::string& main, const std::string& second = "") {
-  Binding b;
-  b.main = *s.find(main);
-  if (!second.empty()) b.secondary = static_cast<int>(*s.find(second));
-  return b;
-}
+using test::bind;
 
 TEST(Chain, PickAndPlaceHasFiveKeyframes) {
   // The spec: pick and place of an apple from a plate to the table has five
@@ -33,7 +29,7 @@ TEST(Chain, PickAndPlaceHasFiveKeyframes) {
 }
 
 TEST(Chain, FramesWithoutChangesAreNotKeyframesAndMissingObjectsAreAbsent) {
-  const Scene s = load_scene(kDir + "scenario4.json");
+  const Scene s = load_scene(kScenarioDir + "scenario4.json");
   const auto& cut = Ontology::builtin().get("cut");
   const Sec sec = action_sec(s, cut, bind(s, "cucumber", "knife"));
   // The piece is A until the cut, then T with the cucumber.
@@ -49,8 +45,8 @@ TEST(Chain, FramesWithoutChangesAreNotKeyframesAndMissingObjectsAreAbsent) {
 }
 
 TEST(Chain, SimilarityRecognisesTheAction) {
-  const Scene s2 = load_scene(kDir + "scenario2.json");
-  const Scene s1 = load_scene(kDir + "scenario1.json");
+  const Scene s2 = load_scene(kScenarioDir + "scenario2.json");
+  const Scene s1 = load_scene(kScenarioDir + "scenario1.json");
   const auto& ont = Ontology::builtin();
   // Templates from scenario 1; the observation from scenario 2.
   const Sec observed = action_sec(s2, ont.get("put on top"), bind(s2, "red apple", "plate"));

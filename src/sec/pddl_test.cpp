@@ -5,11 +5,12 @@
 #include <sstream>
 
 #include "aploop/sec/scene_json.hpp"
+#include "scenario_test_data.hpp"
 
 namespace aploop::sec {
 namespace {
 
-const std::string kDir = std::string(APLOOP_SOURCE_DIR) + "/data/scenarios/";
+using test::kScenarioDir;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -19,7 +20,7 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 TEST(Pddl, Scenario2PlanUsesDomainActionsAndOurCosts) {
-  const Scene s = load_scene(kDir + "scenario2.json");
+  const Scene s = load_scene(kScenarioDir + "scenario2.json");
   const auto& ont = Ontology::builtin();
   const Goal g = make_goal(s, ont, "put on top", "cutting board", "", "plate", "s2");
   const auto r = Planner(ont).plan(s, g, {});
@@ -49,14 +50,14 @@ TEST(Pddl, Scenario2PlanUsesDomainActionsAndOurCosts) {
 
 TEST(Pddl, CutSpawnsASparePieceAndPourRevealsTheContent) {
   const auto& ont = Ontology::builtin();
-  const Scene s4 = load_scene(kDir + "scenario4.json");
+  const Scene s4 = load_scene(kScenarioDir + "scenario4.json");
   const Goal cut = make_goal(s4, ont, "cut", "cucumber", "", "knife", "s4");
   const auto r = Planner(ont).plan(s4, cut, {});
   const auto t = to_pddl(s4, cut, ont, &r.plans[0]);
   EXPECT_EQ(lines(t.plan)[0], "(target-cut-1 cucumber knife table holder piece1 holder)");
   EXPECT_NE(t.domain.find("(spare ?x)"), std::string::npos);
   EXPECT_NE(t.problem.find("(spare piece1)"), std::string::npos);
-  const Scene s3 = load_scene(kDir + "scenario3.json");
+  const Scene s3 = load_scene(kScenarioDir + "scenario3.json");
   const Goal pour = make_goal(s3, ont, "pour", "bottle", "", "bowl", "s3");
   const auto t3 = to_pddl(s3, pour, ont, nullptr);
   const auto at = t3.domain.find("(:action pour-1\n");

@@ -5,11 +5,12 @@
 #include "aploop/core/error.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/structure.hpp"
+#include "scenario_test_data.hpp"
 
 namespace aploop::sec {
 namespace {
 
-const std::string kDir = std::string(APLOOP_SOURCE_DIR) + "/data/scenarios/";
+using test::kScenarioDir;
 
 struct Expect {
   std::string action, main, second;
@@ -30,7 +31,7 @@ std::vector<std::string> describe(const Plan& p) {
 PlanResult plan_scenario(const std::string& file, const std::string& action,
                          const std::string& main, const std::string& secondary,
                          PlannerOptions o = {}) {
-  const Scene s = load_scene(kDir + file);
+  const Scene s = load_scene(kScenarioDir + file);
   const Planner planner(Ontology::builtin());
   const Goal g = make_goal(s, Ontology::builtin(), action, main, "", secondary, file);
   auto r = planner.plan(s, g, o);
@@ -69,7 +70,7 @@ TEST(Scenarios, ThreeEmptyTheBowlThenPour) {
 }
 
 TEST(Scenarios, ThreePourTheAbsentSauceIsBadInput) {
-  const Scene s = load_scene(kDir + "scenario3.json");
+  const Scene s = load_scene(kScenarioDir + "scenario3.json");
   try {
     (void)make_goal(s, Ontology::builtin(), "pour", "sauce", "", "bowl", "scenario3.json");
     FAIL();

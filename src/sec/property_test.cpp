@@ -43,7 +43,7 @@ int shortest(const Planner& p, const Scene& start, const Goal& g, int max_length
   return -1;
 }
 
-std::string describe(const Plan& p) {
+std::string plan_text(const Plan& p) {
   std::string d;
   for (const auto& s : p.steps) {
     d += s.action->name + "(" + s.main + "," + s.secondary + s.primary + ") ";
@@ -101,15 +101,15 @@ TEST(PlannerProperties, AStarMatchesTreeAndExhaustiveBfsOnSmallScenes) {
     if (bfs < 0) continue;
     ++solved;
     multi_step += bfs > 1 ? 1 : 0;
-    EXPECT_EQ(static_cast<int>(best.plans[0].actions()), bfs);    // no shorter plan exists
-    EXPECT_EQ(describe(best.plans[0]), describe(full.plans[0]));  // same top-ranked plan
+    EXPECT_EQ(static_cast<int>(best.plans[0].actions()), bfs);      // no shorter plan exists
+    EXPECT_EQ(plan_text(best.plans[0]), plan_text(full.plans[0]));  // same top-ranked plan
     EXPECT_EQ(best.plans[0].sec_length, full.plans[0].sec_length);
     // The bound only prunes branches that cannot finish: same solution set.
     PlannerOptions bounded = tree;
     bounded.use_bound = true;
     EXPECT_EQ(planner.plan(s, g, bounded).solutions, full.solutions);
     for (std::size_t k = 0; k < full.plans.size(); ++k) {
-      ASSERT_EQ(check_plan(s, g, full.plans[k]), "") << describe(full.plans[k]);
+      ASSERT_EQ(check_plan(s, g, full.plans[k]), "") << plan_text(full.plans[k]);
       if (k > 0) {
         EXPECT_FALSE(ranks_before(full.plans[k], full.plans[k - 1]));
       }

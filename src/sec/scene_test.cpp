@@ -6,11 +6,12 @@
 #include "aploop/sec/dot.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/structure.hpp"
+#include "scenario_test_data.hpp"
 
 namespace aploop::sec {
 namespace {
 
-const std::string kDir = std::string(APLOOP_SOURCE_DIR) + "/data/scenarios/";
+using test::kScenarioDir;
 
 std::string error_of(const std::string& text) {
   try {
@@ -22,7 +23,7 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Scene, LoadsScenarioWithSupportsAndAbsentContent) {
-  const Scene s = load_scene(kDir + "scenario3.json");
+  const Scene s = load_scene(kScenarioDir + "scenario3.json");
   ASSERT_EQ(s.size(), 5u);
   const auto bottle = *s.find("bottle");
   const auto sauce = *s.find("sauce");
@@ -79,7 +80,7 @@ TEST(Scene, MoreObjectsThanTheLimitAreRefused) {
 }
 
 TEST(Scene, JsonRoundTripKeepsState) {
-  const Scene s = load_scene(kDir + "scenario4.json");
+  const Scene s = load_scene(kScenarioDir + "scenario4.json");
   const Scene t = parse_scene(scene_to_json(s), "roundtrip");
   EXPECT_TRUE(s.same_state(t));
   EXPECT_EQ(s.state_hash(), t.state_hash());
@@ -143,7 +144,7 @@ TEST(Scene, RejectsBadInputWithOneLineNamingTheProblem) {
 }
 
 TEST(Scene, AddingAnObjectKeepsCopiesIndependent) {
-  Scene a = load_scene(kDir + "scenario1.json");
+  Scene a = load_scene(kScenarioDir + "scenario1.json");
   Scene b = a;
   ObjectInfo info;
   info.id = 9;
@@ -158,7 +159,7 @@ TEST(Scene, AddingAnObjectKeepsCopiesIndependent) {
 }
 
 TEST(Scene, DotExportShowsSupportsAndAbsentObjects) {
-  const auto dot = scene_to_dot(load_scene(kDir + "scenario3.json"), "scenario 3");
+  const auto dot = scene_to_dot(load_scene(kScenarioDir + "scenario3.json"), "scenario 3");
   EXPECT_NE(dot.find("graph scene {"), std::string::npos);
   EXPECT_NE(dot.find("n2 -- n1 [dir=forward, penwidth=2, label=\"on\"]"), std::string::npos);
   EXPECT_NE(dot.find("dashed"), std::string::npos);  // the hidden sauce

@@ -11,7 +11,7 @@ namespace {
 
 const std::string kData = std::string(APLOOP_SOURCE_DIR) + "/data/";
 
-std::vector<std::string> describe(const Plan& p) {
+std::vector<std::string> step_names(const Plan& p) {
   std::vector<std::string> out;
   for (const auto& s : p.steps) {
     out.push_back(s.action->name + " " + s.main +
@@ -33,9 +33,10 @@ using Task = Fixture;
 TEST_F(Task, Scenario4WithTheKitchenRuleCutsOnTheBoard) {
   const auto r = plan_task(planner, s4, cut, &kitchen, {}, "scenario4.json");
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
-  EXPECT_EQ(describe(r.plans[0]), (std::vector<std::string>{"put on top green apple -> table",
-                                                            "put on top cucumber -> cutting board",
-                                                            "cut cucumber -> knife"}));
+  EXPECT_EQ(
+      step_names(r.plans[0]),
+      (std::vector<std::string>{"put on top green apple -> table",
+                                "put on top cucumber -> cutting board", "cut cucumber -> knife"}));
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes[0].find("cut and chop happen on a cutting board"), std::string::npos);
   EXPECT_EQ(r.atomic.size(), 2u);  // the preparation and the cut
@@ -44,7 +45,7 @@ TEST_F(Task, Scenario4WithTheKitchenRuleCutsOnTheBoard) {
 TEST_F(Task, Scenario4WithoutRulesCutsNowOnTheTable) {
   const auto r = plan_task(planner, s4, cut, nullptr, {}, "scenario4.json");
   ASSERT_EQ(r.status, PlanStatus::kSolved);
-  EXPECT_EQ(describe(r.plans[0]), (std::vector<std::string>{"cut cucumber -> knife"}));
+  EXPECT_EQ(step_names(r.plans[0]), (std::vector<std::string>{"cut cucumber -> knife"}));
 }
 
 TEST_F(Task, Scenario4ReplansAfterTheMissedCutAndTheDroppedKnife) {
@@ -60,7 +61,7 @@ TEST_F(Task, Scenario4ReplansAfterTheMissedCutAndTheDroppedKnife) {
   ASSERT_FALSE(again.differences.empty());
   EXPECT_EQ(again.differences[0], "'cucumber piece': predicted present, not observed");
   ASSERT_EQ(again.plan.status, PlanStatus::kSolved) << again.plan.message;
-  EXPECT_EQ(describe(again.plan.plans[0]), (std::vector<std::string>{"cut cucumber -> knife"}));
+  EXPECT_EQ(step_names(again.plan.plans[0]), (std::vector<std::string>{"cut cucumber -> knife"}));
   // Then the knife slipped from the hand onto the table: the error routine
   // (a rule) puts it back into its holder first.
   Scene dropped = observed;
@@ -72,7 +73,7 @@ TEST_F(Task, Scenario4ReplansAfterTheMissedCutAndTheDroppedKnife) {
   const auto routine = replan(planner, observed, dropped, cut, &kitchen, {}, "observed");
   EXPECT_TRUE(routine.deviated);
   ASSERT_EQ(routine.plan.status, PlanStatus::kSolved) << routine.plan.message;
-  EXPECT_EQ(describe(routine.plan.plans[0]),
+  EXPECT_EQ(step_names(routine.plan.plans[0]),
             (std::vector<std::string>{"put on top knife -> holder", "cut cucumber -> knife"}));
   // No deviation: nothing to re-plan.
   EXPECT_FALSE(replan(planner, observed, observed, cut, &kitchen, {}, "x").deviated);
@@ -97,7 +98,7 @@ TEST_F(Task, PourTheSauceMeansPourTheBottleWithTheRule) {
   EXPECT_THROW(plan_task(planner, s3, t, nullptr, {}, "scenario3.json"), Error);
   const auto r = plan_task(planner, s3, t, &kitchen, {}, "scenario3.json");
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
-  EXPECT_EQ(describe(r.plans[0]),
+  EXPECT_EQ(step_names(r.plans[0]),
             (std::vector<std::string>{"put on top red apple -> table", "pour bottle -> bowl"}));
 }
 
@@ -126,7 +127,7 @@ TEST_F(Task, NestedRecipeExpandsInOrderAndPlansEachPart) {
                               "kitchen");
   const auto r = plan_task(planner, s, kitchen.expand_recipe("prepare dinner"), &kitchen, {}, "k");
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
-  EXPECT_EQ(describe(r.plans[0]),
+  EXPECT_EQ(step_names(r.plans[0]),
             (std::vector<std::string>{"put on top cucumber -> cutting board",
                                       "cut cucumber -> knife", "pour bottle -> bowl"}));
 }

@@ -26,10 +26,6 @@ std::string printable(std::string_view cell) {
   return aploop::printable(cell) + (cell.size() > 40 ? "..." : "");
 }
 
-std::string at_line(const std::string& source, std::size_t line) {
-  return source + ":" + std::to_string(line);
-}
-
 // Calls fn(line, line_no) for every line, refusing binary data up front.
 template <typename Fn>
 void for_each_line(std::string_view text, const std::string& source, const char* kind, Fn fn) {

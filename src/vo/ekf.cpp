@@ -19,10 +19,6 @@ using Matrix3 = Eigen::Matrix3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
-bool finite_sample(const ImuSample& s) {
-  return std::isfinite(s.t) && s.gyro.allFinite() && s.accel.allFinite();
-}
-
 }  // namespace
 
 std::string EkfOptions::validate(std::string_view owner) const {
@@ -276,7 +272,7 @@ bool Ekf::hold(const ImuSample& held, double t, bool gap) {
 }
 
 ImuStatus Ekf::propagate(const ImuSample& s) {
-  if (!finite_sample(s)) {
+  if (!s.finite()) {
     ++counters_.imu_non_finite;
     return ImuStatus::kNonFinite;
   }

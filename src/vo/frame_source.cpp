@@ -17,10 +17,6 @@ namespace aploop::vo {
 namespace fs = std::filesystem;
 namespace {
 
-std::string at_line(const std::string& source, std::size_t line) {
-  return source + ":" + std::to_string(line);
-}
-
 std::string size_text(cv::Size s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }

@@ -18,7 +18,7 @@ namespace aploop::vo {
 namespace {
 namespace fs = std::filesystem;
 
-void write(const fs::path& p, const std::string& text) {
+void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
@@ -50,7 +50,7 @@ TEST(ImageFolder, StampsFromNumericFileNamesSortedByValue) {
   image(d / "1000000000.png");
   image(d / "999999999.png");
   image(d / "1403636579763555584.png");
-  write(d / "notes.md", "not an image\n");
+  write_text(d / "notes.md", "not an image\n");
   ImageFolderSource s(d);
   EXPECT_EQ(s.stamp_origin(), StampOrigin::file_names);
   EXPECT_EQ(s.total(), 3u);
@@ -69,22 +69,22 @@ TEST(ImageFolder, StampsFromTimesFile) {
   image(d / "000001.png");
   image(d / "000002.png");
   // Seconds with more digits than a double keeps are still exact in ns.
-  write(d / "times.txt", "# seconds\n1403636579.763555584\n1403636579.8135554565\n1.5e9\n");
+  write_text(d / "times.txt", "# seconds\n1403636579.763555584\n1403636579.8135554565\n1.5e9\n");
   ImageFolderSource s(d);
   EXPECT_EQ(s.stamp_origin(), StampOrigin::times_txt);  // wins over the numeric names
   EXPECT_EQ(stamps_of(s), (std::vector<std::int64_t>{1403636579763555584, 1403636579813555457,
                                                      1500000000000000000}));
-  write(d / "times.txt", "5\n10\n15\n");  // integers are nanoseconds
+  write_text(d / "times.txt", "5\n10\n15\n");  // integers are nanoseconds
   ImageFolderSource ns(d);
   EXPECT_EQ(stamps_of(ns), (std::vector<std::int64_t>{5, 10, 15}));
-  write(d / "times.txt", "0.0\n0.1\n");
+  write_text(d / "times.txt", "0.0\n0.1\n");
   EXPECT_NE(
       error_of([&] { ImageFolderSource bad(d); }).find("times.txt: 2 timestamps for 3 images"),
       std::string::npos);
-  write(d / "times.txt", "0.0\n0.1 extra\n0.2\n");
+  write_text(d / "times.txt", "0.0\n0.1 extra\n0.2\n");
   EXPECT_NE(error_of([&] { ImageFolderSource bad(d); }).find("times.txt:2: expected one"),
             std::string::npos);
-  write(d / "times.txt", "0.0\n-0.1\n0.2\n");
+  write_text(d / "times.txt", "0.0\n-0.1\n0.2\n");
   EXPECT_NE(error_of([&] { ImageFolderSource bad(d); }).find("times.txt:2"), std::string::npos);
 }
 
@@ -93,7 +93,7 @@ TEST(ImageFolder, StampsFromDataCsvBesideTheImages) {
   const fs::path d = tmp_csv.path();
   image(d / "b.png");
   image(d / "a.png");
-  write(d / "data.csv", "#timestamp [ns],filename\n20,b.png\n10,a.png\n");
+  write_text(d / "data.csv", "#timestamp [ns],filename\n20,b.png\n10,a.png\n");
   ImageFolderSource s(d);
   EXPECT_EQ(s.stamp_origin(), StampOrigin::data_csv);
   EXPECT_EQ(s.order().decreasing, 1u);  // kept as listed, flagged
@@ -101,7 +101,7 @@ TEST(ImageFolder, StampsFromDataCsvBesideTheImages) {
   ASSERT_TRUE(f);
   EXPECT_EQ(f->name, "b.png");
   EXPECT_EQ(f->stamp_ns, 20);
-  write(d / "data.csv", "#timestamp [ns],filename\n20,b.png\n30,c.png\n");
+  write_text(d / "data.csv", "#timestamp [ns],filename\n20,b.png\n30,c.png\n");
   const std::string msg = error_of([&] { ImageFolderSource bad(d); });
   EXPECT_NE(msg.find("data.csv:3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("c.png"), std::string::npos) << msg;
@@ -135,7 +135,7 @@ TEST(ImageFolder, CorruptImageIsReportedWhenRead) {
   const aploop::testing::TempDir tmp_corrupt("vo-frames-corrupt");
   const fs::path d = tmp_corrupt.path();
   image(d / "100.png");
-  write(d / "200.png", "\x89PNG\r\n\x1a\n truncated garbage");
+  write_text(d / "200.png", "\x89PNG\r\n\x1a\n truncated garbage");
   ImageFolderSource s(d);  // opening does not decode
   EXPECT_TRUE(s.next().has_value());
   const std::string msg = error_of([&] { s.next(); });

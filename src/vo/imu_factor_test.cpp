@@ -38,10 +38,10 @@ Keyframe keyframe(const sim::FlightState& s, const Eigen::Vector3d& bg, const Ei
   return k;
 }
 
-struct Flight {
+struct FactorFlight {
   sim::FlightTrajectory traj;
   std::vector<ImuSample> imu;
-  Flight()
+  FactorFlight()
       : traj([] {
           const auto spec = sim::make_scene("urban-canyon", sim::Preset::kFull, 4, false);
           return sim::FlightTrajectory(spec.design, spec.duration);
@@ -53,7 +53,7 @@ struct Flight {
 };
 
 TEST(ImuFactor, GradientCheckerAcceptsTheJacobiansOnTheManifold) {
-  const Flight f;
+  const FactorFlight f;
   const auto pre = ImuPreintegration::between(f.imu, 20.0, 20.5, Eigen::Vector3d(0.001, 0, 0),
                                               Eigen::Vector3d(0, 0.02, 0));
   const ImuFactor factor(pre, kGravity);
@@ -102,7 +102,7 @@ TEST(ImuFactor, AChainOfKeyframesSolvesBackToTheTruth) {
   // Five keyframes 0.5 s apart with only IMU factors and the first one held:
   // the others are determined by the IMU, so a Ceres solve from perturbed
   // starts must land on the truth up to the preintegration error.
-  const Flight f;
+  const FactorFlight f;
   PreintegrationNoise noise;  // weights: the MEMS densities
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   std::vector<Keyframe> kf, truth;

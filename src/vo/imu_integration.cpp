@@ -7,14 +7,6 @@
 
 namespace aploop::vo {
 
-namespace {
-
-bool finite_sample(const ImuSample& s) {
-  return std::isfinite(s.t) && s.gyro.allFinite() && s.accel.allFinite();
-}
-
-}  // namespace
-
 Eigen::Quaterniond integrate_rotation(std::span<const ImuSample> samples, double t0, double t1,
                                       const Eigen::Vector3d& gyro_bias) {
   require(std::isfinite(t0) && std::isfinite(t1) && t1 >= t0,
@@ -36,7 +28,7 @@ Eigen::Quaterniond integrate_rotation(std::span<const ImuSample> samples, double
   };
   const ImuSample* prev = nullptr;
   for (const ImuSample& s : samples) {
-    if (!finite_sample(s)) continue;
+    if (!s.finite()) continue;
     if (prev == nullptr) {
       piece(t0, s.gyro, s.t, s.gyro);  // held before the first sample
     } else {
@@ -55,7 +47,7 @@ StaticAlignment align_static(std::span<const ImuSample> samples) {
   StaticAlignment out;
   Eigen::Vector3d sum_a = Eigen::Vector3d::Zero(), sum_g = Eigen::Vector3d::Zero();
   for (const ImuSample& s : samples) {
-    if (!finite_sample(s)) continue;
+    if (!s.finite()) continue;
     sum_a += s.accel;
     sum_g += s.gyro;
     ++out.used;
@@ -68,7 +60,7 @@ StaticAlignment align_static(std::span<const ImuSample> samples) {
   require(f > 1.0, "align_static: mean specific force below 1 m/s^2, no gravity direction");
   double spread = 0;
   for (const ImuSample& s : samples) {
-    if (finite_sample(s)) spread += std::pow(s.accel.norm() - f, 2);
+    if (s.finite()) spread += std::pow(s.accel.norm() - f, 2);
   }
   out.accel_spread = std::sqrt(spread / n);
   // At rest the accelerometer measures R^T (0, 0, g): the world's up axis in

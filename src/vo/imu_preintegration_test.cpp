@@ -20,9 +20,9 @@ namespace {
 
 const Eigen::Vector3d kGravity(0, 0, -sim::kGravity);
 
-struct Flight {
+struct PreintFlight {
   sim::FlightTrajectory traj;
-  explicit Flight(const char* scene)
+  explicit PreintFlight(const char* scene)
       : traj([&] {
           const auto spec = sim::make_scene(scene, sim::Preset::kFull, 4, false);
           return sim::FlightTrajectory(spec.design, spec.duration);
@@ -47,8 +47,8 @@ struct DeltaError {
   double rot = 0, vel = 0, pos = 0;
 };
 
-DeltaError delta_error(const Flight& f, const std::vector<ImuSample>& imu, double t0, double t1,
-                       const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) {
+DeltaError delta_error(const PreintFlight& f, const std::vector<ImuSample>& imu, double t0,
+                       double t1, const Eigen::Vector3d& bg, const Eigen::Vector3d& ba) {
   const auto pre = ImuPreintegration::between(imu, t0, t1, bg, ba);
   const NavState i = f.state(t0), j = f.state(t1);
   const double dt = t1 - t0;
@@ -62,7 +62,7 @@ DeltaError delta_error(const Flight& f, const std::vector<ImuSample>& imu, doubl
 
 TEST(ImuPreintegration, MatchesTheSimulatedFlightAndConvergesAtSecondOrder) {
   // The urban canyon turns and accelerates hardest of the catalogue's flights.
-  const Flight f("urban-canyon");
+  const PreintFlight f("urban-canyon");
   const Eigen::Vector3d bg(0.004, -0.003, 0.006), ba(0.05, -0.08, 0.03);
   const auto imu200 = f.imu(200, bg, ba), imu400 = f.imu(400, bg, ba);
   DeltaError worst200, worst400;
@@ -92,7 +92,7 @@ TEST(ImuPreintegration, MatchesTheSimulatedFlightAndConvergesAtSecondOrder) {
 }
 
 TEST(ImuPreintegration, ResidualVanishesAtTheTruth) {
-  const Flight f("office");
+  const PreintFlight f("office");
   const Eigen::Vector3d bg(0.004, -0.003, 0.006), ba(0.05, -0.08, 0.03);
   const auto imu = f.imu(200, bg, ba);
   for (double t0 = 3.0; t0 + 0.5 < f.traj.duration(); t0 += 9.0) {
@@ -117,7 +117,7 @@ TEST(ImuPreintegration, ResidualVanishesAtTheTruth) {
 }
 
 TEST(ImuPreintegration, FirstOrderBiasUpdateErrorShrinksQuadratically) {
-  const Flight f("urban-canyon");
+  const PreintFlight f("urban-canyon");
   const auto imu = f.imu(200, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   const double t0 = 12.0, t1 = 13.0;
   const Eigen::Vector3d bg0(0.002, 0.001, -0.003), ba0(0.02, -0.01, 0.04);
@@ -155,7 +155,7 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
   // White noise on every sample held over its step is the model the
   // covariance propagates; the normalised squared error e^T S^-1 e of the
   // 9-vector then averages to 9 with a standard error sqrt(18 / runs).
-  const Flight f("urban-canyon");
+  const PreintFlight f("urban-canyon");
   const auto imu = f.imu(200, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   PreintegrationNoise noise;
   const double dt = 0.005;
@@ -216,7 +216,7 @@ NavState perturbed(const NavState& s, const Eigen::Matrix<double, 15, 1>& d) {
 }
 
 TEST(ImuPreintegration, ResidualJacobiansMatchCentralDifferences) {
-  const Flight f("urban-canyon");
+  const PreintFlight f("urban-canyon");
   const auto imu = f.imu(200, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   const auto pre = ImuPreintegration::between(imu, 20.0, 21.0, Eigen::Vector3d(0.001, 0, 0),
                                               Eigen::Vector3d(0, 0.02, 0));

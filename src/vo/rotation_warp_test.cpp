@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -19,9 +20,7 @@
 namespace aploop::vo {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-cv::Mat texture(int w, int h, unsigned seed) {
+cv::Mat warp_texture(int w, int h, unsigned seed) {
   cv::Mat noise(h, w, CV_8UC1);
   cv::theRNG().state = seed;
   cv::randu(noise, 0, 255);
@@ -62,9 +61,10 @@ struct Outcome {
 Outcome track_rotation(bool warp, double angle_deg, const Eigen::Vector3d& axis) {
   const auto cam = camera::make_camera("cata480");
   // Black outside the mirror's annulus, as a rendered cata image.
-  cv::Mat prev = texture(480, 480, 7);
+  cv::Mat prev = warp_texture(480, 480, 7);
   prev.setTo(0, cam.model->mask() == 0);
-  const Eigen::Matrix3d R(Eigen::AngleAxisd(angle_deg * kPi / 180.0, axis.normalized()));
+  const Eigen::Matrix3d R(
+      Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, axis.normalized()));
   const cv::Mat next = rotated_view(*cam.model, prev, R);
   FeatureDetector detector(*cam.model, {});
   TrackerOptions options;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -18,9 +19,7 @@
 namespace aploop::vo {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-struct Case {
+struct InitCase {
   std::vector<ViKeyframe> keyframes;
   std::vector<ImuSample> imu;
   Eigen::Vector3d gravity_vo;  ///< true gravity in the VO world
@@ -29,13 +28,13 @@ struct Case {
 
 // Keyframes every `step` seconds over [t0, t0 + span] of `scene`, VO units =
 // metres / scale, IMU at 200 Hz with a constant gyro bias.
-Case make_case(const char* scene, double t0, double span, double step, double scale,
-               const Eigen::Vector3d& gyro_bias,
-               const Eigen::Vector3d& accel_bias = Eigen::Vector3d::Zero(),
-               const sim::ImuNoise& noise = sim::ImuNoise::none(), unsigned seed = 1) {
+InitCase make_case(const char* scene, double t0, double span, double step, double scale,
+                   const Eigen::Vector3d& gyro_bias,
+                   const Eigen::Vector3d& accel_bias = Eigen::Vector3d::Zero(),
+                   const sim::ImuNoise& noise = sim::ImuNoise::none(), unsigned seed = 1) {
   const auto spec = sim::make_scene(scene, sim::Preset::kFull, 4, false);
   const sim::FlightTrajectory traj(spec.design, spec.duration);
-  Case c;
+  InitCase c;
   for (const auto& m : sim::synthesize_imu(traj, 200.0, noise, seed)) {
     c.imu.push_back({m.t, m.gyro + gyro_bias, m.accel + accel_bias});
   }
@@ -53,10 +52,11 @@ Case make_case(const char* scene, double t0, double span, double step, double sc
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / kPi;
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 /
+         std::numbers::pi;
 }
 
-double worst_velocity_error(const ViInitResult& r, const Case& c) {
+double worst_velocity_error(const ViInitResult& r, const InitCase& c) {
   double worst = 0;
   for (std::size_t k = 0; k < c.velocities_vo.size(); ++k) {
     worst = std::max(worst, (r.velocities[k] - c.velocities_vo[k]).norm());
@@ -68,7 +68,7 @@ TEST(ViInitialisation, RecoversScaleGravityAndVelocitiesOnANoiseFreeFlight) {
   const double scale = 3.7;
   for (const char* scene : {"office", "urban-canyon"}) {
     // 2.4 s of flight with keyframes at 5 Hz, as an initialisation window.
-    const Case c = make_case(scene, 6.0, 2.4, 0.2, scale, Eigen::Vector3d::Zero());
+    const InitCase c = make_case(scene, 6.0, 2.4, 0.2, scale, Eigen::Vector3d::Zero());
     const ViInitResult r = initialise_visual_inertial(c.keyframes, c.imu);
     const double g_err = angle_deg(r.gravity_vo, c.gravity_vo);
     const double v_err = worst_velocity_error(r, c);
@@ -90,7 +90,7 @@ TEST(ViInitialisation, RecoversScaleGravityAndVelocitiesOnANoiseFreeFlight) {
 TEST(ViInitialisation, RecoversAnInjectedGyroBias) {
   const double scale = 0.8;
   const Eigen::Vector3d bias(0.01, -0.015, 0.008);  // rad/s, three MEMS sigmas
-  const Case c = make_case("office", 10.0, 2.4, 0.2, scale, bias);
+  const InitCase c = make_case("office", 10.0, 2.4, 0.2, scale, bias);
   const ViInitResult r = initialise_visual_inertial(c.keyframes, c.imu);
   std::printf(
       "[ figures  ] injected gyro bias %.4f rad/s: error %.2e rad/s, rotation RMS %.2e rad,"
@@ -133,7 +133,7 @@ TEST(ViInitialisation, ConstantVelocityLeavesScaleUnobservable) {
               std::string::npos)
         << e.what();
   }
-  const Case c = make_case("office", 6.0, 2.4, 0.2, 1.0, Eigen::Vector3d::Zero());
+  const InitCase c = make_case("office", 6.0, 2.4, 0.2, 1.0, Eigen::Vector3d::Zero());
   EXPECT_GT(initialise_visual_inertial(c.keyframes, c.imu).conditioning,
             ViInitOptions{}.min_conditioning);
 }
@@ -143,7 +143,7 @@ TEST(ViInitialisation, RefinementEstimatesTheAccelerometerBias) {
   // linear steps ignore; 4 s of the office flight.
   const double scale = 2.0;
   const Eigen::Vector3d bg(0.01, -0.015, 0.008), ba(0.1, -0.08, 0.12);
-  const Case c = make_case("office", 6.0, 4.0, 0.2, scale, bg, ba);
+  const InitCase c = make_case("office", 6.0, 4.0, 0.2, scale, bg, ba);
   const ViInitResult lin = initialise_visual_inertial(c.keyframes, c.imu);
   const ViRefineResult ref = refine_visual_inertial(c.keyframes, c.imu, lin);
   const double lin_err = std::abs(lin.scale / scale - 1);
@@ -184,8 +184,8 @@ TEST(ViInitialisation, NoisyImuScaleErrorWithinItsOwnUncertainty) {
   // degree, and refinement beats the linear solve.
   for (unsigned seed : {1u, 2u, 3u}) {
     const double scale = 1.5;
-    const Case c = make_case("office", 6.0, 4.0, 0.2, scale, Eigen::Vector3d::Zero(),
-                             Eigen::Vector3d::Zero(), sim::ImuNoise{}, seed);
+    const InitCase c = make_case("office", 6.0, 4.0, 0.2, scale, Eigen::Vector3d::Zero(),
+                                 Eigen::Vector3d::Zero(), sim::ImuNoise{}, seed);
     const ViInitResult lin = initialise_visual_inertial(c.keyframes, c.imu);
     const ViRefineResult ref = refine_visual_inertial(c.keyframes, c.imu, lin);
     const double err = ref.state.scale - scale;
@@ -201,7 +201,7 @@ TEST(ViInitialisation, NoisyImuScaleErrorWithinItsOwnUncertainty) {
 }
 
 TEST(ViInitialisation, RejectsTooFewOrUnorderedKeyframes) {
-  const Case c = make_case("office", 6.0, 0.4, 0.2, 1.0, Eigen::Vector3d::Zero());
+  const InitCase c = make_case("office", 6.0, 0.4, 0.2, 1.0, Eigen::Vector3d::Zero());
   ASSERT_EQ(c.keyframes.size(), 3u);
   std::vector<ViKeyframe> two(c.keyframes.begin(), c.keyframes.begin() + 2);
   EXPECT_THROW(initialise_visual_inertial(two, c.imu), Error);

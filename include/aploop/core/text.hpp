@@ -19,6 +19,9 @@ std::vector<std::string_view> split_fields(std::string_view line, char separator
 /// (e.g. "," for TUM files written with commas); empty tokens are dropped.
 std::vector<std::string_view> split_tokens(std::string_view line, std::string_view extra = {});
 
+/// "source:line", how every reader's message names where the input broke.
+std::string at_line(std::string_view source, std::size_t line);
+
 /// Strips a UTF-8 byte-order mark from the start of a text (editors on
 /// Windows write one; it must not become part of the first cell).
 std::string_view strip_bom(std::string_view text);
