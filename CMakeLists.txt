@@ -11,6 +11,12 @@ endif()
 option(APLOOP_BUILD_TESTS "Build the unit tests" ON)
 option(APLOOP_BUILD_BENCH "Build the benchmark and reproduction programs in bench/" ON)
 option(APLOOP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Unity builds compile each module's files in batches, so that Eigen, OpenCV
+# and GoogleTest are parsed and instantiated once per batch instead of once
+# per file: measured, the camera, sec and core libraries with their tests took
+# 212 s of CPU file by file and 91 s in batches (docs/development.md, "CI").
+# Switch it off (-DAPLOOP_UNITY_BUILD=OFF) for the fastest one-file rebuild.
+option(APLOOP_UNITY_BUILD "Compile each target's sources in batches" ON)
 set(APLOOP_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
 
 # Everything lands in predictable places: the CLI in build/bin, benchmarks in build/bench.

@@ -46,14 +46,16 @@ function(aploop_module name)
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(aploop_${name} PUBLIC ${M_DEPS}
                                        PRIVATE ${M_PRIVATE_DEPS} $<BUILD_INTERFACE:aploop_warnings>)
-  set_target_properties(aploop_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  set_target_properties(aploop_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name}
+                                                  UNITY_BUILD ${APLOOP_UNITY_BUILD})
   set_property(GLOBAL APPEND PROPERTY APLOOP_EXPORTED_MODULES ${name})
   install(TARGETS aploop_${name} EXPORT aploopTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   if(APLOOP_BUILD_TESTS AND M_TESTS)
     add_executable(aploop_${name}_tests ${M_TESTS})
     set_target_properties(aploop_${name}_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY
-                                                          ${PROJECT_BINARY_DIR}/tests)
+                                                          ${PROJECT_BINARY_DIR}/tests
+                                                          UNITY_BUILD ${APLOOP_UNITY_BUILD})
     target_include_directories(aploop_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(aploop_${name}_tests PRIVATE aploop_${name} ${M_TEST_DEPS}
                                                        GTest::gtest GTest::gtest_main aploop_warnings)

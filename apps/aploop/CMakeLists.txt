@@ -20,6 +20,9 @@ if(APLOOP_BUILD_TESTS)
   foreach(script IN LISTS APLOOP_CLI_TESTS)
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:aploop> ${PROJECT_SOURCE_DIR})
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
+    # The scripts take 10-200 s where a unit test takes one; a high COST
+    # makes a parallel ctest start them first, so that a fresh run (no
+    # timing history yet) does not end with two of them running alone.
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600 COST 1000)
   endforeach()
 endif()
