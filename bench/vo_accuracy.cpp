@@ -6,6 +6,11 @@
 // reported as mean and spread (min..max).
 //
 //   build/bench/vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]
+//                           [--estimators ekf,window]
+//
+// Fused runs are repeated per estimator (issue 14): the EKF and the keyframe
+// window; the window's solve time per keyframe (median, p90, max) and its
+// initialisation time are in the per-run table.
 //
 // Writes DIR/results.md (tables), DIR/results.json and DIR/<dataset>_<mode>.png
 // (top views); prints the tables.
@@ -54,12 +59,14 @@ const std::map<std::string, Thesis> kThesis = {
 };
 
 struct Row {
-  std::string dataset, scene, camera, mode;
+  std::string dataset, scene, camera, mode;  ///< mode: vo, fused-ekf, fused-window
   unsigned seed = 0;
   bool ok = false;
   double ate = 0, xy = 0, displacement = 0, drift = 0, rpe_percent = 0, path = 0, scale = 1;
   std::size_t losses = 0, poses = 0, frames = 0;
   double median_ms = 0;
+  double solve_median_ms = 0, solve_p90_ms = 0, solve_max_ms = 0, init_t = -1;
+  std::size_t keyframes = 0;
 };
 
 double xy_rmse(const aploop::eval::EvalResult& e) {
@@ -95,10 +102,14 @@ int main(int argc, char** argv) try {
   bool gyro_prior = aploop::vo::RunOptions{}.gyro_prior;
   bool rotation_warp = aploop::vo::TrackerOptions{}.rotation_warp;
   std::vector<std::string> modes = {"vo", "fused"};
+  std::vector<std::string> estimators = {"ekf", "window"};
+  aploop::vo::WindowOptions window;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help") {
       std::cout << "usage: vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]\n"
+                   "       [--estimators ekf,window] (fused runs per estimator)\n"
+                   "       [--window-size N] [--bearing-sigma RAD] [--min-parallax DEG]\n"
                    "       [--gyro-prior | --no-gyro-prior] [--no-rotation-warp] [--scale-walk S]\n"
                    "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
                    "                               dataset's camera: the thesis's mismatch)\n"
@@ -119,6 +130,20 @@ int main(int argc, char** argv) try {
       assume_hyperbolic = true;
     } else if (a == "--camera" && i + 1 < argc) {
       camera_override = argv[++i];
+    } else if (a == "--window-size" && i + 1 < argc) {
+      window.size = std::stoi(argv[++i]);
+    } else if (a == "--bearing-sigma" && i + 1 < argc) {
+      window.bearing_sigma_rad = std::stod(argv[++i]);
+    } else if (a == "--min-parallax" && i + 1 < argc) {
+      window.min_parallax_deg = std::stod(argv[++i]);
+    } else if (a == "--estimators" && i + 1 < argc) {
+      estimators.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string m; std::getline(ss, m, ',');) {
+        aploop::require(m == "ekf" || m == "window",
+                        "vo_accuracy: --estimators: '" + m + "' is not ekf or window");
+        estimators.push_back(m);
+      }
     } else if (a == "--modes" && i + 1 < argc) {
       modes.clear();
       std::stringstream ss(argv[++i]);
@@ -148,7 +173,15 @@ int main(int argc, char** argv) try {
       dataset.camera = std::make_unique<aploop::camera::HyperbolicCamera>(fit.params);
     }
     const auto gt = aploop::eval::read_trajectory(*dataset.groundtruth_tum);
+    std::vector<std::string> runs;
     for (const auto& mode : modes) {
+      if (mode != "fused") {
+        runs.push_back(mode);
+        continue;
+      }
+      for (const auto& e : estimators) runs.push_back("fused-" + e);
+    }
+    for (const auto& mode : runs) {
       Row row;
       row.dataset = dir.filename().string();
       row.scene = sim.at("scene").get<std::string>();
@@ -158,7 +191,11 @@ int main(int argc, char** argv) try {
       row.mode = mode;
       aploop::vo::EurocFrameSource frames(dataset);
       aploop::vo::RunOptions options;
-      options.use_imu = mode == "fused";
+      const bool fused = mode != "vo";
+      options.use_imu = fused;
+      options.window = window;
+      options.estimator =
+          mode == "fused-window" ? aploop::vo::Estimator::window : aploop::vo::Estimator::ekf;
       if (scale_walk) options.ekf.log_scale_random_walk = *scale_walk;
       options.gyro_prior = gyro_prior;
       options.odometry.tracker.rotation_warp = rotation_warp;
@@ -170,8 +207,17 @@ int main(int argc, char** argv) try {
       row.frames = r.frames;
       row.median_ms = r.timer.stats("total").median_ms;
       row.scale = r.final_scale;
+      if (r.timer.stats("window_solve").count > 0) {
+        const auto solve = r.timer.stats("window_solve");
+        row.solve_median_ms = solve.median_ms;
+        row.solve_p90_ms = solve.p90_ms;
+        for (double ms : r.timer.samples("window_solve"))
+          row.solve_max_ms = std::max(row.solve_max_ms, ms);
+      }
+      row.init_t = r.window_counters.init_t;
+      row.keyframes = r.window_counters.keyframes;
       aploop::eval::EvalOptions ev;
-      ev.alignment = mode == "fused" ? aploop::eval::Alignment::se3 : aploop::eval::Alignment::sim3;
+      ev.alignment = fused ? aploop::eval::Alignment::se3 : aploop::eval::Alignment::sim3;
       if (r.trajectory.size() >= 3) {
         const auto e = aploop::eval::evaluate(gt, r.trajectory, ev);
         if (e.status == aploop::eval::EvalStatus::ok) {
@@ -195,16 +241,18 @@ int main(int argc, char** argv) try {
   // Per-run table, then per scene and mode over the seeds.
   std::ostringstream md;
   md << "| dataset | camera | mode | poses/frames | losses | ATE RMSE [m] | x-y RMSE [m] | final "
-        "displ. [m] | path [m] | drift [%] | RPE [%] | median ms |\n|---|---|---|---|---|---|---|"
-        "---|---|---|---|---|\n";
+        "displ. [m] | path [m] | drift [%] | RPE [%] | median ms | keyframes | init [s] | solve "
+        "median / p90 / max [ms] "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::ordered_json js = nlohmann::ordered_json::array();
   for (const auto& r : rows) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "| %s | %s | %s | %zu/%zu | %zu | %.3f | %.3f | %.3f | %.2f | %.2f | %.2f | "
-                  "%.1f |\n",
+                  "%.1f | %zu | %.2f | %.1f / %.1f / %.1f |\n",
                   r.dataset.c_str(), r.camera.c_str(), r.mode.c_str(), r.poses, r.frames, r.losses,
-                  r.ate, r.xy, r.displacement, r.path, r.drift, r.rpe_percent, r.median_ms);
+                  r.ate, r.xy, r.displacement, r.path, r.drift, r.rpe_percent, r.median_ms,
+                  r.keyframes, r.init_t, r.solve_median_ms, r.solve_p90_ms, r.solve_max_ms);
     md << (r.ok ? std::string(line)
                 : "| " + r.dataset + " | " + r.camera + " | " + r.mode +
                       " | FAILED (no evaluation) |\n");
@@ -224,7 +272,12 @@ int main(int argc, char** argv) try {
                   {"poses", r.poses},
                   {"frames", r.frames},
                   {"median_total_ms", r.median_ms},
-                  {"final_scale", r.scale}});
+                  {"final_scale", r.scale},
+                  {"keyframes", r.keyframes},
+                  {"window_init_t", r.init_t},
+                  {"window_solve_median_ms", r.solve_median_ms},
+                  {"window_solve_p90_ms", r.solve_p90_ms},
+                  {"window_solve_max_ms", r.solve_max_ms}});
   }
   md << "\n| scene | camera | mode | seeds | ATE RMSE [m] | x-y RMSE [m] | drift [%] | losses | "
         "thesis |\n|---|---|---|---|---|---|---|---|---|\n";

@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct VoArgs {
-  std::string dataset, images, video, camera, imu = "on", out;
+  std::string dataset, images, video, camera, imu = "on", estimator = "ekf", out;
   double rate = 0;
   int max_features = 200, window = 5;
   bool denoise = false, overwrite = false, quiet = false, gyro_prior = false, mcap = false;
@@ -159,6 +159,8 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   require(sources == 1, "vo run: give exactly one of --dataset, --images, --video");
   require(args.imu == "on" || args.imu == "off",
           "vo run: --imu must be on or off, not '" + args.imu + "'");
+  require(args.estimator == "ekf" || args.estimator == "window",
+          "vo run: --estimator must be ekf or window, not '" + args.estimator + "'");
   require(args.max_features > 0, "vo run: --max-features must be positive");
   require(args.window >= 2, "vo run: --window must be at least 2");
 
@@ -208,6 +210,7 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
   options.odometry.denoise = args.denoise;
   options.use_imu = args.imu == "on";
   options.gyro_prior = args.gyro_prior;
+  options.estimator = args.estimator == "window" ? vo::Estimator::window : vo::Estimator::ekf;
   const auto total = frames->total();
   Progress progress("vo", total.value_or(0), args.quiet || !total);
   options.progress = [&](std::size_t, std::optional<std::size_t>) { progress.advance(); };
@@ -283,7 +286,8 @@ void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
       "with ground truth, summary.json, top_view.png, error_over_distance.png; with\n"
       "--mcap, run.mcap (a ROS 2 recording: aploop mcap info run.mcap).\n"
       "Example: aploop sim --scene indoor --preset short --out out/indoor &&\n"
-      "         aploop vo run --dataset out/indoor --out out/indoor-vo");
+      "         aploop vo run --dataset out/indoor --out out/indoor-vo\n"
+      "         aploop vo run --dataset out/indoor --estimator window --out out/indoor-win");
   run->add_option("--dataset", args->dataset, "EuRoC dataset folder");
   run->add_option("--images", args->images, "Folder of images with timestamps");
   run->add_option("--video", args->video, "Camera index, video file or URL (OpenCV VideoCapture)");
@@ -292,6 +296,10 @@ void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
                   "Calibration file (OCamCalib .txt, omnidir or aploop .yaml); overrides the "
                   "dataset's");
   run->add_option("--imu", args->imu, "on: fuse the dataset's IMU in the EKF; off: VO only")
+      ->capture_default_str();
+  run->add_option("--estimator", args->estimator,
+                  "ekf: the light EKF (Pi); window: keyframe window with the IMU between "
+                  "keyframes, started by the visual-inertial initialisation")
       ->capture_default_str();
   run->add_option("--max-features", args->max_features, "Target number of tracked features")
       ->capture_default_str();

@@ -30,6 +30,20 @@ void RunCollector::add_fused(double t, const Eigen::Isometry3d& pose, bool pose_
   if (pose_valid) last_fused_pose_ = pose;
 }
 
+void RunCollector::add_fused_from_vo(const Eigen::Matrix3d& R, double scale) {
+  for (const auto& [stamp, pose] : vo_poses_) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = R * pose.linear();
+    T.translation() = scale * (R * pose.translation());
+    fused_poses_[stamp] = T;
+  }
+  if (last_vo_pose_) {
+    last_fused_pose_ = fused_poses_.rbegin()->second;
+    last_fused_pose_->linear() = R * last_vo_pose_->linear();
+    last_fused_pose_->translation() = scale * (R * last_vo_pose_->translation());
+  }
+}
+
 void RunCollector::finish(const Odometry& vo, const Ekf& ekf, RunResult& out) {
   for (const std::string stage : {"features", "flow", "motion", "depth", "epf"}) {
     for (double ms : vo.timer().samples(stage)) out.timer.add(stage, ms);
@@ -44,11 +58,11 @@ void RunCollector::finish(const Odometry& vo, const Ekf& ekf, RunResult& out) {
   }
   out.trajectory = to_trajectory(fused_poses_);
   out.ekf_counters = ekf.counters();
-  out.final_scale = ekf.scale();
+  out.final_scale = scale_.value_or(ekf.scale());
   // Points into the EKF world: the similarity that maps the last VO pose
   // onto the last fused pose, with the estimated scale.
   if (last_vo_pose_ && last_fused_pose_) {
-    const double s = ekf.scale();
+    const double s = out.final_scale;
     const Eigen::Matrix3d r = last_fused_pose_->linear() * last_vo_pose_->linear().transpose();
     for (auto& p : out.cloud.points) {
       p.position =

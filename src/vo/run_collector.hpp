@@ -25,6 +25,13 @@ class RunCollector {
   /// The fused pose after the frame at `t`; `pose_valid`: the VO measured it.
   void add_fused(double t, const Eigen::Isometry3d& pose, bool pose_valid);
 
+  /// Every VO pose collected so far re-expressed in the metric world:
+  /// attitude R * R_vo, position scale * R * p_vo (the window's
+  /// initialisation, which replaces the EKF's earlier estimates).
+  void add_fused_from_vo(const Eigen::Matrix3d& R, double scale);
+  /// The scale the point cloud and final_scale use instead of the EKF's.
+  void set_scale(double scale) { scale_ = scale; }
+
   /// Fills `out` (whose `fused` flag is set) from the collected poses, the
   /// odometry and, when fused, the EKF.
   void finish(const Odometry& vo, const Ekf& ekf, RunResult& out);
@@ -34,6 +41,7 @@ class RunCollector {
   std::vector<RunEvent> events_;
   // Where the current VO segment sits in the EKF world (for the point cloud).
   std::optional<Eigen::Isometry3d> last_vo_pose_, last_fused_pose_;
+  std::optional<double> scale_;
 };
 
 }  // namespace aploop::vo

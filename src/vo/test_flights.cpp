@@ -32,11 +32,12 @@ fs::path frame_path(const fs::path& dir, int k) {
 // Everything but the frames: scene, camera, stamps and ground truth are
 // cheap to recompute and so never go stale in the cache.
 Sequence skeleton(const FlightSpec& spec) {
-  Sequence s{sim::make_scene(spec.scene, sim::Preset::kShort, 1),
-             camera::make_camera(spec.camera),
-             {},
-             {},
-             {}};
+  Sequence s{
+      sim::make_scene(spec.scene, spec.full_preset ? sim::Preset::kFull : sim::Preset::kShort, 1),
+      camera::make_camera(spec.camera),
+      {},
+      {},
+      {}};
   const sim::FlightTrajectory trajectory(s.spec.design, s.spec.duration);
   for (int k = 0; k < frame_count(spec); ++k) {
     const double t = k / spec.rate_hz;
@@ -68,7 +69,12 @@ eval::Trajectory Sequence::ground_truth() const {
 const std::vector<FlightSpec>& test_flights() {
   // Short indoor flight (2.9 s: the short preset's abrupt stop at 3 s is
   // left to the robustness tests).
-  static const std::vector<FlightSpec> flights = {{"indoor", "indoor", 2.9, 30.0, "cata480"}};
+  // The first 8 s of the full indoor flight (1 s hover, then moving): long
+  // enough for the keyframe window's visual-inertial initialisation (2 s of
+  // keyframes after the VO started) and a few marginalisations.
+  static const std::vector<FlightSpec> flights = {
+      {"indoor", "indoor", 2.9, 30.0, "cata480"},
+      {"indoor-8s", "indoor", 8.0, 30.0, "cata480", true}};
   return flights;
 }
 

@@ -35,6 +35,8 @@ struct FlightSpec {
   double duration = 0;
   double rate_hz = 30.0;
   std::string camera = "cata480";
+  /// The full preset's path (its first `duration` seconds) instead of the short one's.
+  bool full_preset = false;
 };
 
 /// The flights of the VO tests.

@@ -19,12 +19,18 @@
 #include "aploop/vo/odometry.hpp"
 #include "aploop/vo/point_cloud.hpp"
 #include "aploop/vo/stage_timer.hpp"
+#include "aploop/vo/window_options.hpp"
 
 namespace aploop::vo {
 
 struct RunOptions {
   OdometryOptions odometry;
   EkfOptions ekf;
+  /// The back end when fused: the EKF (light, the default) or the keyframe
+  /// window (window_options.hpp). The window runs the EKF until its
+  /// visual-inertial initialisation succeeds, then takes over.
+  Estimator estimator = Estimator::ekf;
+  WindowOptions window;
   bool use_imu = true;  ///< Fuse when IMU samples are given.
   /// Predict each frame's rotation from the gyro (tracker and solver start).
   /// Off by default. With the translation-only LK of issue 4 it made the
@@ -57,9 +63,12 @@ struct RunResult {
   eval::Trajectory trajectory;     ///< The output: fused (metric) or VO-only (VO units).
   eval::Trajectory vo_trajectory;  ///< The VO poses (VO world, VO units).
   PointCloud cloud;                ///< In the output's frame.
-  StageTimer timer;                ///< features, flow, motion, depth, ekf, total (+ epf).
+  /// features, flow, motion, depth, ekf, total (+ epf); with the window
+  /// also "window" (its cost per frame) and "window_solve" (per keyframe).
+  StageTimer timer;
   OdometryCounters counters;
   EkfCounters ekf_counters;
+  WindowCounters window_counters;  ///< With Estimator::window.
   std::vector<RunEvent> events;
   std::size_t frames = 0;
   double final_scale = 1.0;  ///< lambda at the end (fused).

@@ -1,0 +1,75 @@
+#pragma once
+// Options of EVO's keyframe window estimator (issue 14, `--estimator
+// window`): keyframes chosen by parallax and track loss, a window of the
+// last N keyframes (pose, velocity, biases, the inverse depths of their
+// features) solved with the bearing residuals and the preintegrated IMU
+// between keyframes, the oldest keyframe marginalised into a linear prior.
+// The window starts metric from the visual-inertial initialisation
+// (vi_initialisation.hpp). See docs/vo.md, "The keyframe window".
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "aploop/vo/imu_preintegration.hpp"
+#include "aploop/vo/vi_initialisation.hpp"
+
+namespace aploop::vo {
+
+/// Which back end fuses the VO with the IMU.
+enum class Estimator {
+  ekf,     ///< The light EKF of issue 4 (ekf.hpp): one VO motion per frame.
+  window,  ///< The keyframe window (this file).
+};
+
+/// "ekf" / "window".
+std::string_view to_string(Estimator e);
+
+struct WindowOptions {
+  int size = 8;  ///< N: keyframes kept in the window (after a marginalisation).
+  /// A new keyframe when the median rotation-compensated angle between a
+  /// feature's bearing at the last keyframe and now exceeds this [deg] ...
+  double min_parallax_deg = 1.0;
+  /// ... or when fewer than this fraction of the last keyframe's features
+  /// are still tracked ...
+  double min_tracked_fraction = 0.7;
+  /// ... or when this long has passed [s] (keeps the preintegration short).
+  double max_interval_s = 0.25;
+  double min_interval_s = 0.08;  ///< Never two keyframes closer than this [s].
+  /// Bearing noise [rad] of the visual residual (about 1 px on cata480).
+  double bearing_sigma_rad = 0.006;
+  double huber_sigmas = 2.0;    ///< Huber loss threshold, in sigmas.
+  double outlier_sigmas = 6.0;  ///< Observations further off after a solve are dropped.
+  int iterations = 6;           ///< Levenberg-Marquardt iterations per solve.
+  /// Visual-inertial initialisation: tried at every keyframe once this many
+  /// keyframes span at least init_min_s seconds.
+  int init_keyframes = 5;
+  double init_min_s = 2.0;
+  /// ... and when its scale agrees with the previous attempt's within this
+  /// fraction (a linear solve over a short, weakly excited stretch can be
+  /// tens of percent off; two agreeing attempts rarely are).
+  double init_agreement = 0.05;
+  /// Accepted when the free gravity magnitude of the linear solve is within
+  /// this of ViInitOptions::gravity [m/s^2] (a check that scale and gravity
+  /// were observable).
+  double init_gravity_tolerance = 1.0;
+  ViInitOptions init;
+  /// Priors at the first keyframe: position and yaw pin the four directions
+  /// neither camera nor IMU observe; the biases around the initialisation.
+  double gauge_sigma = 1e-3;      ///< [m] and [rad]
+  double gyro_bias_sigma = 0.01;  ///< [rad/s]
+  double accel_bias_sigma = 0.1;  ///< [m/s^2]
+  PreintegrationNoise noise;
+  /// "" when valid, else "<owner>.<field> = <value>: must be <constraint>".
+  [[nodiscard]] std::string validate(std::string_view owner = "window") const;
+};
+
+/// What the window did along a run.
+struct WindowCounters {
+  std::size_t keyframes = 0, solves = 0, marginalised = 0, dropped_observations = 0;
+  std::size_t init_attempts = 0;
+  double init_t = -1;     ///< Stamp of the keyframe the initialisation succeeded at (-1: never).
+  double init_scale = 0;  ///< Metres per VO unit found by the initialisation.
+};
+
+}  // namespace aploop::vo
