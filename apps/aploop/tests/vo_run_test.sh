@@ -147,6 +147,7 @@ printf '%%YAML:1.0\n---\nformat: aploop-camera-1\nmodel: pinhole\nimage_width: 6
 expect_error "pinhole 640x480 on 480x480" "480x480 but the calibration is 640x480" -- --dataset "$ds" --camera "$tmp/pinhole640.yaml" --out "$tmp/bad"
 expect_error "poly640 on 480x480" "480x480 but the calibration is 640x480" -- --dataset "$ds" --camera "$src/data/camera/poly640_calib_results.txt" --out "$tmp/bad"
 expect_error "--imu maybe" "--imu must be on or off" -- --dataset "$ds" --imu maybe --out "$tmp/bad"
+expect_error "--estimator kalman" "--estimator must be ekf or window" -- --dataset "$ds" --estimator kalman --out "$tmp/bad"
 expect_error "two sources" "exactly one of --dataset, --images, --video" -- --dataset "$ds" --images "$ds/mav0/cam0/data" --out "$tmp/bad"
 expect_error "no source" "exactly one of" -- --out "$tmp/bad"
 expect_error "--images without --camera" "need --camera" -- --images "$ds/mav0/cam0/data" --out "$tmp/bad"
