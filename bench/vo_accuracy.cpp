@@ -65,7 +65,7 @@ struct Row {
   double ate = 0, xy = 0, displacement = 0, drift = 0, rpe_percent = 0, path = 0, scale = 1;
   std::size_t losses = 0, poses = 0, frames = 0;
   double median_ms = 0;
-  double solve_median_ms = 0, solve_p90_ms = 0, solve_max_ms = 0, init_t = -1;
+  double solve_median_ms = 0, solve_p90_ms = 0, solve_max_ms = 0, init_t = -1, init_scale = 0;
   std::size_t keyframes = 0;
 };
 
@@ -109,7 +109,8 @@ int main(int argc, char** argv) try {
     if (a == "--help") {
       std::cout << "usage: vo_accuracy --out DIR DATASET... [--camera CALIB] [--modes vo,fused]\n"
                    "       [--estimators ekf,window] (fused runs per estimator)\n"
-                   "       [--window-size N] [--bearing-sigma RAD] [--min-parallax DEG]\n"
+                   "       [--window-size N] [--bearing-sigma RAD] [--min-parallax DEG] "
+                   "[--init-seconds S]\n"
                    "       [--gyro-prior | --no-gyro-prior] [--no-rotation-warp] [--scale-walk S]\n"
                    "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
                    "                               dataset's camera: the thesis's mismatch)\n"
@@ -134,6 +135,8 @@ int main(int argc, char** argv) try {
       window.size = std::stoi(argv[++i]);
     } else if (a == "--bearing-sigma" && i + 1 < argc) {
       window.bearing_sigma_rad = std::stod(argv[++i]);
+    } else if (a == "--init-seconds" && i + 1 < argc) {
+      window.init_min_s = std::stod(argv[++i]);
     } else if (a == "--min-parallax" && i + 1 < argc) {
       window.min_parallax_deg = std::stod(argv[++i]);
     } else if (a == "--estimators" && i + 1 < argc) {
@@ -214,7 +217,11 @@ int main(int argc, char** argv) try {
         for (double ms : r.timer.samples("window_solve"))
           row.solve_max_ms = std::max(row.solve_max_ms, ms);
       }
-      row.init_t = r.window_counters.init_t;
+      // Relative to the first frame (EuRoC stamps are absolute).
+      row.init_t = r.window_counters.init_t < 0 || r.trajectory.stamps.empty()
+                       ? -1
+                       : r.window_counters.init_t - r.vo_trajectory.stamps.front();
+      row.init_scale = r.window_counters.init_scale;
       row.keyframes = r.window_counters.keyframes;
       aploop::eval::EvalOptions ev;
       ev.alignment = fused ? aploop::eval::Alignment::se3 : aploop::eval::Alignment::sim3;
@@ -275,6 +282,7 @@ int main(int argc, char** argv) try {
                   {"final_scale", r.scale},
                   {"keyframes", r.keyframes},
                   {"window_init_t", r.init_t},
+                  {"window_init_scale", r.init_scale},
                   {"window_solve_median_ms", r.solve_median_ms},
                   {"window_solve_p90_ms", r.solve_p90_ms},
                   {"window_solve_max_ms", r.solve_max_ms}});
