@@ -291,6 +291,19 @@ struct KeyframeWindow::Impl {
       f.point_world = world_point(f);
       f.anchor_seq = -1;
       f.min_seq = newest + 1;
+      if (!options.reanchor_on_used_observations) continue;
+      // VINS-Mono's depth shift: anchor at the next keyframe that saw it and
+      // keep its observations (they are also in the prior: counted twice).
+      for (std::size_t k = 1; k < kfs.size(); ++k) {
+        const auto o = kfs[k]->obs.find(id);
+        if (o == kfs[k]->obs.end()) continue;
+        const double rho = rho_from(*kfs[k], f.point_world);
+        if (!(rho > 0) || !std::isfinite(rho)) break;
+        f.anchor_seq = f.min_seq = kfs[k]->seq;
+        f.anchor_bearing = o->second;
+        f.rho = rho;
+        break;
+      }
     }
     kfs.pop_front();
     kfs.front()->imu_from_prev.reset();

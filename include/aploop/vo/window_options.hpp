@@ -40,7 +40,12 @@ struct WindowOptions {
   double bearing_sigma_rad = 0.006;
   double huber_sigmas = 2.0;    ///< Huber loss threshold, in sigmas.
   double outlier_sigmas = 6.0;  ///< Observations further off after a solve are dropped.
-  int iterations = 6;           ///< Levenberg-Marquardt iterations per solve.
+  /// A feature whose anchor keyframe is marginalised: false starts it
+  /// again at the next new keyframe (its older observations are in the
+  /// prior); true re-anchors it at the next keyframe that saw it and keeps
+  /// those observations (VINS-Mono's depth shift, which counts them twice).
+  bool reanchor_on_used_observations = false;
+  int iterations = 6;  ///< Levenberg-Marquardt iterations per solve.
   /// Visual-inertial initialisation: tried at every keyframe once this many
   /// keyframes span at least init_min_s seconds.
   int init_keyframes = 5;
