@@ -112,6 +112,7 @@ int main(int argc, char** argv) try {
                    "       [--window-size N] [--bearing-sigma RAD] [--min-parallax DEG] "
                    "[--init-seconds S]\n"
                    "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
+                   "       [--accel-walk S]  (the window's accelerometer bias random walk)\n"
                    "       [--gyro-prior | --no-gyro-prior] [--no-rotation-warp] [--scale-walk S]\n"
                    "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
                    "                               dataset's camera: the thesis's mismatch)\n"
@@ -136,6 +137,8 @@ int main(int argc, char** argv) try {
       window.size = std::stoi(argv[++i]);
     } else if (a == "--bearing-sigma" && i + 1 < argc) {
       window.bearing_sigma_rad = std::stod(argv[++i]);
+    } else if (a == "--accel-walk" && i + 1 < argc) {
+      window.noise.accel_random_walk = std::stod(argv[++i]);
     } else if (a == "--reanchor") {
       window.reanchor_on_used_observations = true;
     } else if (a == "--init-seconds" && i + 1 < argc) {
