@@ -6,7 +6,7 @@ namespace aploop::vo {
 namespace {
 
 // Two unit vectors spanning the plane perpendicular to b.
-Eigen::Matrix<double, 2, 3> tangent_basis(const Eigen::Vector3d& b) {
+Eigen::Matrix<double, 2, 3> bearing_tangent_basis(const Eigen::Vector3d& b) {
   const Eigen::Vector3d n = b.normalized();
   const Eigen::Vector3d helper =
       std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
@@ -50,9 +50,9 @@ struct BearingResidual {
 ceres::CostFunction* make_bearing_cost(const Eigen::Vector3d& anchor_bearing,
                                        const Eigen::Vector3d& observed_bearing,
                                        const Eigen::Isometry3d& T_body_cam, double sigma_rad) {
-  auto* f =
-      new BearingResidual{T_body_cam.linear() * anchor_bearing.normalized(), T_body_cam.linear(),
-                          T_body_cam.translation(), tangent_basis(observed_bearing) / sigma_rad};
+  auto* f = new BearingResidual{T_body_cam.linear() * anchor_bearing.normalized(),
+                                T_body_cam.linear(), T_body_cam.translation(),
+                                bearing_tangent_basis(observed_bearing) / sigma_rad};
   return new ceres::AutoDiffCostFunction<BearingResidual, 2, 4, 3, 4, 3, 1>(f);
 }
 
@@ -62,7 +62,7 @@ Eigen::Vector2d bearing_error(const Eigen::Vector3d& anchor_bearing,
                               const Eigen::Isometry3d& T_world_anchor_body,
                               const Eigen::Isometry3d& T_world_body_j, double rho) {
   const BearingResidual f{T_body_cam.linear() * anchor_bearing.normalized(), T_body_cam.linear(),
-                          T_body_cam.translation(), tangent_basis(observed_bearing)};
+                          T_body_cam.translation(), bearing_tangent_basis(observed_bearing)};
   const Eigen::Quaterniond qa(T_world_anchor_body.linear()), qj(T_world_body_j.linear());
   const Eigen::Vector3d pa = T_world_anchor_body.translation(), pj = T_world_body_j.translation();
   Eigen::Vector2d r;
