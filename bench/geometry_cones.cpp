@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -132,6 +133,14 @@ int main(int argc, char** argv) {
   app.add_flag("--no-segmented", skip_segmented, "Skip the LCCP / Euclidean SEM runs");
   bool speed_only = false;
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
+  int reps = 3;
+  app.add_option("--reps", reps, "Repetitions of the speed measurement (the best counts)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  std::string dump_path;
+  app.add_option("--dump", dump_path,
+                 "Write a 64-bit hash of every computed cone (world, pair, view, method) to "
+                 "this file, to check that a faster implementation gives the same cones");
   app.footer("Example:\n  build/bench/geometry_cones --random 20");
   if (auto code = bench::parse_command_line(app, argc, argv)) return *code;
   try {
@@ -160,15 +169,36 @@ int main(int argc, char** argv) {
     po.esec = false;
     int failures = 0;
     if (speed_only) worlds.clear();
+    std::ofstream dump;
+    if (!dump_path.empty()) {
+      dump.open(dump_path);
+      require(dump.good(), dump_path + ": cannot write");
+    }
+    const auto hash = [](const DirectionSet& d) {
+      std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64 of the text form
+      for (const char c : d.to_text()) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+      return h;
+    };
+    // Where a table's time goes (seconds, summed over the tables).
+    struct Times {
+      double truth = 0, perceive = 0, thesis = 0, ours = 0, fused = 0, sem = 0;
+      int thesis_n = 0, ours_n = 0, fused_n = 0;
+    } total;
+    std::size_t done_tables = 0;
+    const Stopwatch all_clock;
     for (const auto& [wname, world] : worlds) {
+      Times times;
+      Stopwatch clock;
       const bool geo = wname.rfind("geo", 0) == 0;
       // --- cones at the sensor's noise ---
       const fs::path dir = render(world, 1.0, true, 7, tmp / "n1");
       const sim::TruthFile truth = sim::read_tabletop_truth(dir / "truth.json");
+      times.truth = clock.elapsed_seconds();
       po.cones.travel = truth.options.sweep_distance;
       CloudReadOptions ro;
       const SceneInput in = read_scene_input(dir, ro);
       try {
+        clock.restart();
         const auto fused = perceive(in, nullptr, po);
         // Per single view.
         std::vector<std::optional<Perception>> single(in.views.size());
@@ -180,28 +210,40 @@ int main(int argc, char** argv) {
             // an object with too few points in this view: no trial from it
           }
         }
+        times.perceive = clock.elapsed_seconds();
         for (const auto& acc : truth.access) {
-          const auto cone = [&](const Perception& p, ConeMethod m) -> std::optional<DirectionSet> {
+          const std::string key = wname + ": " + acc.from + " -> " + acc.to;
+          const auto cone = [&](const Perception& p, ConeMethod m, const std::string& view,
+                                double& seconds, int& count) -> std::optional<DirectionSet> {
             const auto& obs = p.observation;
             const auto a = obs.find(acc.from);
             const int b = acc.to == obs.table_name ? kTable
                           : obs.find(acc.to)       ? static_cast<int>(*obs.find(acc.to))
                                                    : -2;
             if (!a || b == -2) return std::nullopt;  // not seen in this view
-            return access_cone(obs, static_cast<int>(*a), b, m, po.cones, p.sem.supports).free;
+            const Stopwatch cone_clock;
+            DirectionSet free =
+                access_cone(obs, static_cast<int>(*a), b, m, po.cones, p.sem.supports).free;
+            seconds += cone_clock.elapsed_seconds(), ++count;
+            if (dump.is_open())
+              dump << key << " | " << view << " | "
+                   << (m == ConeMethod::kThesis ? "thesis" : "ours") << " " << std::hex
+                   << hash(free) << std::dec << "\n";
+            return free;
           };
-          const std::string key = wname + ": " + acc.from + " -> " + acc.to;
-          if (auto c = cone(fused, ConeMethod::kFreeSpace)) {
+          if (auto c = cone(fused, ConeMethod::kFreeSpace, "fused", times.fused, times.fused_n)) {
             fused_all.add(*c, acc.free);
             if (geo) fused_geo.add(*c, acc.free);
           }
-          for (const auto& s : single) {
+          for (std::size_t v = 0; v < single.size(); ++v) {
+            const auto& s = single[v];
             if (!s) continue;
-            if (auto c = cone(*s, ConeMethod::kThesis)) {
+            const std::string view = "view " + std::to_string(v);
+            if (auto c = cone(*s, ConeMethod::kThesis, view, times.thesis, times.thesis_n)) {
               thesis_all.add(*c, acc.free);
               if (geo) thesis_geo.add(*c, acc.free), thesis_pair[key].add(*c, acc.free);
             }
-            if (auto c = cone(*s, ConeMethod::kFreeSpace)) {
+            if (auto c = cone(*s, ConeMethod::kFreeSpace, view, times.ours, times.ours_n)) {
               ours_all.add(*c, acc.free);
               if (geo) ours_geo.add(*c, acc.free), ours_pair[key].add(*c, acc.free);
             }
@@ -212,6 +254,7 @@ int main(int argc, char** argv) {
         std::cerr << "  " << wname << ": " << e.what() << "\n";
       }
       // --- SEM at noise 0, 1, 2 ---
+      clock.restart();
       std::set<std::pair<std::string, std::string>> t_touch, t_sup;
       for (const auto& [a, b] : truth.touching) t_touch.insert(sorted(a, b));
       for (const auto& s : truth.supports) t_sup.insert(s);
@@ -249,7 +292,22 @@ int main(int argc, char** argv) {
           }
         }
       }
-      std::cerr << "done " << wname << "\n";
+      times.sem = clock.elapsed_seconds();
+      total.truth += times.truth, total.perceive += times.perceive, total.sem += times.sem;
+      total.thesis += times.thesis, total.ours += times.ours, total.fused += times.fused;
+      total.thesis_n += times.thesis_n, total.ours_n += times.ours_n,
+          total.fused_n += times.fused_n;
+      ++done_tables;
+      // One line per table (stderr): progress, and where the time goes.
+      const auto ms_per = [](double s, int n) { return n ? 1e3 * s / n : 0.0; };
+      std::cerr << std::fixed << std::setprecision(1) << "[" << done_tables << "/" << worlds.size()
+                << " " << all_clock.elapsed_seconds() << " s] " << wname << " ("
+                << truth.access.size() << " pairs): render+truth " << times.truth << " s, perceive "
+                << times.perceive << " s, cones thesis " << times.thesis << " s ("
+                << ms_per(times.thesis, times.thesis_n) << " ms each), ours " << times.ours
+                << " s (" << ms_per(times.ours, times.ours_n) << " ms), fused " << times.fused
+                << " s (" << ms_per(times.fused, times.fused_n) << " ms), SEM renders+runs "
+                << times.sem << " s\n";
     }
 
     if (!speed_only) {
@@ -272,6 +330,15 @@ int main(int argc, char** argv) {
         std::cout << "  " << std::left << std::setw(20) << key << std::right << pr.text() << " | "
                   << sem_support[key].text() << "\n";
       std::cout << failures << " run(s) refused with an error (listed on stderr)\n";
+      const auto ms_per = [](double s, int n) { return n ? 1e3 * s / n : 0.0; };
+      std::cout << std::fixed << std::setprecision(1) << "Time over " << done_tables
+                << " tables (wall, this machine's load): render+truth " << total.truth
+                << " s, perceive " << total.perceive << " s, cones: thesis "
+                << ms_per(total.thesis, total.thesis_n) << " ms x " << total.thesis_n << ", ours "
+                << ms_per(total.ours, total.ours_n) << " ms x " << total.ours_n << ", fused "
+                << ms_per(total.fused, total.fused_n) << " ms x " << total.fused_n
+                << "; SEM renders+runs " << total.sem << " s; all " << all_clock.elapsed_seconds()
+                << " s\n";
     }
 
     // --- speed: a 10-object table, one view, one core ---
@@ -285,16 +352,16 @@ int main(int argc, char** argv) {
     t.esec = true;
     double best_sem = 1e9, best_cones = 1e9, best_obs = 1e9;
     std::size_t cones = 0;
-    for (int rep = 0; rep < 3; ++rep) {
+    for (int rep = 0; rep < reps; ++rep) {
       const auto p = perceive(in10, nullptr, t);
       best_sem = std::min(best_sem, p.sem_ms), best_cones = std::min(best_cones, p.cones_ms);
       best_obs = std::min(best_obs, p.observe_ms);
       cones = p.cones;
     }
     std::cout << std::fixed << std::setprecision(1) << "Speed, 10-object table, one 640x480 view ("
-              << in10.views[0].size() << " points), one core, best of 3: observe " << best_obs
-              << " ms, SEM " << best_sem << " ms, " << cones << " cones (ours) " << best_cones
-              << " ms\n";
+              << in10.views[0].size() << " points), one core, best of " << reps << ": observe "
+              << best_obs << " ms, SEM " << best_sem << " ms, " << cones << " cones (ours) "
+              << best_cones << " ms\n";
   } catch (const Error& e) {
     std::cerr << "geometry_cones: error: " << e.what() << "\n";
     return 2;
