@@ -20,11 +20,13 @@
 // one-sided clouds nor sparse thin objects can turn a normal the wrong way.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <tuple>
 #include <unordered_set>
 
 #include "access_methods.hpp"
@@ -119,6 +121,97 @@ const std::vector<std::vector<std::uint32_t>>& neighbours(std::size_t n, double 
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
   return table;
+}
+
+/// 64 bits of a bit row of `words` words from bit z on (zeros outside).
+std::uint64_t bits_at(const std::uint64_t* row, int words, int z) {
+  if (z <= -64 || z >= 64 * words) return 0;
+  if (z < 0) return row[0] << (-z);
+  const int w = z / 64, off = z % 64;
+  std::uint64_t v = row[w] >> off;
+  if (off != 0 && w + 1 < words) v |= row[w + 1] << (64 - off);
+  return v;
+}
+
+/// std::round to int for |v| < 2^23, inline (std::round is a library call
+/// without SSE 4.1): v - trunc(v) is exact there.
+int round_half_away(float v) {
+  const int i = static_cast<int>(v);
+  const float f = v - static_cast<float>(i);
+  return f >= 0.5f ? i + 1 : f <= -0.5f ? i - 1 : i;
+}
+
+std::uint64_t reverse_bits(std::uint64_t v) {
+  v = ((v >> 1) & 0x5555555555555555ull) | ((v & 0x5555555555555555ull) << 1);
+  v = ((v >> 2) & 0x3333333333333333ull) | ((v & 0x3333333333333333ull) << 2);
+  v = ((v >> 4) & 0x0f0f0f0f0f0f0f0full) | ((v & 0x0f0f0f0f0f0f0f0full) << 4);
+  return __builtin_bswap64(v);
+}
+
+template <class Fn>
+void for_each_bit(const std::uint64_t* row, int words, Fn&& fn) {
+  for (int w = 0; w < words; ++w)
+    for (std::uint64_t v = row[w]; v != 0; v &= v - 1) fn(64 * w + std::countr_zero(v));
+}
+
+/// Step 3's march depends only on the lattice, the voxel size and the
+/// travel: for every direction d, the cells of the fine offset grid (near A)
+/// and the bits of the coarse one that its samples s d fall in, in marching
+/// order. Built once per (N, voxel, travel) and shared, so that a cone's
+/// march is a walk of table lookups with an early exit.
+struct MarchTable {
+  int R = 0, side = 0, owords = 0;  ///< Coarse grid: offsets up to R voxels, rows of owords words.
+  float near = 0, hf = 0;           ///< Fine grid: offsets up to `near`, cells of hf.
+  int RF = 0, sf = 0;
+  std::vector<std::uint32_t> fine_begin, fine_items;      // CSR by direction
+  std::vector<std::uint32_t> coarse_begin, coarse_items;  // bit index into the coarse grid
+};
+
+const MarchTable& march_table(std::size_t n, float g, float L) {
+  static std::mutex mutex;
+  static std::map<std::tuple<std::size_t, float, float>, MarchTable> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  MarchTable& m = cache[{n, g, L}];
+  if (!m.fine_begin.empty()) return m;
+  m.R = static_cast<int>(std::ceil((L + g) / g));
+  m.side = 2 * m.R + 1;
+  m.owords = (m.side + 63) / 64;
+  m.near = 6 * g, m.hf = g / 4;
+  m.RF = static_cast<int>(std::ceil((m.near + g) / m.hf)) + 1, m.sf = 2 * m.RF + 1;
+  const int R = m.R, RF = m.RF, sf = m.sf, side = m.side, owords = m.owords;
+  const float near = m.near, hf = m.hf;
+  const int steps = static_cast<int>(std::ceil(L / (g / 2)));
+  const auto& lattice = SphereLattice::get(n);
+  m.fine_begin.push_back(0), m.coarse_begin.push_back(0);
+  for (std::size_t i = 0; i < lattice.size(); ++i) {
+    const Eigen::Vector3f d = lattice.direction(i).cast<float>();
+    const auto push = [](std::vector<std::uint32_t>& items, std::uint32_t begin, std::uint32_t v) {
+      if (items.size() == begin || items.back() != v)
+        items.push_back(v);  // a repeat says nothing new
+    };
+    // (the expressions of the sampling are those the march was written
+    // with: the same float operations give the same cells)
+    for (int s = 1; s * hf / 2 <= std::min(L, near + g); ++s) {
+      const Eigen::Vector3f t = d * (s * hf / 2);
+      const Eigen::Vector3i q = (t / hf).array().round().cast<int>();
+      if ((q.array().abs() > RF).any()) continue;
+      push(m.fine_items, m.fine_begin.back(),
+           static_cast<std::uint32_t>((std::size_t(q.x() + RF) * sf + (q.y() + RF)) * sf +
+                                      (q.z() + RF)));
+    }
+    for (int s = 1; s <= steps; ++s) {
+      const float t = std::min(L, s * g / 2);
+      if (!(t > near + g)) continue;
+      const Eigen::Vector3i k = ((d * t) / g).array().round().cast<int>();
+      if ((k.array().abs() > R).any()) continue;
+      push(m.coarse_items, m.coarse_begin.back(),
+           static_cast<std::uint32_t>((std::size_t(k.x() + R) * side + (k.y() + R)) * owords * 64 +
+                                      (k.z() + R)));
+    }
+    m.fine_begin.push_back(static_cast<std::uint32_t>(m.fine_items.size()));
+    m.coarse_begin.push_back(static_cast<std::uint32_t>(m.coarse_items.size()));
+  }
+  return m;
 }
 
 }  // namespace
@@ -286,99 +379,117 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   }
   // 2. The configuration-space obstacle C = B (-) A on a voxel grid: offset
   // t is in C when some cell of B lies at t from some sample of A. Computed
-  // as a bit-parallel dilation: rows along z are 64-bit words.
-  const int R = static_cast<int>(std::ceil((L + g) / g));
-  const int side = 2 * R + 1;
-  const int owords = (side + 63) / 64;  // words per offset row
+  // on bit rows along z (64-bit words), column pair by column pair: a column
+  // of A's samples against a column of B's cells within R of it gives the
+  // offset row (xb - xa, yb - ya), the 1-D difference of their bits.
+  const MarchTable& march = march_table(o.directions, g, L);
+  const int R = march.R, side = march.side, owords = march.owords;
   std::vector<std::uint64_t> cobs(std::size_t(side) * side * owords, 0);
   const auto origin = (reach.lo / g).array().floor().cast<int>().eval();
   const Eigen::Vector3i n = (reach.hi / g).array().floor().cast<int>() - origin + 1;
   const int words = (n.z() + 63) / 64;
   std::vector<std::uint64_t> world(std::size_t(n.x()) * n.y() * words, 0);
+  std::vector<std::uint64_t> acols(world.size(), 0);  // A's samples, same layout
   const auto snap = [&](const Eigen::Vector3f& p) {
     return ((p / g).array().floor().cast<int>() - origin).matrix().eval();
   };
-  for (const auto& c : cells) {
-    const Eigen::Vector3i k = snap(c);
-    if ((k.array() < 0).any() || (k.array() >= n.array()).any()) continue;
-    world[(std::size_t(k.x()) * n.y() + k.y()) * words + k.z() / 64] |= std::uint64_t{1}
-                                                                        << (k.z() % 64);
-  }
-  // 64 bits of a world row from bit z on (zeros outside the row).
-  const auto word_at = [&](const std::uint64_t* row, int z) -> std::uint64_t {
-    if (z <= -64 || z >= n.z()) return 0;
-    if (z < 0) {
-      return row[0] << (-z);
-    }
-    const int w = z / 64, off = z % 64;
-    std::uint64_t v = row[w] >> off;
-    if (off != 0 && w + 1 < words) v |= row[w + 1] << (64 - off);
-    return v;
-  };
-  std::unordered_set<std::int64_t> seen_sample;
-  for (const auto& p : samples) {
+  const auto mark = [&](std::vector<std::uint64_t>& grid, const Eigen::Vector3f& p) {
     const Eigen::Vector3i k = snap(p);
-    const std::int64_t id = (std::int64_t(k.x()) << 40) ^ (std::int64_t(k.y()) << 20) ^ k.z();
-    if (!seen_sample.insert(id).second) continue;
-    for (int i = -R; i <= R; ++i) {
-      const int x = k.x() + i;
-      if (x < 0 || x >= n.x()) continue;
-      for (int j = -R; j <= R; ++j) {
-        const int y = k.y() + j;
-        if (y < 0 || y >= n.y()) continue;
-        const std::uint64_t* row = &world[(std::size_t(x) * n.y() + y) * words];
-        std::uint64_t* out = &cobs[(std::size_t(i + R) * side + (j + R)) * owords];
-        for (int w = 0; w < owords; ++w) out[w] |= word_at(row, k.z() - R + 64 * w);
+    if ((k.array() < 0).any() || (k.array() >= n.array()).any()) return;
+    grid[(std::size_t(k.x()) * n.y() + k.y()) * words + k.z() / 64] |= std::uint64_t{1}
+                                                                       << (k.z() % 64);
+  };
+  for (const auto& c : cells) mark(world, c);
+  for (const auto& p : samples) mark(acols, p);
+  const auto column = [&](const std::vector<std::uint64_t>& grid, int x, int y) {
+    return &grid[(std::size_t(x) * n.y() + y) * words];
+  };
+  const auto nonzero = [&](const std::uint64_t* row) {
+    return std::any_of(row, row + words, [](std::uint64_t w) { return w != 0; });
+  };
+  const auto popcount = [&](const std::uint64_t* row) {
+    int c = 0;
+    for (int w = 0; w < words; ++w) c += std::popcount(row[w]);
+    return c;
+  };
+  // B's non-empty columns, by x.
+  std::vector<std::vector<int>> b_ys(static_cast<std::size_t>(n.x()));
+  for (int x = 0; x < n.x(); ++x)
+    for (int y = 0; y < n.y(); ++y)
+      if (nonzero(column(world, x, y))) b_ys[x].push_back(y);
+  const int zbits = 64 * words;
+  std::vector<std::uint64_t> reversed(static_cast<std::size_t>(words));
+  for (int xa = 0; xa < n.x(); ++xa)
+    for (int ya = 0; ya < n.y(); ++ya) {
+      const std::uint64_t* arow = column(acols, xa, ya);
+      if (!nonzero(arow)) continue;
+      const int apop = popcount(arow);
+      // A's column bit-reversed: bit zbits-1-z holds z, so that shifting it
+      // by a bit of B gives every z_b - z_a at once.
+      for (int w = 0; w < words; ++w) reversed[words - 1 - w] = reverse_bits(arow[w]);
+      for (int xb = std::max(0, xa - R); xb <= std::min(n.x() - 1, xa + R); ++xb) {
+        const auto& ys = b_ys[xb];
+        for (auto it = std::lower_bound(ys.begin(), ys.end(), ya - R);
+             it != ys.end() && *it <= ya + R; ++it) {
+          const std::uint64_t* brow = column(world, xb, *it);
+          std::uint64_t* out = &cobs[(std::size_t(xb - xa + R) * side + (*it - ya + R)) * owords];
+          // Offset bit o (z offset o - R) is set when z_b - z_a = o - R:
+          // shift the column with more bits by each bit of the other one.
+          if (apop <= popcount(brow)) {
+            for_each_bit(arow, words, [&](int za) {
+              for (int w = 0; w < owords; ++w) out[w] |= bits_at(brow, words, za - R + 64 * w);
+            });
+          } else {
+            for_each_bit(brow, words, [&](int zb) {
+              for (int w = 0; w < owords; ++w)
+                out[w] |= bits_at(reversed.data(), words, 64 * w - (zb + R - zbits + 1));
+            });
+          }
+        }
       }
     }
-  }
   const auto bit = [&](int i, int j, int z) -> std::uint64_t& {
     return cobs[(std::size_t(i + R) * side + (j + R)) * owords + (z + R) / 64];
   };
   bit(0, 0, 0) &= ~(std::uint64_t{1} << (R % 64));  // the origin: contacts A already has
-  const auto at = [&](const Eigen::Vector3f& t) {
-    const Eigen::Vector3i k = (t / g).array().round().cast<int>();
-    if ((k.array().abs() > R).any()) return false;
-    return ((bit(k.x(), k.y(), k.z()) >> ((k.z() + R) % 64)) & 1) != 0;
-  };
   // 2b. Near A (offsets up to `near` long) the voxel grid is too coarse:
   // an obstacle half a voxel below a sample rounds to the sample's own layer
   // and blocks every shallow direction. There the offsets are kept on a grid
   // four times finer, from the exact positions.
-  const float near = 6 * g, hf = g / 4;
-  const int RF = static_cast<int>(std::ceil((near + g) / hf)) + 1, sf = 2 * RF + 1;
+  const float near = march.near, hf = march.hf;
+  const int RF = march.RF, sf = march.sf;
   std::vector<std::uint8_t> fine(std::size_t(sf) * sf * sf, 0);
-  {
+  if (!cells.empty()) {
     const PointIndex ic(cells, near);
-    for (const auto& p : samples)
-      for (const auto k : ic.within(p, near + g)) {
+    Box cb;
+    for (const auto& c : cells) cb.add(c);
+    std::vector<std::uint32_t> close;
+    for (const auto& p : samples) {
+      // (a sample farther than near + g from every cell's box has none within it)
+      if ((p - p.cwiseMax(cb.lo).cwiseMin(cb.hi)).squaredNorm() > (near + g) * (near + g)) continue;
+      ic.within(p, near + g, close);
+      for (const auto k : close) {
         const Eigen::Vector3f t = cells[k] - p;
         if (t.norm() < g / 2) continue;  // a contact A already has
-        const Eigen::Vector3i q = (t / hf).array().round().cast<int>();
+        const Eigen::Vector3f u = t / hf;
+        const Eigen::Vector3i q(round_half_away(u.x()), round_half_away(u.y()),
+                                round_half_away(u.z()));
         fine[(std::size_t(q.x() + RF) * sf + (q.y() + RF)) * sf + (q.z() + RF)] = 1;
       }
+    }
   }
-  const auto at_fine = [&](const Eigen::Vector3f& t) {
-    const Eigen::Vector3i q = (t / hf).array().round().cast<int>();
-    if ((q.array().abs() > RF).any()) return false;
-    return fine[(std::size_t(q.x() + RF) * sf + (q.y() + RF)) * sf + (q.z() + RF)] != 0;
-  };
-  // 3. March every lattice direction through it.
-  const int steps = static_cast<int>(std::ceil(L / (g / 2)));
+  // 3. March every lattice direction through it: the offsets it passes
+  // are the march table's (the same for every pair).
   DirectionSet swept(o.directions);
   for (std::size_t i = 0; i < lattice.size(); ++i) {
-    const Eigen::Vector3f d = lattice.direction(i).cast<float>();
     bool hit = false;
-    for (int s = 1; s * hf / 2 <= std::min(L, near + g) && !hit; ++s)
-      hit = at_fine(d * (s * hf / 2));
-    if (hit) swept.set(i, true);
-    for (int s = 1; s <= steps && !hit; ++s) {
-      const float t = std::min(L, s * g / 2);
-      if (t > near + g && at(d * t)) {
-        swept.set(i, true);
-        break;
-      }
+    for (std::uint32_t k = march.fine_begin[i]; k < march.fine_begin[i + 1] && !hit; ++k)
+      hit = fine[march.fine_items[k]] != 0;
+    for (std::uint32_t k = march.coarse_begin[i]; k < march.coarse_begin[i + 1] && !hit; ++k) {
+      const std::uint32_t b = march.coarse_items[k];
+      hit = ((cobs[b / 64] >> (b % 64)) & 1) != 0;
     }
+    if (hit) swept.set(i, true);
   }
   // 4. The sweep resolves positions to about a voxel, so directions within
   // asin(sweep_margin * voxel / travel) of a blocked one may be blocked too:
