@@ -27,7 +27,6 @@
 #include <numbers>
 #include <optional>
 #include <tuple>
-#include <unordered_set>
 
 #include "access_methods.hpp"
 #include "aploop/core/error.hpp"
@@ -303,23 +302,26 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   const auto inside = [&](const Eigen::Vector3f& p) {
     return (p.array() >= reach.lo.array()).all() && (p.array() <= reach.hi.array()).all();
   };
+  // The voxel grid of the reach box (cell k holds [k g, (k + 1) g)).
+  const auto origin = (reach.lo / g).array().floor().cast<int>().eval();
+  const Eigen::Vector3i n = (reach.hi / g).array().floor().cast<int>() - origin + 1;
   std::vector<Eigen::Vector3f> cells;
   for (const auto& q : Bob.voxels)
     if (inside(q)) cells.push_back(q);
   if (!obs.views.empty()) {
-    std::unordered_set<std::int64_t> tried;
-    const auto key = [&](const Eigen::Vector3f& p) {
-      const Eigen::Vector3i k = (p / g).array().floor().cast<int>();
-      return ((std::int64_t(k.x()) + (1 << 20)) << 42) | ((std::int64_t(k.y()) + (1 << 20)) << 21) |
-             (std::int64_t(k.z()) + (1 << 20));
-    };
+    std::vector<bool> tried(std::size_t(n.x()) * n.y() * n.z(), false);
     for (const auto& q : Bob.voxels) {
       const Eigen::Vector3f ray = (q - obs.viewpoint).normalized();
       for (int k = 1; k * g <= o.hidden_depth; ++k) {
         const Eigen::Vector3f c = q + ray * (k * g);
         if (!inside(c)) continue;
-        const Eigen::Vector3f centre = ((c / g).array().floor() + 0.5f).matrix() * g;
-        if (!tried.insert(key(c)).second) continue;
+        const Eigen::Vector3f cg = (c / g).array().floor();
+        const Eigen::Vector3f centre = (cg.array() + 0.5f).matrix() * g;
+        // (inside the reach box, so inside its grid)
+        const Eigen::Vector3i kc = cg.cast<int>() - origin.matrix();
+        const std::size_t id = (std::size_t(kc.x()) * n.y() + kc.y()) * n.z() + kc.z();
+        if (tried[id]) continue;
+        tried[id] = true;
         if (obs.table.height(centre) >= b_floor && !ia.any_within(centre, g) &&
             hidden_by(obs, Bob.label, centre, g, static_cast<float>(o.hidden_depth)))
           cells.push_back(centre);
@@ -336,23 +338,50 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
       return std::pair<int, int>(static_cast<int>(std::floor(ux.dot(p.cast<double>()) / g)),
                                  static_cast<int>(std::floor(uy.dot(p.cast<double>()) / g)));
     };
-    std::map<std::pair<int, int>, double> top;  // B's highest voxel per table cell
+    // B's highest voxel per table cell, over the cells B's voxels cover
+    // (-inf: none).
+    constexpr double kNone = -std::numeric_limits<double>::infinity();
+    int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = std::numeric_limits<int>::min(),
+        y1 = x1;
     for (const auto& q : Bob.voxels) {
-      auto [it, added] = top.try_emplace(cell2(q), obs.table.height(q));
-      if (!added) it->second = std::max(it->second, obs.table.height(q));
+      const auto [cx, cy] = cell2(q);
+      x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
     }
+    const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
+    std::vector<double> top(std::size_t(wx) * wy, kNone);
+    for (const auto& q : Bob.voxels) {
+      const auto [cx, cy] = cell2(q);
+      double& t = top[std::size_t(cx - x0) * wy + (cy - y0)];
+      t = std::max(t, obs.table.height(q));
+    }
+    const auto top_at = [&](int cx, int cy) {
+      return cx < x0 || cx > x1 || cy < y0 || cy > y1 ? kNone
+                                                      : top[std::size_t(cx - x0) * wy + (cy - y0)];
+    };
+    // A cell c is spanned when, along one table axis, B has a voxel at least
+    // as high as c (less half a voxel) within `span` cells on both sides:
+    // when hc <= reach(cx, cy), the larger over the two axes of the smaller
+    // of the two sides' highest voxels. Outside B's cells there is no B
+    // voxel on some side along either axis (-inf).
     const int span = static_cast<int>(std::ceil(o.hidden_depth / g));
+    std::vector<double> level(top.size(), kNone);
+    for (int cx = x0; cx <= x1; ++cx)
+      for (int cy = y0; cy <= y1; ++cy) {
+        double side[4] = {kNone, kNone, kNone, kNone};  // +x, -x, +y, -y
+        for (int k = 1; k <= span; ++k) {
+          side[0] = std::max(side[0], top_at(cx + k, cy));
+          side[1] = std::max(side[1], top_at(cx - k, cy));
+          side[2] = std::max(side[2], top_at(cx, cy + k));
+          side[3] = std::max(side[3], top_at(cx, cy - k));
+        }
+        level[std::size_t(cx - x0) * wy + (cy - y0)] =
+            std::max(std::min(side[0], side[1]), std::min(side[2], side[3]));
+      }
     const auto spanned = [&](const Eigen::Vector3f& c) {
       const auto [cx, cy] = cell2(c);
+      if (cx < x0 || cx > x1 || cy < y0 || cy > y1) return false;
       const double hc = obs.table.height(c) - g / 2;
-      const auto side = [&](int dx, int dy) {
-        for (int k = 1; k <= span; ++k) {
-          const auto it = top.find({cx + k * dx, cy + k * dy});
-          if (it != top.end() && it->second >= hc) return true;
-        }
-        return false;
-      };
-      return (side(1, 0) && side(-1, 0)) || (side(0, 1) && side(0, -1));
+      return hc <= level[std::size_t(cx - x0) * wy + (cy - y0)];
     };
     Box bb;
     for (const auto& q : Bob.voxels) bb.add(q);
@@ -363,7 +392,7 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
         for (int y = 0; y < nb.y(); ++y)
           for (int z = 0; z < nb.z(); ++z) {
             const Eigen::Vector3f c = blo + g * Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f);
-            if (obs.table.height(c) < std::max(0.0, b_floor) || ia.any_within(c, g) || !spanned(c))
+            if (obs.table.height(c) < std::max(0.0, b_floor) || !spanned(c) || ia.any_within(c, g))
               continue;
             bool free = false;
             for (const auto& v : obs.views) {
@@ -385,8 +414,6 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   const MarchTable& march = march_table(o.directions, g, L);
   const int R = march.R, side = march.side, owords = march.owords;
   std::vector<std::uint64_t> cobs(std::size_t(side) * side * owords, 0);
-  const auto origin = (reach.lo / g).array().floor().cast<int>().eval();
-  const Eigen::Vector3i n = (reach.hi / g).array().floor().cast<int>() - origin + 1;
   const int words = (n.z() + 63) / 64;
   std::vector<std::uint64_t> world(std::size_t(n.x()) * n.y() * words, 0);
   std::vector<std::uint64_t> acols(world.size(), 0);  // A's samples, same layout
@@ -404,43 +431,52 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   const auto column = [&](const std::vector<std::uint64_t>& grid, int x, int y) {
     return &grid[(std::size_t(x) * n.y() + y) * words];
   };
-  const auto nonzero = [&](const std::uint64_t* row) {
-    return std::any_of(row, row + words, [](std::uint64_t w) { return w != 0; });
+  // The non-empty columns: their bits, count and z range.
+  struct Column {
+    int y = 0, pop = 0, zlo = 0, zhi = 0;
+    const std::uint64_t* bits = nullptr;
   };
-  const auto popcount = [&](const std::uint64_t* row) {
-    int c = 0;
-    for (int w = 0; w < words; ++w) c += std::popcount(row[w]);
-    return c;
+  const auto columns = [&](const std::vector<std::uint64_t>& grid) {
+    std::vector<std::vector<Column>> by_x(static_cast<std::size_t>(n.x()));
+    for (int x = 0; x < n.x(); ++x)
+      for (int y = 0; y < n.y(); ++y) {
+        Column c{y, 0, -1, -1, column(grid, x, y)};
+        for (int w = 0; w < words; ++w) {
+          if (c.bits[w] == 0) continue;
+          c.pop += std::popcount(c.bits[w]);
+          if (c.zlo < 0) c.zlo = 64 * w + std::countr_zero(c.bits[w]);
+          c.zhi = 64 * w + 63 - std::countl_zero(c.bits[w]);
+        }
+        if (c.pop > 0) by_x[x].push_back(c);
+      }
+    return by_x;
   };
-  // B's non-empty columns, by x.
-  std::vector<std::vector<int>> b_ys(static_cast<std::size_t>(n.x()));
-  for (int x = 0; x < n.x(); ++x)
-    for (int y = 0; y < n.y(); ++y)
-      if (nonzero(column(world, x, y))) b_ys[x].push_back(y);
+  const auto b_cols = columns(world), a_cols = columns(acols);
   const int zbits = 64 * words;
   std::vector<std::uint64_t> reversed(static_cast<std::size_t>(words));
   for (int xa = 0; xa < n.x(); ++xa)
-    for (int ya = 0; ya < n.y(); ++ya) {
-      const std::uint64_t* arow = column(acols, xa, ya);
-      if (!nonzero(arow)) continue;
-      const int apop = popcount(arow);
+    for (const Column& ac : a_cols[xa]) {
+      const int ya = ac.y;
       // A's column bit-reversed: bit zbits-1-z holds z, so that shifting it
       // by a bit of B gives every z_b - z_a at once.
-      for (int w = 0; w < words; ++w) reversed[words - 1 - w] = reverse_bits(arow[w]);
+      for (int w = 0; w < words; ++w) reversed[words - 1 - w] = reverse_bits(ac.bits[w]);
       for (int xb = std::max(0, xa - R); xb <= std::min(n.x() - 1, xa + R); ++xb) {
-        const auto& ys = b_ys[xb];
-        for (auto it = std::lower_bound(ys.begin(), ys.end(), ya - R);
-             it != ys.end() && *it <= ya + R; ++it) {
-          const std::uint64_t* brow = column(world, xb, *it);
-          std::uint64_t* out = &cobs[(std::size_t(xb - xa + R) * side + (*it - ya + R)) * owords];
+        const auto& bs = b_cols[xb];
+        for (auto it = std::lower_bound(bs.begin(), bs.end(), ya - R,
+                                        [](const Column&c, int y) { return c.y < y; });
+             it != bs.end() && it->y <= ya + R; ++it) {
+          const Column& bc = *it;
+          // (z offsets beyond R either way are outside the grid)
+          if (bc.zlo - ac.zhi > R || bc.zhi - ac.zlo < -R) continue;
+          std::uint64_t* out = &cobs[(std::size_t(xb - xa + R) * side + (bc.y - ya + R)) * owords];
           // Offset bit o (z offset o - R) is set when z_b - z_a = o - R:
           // shift the column with more bits by each bit of the other one.
-          if (apop <= popcount(brow)) {
-            for_each_bit(arow, words, [&](int za) {
-              for (int w = 0; w < owords; ++w) out[w] |= bits_at(brow, words, za - R + 64 * w);
+          if (ac.pop <= bc.pop) {
+            for_each_bit(ac.bits, words, [&](int za) {
+              for (int w = 0; w < owords; ++w) out[w] |= bits_at(bc.bits, words, za - R + 64 * w);
             });
           } else {
-            for_each_bit(brow, words, [&](int zb) {
+            for_each_bit(bc.bits, words, [&](int zb) {
               for (int w = 0; w < owords; ++w)
                 out[w] |= bits_at(reversed.data(), words, 64 * w - (zb + R - zbits + 1));
             });

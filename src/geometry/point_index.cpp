@@ -90,13 +90,33 @@ void PointIndex::visit(const Eigen::Vector3f& p, float radius, Fn&& fn) const {
   const Eigen::Vector3i b = b0.cwiseMin(dims_ - Eigen::Vector3i::Ones());
   if ((a.array() > b.array()).any()) return;
   if (dense_) {
-    for (int x = a.x(); x <= b.x(); ++x)
+    // Only the cells that the ball meets (the box's corners do not): per
+    // column (x, y), the z run within the ball's height over the column's
+    // nearest point. The slack covers the rounding of p / cell, so no cell
+    // holding a point within `radius` is left out.
+    const float slack = 1e-3f * cell_ + 1e-6f * (p.cwiseAbs().maxCoeff() + radius);
+    const float r2 = (radius + slack) * (radius + slack);
+    const auto gap = [&](int k, int lo, float v) {  // v to the slab of cell k
+      const float c0 = static_cast<float>(k + lo) * cell_, c1 = c0 + cell_;
+      return v < c0 ? c0 - v : v > c1 ? v - c1 : 0.0f;
+    };
+    for (int x = a.x(); x <= b.x(); ++x) {
+      const float dx = gap(x, lo_.x(), p.x());
+      if (dx * dx > r2) continue;
       for (int y = a.y(); y <= b.y(); ++y) {
-        // The z run of cells (x, y, a.z .. b.z) is contiguous.
+        const float dy = gap(y, lo_.y(), p.y());
+        const float h2 = r2 - dx * dx - dy * dy;
+        if (h2 < 0) continue;
+        const float h = std::sqrt(h2) + slack;
+        const int z0 = std::max(a.z(), rel((p.z() - h) / cell_, lo_.z()));
+        const int z1 = std::min(b.z(), rel((p.z() + h) / cell_, lo_.z()));
+        if (z0 > z1) continue;
+        // The z run of cells (x, y, z0 .. z1) is contiguous.
         const std::size_t c = (std::size_t(x) * dims_.y() + y) * dims_.z();
-        for (std::uint32_t k = start_[c + a.z()]; k < start_[c + b.z() + 1]; ++k)
+        for (std::uint32_t k = start_[c + z0]; k < start_[c + z1 + 1]; ++k)
           if (!fn(order_[k])) return;
       }
+    }
     return;
   }
   for (int x = a.x(); x <= b.x(); ++x)
