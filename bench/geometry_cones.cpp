@@ -11,15 +11,18 @@
 //  - the time of SEM + cones of a 10-object table from one 640x480 view.
 #include <unistd.h>
 
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <set>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/parallel.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/geometry/access_cone.hpp"
 #include "aploop/geometry/perception.hpp"
@@ -34,6 +37,14 @@ using namespace aploop::geometry;
 
 namespace {
 
+/// CPU time of the calling thread [s]: on a shared machine, what the work
+/// cost regardless of how often it was preempted.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct Tally {
   int n = 0, strict = 0, relaxed = 0;
   double iou = 0, centre_deg = 0;
@@ -46,6 +57,11 @@ struct Tally {
     iou += geometry_iou(c, t);
     if (cc && t.centre())
       centre_deg += angular_distance(*cc, *t.centre()) * 180 / std::numbers::pi, ++centres;
+  }
+  Tally& operator+=(const Tally& o) {
+    n += o.n, strict += o.strict, relaxed += o.relaxed, iou += o.iou;
+    centre_deg += o.centre_deg, centres += o.centres;
+    return *this;
   }
   static double geometry_iou(const DirectionSet& a, const DirectionSet& b) {
     return aploop::iou(a, b);
@@ -62,6 +78,10 @@ struct Tally {
 
 struct PR {
   int tp = 0, fp = 0, fn = 0;
+  PR& operator+=(const PR& o) {
+    tp += o.tp, fp += o.fp, fn += o.fn;
+    return *this;
+  }
   void add(const std::set<std::pair<std::string, std::string>>& got,
            const std::set<std::pair<std::string, std::string>>& truth) {
     for (const auto& g : got) (truth.count(g) ? tp : fp)++;
@@ -82,8 +102,9 @@ std::pair<std::string, std::string> sorted(std::string a, std::string b) {
 }
 
 fs::path render(const sim::TabletopWorld& world, double noise, bool access, std::uint64_t seed,
-                const fs::path& dir) {
+                const fs::path& dir, int threads = 0) {
   sim::TabletopDatasetOptions o;
+  o.render.threads = o.truth.threads = threads;  // (the results do not depend on it)
   o.render.noise.factor = noise;
   o.truth.access_sets = access;
   o.seed = seed;
@@ -120,6 +141,164 @@ void name_segments(Observation& obs, const SceneInput& in) {
   }
 }
 
+/// Where a table's time goes: CPU seconds of the thread that runs it.
+struct Times {
+  double truth = 0, perceive = 0, thesis = 0, ours = 0, fused = 0, sem = 0;
+  int thesis_n = 0, ours_n = 0, fused_n = 0;
+  Times& operator+=(const Times& o) {
+    truth += o.truth, perceive += o.perceive, thesis += o.thesis, ours += o.ours;
+    fused += o.fused, sem += o.sem;
+    thesis_n += o.thesis_n, ours_n += o.ours_n, fused_n += o.fused_n;
+    return *this;
+  }
+};
+
+/// A thread's CPU clock, for the Times.
+class CpuClock {
+ public:
+  void restart() { start_ = thread_cpu_seconds(); }
+  [[nodiscard]] double elapsed_seconds() const { return thread_cpu_seconds() - start_; }
+
+ private:
+  double start_ = thread_cpu_seconds();
+};
+
+std::uint64_t hash(const DirectionSet& d) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64 of the text form
+  for (const char c : d.to_text()) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+/// What one table gives.
+struct TableResult {
+  std::map<std::string, Tally> thesis_pair, ours_pair;  // per ordered pair
+  Tally thesis, ours, fused;
+  std::map<std::string, PR> sem_touch, sem_support;
+  std::vector<std::string> errors;  ///< runs refused with an error
+  std::string dump;                 ///< --dump lines
+  Times times;
+  std::size_t pairs = 0;
+};
+
+/// Renders one table, computes its cones (both methods, single views and
+/// fused) and its SEM at noise 0, 1, 2; `tmp` is its own scratch folder.
+TableResult run_table(const std::string& wname, const sim::TabletopWorld& world, PerceiveOptions po,
+                      bool skip_segmented, bool dumping, int threads, const fs::path& tmp) {
+  TableResult result;
+  Times& times = result.times;
+  std::ostringstream dump;
+  CpuClock clock;
+  // --- cones at the sensor's noise ---
+  const fs::path dir = render(world, 1.0, true, 7, tmp / "n1", threads);
+  const sim::TruthFile truth = sim::read_tabletop_truth(dir / "truth.json");
+  times.truth = clock.elapsed_seconds();
+  po.cones.travel = truth.options.sweep_distance;
+  CloudReadOptions ro;
+  const SceneInput in = read_scene_input(dir, ro);
+  result.pairs = truth.access.size();
+  std::optional<SemResult> fused_sem;  // = the SEM run from labels at noise 1
+  try {
+    clock.restart();
+    const auto fused = perceive(in, nullptr, po);
+    fused_sem = fused.sem;
+    // Per single view.
+    std::vector<std::optional<Perception>> single(in.views.size());
+    for (std::size_t v = 0; v < in.views.size(); ++v) {
+      SceneInput one{in.source + " view " + std::to_string(v), {in.views[v]}, in.labels};
+      try {
+        single[v] = perceive(one, nullptr, po);
+      } catch (const Error&) {
+        // an object with too few points in this view: no trial from it
+      }
+    }
+    times.perceive = clock.elapsed_seconds();
+    for (const auto& acc : truth.access) {
+      const std::string key = wname + ": " + acc.from + " -> " + acc.to;
+      const auto cone = [&](const Perception& p, ConeMethod m, const std::string& view,
+                            double& seconds, int& count) -> std::optional<DirectionSet> {
+        const auto& obs = p.observation;
+        const auto a = obs.find(acc.from);
+        const int b = acc.to == obs.table_name ? kTable
+                      : obs.find(acc.to)       ? static_cast<int>(*obs.find(acc.to))
+                                               : -2;
+        if (!a || b == -2) return std::nullopt;  // not seen in this view
+        const CpuClock cone_clock;
+        DirectionSet free =
+            access_cone(obs, static_cast<int>(*a), b, m, po.cones, p.sem.supports).free;
+        seconds += cone_clock.elapsed_seconds(), ++count;
+        if (dumping)
+          dump << key << " | " << view << " | " << (m == ConeMethod::kThesis ? "thesis" : "ours")
+               << " " << std::hex << hash(free) << std::dec << "\n";
+        return free;
+      };
+      if (auto c = cone(fused, ConeMethod::kFreeSpace, "fused", times.fused, times.fused_n)) {
+        result.fused.add(*c, acc.free);
+      }
+      for (std::size_t v = 0; v < single.size(); ++v) {
+        const auto& s = single[v];
+        if (!s) continue;
+        const std::string view = "view " + std::to_string(v);
+        if (auto c = cone(*s, ConeMethod::kThesis, view, times.thesis, times.thesis_n)) {
+          result.thesis.add(*c, acc.free), result.thesis_pair[key].add(*c, acc.free);
+        }
+        if (auto c = cone(*s, ConeMethod::kFreeSpace, view, times.ours, times.ours_n)) {
+          result.ours.add(*c, acc.free), result.ours_pair[key].add(*c, acc.free);
+        }
+      }
+    }
+  } catch (const Error& e) {
+    result.errors.push_back(wname + ": " + e.what());
+  }
+  // --- SEM at noise 0, 1, 2 ---
+  clock.restart();
+  std::set<std::pair<std::string, std::string>> t_touch, t_sup;
+  for (const auto& [a, b] : truth.touching) t_touch.insert(sorted(a, b));
+  for (const auto& s : truth.supports) t_sup.insert(s);
+  for (double noise : {0.0, 1.0, 2.0}) {
+    const fs::path d = noise == 1.0 ? dir : render(world, noise, false, 7, tmp / "nx", threads);
+    // (at noise 1 from labels the fused perception above is this very run)
+    const SceneInput sin = noise == 1.0 ? in : read_scene_input(d, ro);
+    for (const std::string mode : {"labels", "lccp", "euclidean"}) {
+      if (skip_segmented && mode != "labels") continue;
+      const std::string key = mode + " noise " + std::to_string(static_cast<int>(noise));
+      try {
+        PerceiveOptions so = po;
+        so.sem.noise_scale = noise;
+        so.observe.use_labels = mode == "labels";
+        so.observe.segment = mode == "lccp" ? SegmentMethod::kLccp : SegmentMethod::kEuclidean;
+        std::optional<SemResult> run;
+        if (mode == "labels" && noise == 1.0 && fused_sem) {
+          run = fused_sem;
+        } else {
+          Observation obs = observe(sin.views, &*sin.labels, so.observe, sin.source);
+          if (mode != "labels") name_segments(obs, sin);
+          run = extract_sem(obs, so.sem);
+        }
+        const SemResult& sem = *run;
+        std::set<std::pair<std::string, std::string>> g_touch, g_sup;
+        const auto& s = sem.scene;
+        const auto tname = [&](std::size_t i) {
+          return s.is_global_support(i) ? std::string("table") : s.name(i);
+        };
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          for (std::size_t j = i + 1; j < s.size(); ++j)
+            if (s.touching(i, j)) g_touch.insert(sorted(tname(i), tname(j)));
+          if (s.support(i) != sec::kNone) g_sup.insert({tname(i), tname(s.support(i))});
+        }
+        result.sem_touch[key].add(g_touch, t_touch);
+        result.sem_support[key].add(g_sup, t_sup);
+      } catch (const Error& e) {
+        result.errors.push_back(wname + " " + key + ": " + e.what());
+        result.sem_touch[key].fn += static_cast<int>(t_touch.size());
+        result.sem_support[key].fn += static_cast<int>(t_sup.size());
+      }
+    }
+  }
+  times.sem = clock.elapsed_seconds();
+  result.dump = dump.str();
+  return result;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,6 +312,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-segmented", skip_segmented, "Skip the LCCP / Euclidean SEM runs");
   bool speed_only = false;
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
+  int jobs = 1;
+  app.add_option("--jobs", jobs, "Tables rendered and measured at once (each on one thread)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   int reps = 3;
   app.add_option("--reps", reps, "Repetitions of the speed measurement (the best counts)")
       ->capture_default_str()
@@ -141,7 +324,9 @@ int main(int argc, char** argv) {
   app.add_option("--dump", dump_path,
                  "Write a 64-bit hash of every computed cone (world, pair, view, method) to "
                  "this file, to check that a faster implementation gives the same cones");
-  app.footer("Example:\n  build/bench/geometry_cones --random 20");
+  app.footer(
+      "Example:\n  build/bench/geometry_cones --random 20\n  build/bench/geometry_cones --random "
+      "200 --no-segmented --jobs 2");
   if (auto code = bench::parse_command_line(app, argc, argv)) return *code;
   try {
     const fs::path tmp =
@@ -162,152 +347,56 @@ int main(int argc, char** argv) {
       worlds.emplace_back("random" + std::to_string(seed + k),
                           sim::resolve_tabletop_world("random", seed + k));
 
-    std::map<std::string, Tally> thesis_pair, ours_pair;  // geo scenes, per ordered pair
-    Tally thesis_all, ours_all, fused_all, thesis_geo, ours_geo, fused_geo;
-    std::map<std::string, PR> sem_touch, sem_support;
     PerceiveOptions po;
     po.esec = false;
-    int failures = 0;
     if (speed_only) worlds.clear();
     std::ofstream dump;
     if (!dump_path.empty()) {
       dump.open(dump_path);
       require(dump.good(), dump_path + ": cannot write");
     }
-    const auto hash = [](const DirectionSet& d) {
-      std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64 of the text form
-      for (const char c : d.to_text()) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-      return h;
-    };
-    // Where a table's time goes (seconds, summed over the tables).
-    struct Times {
-      double truth = 0, perceive = 0, thesis = 0, ours = 0, fused = 0, sem = 0;
-      int thesis_n = 0, ours_n = 0, fused_n = 0;
-    } total;
+    // Tables on `jobs` workers (each renders on its own thread); results
+    // are merged in table order, so the figures do not depend on --jobs.
+    std::vector<TableResult> results(worlds.size());
+    std::mutex progress;
     std::size_t done_tables = 0;
     const Stopwatch all_clock;
-    for (const auto& [wname, world] : worlds) {
-      Times times;
-      Stopwatch clock;
-      const bool geo = wname.rfind("geo", 0) == 0;
-      // --- cones at the sensor's noise ---
-      const fs::path dir = render(world, 1.0, true, 7, tmp / "n1");
-      const sim::TruthFile truth = sim::read_tabletop_truth(dir / "truth.json");
-      times.truth = clock.elapsed_seconds();
-      po.cones.travel = truth.options.sweep_distance;
-      CloudReadOptions ro;
-      const SceneInput in = read_scene_input(dir, ro);
-      try {
-        clock.restart();
-        const auto fused = perceive(in, nullptr, po);
-        // Per single view.
-        std::vector<std::optional<Perception>> single(in.views.size());
-        for (std::size_t v = 0; v < in.views.size(); ++v) {
-          SceneInput one{in.source + " view " + std::to_string(v), {in.views[v]}, in.labels};
-          try {
-            single[v] = perceive(one, nullptr, po);
-          } catch (const Error&) {
-            // an object with too few points in this view: no trial from it
-          }
-        }
-        times.perceive = clock.elapsed_seconds();
-        for (const auto& acc : truth.access) {
-          const std::string key = wname + ": " + acc.from + " -> " + acc.to;
-          const auto cone = [&](const Perception& p, ConeMethod m, const std::string& view,
-                                double& seconds, int& count) -> std::optional<DirectionSet> {
-            const auto& obs = p.observation;
-            const auto a = obs.find(acc.from);
-            const int b = acc.to == obs.table_name ? kTable
-                          : obs.find(acc.to)       ? static_cast<int>(*obs.find(acc.to))
-                                                   : -2;
-            if (!a || b == -2) return std::nullopt;  // not seen in this view
-            const Stopwatch cone_clock;
-            DirectionSet free =
-                access_cone(obs, static_cast<int>(*a), b, m, po.cones, p.sem.supports).free;
-            seconds += cone_clock.elapsed_seconds(), ++count;
-            if (dump.is_open())
-              dump << key << " | " << view << " | "
-                   << (m == ConeMethod::kThesis ? "thesis" : "ours") << " " << std::hex
-                   << hash(free) << std::dec << "\n";
-            return free;
-          };
-          if (auto c = cone(fused, ConeMethod::kFreeSpace, "fused", times.fused, times.fused_n)) {
-            fused_all.add(*c, acc.free);
-            if (geo) fused_geo.add(*c, acc.free);
-          }
-          for (std::size_t v = 0; v < single.size(); ++v) {
-            const auto& s = single[v];
-            if (!s) continue;
-            const std::string view = "view " + std::to_string(v);
-            if (auto c = cone(*s, ConeMethod::kThesis, view, times.thesis, times.thesis_n)) {
-              thesis_all.add(*c, acc.free);
-              if (geo) thesis_geo.add(*c, acc.free), thesis_pair[key].add(*c, acc.free);
-            }
-            if (auto c = cone(*s, ConeMethod::kFreeSpace, view, times.ours, times.ours_n)) {
-              ours_all.add(*c, acc.free);
-              if (geo) ours_geo.add(*c, acc.free), ours_pair[key].add(*c, acc.free);
-            }
-          }
-        }
-      } catch (const Error& e) {
-        ++failures;
-        std::cerr << "  " << wname << ": " << e.what() << "\n";
-      }
-      // --- SEM at noise 0, 1, 2 ---
-      clock.restart();
-      std::set<std::pair<std::string, std::string>> t_touch, t_sup;
-      for (const auto& [a, b] : truth.touching) t_touch.insert(sorted(a, b));
-      for (const auto& s : truth.supports) t_sup.insert(s);
-      for (double noise : {0.0, 1.0, 2.0}) {
-        const fs::path d = noise == 1.0 ? dir : render(world, noise, false, 7, tmp / "nx");
-        const SceneInput sin = noise == 1.0 ? in : read_scene_input(d, ro);
-        for (const std::string mode : {"labels", "lccp", "euclidean"}) {
-          if (skip_segmented && mode != "labels") continue;
-          const std::string key = mode + " noise " + std::to_string(static_cast<int>(noise));
-          try {
-            PerceiveOptions so = po;
-            so.sem.noise_scale = noise;
-            so.observe.use_labels = mode == "labels";
-            so.observe.segment = mode == "lccp" ? SegmentMethod::kLccp : SegmentMethod::kEuclidean;
-            Observation obs = observe(sin.views, &*sin.labels, so.observe, sin.source);
-            if (mode != "labels") name_segments(obs, sin);
-            const SemResult sem = extract_sem(obs, so.sem);
-            std::set<std::pair<std::string, std::string>> g_touch, g_sup;
-            const auto& s = sem.scene;
-            const auto tname = [&](std::size_t i) {
-              return s.is_global_support(i) ? std::string("table") : s.name(i);
-            };
-            for (std::size_t i = 0; i < s.size(); ++i) {
-              for (std::size_t j = i + 1; j < s.size(); ++j)
-                if (s.touching(i, j)) g_touch.insert(sorted(tname(i), tname(j)));
-              if (s.support(i) != sec::kNone) g_sup.insert({tname(i), tname(s.support(i))});
-            }
-            sem_touch[key].add(g_touch, t_touch);
-            sem_support[key].add(g_sup, t_sup);
-          } catch (const Error& e) {
-            ++failures;
-            std::cerr << "  " << wname << " " << key << ": " << e.what() << "\n";
-            sem_touch[key].fn += static_cast<int>(t_touch.size());
-            sem_support[key].fn += static_cast<int>(t_sup.size());
-          }
-        }
-      }
-      times.sem = clock.elapsed_seconds();
-      total.truth += times.truth, total.perceive += times.perceive, total.sem += times.sem;
-      total.thesis += times.thesis, total.ours += times.ours, total.fused += times.fused;
-      total.thesis_n += times.thesis_n, total.ours_n += times.ours_n,
-          total.fused_n += times.fused_n;
+    parallel_for(worlds.size(), jobs, [&](std::size_t k) {
+      results[k] = run_table(worlds[k].first, worlds[k].second, po, skip_segmented,
+                             !dump_path.empty(), jobs > 1 ? 1 : 0, tmp / std::to_string(k));
+      const std::lock_guard<std::mutex> lock(progress);
       ++done_tables;
-      // One line per table (stderr): progress, and where the time goes.
+      const Times& t = results[k].times;
       const auto ms_per = [](double s, int n) { return n ? 1e3 * s / n : 0.0; };
+      // One line per table (stderr): progress, and where its CPU time goes.
       std::cerr << std::fixed << std::setprecision(1) << "[" << done_tables << "/" << worlds.size()
-                << " " << all_clock.elapsed_seconds() << " s] " << wname << " ("
-                << truth.access.size() << " pairs): render+truth " << times.truth << " s, perceive "
-                << times.perceive << " s, cones thesis " << times.thesis << " s ("
-                << ms_per(times.thesis, times.thesis_n) << " ms each), ours " << times.ours
-                << " s (" << ms_per(times.ours, times.ours_n) << " ms), fused " << times.fused
-                << " s (" << ms_per(times.fused, times.fused_n) << " ms), SEM renders+runs "
-                << times.sem << " s\n";
+                << ", " << all_clock.elapsed_seconds() << " s] " << worlds[k].first << " ("
+                << results[k].pairs << " pairs), CPU s: render+truth " << t.truth << ", perceive "
+                << t.perceive << ", cones thesis " << t.thesis << " ("
+                << ms_per(t.thesis, t.thesis_n) << " ms each), ours " << t.ours << " ("
+                << ms_per(t.ours, t.ours_n) << " ms), fused " << t.fused << " ("
+                << ms_per(t.fused, t.fused_n) << " ms), SEM renders+runs " << t.sem << "\n";
+      for (const auto& e : results[k].errors) std::cerr << "  " << e << "\n";
+    });
+    std::map<std::string, Tally> thesis_pair, ours_pair;  // geo scenes, per ordered pair
+    Tally thesis_all, ours_all, fused_all, thesis_geo, ours_geo, fused_geo;
+    std::map<std::string, PR> sem_touch, sem_support;
+    Times total;
+    int failures = 0;
+    for (std::size_t k = 0; k < worlds.size(); ++k) {
+      const TableResult& r = results[k];
+      const bool geo = worlds[k].first.rfind("geo", 0) == 0;
+      thesis_all += r.thesis, ours_all += r.ours, fused_all += r.fused;
+      if (geo) {
+        thesis_geo += r.thesis, ours_geo += r.ours, fused_geo += r.fused;
+        for (const auto& [key, t] : r.thesis_pair) thesis_pair[key] += t;
+        for (const auto& [key, t] : r.ours_pair) ours_pair[key] += t;
+      }
+      for (const auto& [key, pr] : r.sem_touch) sem_touch[key] += pr;
+      for (const auto& [key, pr] : r.sem_support) sem_support[key] += pr;
+      failures += static_cast<int>(r.errors.size());
+      total += r.times;
+      if (dump.is_open()) dump << r.dump;
     }
 
     if (!speed_only) {
@@ -332,8 +421,8 @@ int main(int argc, char** argv) {
       std::cout << failures << " run(s) refused with an error (listed on stderr)\n";
       const auto ms_per = [](double s, int n) { return n ? 1e3 * s / n : 0.0; };
       std::cout << std::fixed << std::setprecision(1) << "Time over " << done_tables
-                << " tables (wall, this machine's load): render+truth " << total.truth
-                << " s, perceive " << total.perceive << " s, cones: thesis "
+                << " tables (CPU seconds, all threads of the tables' workers): render+truth "
+                << total.truth << " s, perceive " << total.perceive << " s, cones: thesis "
                 << ms_per(total.thesis, total.thesis_n) << " ms x " << total.thesis_n << ", ours "
                 << ms_per(total.ours, total.ours_n) << " ms x " << total.ours_n << ", fused "
                 << ms_per(total.fused, total.fused_n) << " ms x " << total.fused_n
@@ -359,9 +448,38 @@ int main(int argc, char** argv) {
       cones = p.cones;
     }
     std::cout << std::fixed << std::setprecision(1) << "Speed, 10-object table, one 640x480 view ("
-              << in10.views[0].size() << " points), one core, best of " << reps << ": observe "
-              << best_obs << " ms, SEM " << best_sem << " ms, " << cones << " cones (ours) "
-              << best_cones << " ms\n";
+              << in10.views[0].size() << " points), best of " << reps
+              << " (wall, perceive end to end): observe " << best_obs << " ms, SEM " << best_sem
+              << " ms, " << cones << " cones with ESEC vectors (ours) " << best_cones << " ms\n";
+    // The cones alone, on the pairs perceive() computes (within esec_radius),
+    // ours and the thesis's method (the peer), wall and this thread's CPU
+    // time: on a loaded machine the CPU time is the steadier figure.
+    const auto base = perceive(in10, nullptr, po);
+    const auto& obs = base.observation;
+    std::vector<std::pair<int, int>> pairs;
+    for (int a = 0; a < static_cast<int>(obs.objects.size()); ++a)
+      for (int b = kTable; b < static_cast<int>(obs.objects.size()); ++b)
+        if (a != b && within_distance(obs, a, b, po.esec_radius)) pairs.emplace_back(a, b);
+    const auto time_cones = [&](ConeMethod m) {
+      double wall = 1e18, cpu = 1e18;
+      for (int rep = 0; rep < reps; ++rep) {
+        const Stopwatch w;
+        const double c0 = thread_cpu_seconds();
+        for (const auto& [a, b] : pairs)
+          (void)access_cone(obs, a, b, m, po.cones, base.sem.supports);
+        cpu = std::min(cpu, thread_cpu_seconds() - c0), wall = std::min(wall, w.elapsed_seconds());
+      }
+      return std::pair(1e3 * wall, 1e3 * cpu);
+    };
+    const auto [ours_wall, ours_cpu] = time_cones(ConeMethod::kFreeSpace);
+    const auto [thesis_wall, thesis_cpu] = time_cones(ConeMethod::kThesis);
+    std::cout << std::fixed << std::setprecision(1) << "Cones alone, the same " << pairs.size()
+              << " pairs, best of " << reps << ": ours " << ours_wall << " ms wall, " << ours_cpu
+              << " ms CPU (" << std::setprecision(2)
+              << ours_cpu / std::max<std::size_t>(1, pairs.size()) << " ms per cone); thesis "
+              << std::setprecision(1) << thesis_wall << " ms wall, " << thesis_cpu
+              << " ms CPU; CPU ratio ours / thesis " << std::setprecision(2)
+              << ours_cpu / thesis_cpu << "\n";
   } catch (const Error& e) {
     std::cerr << "geometry_cones: error: " << e.what() << "\n";
     return 2;

@@ -11,7 +11,7 @@ aploop_module(geometry
           voxels.cpp point_index.cpp observation.cpp sem_extraction.cpp kmeans.cpp
           access_cone.cpp access_thesis.cpp access_free_space.cpp perception.cpp
           pictures.cpp
-  TESTS cloud_io_test.cpp geometry_test.cpp point_index_test.cpp
+  TESTS cloud_io_test.cpp geometry_test.cpp point_index_test.cpp voxels_test.cpp
   DEPS aploop::core aploop::sim aploop::sec Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json OpenCV::imgproc ${APLOOP_GEOMETRY_PCL})
 target_include_directories(aploop_geometry SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -35,11 +35,15 @@ double table_extent(const std::vector<Eigen::Vector3f>& pts, const Plane& plane)
   if (pts.size() < 2) return 0;
   Eigen::Vector3d a = plane.normal.unitOrthogonal(), b = plane.normal.cross(a);
   std::vector<double> ua, ub;
+  ua.reserve(pts.size()), ub.reserve(pts.size());
   for (const auto& p : pts)
     ua.push_back(a.dot(p.cast<double>())), ub.push_back(b.dot(p.cast<double>()));
-  const auto span = [](std::vector<double>& v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() * 99 / 100] - v[v.size() / 100];
+  const auto span = [](std::vector<double>& v) {  // the two order statistics, no full sort
+    const auto hi = v.begin() + static_cast<std::ptrdiff_t>(v.size() * 99 / 100);
+    const auto lo = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 100);
+    std::nth_element(v.begin(), hi, v.end());
+    std::nth_element(v.begin(), lo, hi);
+    return *hi - *lo;
   };
   return std::max(span(ua), span(ub));
 }
@@ -57,6 +61,10 @@ Observation observe(std::span<const Cloud> views, const LabelTable* names, const
   std::vector<std::uint32_t> labels;
   std::vector<std::pair<std::size_t, std::size_t>> origin;  // (view, point) of each fused point
   Eigen::Vector3d vp = Eigen::Vector3d::Zero();
+  std::size_t total = 0;
+  for (const auto& c : views) total += c.size();
+  all.reserve(total), origin.reserve(total);
+  if (o.use_labels) labels.reserve(total);
   for (std::size_t v = 0; v < views.size(); ++v) {
     const Cloud& c = views[v];
     if (o.use_labels)
