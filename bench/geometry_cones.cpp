@@ -66,13 +66,13 @@ struct Tally {
   static double geometry_iou(const DirectionSet& a, const DirectionSet& b) {
     return aploop::iou(a, b);
   }
-  void print(const std::string& what) const {
-    std::cout << std::fixed << std::setprecision(1) << "  " << std::left << std::setw(44) << what
-              << std::right << std::setw(5) << n << "  strict " << std::setw(5)
-              << (n ? 100.0 * strict / n : 0) << " %  relaxed " << std::setw(5)
-              << (n ? 100.0 * relaxed / n : 0) << " %  IoU " << std::setprecision(2)
-              << (n ? iou / n : 0) << "  centre err " << std::setprecision(1)
-              << (centres ? centre_deg / centres : 0) << " deg\n";
+  void print(const std::string& what, std::ostream& out = std::cout) const {
+    out << std::fixed << std::setprecision(1) << "  " << std::left << std::setw(44) << what
+        << std::right << std::setw(5) << n << "  strict " << std::setw(5)
+        << (n ? 100.0 * strict / n : 0) << " %  relaxed " << std::setw(5)
+        << (n ? 100.0 * relaxed / n : 0) << " %  IoU " << std::setprecision(2) << (n ? iou / n : 0)
+        << "  centre err " << std::setprecision(1) << (centres ? centre_deg / centres : 0)
+        << " deg\n";
   }
 };
 
@@ -183,7 +183,8 @@ struct TableResult {
 /// Renders one table, computes its cones (both methods, single views and
 /// fused) and its SEM at noise 0, 1, 2; `tmp` is its own scratch folder.
 TableResult run_table(const std::string& wname, const sim::TabletopWorld& world, PerceiveOptions po,
-                      bool skip_segmented, bool dumping, int threads, const fs::path& tmp) {
+                      bool skip_segmented, bool sensor_noise_only, bool dumping, int threads,
+                      const fs::path& tmp) {
   TableResult result;
   Times& times = result.times;
   std::ostringstream dump;
@@ -255,6 +256,7 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
   for (const auto& [a, b] : truth.touching) t_touch.insert(sorted(a, b));
   for (const auto& s : truth.supports) t_sup.insert(s);
   for (double noise : {0.0, 1.0, 2.0}) {
+    if (sensor_noise_only && noise != 1.0) continue;
     const fs::path d = noise == 1.0 ? dir : render(world, noise, false, 7, tmp / "nx", threads);
     // (at noise 1 from labels the fused perception above is this very run)
     const SceneInput sin = noise == 1.0 ? in : read_scene_input(d, ro);
@@ -310,6 +312,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", seed, "First random table's seed")->capture_default_str();
   app.add_flag("--no-segmented", skip_segmented, "Skip the LCCP / Euclidean SEM runs");
+  bool sensor_noise_only = false;
+  app.add_flag("--sensor-noise-only", sensor_noise_only,
+               "SEM only at the sensor's noise (no renders at noise 0 and 2): for long cone runs");
   bool speed_only = false;
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
   int jobs = 1;
@@ -360,10 +365,12 @@ int main(int argc, char** argv) {
     std::vector<TableResult> results(worlds.size());
     std::mutex progress;
     std::size_t done_tables = 0;
+    Tally running;
     const Stopwatch all_clock;
     parallel_for(worlds.size(), jobs, [&](std::size_t k) {
-      results[k] = run_table(worlds[k].first, worlds[k].second, po, skip_segmented,
-                             !dump_path.empty(), jobs > 1 ? 1 : 0, tmp / std::to_string(k));
+      results[k] =
+          run_table(worlds[k].first, worlds[k].second, po, skip_segmented, sensor_noise_only,
+                    !dump_path.empty(), jobs > 1 ? 1 : 0, tmp / std::to_string(k));
       const std::lock_guard<std::mutex> lock(progress);
       ++done_tables;
       const Times& t = results[k].times;
@@ -377,6 +384,11 @@ int main(int argc, char** argv) {
                 << ms_per(t.ours, t.ours_n) << " ms), fused " << t.fused << " ("
                 << ms_per(t.fused, t.fused_n) << " ms), SEM renders+runs " << t.sem << "\n";
       for (const auto& e : results[k].errors) std::cerr << "  " << e << "\n";
+      // A running figure now and then, so that a long run shows where it goes.
+      running += results[k].ours;
+      if (done_tables % 25 == 0)
+        running.print("so far, ours, single view, " + std::to_string(done_tables) + " tables",
+                      std::cerr);
     });
     std::map<std::string, Tally> thesis_pair, ours_pair;  // geo scenes, per ordered pair
     Tally thesis_all, ours_all, fused_all, thesis_geo, ours_geo, fused_geo;
