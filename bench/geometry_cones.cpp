@@ -312,6 +312,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", seed, "First random table's seed")->capture_default_str();
   app.add_flag("--no-segmented", skip_segmented, "Skip the LCCP / Euclidean SEM runs");
+  bool span_own_top = false;
+  app.add_flag("--span-own-top", span_own_top,
+               "Ours with ConeOptions::span_own_top (A's top spans what is hidden under a stack)");
   bool sensor_noise_only = false;
   app.add_flag("--sensor-noise-only", sensor_noise_only,
                "SEM only at the sensor's noise (no renders at noise 0 and 2): for long cone runs");
@@ -354,6 +357,7 @@ int main(int argc, char** argv) {
 
     PerceiveOptions po;
     po.esec = false;
+    po.cones.span_own_top = span_own_top;
     if (speed_only) worlds.clear();
     std::ofstream dump;
     if (!dump_path.empty()) {

@@ -213,6 +213,89 @@ const MarchTable& march_table(std::size_t n, float g, float L) {
   return m;
 }
 
+/// The unseen cells that the surface of `voxels` spans: hidden in every
+/// view (none saw them free, or missed them), with voxels at least as high
+/// on both sides along one table axis, within hidden_depth. A non-convex
+/// object (an L-block, a cup) does not span its own hollow, which some view
+/// sees free. Cells on the grid lo + g (k + 1/2) of the box [lo, hi], not
+/// lower than `floor` above the table, not within a voxel of `exclude`.
+std::vector<Eigen::Vector3f> spanned_hidden_cells(const Observation& obs,
+                                                  const std::vector<Eigen::Vector3f>& voxels,
+                                                  const Eigen::Vector3f& blo,
+                                                  const Eigen::Vector3f& bhi, double floor,
+                                                  const PointIndex& exclude, double hidden_depth) {
+  std::vector<Eigen::Vector3f> out;
+  if (obs.views.empty() || voxels.empty() || !(blo.array() <= bhi.array()).all()) return out;
+  const float g = obs.voxel_size;
+  const Eigen::Vector3d up = obs.table.normal;
+  const Eigen::Vector3d ux = up.unitOrthogonal(), uy = up.cross(ux);
+  const auto cell2 = [&](const Eigen::Vector3f& p) {
+    return std::pair<int, int>(static_cast<int>(std::floor(ux.dot(p.cast<double>()) / g)),
+                               static_cast<int>(std::floor(uy.dot(p.cast<double>()) / g)));
+  };
+  // The highest voxel per table cell, over the cells the voxels cover
+  // (-inf: none).
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = std::numeric_limits<int>::min(), y1 = x1;
+  for (const auto& q : voxels) {
+    const auto [cx, cy] = cell2(q);
+    x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+  }
+  const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
+  std::vector<double> top(std::size_t(wx) * wy, kNone);
+  for (const auto& q : voxels) {
+    const auto [cx, cy] = cell2(q);
+    double& t = top[std::size_t(cx - x0) * wy + (cy - y0)];
+    t = std::max(t, obs.table.height(q));
+  }
+  const auto top_at = [&](int cx, int cy) {
+    return cx < x0 || cx > x1 || cy < y0 || cy > y1 ? kNone
+                                                    : top[std::size_t(cx - x0) * wy + (cy - y0)];
+  };
+  // A cell c is spanned when, along one table axis, there is a voxel at least
+  // as high as c (less half a voxel) within `span` cells on both sides:
+  // when hc <= reach(cx, cy), the larger over the two axes of the smaller
+  // of the two sides' highest voxels. Outside the voxels' cells there is no
+  // voxel on some side along either axis (-inf).
+  const int span = static_cast<int>(std::ceil(hidden_depth / g));
+  std::vector<double> level(top.size(), kNone);
+  for (int cx = x0; cx <= x1; ++cx)
+    for (int cy = y0; cy <= y1; ++cy) {
+      double side[4] = {kNone, kNone, kNone, kNone};  // +x, -x, +y, -y
+      for (int k = 1; k <= span; ++k) {
+        side[0] = std::max(side[0], top_at(cx + k, cy));
+        side[1] = std::max(side[1], top_at(cx - k, cy));
+        side[2] = std::max(side[2], top_at(cx, cy + k));
+        side[3] = std::max(side[3], top_at(cx, cy - k));
+      }
+      level[std::size_t(cx - x0) * wy + (cy - y0)] =
+          std::max(std::min(side[0], side[1]), std::min(side[2], side[3]));
+    }
+  const auto spanned = [&](const Eigen::Vector3f& c) {
+    const auto [cx, cy] = cell2(c);
+    if (cx < x0 || cx > x1 || cy < y0 || cy > y1) return false;
+    const double hc = obs.table.height(c) - g / 2;
+    return hc <= level[std::size_t(cx - x0) * wy + (cy - y0)];
+  };
+  const Eigen::Vector3i nb = ((bhi - blo) / g).array().floor().cast<int>() + 1;
+  for (int x = 0; x < nb.x(); ++x)
+    for (int y = 0; y < nb.y(); ++y)
+      for (int z = 0; z < nb.z(); ++z) {
+        const Eigen::Vector3f c = blo + g * Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f);
+        if (obs.table.height(c) < floor || !spanned(c) || exclude.any_within(c, g)) continue;
+        bool free = false;
+        for (const auto& v : obs.views) {
+          const Seen seen = v.probe(c, g).seen;
+          if (seen == Seen::kFree || seen == Seen::kUnseen) {
+            free = true;
+            break;
+          }
+        }
+        if (!free) out.push_back(c);
+      }
+  return out;
+}
+
 }  // namespace
 
 DirectionSet dilate(const DirectionSet& set, double angle) {
@@ -264,6 +347,18 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
         if (seen_free) break;
         samples.push_back(q);
       }
+  }
+  // 0b. (span_own_top) A's own top continues under what stands on it: the
+  // unseen cells that A's surface spans, as for B below. Without them a box
+  // under a stack is only its visible rim, which can pass under the object
+  // at the top of the stack (`big box -> can` in geo2).
+  if (o.span_own_top && b != kTable && !obs.views.empty()) {
+    const PointIndex ib(obs.objects[static_cast<std::size_t>(b)].voxels, 2 * g);
+    Box ab;
+    for (const auto& p : A) ab.add(p);
+    const auto own =
+        spanned_hidden_cells(obs, A, ab.lo, ab.hi, floor_height + g / 2, ib, o.hidden_depth);
+    samples.insert(samples.end(), own.begin(), own.end());
   }
   if (b == kTable) {
     if (a_on_b) {  // resting on the table: the lower half-sphere is blocked,
@@ -331,80 +426,14 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   // ... and the unseen cells that B's surface spans: hidden by whoever
   // (the top of a lower box under the one standing on it is hidden by that
   // one), with B's voxels at least as high on both sides along one table
-  // axis. A non-convex B (an L-block, a cup) does not span its own hollow.
+  // axis.
   if (!obs.views.empty()) {
-    const Eigen::Vector3d ux = up.unitOrthogonal(), uy = up.cross(ux);
-    const auto cell2 = [&](const Eigen::Vector3f& p) {
-      return std::pair<int, int>(static_cast<int>(std::floor(ux.dot(p.cast<double>()) / g)),
-                                 static_cast<int>(std::floor(uy.dot(p.cast<double>()) / g)));
-    };
-    // B's highest voxel per table cell, over the cells B's voxels cover
-    // (-inf: none).
-    constexpr double kNone = -std::numeric_limits<double>::infinity();
-    int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = std::numeric_limits<int>::min(),
-        y1 = x1;
-    for (const auto& q : Bob.voxels) {
-      const auto [cx, cy] = cell2(q);
-      x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
-    }
-    const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
-    std::vector<double> top(std::size_t(wx) * wy, kNone);
-    for (const auto& q : Bob.voxels) {
-      const auto [cx, cy] = cell2(q);
-      double& t = top[std::size_t(cx - x0) * wy + (cy - y0)];
-      t = std::max(t, obs.table.height(q));
-    }
-    const auto top_at = [&](int cx, int cy) {
-      return cx < x0 || cx > x1 || cy < y0 || cy > y1 ? kNone
-                                                      : top[std::size_t(cx - x0) * wy + (cy - y0)];
-    };
-    // A cell c is spanned when, along one table axis, B has a voxel at least
-    // as high as c (less half a voxel) within `span` cells on both sides:
-    // when hc <= reach(cx, cy), the larger over the two axes of the smaller
-    // of the two sides' highest voxels. Outside B's cells there is no B
-    // voxel on some side along either axis (-inf).
-    const int span = static_cast<int>(std::ceil(o.hidden_depth / g));
-    std::vector<double> level(top.size(), kNone);
-    for (int cx = x0; cx <= x1; ++cx)
-      for (int cy = y0; cy <= y1; ++cy) {
-        double side[4] = {kNone, kNone, kNone, kNone};  // +x, -x, +y, -y
-        for (int k = 1; k <= span; ++k) {
-          side[0] = std::max(side[0], top_at(cx + k, cy));
-          side[1] = std::max(side[1], top_at(cx - k, cy));
-          side[2] = std::max(side[2], top_at(cx, cy + k));
-          side[3] = std::max(side[3], top_at(cx, cy - k));
-        }
-        level[std::size_t(cx - x0) * wy + (cy - y0)] =
-            std::max(std::min(side[0], side[1]), std::min(side[2], side[3]));
-      }
-    const auto spanned = [&](const Eigen::Vector3f& c) {
-      const auto [cx, cy] = cell2(c);
-      if (cx < x0 || cx > x1 || cy < y0 || cy > y1) return false;
-      const double hc = obs.table.height(c) - g / 2;
-      return hc <= level[std::size_t(cx - x0) * wy + (cy - y0)];
-    };
     Box bb;
     for (const auto& q : Bob.voxels) bb.add(q);
-    const Eigen::Vector3f blo = bb.lo.cwiseMax(reach.lo), bhi = bb.hi.cwiseMin(reach.hi);
-    if ((blo.array() <= bhi.array()).all()) {
-      const Eigen::Vector3i nb = ((bhi - blo) / g).array().floor().cast<int>() + 1;
-      for (int x = 0; x < nb.x(); ++x)
-        for (int y = 0; y < nb.y(); ++y)
-          for (int z = 0; z < nb.z(); ++z) {
-            const Eigen::Vector3f c = blo + g * Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f);
-            if (obs.table.height(c) < std::max(0.0, b_floor) || !spanned(c) || ia.any_within(c, g))
-              continue;
-            bool free = false;
-            for (const auto& v : obs.views) {
-              const Seen seen = v.probe(c, g).seen;
-              if (seen == Seen::kFree || seen == Seen::kUnseen) {
-                free = true;
-                break;
-              }
-            }
-            if (!free) cells.push_back(c);
-          }
-    }
+    const auto spanned =
+        spanned_hidden_cells(obs, Bob.voxels, bb.lo.cwiseMax(reach.lo), bb.hi.cwiseMin(reach.hi),
+                             std::max(0.0, b_floor), ia, o.hidden_depth);
+    cells.insert(cells.end(), spanned.begin(), spanned.end());
   }
   // 2. The configuration-space obstacle C = B (-) A on a voxel grid: offset
   // t is in C when some cell of B lies at t from some sample of A. Computed

@@ -51,6 +51,10 @@ struct ConeOptions {
   /// Ours: uncertainty of a side contact's normal [deg]; the half-space
   /// beyond the contact is widened by it.
   double contact_margin_deg = 15.0;
+  /// Ours: A's own surface spans the cells hidden under what stands on it
+  /// (the top of a box under a stack), like B's. Off by default: measured on
+  /// geo1-3 and 3 random tables only (docs/benchmarks.md).
+  bool span_own_top = false;
 
   [[nodiscard]] std::string validate(std::string_view owner = "cones") const;
 };
