@@ -20,12 +20,13 @@
 // one-sided clouds nor sparse thin objects can turn a normal the wrong way.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
-#include <unordered_set>
+#include <tuple>
 
 #include "access_methods.hpp"
 #include "aploop/core/error.hpp"
@@ -121,6 +122,180 @@ const std::vector<std::vector<std::uint32_t>>& neighbours(std::size_t n, double 
   return table;
 }
 
+/// 64 bits of a bit row of `words` words from bit z on (zeros outside).
+std::uint64_t bits_at(const std::uint64_t* row, int words, int z) {
+  if (z <= -64 || z >= 64 * words) return 0;
+  if (z < 0) return row[0] << (-z);
+  const int w = z / 64, off = z % 64;
+  std::uint64_t v = row[w] >> off;
+  if (off != 0 && w + 1 < words) v |= row[w + 1] << (64 - off);
+  return v;
+}
+
+/// std::round to int for |v| < 2^23, inline (std::round is a library call
+/// without SSE 4.1): v - trunc(v) is exact there.
+int round_half_away(float v) {
+  const int i = static_cast<int>(v);
+  const float f = v - static_cast<float>(i);
+  return f >= 0.5f ? i + 1 : f <= -0.5f ? i - 1 : i;
+}
+
+std::uint64_t reverse_bits(std::uint64_t v) {
+  v = ((v >> 1) & 0x5555555555555555ull) | ((v & 0x5555555555555555ull) << 1);
+  v = ((v >> 2) & 0x3333333333333333ull) | ((v & 0x3333333333333333ull) << 2);
+  v = ((v >> 4) & 0x0f0f0f0f0f0f0f0full) | ((v & 0x0f0f0f0f0f0f0f0full) << 4);
+  return __builtin_bswap64(v);
+}
+
+template <class Fn>
+void for_each_bit(const std::uint64_t* row, int words, Fn&& fn) {
+  for (int w = 0; w < words; ++w)
+    for (std::uint64_t v = row[w]; v != 0; v &= v - 1) fn(64 * w + std::countr_zero(v));
+}
+
+/// Step 3's march depends only on the lattice, the voxel size and the
+/// travel: for every direction d, the cells of the fine offset grid (near A)
+/// and the bits of the coarse one that its samples s d fall in, in marching
+/// order. Built once per (N, voxel, travel) and shared, so that a cone's
+/// march is a walk of table lookups with an early exit.
+struct MarchTable {
+  int R = 0, side = 0, owords = 0;  ///< Coarse grid: offsets up to R voxels, rows of owords words.
+  float near = 0, hf = 0;           ///< Fine grid: offsets up to `near`, cells of hf.
+  int RF = 0, sf = 0;
+  std::vector<std::uint32_t> fine_begin, fine_items;      // CSR by direction
+  std::vector<std::uint32_t> coarse_begin, coarse_items;  // bit index into the coarse grid
+};
+
+const MarchTable& march_table(std::size_t n, float g, float L) {
+  static std::mutex mutex;
+  static std::map<std::tuple<std::size_t, float, float>, MarchTable> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  MarchTable& m = cache[{n, g, L}];
+  if (!m.fine_begin.empty()) return m;
+  m.R = static_cast<int>(std::ceil((L + g) / g));
+  m.side = 2 * m.R + 1;
+  m.owords = (m.side + 63) / 64;
+  m.near = 6 * g, m.hf = g / 4;
+  m.RF = static_cast<int>(std::ceil((m.near + g) / m.hf)) + 1, m.sf = 2 * m.RF + 1;
+  const int R = m.R, RF = m.RF, sf = m.sf, side = m.side, owords = m.owords;
+  const float near = m.near, hf = m.hf;
+  const int steps = static_cast<int>(std::ceil(L / (g / 2)));
+  const auto& lattice = SphereLattice::get(n);
+  m.fine_begin.push_back(0), m.coarse_begin.push_back(0);
+  for (std::size_t i = 0; i < lattice.size(); ++i) {
+    const Eigen::Vector3f d = lattice.direction(i).cast<float>();
+    const auto push = [](std::vector<std::uint32_t>& items, std::uint32_t begin, std::uint32_t v) {
+      if (items.size() == begin || items.back() != v)
+        items.push_back(v);  // a repeat says nothing new
+    };
+    // (the expressions of the sampling are those the march was written
+    // with: the same float operations give the same cells)
+    for (int s = 1; s * hf / 2 <= std::min(L, near + g); ++s) {
+      const Eigen::Vector3f t = d * (s * hf / 2);
+      const Eigen::Vector3i q = (t / hf).array().round().cast<int>();
+      if ((q.array().abs() > RF).any()) continue;
+      push(m.fine_items, m.fine_begin.back(),
+           static_cast<std::uint32_t>((std::size_t(q.x() + RF) * sf + (q.y() + RF)) * sf +
+                                      (q.z() + RF)));
+    }
+    for (int s = 1; s <= steps; ++s) {
+      const float t = std::min(L, s * g / 2);
+      if (!(t > near + g)) continue;
+      const Eigen::Vector3i k = ((d * t) / g).array().round().cast<int>();
+      if ((k.array().abs() > R).any()) continue;
+      push(m.coarse_items, m.coarse_begin.back(),
+           static_cast<std::uint32_t>((std::size_t(k.x() + R) * side + (k.y() + R)) * owords * 64 +
+                                      (k.z() + R)));
+    }
+    m.fine_begin.push_back(static_cast<std::uint32_t>(m.fine_items.size()));
+    m.coarse_begin.push_back(static_cast<std::uint32_t>(m.coarse_items.size()));
+  }
+  return m;
+}
+
+/// The unseen cells that the surface of `voxels` spans: hidden in every
+/// view (none saw them free, or missed them), with voxels at least as high
+/// on both sides along one table axis, within hidden_depth. A non-convex
+/// object (an L-block, a cup) does not span its own hollow, which some view
+/// sees free. Cells on the grid lo + g (k + 1/2) of the box [lo, hi], not
+/// lower than `floor` above the table, not within a voxel of `exclude`.
+std::vector<Eigen::Vector3f> spanned_hidden_cells(const Observation& obs,
+                                                  const std::vector<Eigen::Vector3f>& voxels,
+                                                  const Eigen::Vector3f& blo,
+                                                  const Eigen::Vector3f& bhi, double floor,
+                                                  const PointIndex& exclude, double hidden_depth) {
+  std::vector<Eigen::Vector3f> out;
+  if (obs.views.empty() || voxels.empty() || !(blo.array() <= bhi.array()).all()) return out;
+  const float g = obs.voxel_size;
+  const Eigen::Vector3d up = obs.table.normal;
+  const Eigen::Vector3d ux = up.unitOrthogonal(), uy = up.cross(ux);
+  const auto cell2 = [&](const Eigen::Vector3f& p) {
+    return std::pair<int, int>(static_cast<int>(std::floor(ux.dot(p.cast<double>()) / g)),
+                               static_cast<int>(std::floor(uy.dot(p.cast<double>()) / g)));
+  };
+  // The highest voxel per table cell, over the cells the voxels cover
+  // (-inf: none).
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = std::numeric_limits<int>::min(), y1 = x1;
+  for (const auto& q : voxels) {
+    const auto [cx, cy] = cell2(q);
+    x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+  }
+  const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
+  std::vector<double> top(std::size_t(wx) * wy, kNone);
+  for (const auto& q : voxels) {
+    const auto [cx, cy] = cell2(q);
+    double& t = top[std::size_t(cx - x0) * wy + (cy - y0)];
+    t = std::max(t, obs.table.height(q));
+  }
+  const auto top_at = [&](int cx, int cy) {
+    return cx < x0 || cx > x1 || cy < y0 || cy > y1 ? kNone
+                                                    : top[std::size_t(cx - x0) * wy + (cy - y0)];
+  };
+  // A cell c is spanned when, along one table axis, there is a voxel at least
+  // as high as c (less half a voxel) within `span` cells on both sides:
+  // when hc <= reach(cx, cy), the larger over the two axes of the smaller
+  // of the two sides' highest voxels. Outside the voxels' cells there is no
+  // voxel on some side along either axis (-inf).
+  const int span = static_cast<int>(std::ceil(hidden_depth / g));
+  std::vector<double> level(top.size(), kNone);
+  for (int cx = x0; cx <= x1; ++cx)
+    for (int cy = y0; cy <= y1; ++cy) {
+      double side[4] = {kNone, kNone, kNone, kNone};  // +x, -x, +y, -y
+      for (int k = 1; k <= span; ++k) {
+        side[0] = std::max(side[0], top_at(cx + k, cy));
+        side[1] = std::max(side[1], top_at(cx - k, cy));
+        side[2] = std::max(side[2], top_at(cx, cy + k));
+        side[3] = std::max(side[3], top_at(cx, cy - k));
+      }
+      level[std::size_t(cx - x0) * wy + (cy - y0)] =
+          std::max(std::min(side[0], side[1]), std::min(side[2], side[3]));
+    }
+  const auto spanned = [&](const Eigen::Vector3f& c) {
+    const auto [cx, cy] = cell2(c);
+    if (cx < x0 || cx > x1 || cy < y0 || cy > y1) return false;
+    const double hc = obs.table.height(c) - g / 2;
+    return hc <= level[std::size_t(cx - x0) * wy + (cy - y0)];
+  };
+  const Eigen::Vector3i nb = ((bhi - blo) / g).array().floor().cast<int>() + 1;
+  for (int x = 0; x < nb.x(); ++x)
+    for (int y = 0; y < nb.y(); ++y)
+      for (int z = 0; z < nb.z(); ++z) {
+        const Eigen::Vector3f c = blo + g * Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f);
+        if (obs.table.height(c) < floor || !spanned(c) || exclude.any_within(c, g)) continue;
+        bool free = false;
+        for (const auto& v : obs.views) {
+          const Seen seen = v.probe(c, g).seen;
+          if (seen == Seen::kFree || seen == Seen::kUnseen) {
+            free = true;
+            break;
+          }
+        }
+        if (!free) out.push_back(c);
+      }
+  return out;
+}
+
 }  // namespace
 
 DirectionSet dilate(const DirectionSet& set, double angle) {
@@ -173,6 +348,18 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
         samples.push_back(q);
       }
   }
+  // 0b. (span_own_top) A's own top continues under what stands on it: the
+  // unseen cells that A's surface spans, as for B below. Without them a box
+  // under a stack is only its visible rim, which can pass under the object
+  // at the top of the stack (`big box -> can` in geo2).
+  if (o.span_own_top && b != kTable && !obs.views.empty()) {
+    const PointIndex ib(obs.objects[static_cast<std::size_t>(b)].voxels, 2 * g);
+    Box ab;
+    for (const auto& p : A) ab.add(p);
+    const auto own =
+        spanned_hidden_cells(obs, A, ab.lo, ab.hi, floor_height + g / 2, ib, o.hidden_depth);
+    samples.insert(samples.end(), own.begin(), own.end());
+  }
   if (b == kTable) {
     if (a_on_b) {  // resting on the table: the lower half-sphere is blocked,
       // widened by the uncertainty of the fitted normal (the true one may
@@ -210,23 +397,26 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   const auto inside = [&](const Eigen::Vector3f& p) {
     return (p.array() >= reach.lo.array()).all() && (p.array() <= reach.hi.array()).all();
   };
+  // The voxel grid of the reach box (cell k holds [k g, (k + 1) g)).
+  const auto origin = (reach.lo / g).array().floor().cast<int>().eval();
+  const Eigen::Vector3i n = (reach.hi / g).array().floor().cast<int>() - origin + 1;
   std::vector<Eigen::Vector3f> cells;
   for (const auto& q : Bob.voxels)
     if (inside(q)) cells.push_back(q);
   if (!obs.views.empty()) {
-    std::unordered_set<std::int64_t> tried;
-    const auto key = [&](const Eigen::Vector3f& p) {
-      const Eigen::Vector3i k = (p / g).array().floor().cast<int>();
-      return ((std::int64_t(k.x()) + (1 << 20)) << 42) | ((std::int64_t(k.y()) + (1 << 20)) << 21) |
-             (std::int64_t(k.z()) + (1 << 20));
-    };
+    std::vector<bool> tried(std::size_t(n.x()) * n.y() * n.z(), false);
     for (const auto& q : Bob.voxels) {
       const Eigen::Vector3f ray = (q - obs.viewpoint).normalized();
       for (int k = 1; k * g <= o.hidden_depth; ++k) {
         const Eigen::Vector3f c = q + ray * (k * g);
         if (!inside(c)) continue;
-        const Eigen::Vector3f centre = ((c / g).array().floor() + 0.5f).matrix() * g;
-        if (!tried.insert(key(c)).second) continue;
+        const Eigen::Vector3f cg = (c / g).array().floor();
+        const Eigen::Vector3f centre = (cg.array() + 0.5f).matrix() * g;
+        // (inside the reach box, so inside its grid)
+        const Eigen::Vector3i kc = cg.cast<int>() - origin.matrix();
+        const std::size_t id = (std::size_t(kc.x()) * n.y() + kc.y()) * n.z() + kc.z();
+        if (tried[id]) continue;
+        tried[id] = true;
         if (obs.table.height(centre) >= b_floor && !ia.any_within(centre, g) &&
             hidden_by(obs, Bob.label, centre, g, static_cast<float>(o.hidden_depth)))
           cells.push_back(centre);
@@ -236,149 +426,135 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   // ... and the unseen cells that B's surface spans: hidden by whoever
   // (the top of a lower box under the one standing on it is hidden by that
   // one), with B's voxels at least as high on both sides along one table
-  // axis. A non-convex B (an L-block, a cup) does not span its own hollow.
+  // axis.
   if (!obs.views.empty()) {
-    const Eigen::Vector3d ux = up.unitOrthogonal(), uy = up.cross(ux);
-    const auto cell2 = [&](const Eigen::Vector3f& p) {
-      return std::pair<int, int>(static_cast<int>(std::floor(ux.dot(p.cast<double>()) / g)),
-                                 static_cast<int>(std::floor(uy.dot(p.cast<double>()) / g)));
-    };
-    std::map<std::pair<int, int>, double> top;  // B's highest voxel per table cell
-    for (const auto& q : Bob.voxels) {
-      auto [it, added] = top.try_emplace(cell2(q), obs.table.height(q));
-      if (!added) it->second = std::max(it->second, obs.table.height(q));
-    }
-    const int span = static_cast<int>(std::ceil(o.hidden_depth / g));
-    const auto spanned = [&](const Eigen::Vector3f& c) {
-      const auto [cx, cy] = cell2(c);
-      const double hc = obs.table.height(c) - g / 2;
-      const auto side = [&](int dx, int dy) {
-        for (int k = 1; k <= span; ++k) {
-          const auto it = top.find({cx + k * dx, cy + k * dy});
-          if (it != top.end() && it->second >= hc) return true;
-        }
-        return false;
-      };
-      return (side(1, 0) && side(-1, 0)) || (side(0, 1) && side(0, -1));
-    };
     Box bb;
     for (const auto& q : Bob.voxels) bb.add(q);
-    const Eigen::Vector3f blo = bb.lo.cwiseMax(reach.lo), bhi = bb.hi.cwiseMin(reach.hi);
-    if ((blo.array() <= bhi.array()).all()) {
-      const Eigen::Vector3i nb = ((bhi - blo) / g).array().floor().cast<int>() + 1;
-      for (int x = 0; x < nb.x(); ++x)
-        for (int y = 0; y < nb.y(); ++y)
-          for (int z = 0; z < nb.z(); ++z) {
-            const Eigen::Vector3f c = blo + g * Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f);
-            if (obs.table.height(c) < std::max(0.0, b_floor) || ia.any_within(c, g) || !spanned(c))
-              continue;
-            bool free = false;
-            for (const auto& v : obs.views) {
-              const Seen seen = v.probe(c, g).seen;
-              if (seen == Seen::kFree || seen == Seen::kUnseen) {
-                free = true;
-                break;
-              }
-            }
-            if (!free) cells.push_back(c);
-          }
-    }
+    const auto spanned =
+        spanned_hidden_cells(obs, Bob.voxels, bb.lo.cwiseMax(reach.lo), bb.hi.cwiseMin(reach.hi),
+                             std::max(0.0, b_floor), ia, o.hidden_depth);
+    cells.insert(cells.end(), spanned.begin(), spanned.end());
   }
   // 2. The configuration-space obstacle C = B (-) A on a voxel grid: offset
   // t is in C when some cell of B lies at t from some sample of A. Computed
-  // as a bit-parallel dilation: rows along z are 64-bit words.
-  const int R = static_cast<int>(std::ceil((L + g) / g));
-  const int side = 2 * R + 1;
-  const int owords = (side + 63) / 64;  // words per offset row
+  // on bit rows along z (64-bit words), column pair by column pair: a column
+  // of A's samples against a column of B's cells within R of it gives the
+  // offset row (xb - xa, yb - ya), the 1-D difference of their bits.
+  const MarchTable& march = march_table(o.directions, g, L);
+  const int R = march.R, side = march.side, owords = march.owords;
   std::vector<std::uint64_t> cobs(std::size_t(side) * side * owords, 0);
-  const auto origin = (reach.lo / g).array().floor().cast<int>().eval();
-  const Eigen::Vector3i n = (reach.hi / g).array().floor().cast<int>() - origin + 1;
   const int words = (n.z() + 63) / 64;
   std::vector<std::uint64_t> world(std::size_t(n.x()) * n.y() * words, 0);
+  std::vector<std::uint64_t> acols(world.size(), 0);  // A's samples, same layout
   const auto snap = [&](const Eigen::Vector3f& p) {
     return ((p / g).array().floor().cast<int>() - origin).matrix().eval();
   };
-  for (const auto& c : cells) {
-    const Eigen::Vector3i k = snap(c);
-    if ((k.array() < 0).any() || (k.array() >= n.array()).any()) continue;
-    world[(std::size_t(k.x()) * n.y() + k.y()) * words + k.z() / 64] |= std::uint64_t{1}
-                                                                        << (k.z() % 64);
-  }
-  // 64 bits of a world row from bit z on (zeros outside the row).
-  const auto word_at = [&](const std::uint64_t* row, int z) -> std::uint64_t {
-    if (z <= -64 || z >= n.z()) return 0;
-    if (z < 0) {
-      return row[0] << (-z);
-    }
-    const int w = z / 64, off = z % 64;
-    std::uint64_t v = row[w] >> off;
-    if (off != 0 && w + 1 < words) v |= row[w + 1] << (64 - off);
-    return v;
-  };
-  std::unordered_set<std::int64_t> seen_sample;
-  for (const auto& p : samples) {
+  const auto mark = [&](std::vector<std::uint64_t>& grid, const Eigen::Vector3f& p) {
     const Eigen::Vector3i k = snap(p);
-    const std::int64_t id = (std::int64_t(k.x()) << 40) ^ (std::int64_t(k.y()) << 20) ^ k.z();
-    if (!seen_sample.insert(id).second) continue;
-    for (int i = -R; i <= R; ++i) {
-      const int x = k.x() + i;
-      if (x < 0 || x >= n.x()) continue;
-      for (int j = -R; j <= R; ++j) {
-        const int y = k.y() + j;
-        if (y < 0 || y >= n.y()) continue;
-        const std::uint64_t* row = &world[(std::size_t(x) * n.y() + y) * words];
-        std::uint64_t* out = &cobs[(std::size_t(i + R) * side + (j + R)) * owords];
-        for (int w = 0; w < owords; ++w) out[w] |= word_at(row, k.z() - R + 64 * w);
+    if ((k.array() < 0).any() || (k.array() >= n.array()).any()) return;
+    grid[(std::size_t(k.x()) * n.y() + k.y()) * words + k.z() / 64] |= std::uint64_t{1}
+                                                                       << (k.z() % 64);
+  };
+  for (const auto& c : cells) mark(world, c);
+  for (const auto& p : samples) mark(acols, p);
+  const auto column = [&](const std::vector<std::uint64_t>& grid, int x, int y) {
+    return &grid[(std::size_t(x) * n.y() + y) * words];
+  };
+  // The non-empty columns: their bits, count and z range.
+  struct Column {
+    int y = 0, pop = 0, zlo = 0, zhi = 0;
+    const std::uint64_t* bits = nullptr;
+  };
+  const auto columns = [&](const std::vector<std::uint64_t>& grid) {
+    std::vector<std::vector<Column>> by_x(static_cast<std::size_t>(n.x()));
+    for (int x = 0; x < n.x(); ++x)
+      for (int y = 0; y < n.y(); ++y) {
+        Column c{y, 0, -1, -1, column(grid, x, y)};
+        for (int w = 0; w < words; ++w) {
+          if (c.bits[w] == 0) continue;
+          c.pop += std::popcount(c.bits[w]);
+          if (c.zlo < 0) c.zlo = 64 * w + std::countr_zero(c.bits[w]);
+          c.zhi = 64 * w + 63 - std::countl_zero(c.bits[w]);
+        }
+        if (c.pop > 0) by_x[x].push_back(c);
+      }
+    return by_x;
+  };
+  const auto b_cols = columns(world), a_cols = columns(acols);
+  const int zbits = 64 * words;
+  std::vector<std::uint64_t> reversed(static_cast<std::size_t>(words));
+  for (int xa = 0; xa < n.x(); ++xa)
+    for (const Column& ac : a_cols[xa]) {
+      const int ya = ac.y;
+      // A's column bit-reversed: bit zbits-1-z holds z, so that shifting it
+      // by a bit of B gives every z_b - z_a at once.
+      for (int w = 0; w < words; ++w) reversed[words - 1 - w] = reverse_bits(ac.bits[w]);
+      for (int xb = std::max(0, xa - R); xb <= std::min(n.x() - 1, xa + R); ++xb) {
+        const auto& bs = b_cols[xb];
+        for (auto it = std::lower_bound(bs.begin(), bs.end(), ya - R,
+                                        [](const Column&c, int y) { return c.y < y; });
+             it != bs.end() && it->y <= ya + R; ++it) {
+          const Column& bc = *it;
+          // (z offsets beyond R either way are outside the grid)
+          if (bc.zlo - ac.zhi > R || bc.zhi - ac.zlo < -R) continue;
+          std::uint64_t* out = &cobs[(std::size_t(xb - xa + R) * side + (bc.y - ya + R)) * owords];
+          // Offset bit o (z offset o - R) is set when z_b - z_a = o - R:
+          // shift the column with more bits by each bit of the other one.
+          if (ac.pop <= bc.pop) {
+            for_each_bit(ac.bits, words, [&](int za) {
+              for (int w = 0; w < owords; ++w) out[w] |= bits_at(bc.bits, words, za - R + 64 * w);
+            });
+          } else {
+            for_each_bit(bc.bits, words, [&](int zb) {
+              for (int w = 0; w < owords; ++w)
+                out[w] |= bits_at(reversed.data(), words, 64 * w - (zb + R - zbits + 1));
+            });
+          }
+        }
       }
     }
-  }
   const auto bit = [&](int i, int j, int z) -> std::uint64_t& {
     return cobs[(std::size_t(i + R) * side + (j + R)) * owords + (z + R) / 64];
   };
   bit(0, 0, 0) &= ~(std::uint64_t{1} << (R % 64));  // the origin: contacts A already has
-  const auto at = [&](const Eigen::Vector3f& t) {
-    const Eigen::Vector3i k = (t / g).array().round().cast<int>();
-    if ((k.array().abs() > R).any()) return false;
-    return ((bit(k.x(), k.y(), k.z()) >> ((k.z() + R) % 64)) & 1) != 0;
-  };
   // 2b. Near A (offsets up to `near` long) the voxel grid is too coarse:
   // an obstacle half a voxel below a sample rounds to the sample's own layer
   // and blocks every shallow direction. There the offsets are kept on a grid
   // four times finer, from the exact positions.
-  const float near = 6 * g, hf = g / 4;
-  const int RF = static_cast<int>(std::ceil((near + g) / hf)) + 1, sf = 2 * RF + 1;
+  const float near = march.near, hf = march.hf;
+  const int RF = march.RF, sf = march.sf;
   std::vector<std::uint8_t> fine(std::size_t(sf) * sf * sf, 0);
-  {
+  if (!cells.empty()) {
     const PointIndex ic(cells, near);
-    for (const auto& p : samples)
-      for (const auto k : ic.within(p, near + g)) {
+    Box cb;
+    for (const auto& c : cells) cb.add(c);
+    std::vector<std::uint32_t> close;
+    for (const auto& p : samples) {
+      // (a sample farther than near + g from every cell's box has none within it)
+      if ((p - p.cwiseMax(cb.lo).cwiseMin(cb.hi)).squaredNorm() > (near + g) * (near + g)) continue;
+      ic.within(p, near + g, close);
+      for (const auto k : close) {
         const Eigen::Vector3f t = cells[k] - p;
         if (t.norm() < g / 2) continue;  // a contact A already has
-        const Eigen::Vector3i q = (t / hf).array().round().cast<int>();
+        const Eigen::Vector3f u = t / hf;
+        const Eigen::Vector3i q(round_half_away(u.x()), round_half_away(u.y()),
+                                round_half_away(u.z()));
         fine[(std::size_t(q.x() + RF) * sf + (q.y() + RF)) * sf + (q.z() + RF)] = 1;
       }
+    }
   }
-  const auto at_fine = [&](const Eigen::Vector3f& t) {
-    const Eigen::Vector3i q = (t / hf).array().round().cast<int>();
-    if ((q.array().abs() > RF).any()) return false;
-    return fine[(std::size_t(q.x() + RF) * sf + (q.y() + RF)) * sf + (q.z() + RF)] != 0;
-  };
-  // 3. March every lattice direction through it.
-  const int steps = static_cast<int>(std::ceil(L / (g / 2)));
+  // 3. March every lattice direction through it: the offsets it passes
+  // are the march table's (the same for every pair).
   DirectionSet swept(o.directions);
   for (std::size_t i = 0; i < lattice.size(); ++i) {
-    const Eigen::Vector3f d = lattice.direction(i).cast<float>();
     bool hit = false;
-    for (int s = 1; s * hf / 2 <= std::min(L, near + g) && !hit; ++s)
-      hit = at_fine(d * (s * hf / 2));
-    if (hit) swept.set(i, true);
-    for (int s = 1; s <= steps && !hit; ++s) {
-      const float t = std::min(L, s * g / 2);
-      if (t > near + g && at(d * t)) {
-        swept.set(i, true);
-        break;
-      }
+    for (std::uint32_t k = march.fine_begin[i]; k < march.fine_begin[i + 1] && !hit; ++k)
+      hit = fine[march.fine_items[k]] != 0;
+    for (std::uint32_t k = march.coarse_begin[i]; k < march.coarse_begin[i + 1] && !hit; ++k) {
+      const std::uint32_t b = march.coarse_items[k];
+      hit = ((cobs[b / 64] >> (b % 64)) & 1) != 0;
     }
+    if (hit) swept.set(i, true);
   }
   // 4. The sweep resolves positions to about a voxel, so directions within
   // asin(sweep_margin * voxel / travel) of a blocked one may be blocked too:
