@@ -496,12 +496,11 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
   const Eigen::Vector3d start_bottom =
       T_world_start * (g.extent.center_body - Eigen::Vector3d(0, 0, g.extent.half.z()));
 
-  // The pour point: above the centre of the target's rim, high enough that
-  // the palm (0.26 m long across the fingers, swinging down as the hand
-  // tilts) clears the rim. The container tilts about the horizontal axis
-  // across the fingers: the pads resist that torque along their length;
-  // about the fingers' own axis only torsional friction would, and the
-  // container turned out of the grasp.
+  // The pour point: above the centre of the target's rim, pour_height
+  // above it. The container tilts about the fingers' own axis (see
+  // hand_at_v): tilted across the fingers, the palm swung 0.14 m below the
+  // mouth, the mouth had to stay 0.25 m above the rim, and the particles,
+  // falling that far, splashed out of the bowl (62-71 % stayed in it).
   const Eigen::Vector3d rim = top_centre(world, target_body);
   const Eigen::Vector3d goal = rim + Eigen::Vector3d(0, 0, options.pour_height);
   Eigen::Vector3d radial = goal - world.options().T_world_base.translation();
@@ -517,20 +516,27 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
   const double beside =
       footprint_radius(world, target_body) + std::max(g.extent.half.x(), g.extent.half.y()) + 0.02;
   const int steps = std::max(2, static_cast<int>(std::ceil(options.pour_angle / 0.087)));
-  // The mouth moves toward the target along v; the hand keeps tool x (across
-  // the fingers) on the tilt axis up × v. Of four directions (away from the arm, sideways both
-  // ways, toward it), the first whose whole tilt has joint solutions.
+  // The mouth moves toward the target along v; the hand keeps tool y (the
+  // finger axis) on the tilt axis up × v. Of four directions (away from the
+  // arm, sideways both ways, toward it), the first whose whole tilt has joint
+  // solutions.
   Eigen::Vector3d v = radial;
-  Eigen::Vector3d axis;
-  Eigen::Matrix3d R_carry;
   const auto hand_at_v = [&](const Eigen::Vector3d& dir, double theta) {
     const Eigen::Vector3d ax = up.cross(dir);
-    const Eigen::Matrix3d Rc = hand_down(std::atan2(ax.y(), ax.x()));
+    // The finger axis (tool y) along the tilt axis: the palm's long side
+    // (0.26 m, along the fingers' stroke) then stays horizontal instead of
+    // swinging down 0.14 m below the mouth, and the mouth can come down to
+    // pour_height above the rim. Measured: the container turns ~15° in the
+    // fingers (the pads' torsional friction) but is held.
+    const Eigen::Matrix3d Rc = hand_down(std::atan2(ax.x(), -ax.y()));
     // Mouth path: from beside and above the target (the container upright,
-    // its bottom above the rim) straight to the pour point while tilting to
+    // its bottom above the rim) over the rim centre within the first 10° (a
+    // full container spilled a particle onto the table at 14° while its mouth
+    // was still outside the rim), down to the pour point while tilting to
     // 90°, then on the spot to the full pour angle.
-    const double s = std::max(0.0, 1.0 - theta / (0.5 * std::numbers::pi));
-    const Eigen::Vector3d mouth = goal + s * (-beside * dir + (length + 0.01) * up);
+    const double s_over = std::max(0.0, 1.0 - theta / (10.0 * std::numbers::pi / 180.0));
+    const double s_down = std::max(0.0, 1.0 - theta / (0.5 * std::numbers::pi));
+    const Eigen::Vector3d mouth = goal - s_over * beside * dir + s_down * (length + 0.01) * up;
     const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, ax).toRotationMatrix() * Rc;
     return pose_of(R, mouth - R * mouth_tool);
   };
@@ -556,8 +562,6 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
            "no joint solutions for tilting '" + name + "' over '" + into + "'");
     return m.finish();
   }
-  axis = up.cross(v);
-  R_carry = hand_down(std::atan2(axis.y(), axis.x()));
   const auto hand_at = [&](double theta) { return hand_at_v(v, theta); };
   const Eigen::Isometry3d T_pre = hand_at(0.0);
   const double travel_z = std::max(world.hand_pose().translation().z(), T_pre.translation().z()) +
@@ -586,10 +590,22 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
     m.line_move(hand_at(options.pour_angle * k / steps), "the return upright of '" + name + "'",
                 options.pour_speed);
   }
-  // Back where it stood, upright (turned about its axis by the carry's yaw).
+  // Back where it stood (turned about its axis by the carry's yaw).
   if (!m.failed()) {
-    const Eigen::Isometry3d T_back = hand_for_bottom_at(
-        world, name, g.extent, start_bottom + Eigen::Vector3d(0, 0, options.place_clearance));
+    // Upright: tilted, the container turned in the fingers (measured ~15°),
+    // and set down so it toppled. The hand goes where the container stands
+    // upright, from where it sits in the fingers now.
+    const Eigen::Isometry3d T_world_object = world.pose(name);
+    const Eigen::Isometry3d T_tool_object_now = world.hand_pose().inverse() * T_world_object;
+    Eigen::Isometry3d T_object_back = T_world_object;
+    T_object_back.linear() =
+        Eigen::Quaterniond::FromTwoVectors(T_world_object.linear().col(2), up).toRotationMatrix() *
+        T_world_object.linear();
+    const Eigen::Vector3d bottom_body =
+        g.extent.center_body - Eigen::Vector3d(0, 0, g.extent.half.z());
+    T_object_back.translation() = start_bottom + Eigen::Vector3d(0, 0, options.place_clearance) -
+                                  T_object_back.linear() * bottom_body;
+    const Eigen::Isometry3d T_back = T_object_back * T_tool_object_now.inverse();
     PrimitiveOptions no_slip = options;
     no_slip.slip_fraction = -1.0;
     lift_and_carry(m, world, name, T_back, travel_z, no_slip);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <memory>
 
 #include "aploop/core/error.hpp"
@@ -201,6 +202,22 @@ TEST(Primitives, CutThatFailsToSeparateLeavesTheObjectWhole) {
   EXPECT_FALSE(run.result.separated);
   EXPECT_FALSE(run.world->separated("cucumber"));
   EXPECT_FALSE(run.observed.scene.find("cucumber piece").has_value());
+}
+
+// The goal: at least 90 % of the 24 particles end inside the bowl
+// (the mapping needs < 10 % elsewhere to see "sauce on bowl" only), with
+// the apple still in the bowl.
+TEST(Primitives, PourMovesTheParticlesIntoTheBowl) {
+  const sim::TabletopWorld w = sim::load_tabletop_world("scenario3");
+  PhysicsWorld world(scenario_bodies("scenario3", false), physics_options(w));
+  world.step(0.5);
+  EXPECT_GT(content_fraction_in(world, "sauce", "bottle"), 0.99);
+  EXPECT_EQ(content_fraction_in(world, "sauce", "bowl"), 0.0);
+  const PrimitiveResult r = pour(world, "bottle", "bowl");
+  EXPECT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  std::printf("pour: %.0f %% of the particles in the bowl\n", 100.0 * r.content_in_target);
+  EXPECT_GE(r.content_in_target, 0.9);
+  EXPECT_DOUBLE_EQ(r.content_in_target, content_fraction_in(world, "sauce", "bowl"));
 }
 
 }  // namespace

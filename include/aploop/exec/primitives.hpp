@@ -30,9 +30,10 @@ struct PrimitiveOptions {
   double slip_fraction = -1.0;
   double place_clearance = 0.004;  ///< object bottom above the target surface at release [m]
   double pour_angle = 1.9;         ///< pour: tilt from upright at the end [rad] (~109°)
-  /// pour: the mouth above the target's rim when tilted; the palm, 0.26 m
-  /// long across the fingers, swings down below the mouth as the hand tilts [m]
-  double pour_height = 0.25;
+  /// pour: the mouth above the target's rim when tilted; lower, the last
+  /// link's housing (ahead of and below the mouth when tilted) meets the rim
+  /// (measured: at 0.10 m it touched scenario 3's bowl) [m]
+  double pour_height = 0.15;
   double pour_hold = 1.5;   ///< pour: held tilted so long [s]
   double pour_speed = 0.1;  ///< pour: hand speed while tilting [m/s]
   double cut_speed = 0.03;  ///< cut: blade speed through the object [m/s]
