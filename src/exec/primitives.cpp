@@ -521,6 +521,7 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
   // arm, sideways both ways, toward it), the first whose whole tilt has joint
   // solutions.
   Eigen::Vector3d v = radial;
+  const Eigen::Vector3d finger_at_grasp = world.hand_pose().linear().col(1);
   const auto hand_at_v = [&](const Eigen::Vector3d& dir, double theta) {
     const Eigen::Vector3d ax = up.cross(dir);
     // The finger axis (tool y) along the tilt axis: the palm's long side
@@ -528,7 +529,11 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
     // swinging down 0.14 m below the mouth, and the mouth can come down to
     // pour_height above the rim. Measured: the container turns ~15° in the
     // fingers (the pads' torsional friction) but is held.
-    const Eigen::Matrix3d Rc = hand_down(std::atan2(ax.x(), -ax.y()));
+    // Of the two hand yaws that do so (the fingers are symmetric), the one
+    // nearer the grasp's: measured, the joint-space carry to the farther one
+    // turned the container upside down and spilled it all.
+    const Eigen::Vector3d finger = ax.dot(finger_at_grasp) < 0.0 ? Eigen::Vector3d(-ax) : ax;
+    const Eigen::Matrix3d Rc = hand_down(std::atan2(finger.x(), -finger.y()));
     // Mouth path: from beside and above the target (the container upright,
     // its bottom above the rim) over the rim centre within the first 10° (a
     // full container spilled a particle onto the table at 14° while its mouth
