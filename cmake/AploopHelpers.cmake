@@ -10,6 +10,9 @@ target_compile_options(aploop_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-u
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string.
   target_compile_options(aploop_warnings INTERFACE -Wno-restrict)
+  # In a unity batch only the first file is the "main file", so GCC reports
+  # every pimpl holding a type from its own file's anonymous namespace.
+  target_compile_options(aploop_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wno-subobject-linkage>)
 endif()
 if(APLOOP_SANITIZE)
   target_compile_options(aploop_warnings INTERFACE -fsanitize=${APLOOP_SANITIZE} -fno-omit-frame-pointer)

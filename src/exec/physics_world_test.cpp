@@ -6,18 +6,12 @@
 
 #include "aploop/core/error.hpp"
 #include "aploop/exec/inverse_kinematics.hpp"
+#include "test_bodies.hpp"
 
 namespace aploop::exec {
 namespace {
 
-PhysicsBody table() {
-  PhysicsBody t;
-  t.name = "table";
-  t.fixed = true;
-  t.shapes = {{ShapeKind::box, Eigen::Vector3d(0.6, 0.6, 0.02), Eigen::Isometry3d::Identity()}};
-  t.T_world_body.translation() = Eigen::Vector3d(0.4, 0.0, -0.02);  // top at z = 0
-  return t;
-}
+using testing::table;  // top at z = 0
 
 PhysicsBody cube(const std::string& name, const Eigen::Vector3d& p, double half = 0.025) {
   PhysicsBody b;

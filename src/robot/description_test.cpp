@@ -18,7 +18,9 @@ const SimWorld& world() {
   return w;
 }
 
-BuildOptions sim_options() { return {std::make_shared<SimClock>(), &world()}; }
+BuildOptions sim_options() {
+  return {.clock = std::make_shared<SimClock>(), .world = &world(), .node_types = {}};
+}
 
 constexpr const char* kGood = R"(format: aploop-robot 1
 name: testbot
@@ -107,7 +109,9 @@ devices:
 nodes:
   imu_reader: {type: imu, device: imu, rate_hz: 200}
 )";
-  auto robot = Robot::build(text, "hw.yaml", {std::make_shared<SteadyClock>(), nullptr});
+  auto robot =
+      Robot::build(text, "hw.yaml",
+                   {.clock = std::make_shared<SteadyClock>(), .world = nullptr, .node_types = {}});
   const DeviceHandle* imu = robot->devices().find("imu");
   ASSERT_NE(imu, nullptr);
   EXPECT_FALSE(imu->ok);
@@ -115,7 +119,9 @@ nodes:
       << imu->error;
   EXPECT_FALSE(robot->devices().all_ok());
   // And a simulated device without a world says what is missing.
-  auto sim = Robot::build(kGood, "good.yaml", {std::make_shared<SimClock>(), nullptr});
+  auto sim =
+      Robot::build(kGood, "good.yaml",
+                   {.clock = std::make_shared<SimClock>(), .world = nullptr, .node_types = {}});
   EXPECT_EQ(sim->devices().find("imu")->error, "a simulated device: run with --sim WORLD");
 }
 
@@ -139,7 +145,8 @@ TEST(RobotFiles, ShippedFilesAreValid) {
   EXPECT_FALSE(read_robot_description(dir / "wheelpi-sim.yaml").nodes.empty());
   const SimWorld office("office", sim::Preset::kShort);
   for (const char* name : {"flypi-sim.yaml", "flypi-sim-posefix.yaml"}) {
-    auto robot = Robot::load(dir / name, {std::make_shared<SteadyClock>(), &office});
+    auto robot = Robot::load(
+        dir / name, {.clock = std::make_shared<SteadyClock>(), .world = &office, .node_types = {}});
     EXPECT_TRUE(robot->devices().all_ok()) << name;
     EXPECT_EQ(robot->graph().size(), robot->description().nodes.size()) << name;
   }

@@ -46,4 +46,15 @@ std::int64_t json_integer(const nlohmann::json& j, std::int64_t lo, std::int64_t
   return v;
 }
 
+void check_keys(const nlohmann::json& j, const std::set<std::string>& allowed,
+                const std::string& where, const std::set<std::string>& required) {
+  require(j.is_object(), where + ": must be a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    require(allowed.count(key) > 0, where + ": unknown key '" + key + "'");
+  }
+  for (const auto& key : required) {
+    require(j.contains(key), where + ": missing '" + key + "'");
+  }
+}
+
 }  // namespace aploop::sec::detail

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -25,5 +26,10 @@ nlohmann::json parse_json_input(std::string_view text, const std::string& source
 /// must be an integer in [lo, hi], got <j>") otherwise (2^32 is not an id).
 std::int64_t json_integer(const nlohmann::json& j, std::int64_t lo, std::int64_t hi,
                           const std::string& where);
+
+/// `j` is an object whose keys are all in `allowed` and which holds every
+/// key of `required`; throws Error("<where>: unknown key 'k'") otherwise.
+void check_keys(const nlohmann::json& j, const std::set<std::string>& allowed,
+                const std::string& where, const std::set<std::string>& required = {});
 
 }  // namespace aploop::sec::detail

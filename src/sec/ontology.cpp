@@ -22,16 +22,7 @@ json parse_json(std::string_view text, const std::string& source) {
   return detail::parse_json_input(text, source);
 }
 
-void check_keys(const json& j, const std::set<std::string>& allowed,
-                const std::set<std::string>& required, const std::string& where) {
-  require(j.is_object(), where + ": must be a JSON object");
-  for (const auto& [key, value] : j.items()) {
-    require(allowed.count(key) > 0, where + ": unknown key '" + key + "'");
-  }
-  for (const auto& key : required) {
-    require(j.contains(key), where + ": missing '" + key + "'");
-  }
-}
+using detail::check_keys;
 
 std::string get_string(const json& j, const std::string& key, const std::string& where) {
   require(j.at(key).is_string(), where + ": '" + key + "' must be a string");
@@ -87,7 +78,7 @@ StartConstraint parse_constraint(const json& j, const std::string& where) {
     c.b = parse_role(j[key][1], where);
   };
   if (j.contains("rel")) {
-    check_keys(j, {"rel", "is"}, {"rel", "is"}, where);
+    check_keys(j, {"rel", "is"}, where, {"rel", "is"});
     c.kind = StartConstraint::Kind::kRel;
     pair("rel");
     const std::string is = get_string(j, "is", where);
@@ -95,27 +86,27 @@ StartConstraint parse_constraint(const json& j, const std::string& where) {
     require(r.has_value(), where + ": 'is' must be T, N or A");
     c.rel = *r;
   } else if (j.contains("same")) {
-    check_keys(j, {"same"}, {}, where);
+    check_keys(j, {"same"}, where);
     c.kind = StartConstraint::Kind::kSame;
     pair("same");
   } else if (j.contains("differ")) {
-    check_keys(j, {"differ"}, {}, where);
+    check_keys(j, {"differ"}, where);
     c.kind = StartConstraint::Kind::kDiffer;
     pair("differ");
   } else if (j.contains("exists")) {
-    check_keys(j, {"exists"}, {}, where);
+    check_keys(j, {"exists"}, where);
     c.kind = StartConstraint::Kind::kExists;
     c.a = parse_role(j["exists"], where);
   } else if (j.contains("missing")) {
-    check_keys(j, {"missing"}, {}, where);
+    check_keys(j, {"missing"}, where);
     c.kind = StartConstraint::Kind::kMissing;
     c.a = parse_role(j["missing"], where);
   } else if (j.contains("not_global")) {
-    check_keys(j, {"not_global"}, {}, where);
+    check_keys(j, {"not_global"}, where);
     c.kind = StartConstraint::Kind::kNotGlobal;
     c.a = parse_role(j["not_global"], where);
   } else if (j.contains("kind")) {
-    check_keys(j, {"kind"}, {}, where);
+    check_keys(j, {"kind"}, where);
     require(j["kind"].is_array() && j["kind"].size() == 2 && j["kind"][1].is_string(),
             where + ": 'kind' needs [role, kind]");
     c.kind = StartConstraint::Kind::kKind;
@@ -146,18 +137,18 @@ EffectEvent parse_event(const json& j, const std::string& where) {
   switch (e.op) {
     case Op::kGrasp:
     case Op::kRelease:
-      check_keys(j, {"op", "object"}, {"object"}, where);
+      check_keys(j, {"op", "object"}, where, {"object"});
       e.a = parse_role(j["object"], where);
       break;
     case Op::kTouch:
     case Op::kUntouch:
-      check_keys(j, {"op", "a", "b"}, {"a", "b"}, where);
+      check_keys(j, {"op", "a", "b"}, where, {"a", "b"});
       e.a = parse_role(j["a"], where);
       e.b = parse_role(j["b"], where);
       e.has_b = true;
       break;
     case Op::kLift:
-      check_keys(j, {"op", "object", "keep"}, {"object"}, where);
+      check_keys(j, {"op", "object", "keep"}, where, {"object"});
       e.a = parse_role(j["object"], where);
       if (j.contains("keep")) {
         e.b = parse_role(j["keep"], where);
@@ -166,19 +157,19 @@ EffectEvent parse_event(const json& j, const std::string& where) {
       break;
     case Op::kPlace:
     case Op::kAppear:
-      check_keys(j, {"op", "object", "on"}, {"object", "on"}, where);
+      check_keys(j, {"op", "object", "on"}, where, {"object", "on"});
       e.a = parse_role(j["object"], where);
       e.b = parse_role(j["on"], where);
       e.has_b = true;
       break;
     case Op::kVanish:
-      check_keys(j, {"op", "object", "into"}, {"object", "into"}, where);
+      check_keys(j, {"op", "object", "into"}, where, {"object", "into"});
       e.a = parse_role(j["object"], where);
       e.b = parse_role(j["into"], where);
       e.has_b = true;
       break;
     case Op::kSpawn:
-      check_keys(j, {"op", "name", "touch", "on"}, {"name", "touch"}, where);
+      check_keys(j, {"op", "name", "touch", "on"}, where, {"name", "touch"});
       e.a = RoleRef::kPiece;
       e.name = get_string(j, "name", where);
       require(j["touch"].is_array(), where + ": 'touch' must be an array of roles");
@@ -248,7 +239,7 @@ void check_effect(const ActionDef& a, const std::string& where) {
 Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc,
                          std::string_view effects_json, const std::string& esrc) try {
   const json doc = parse_json(ontology_json, osrc);
-  check_keys(doc, {"format", "comment", "actions"}, {"format", "actions"}, osrc);
+  check_keys(doc, {"format", "comment", "actions"}, osrc, {"format", "actions"});
   require(doc["format"] == "aploop.ontology/1",
           osrc + ": unsupported format (expected \"aploop.ontology/1\")");
   require(doc["actions"].is_array() && !doc["actions"].empty(),
@@ -262,9 +253,9 @@ Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc
     check_keys(j,
                {"number", "name", "aliases", "type", "goal", "category", "roles", "pre_main",
                 "pre_second", "post", "changes_structure", "knowledge", "primitives", "example"},
+               where,
                {"number", "name", "type", "goal", "category", "roles", "pre_main", "pre_second",
-                "post", "changes_structure", "primitives"},
-               where);
+                "post", "changes_structure", "primitives"});
     ActionDef a;
     a.name = get_string(j, "name", where);
     where = osrc + ": action '" + a.name + "'";
@@ -333,7 +324,7 @@ Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc
   }
 
   const json eff = parse_json(effects_json, esrc);
-  check_keys(eff, {"format", "comment", "effects"}, {"format", "effects"}, esrc);
+  check_keys(eff, {"format", "comment", "effects"}, esrc, {"format", "effects"});
   require(eff["format"] == "aploop.effects/1",
           esrc + ": unsupported format (expected \"aploop.effects/1\")");
   require(eff["effects"].is_object(), esrc + ": 'effects' must be an object keyed by action name");
@@ -346,7 +337,7 @@ Ontology Ontology::parse(std::string_view ontology_json, const std::string& osrc
     }
     require(a != nullptr, where + ": unknown action (not in " + osrc + ")");
     defined.insert(name);
-    check_keys(j, {"doc", "start", "events"}, {"start", "events"}, where);
+    check_keys(j, {"doc", "start", "events"}, where, {"start", "events"});
     if (j.contains("doc")) a->effect.doc = get_string(j, "doc", where);
     require(j["start"].is_array(), where + ": 'start' must be an array");
     for (std::size_t k = 0; k < j["start"].size(); ++k) {

@@ -15,12 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-void check_keys(const json& j, const std::set<std::string>& allowed, const std::string& where) {
-  require(j.is_object(), where + ": must be a JSON object");
-  for (const auto& [key, value] : j.items()) {
-    require(allowed.count(key) > 0, where + ": unknown key '" + key + "'");
-  }
-}
+using detail::check_keys;
 
 std::string str(const json& j, const char* key, const std::string& where) {
   require(j.contains(key) && j[key].is_string(), where + ": '" + key + "' must be a string");

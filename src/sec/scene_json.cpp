@@ -16,11 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-void check_keys(const json& j, const std::set<std::string>& allowed, const std::string& where) {
-  for (const auto& [key, value] : j.items()) {
-    require(allowed.count(key) > 0, where + ": unknown key '" + key + "'");
-  }
-}
+using detail::check_keys;
 
 std::string describe(const json& ref) {
   return ref.is_string() ? "'" + ref.get<std::string>() + "'" : ref.dump();
