@@ -46,8 +46,12 @@ grep -q "bad.yaml:6: nodes.imu_reader.device: unknown device 'gyro'" "$tmp/err.t
 "$bin" robot graph "$src/robots/flypi.yaml" --dot >"$tmp/flypi.dot"
 grep -q '"camera_reader" -> "evo" \[label="image -> image\\nlatest"\]' "$tmp/flypi.dot"
 
-# A short simulated closed-loop run: summary and trajectories.
-"$bin" robot run "$src/robots/flypi-sim.yaml" --sim office --duration 1.5 --out "$tmp/run" >"$tmp/run.txt"
+# A short simulated closed-loop run: summary and trajectories. It flies on
+# the pose fixes: flypi-sim.yaml flies on EVO in real time, and under the
+# sanitizers EVO is too slow for that, so its controller lands on "no fresh
+# pose" as designed (exit 1). The flight on EVO is tested in lockstep by
+# SimFlight.FliesAShortFlightOnEvoAndLandsAtItsStart.
+"$bin" robot run "$src/robots/flypi-sim-posefix.yaml" --sim office --duration 1.5 --out "$tmp/run" >"$tmp/run.txt"
 for f in summary.txt summary.json evo_trajectory.tum truth.tum estimate.tum intended.tum path.tum flight.txt .aploop-output; do
   test -e "$tmp/run/$f" || { echo "missing $f"; exit 1; }
 done
