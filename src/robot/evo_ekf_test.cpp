@@ -144,6 +144,31 @@ TEST(EvoEkf, StaleAndSkippedMeasurementsAreNotFused) {
   EXPECT_GT(ekf.counters().stale, 100);
 }
 
+// What both closed-loop EVO flights fly in: the office scene, its start pad
+// and a cata480 camera rendering it (one thread, no supersampling).
+struct OfficeEvoRig {
+  static sim::RenderOptions render_options() {
+    sim::RenderOptions ro;
+    ro.supersampling = 1;
+    ro.threads = 1;
+    return ro;
+  }
+  SimFlightOptions options() const {
+    SimFlightOptions o;
+    o.renderer = &renderer;
+    o.camera = &camera;
+    o.pose_latency_s = 0.03;
+    return o;
+  }
+
+  sim::SceneSpec office = sim::make_scene("office", sim::Preset::kFull, 1, true);
+  sim::FlightTrajectory eight{office.design, office.duration};
+  Eigen::Vector3d start = eight.position(0);
+  double yaw = eight.yaw(0);
+  camera::MountedCamera camera = camera::make_camera("cata480");
+  sim::Renderer renderer{office.scene, camera, render_options()};
+};
+
 // A short flight closed on EVO + EKF in the office: take-off at the start
 // of the figure-of-eight, 1 m out along its first leg and back, landing.
 // The controller sees only the EvoEkf's estimate; EVO runs on frames
@@ -165,10 +190,9 @@ TEST(EvoEkf, StaleAndSkippedMeasurementsAreNotFused) {
 // lands early, and the EKF refuses no motion for another reason than its
 // gate.
 TEST(SimFlight, FliesAShortFlightOnEvoAndLandsAtItsStart) {
-  const sim::SceneSpec office = sim::make_scene("office", sim::Preset::kFull, 1, true);
-  const sim::FlightTrajectory eight(office.design, office.duration);
-  const Eigen::Vector3d start = eight.position(0);
-  const double yaw = eight.yaw(0);
+  const OfficeEvoRig rig;
+  const Eigen::Vector3d start = rig.start;
+  const double yaw = rig.yaw;
   const Eigen::Vector3d out = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);  // first leg
   const sim::FlightTrajectory path(
       [=](double t) {
@@ -177,15 +201,7 @@ TEST(SimFlight, FliesAShortFlightOnEvoAndLandsAtItsStart) {
         return sim::Waypoint{start + Eigen::Vector3d(0, 0, 1.15 * up) + out * side, yaw};
       },
       13.0);
-  const camera::MountedCamera camera = camera::make_camera("cata480");
-  sim::RenderOptions ro;
-  ro.supersampling = 1;
-  ro.threads = 1;
-  const sim::Renderer renderer(office.scene, camera, ro);
-  SimFlightOptions o;
-  o.renderer = &renderer;
-  o.camera = &camera;
-  o.pose_latency_s = 0.03;
+  SimFlightOptions o = rig.options();
   const SimFlightResult r = fly(path, o);
   ASSERT_TRUE(r.evo);
   EXPECT_LT(r.landing_error_m, 0.3) << r.landing_error_m;
@@ -211,24 +227,15 @@ TEST(SimFlight, FliesAShortFlightOnEvoAndLandsAtItsStart) {
 // 6 s, which no model here predicts (the pose-fix filter's bound in
 // quad_control_test.cpp does not carry over).
 TEST(SimFlight, LandsWhenEvoIsLost) {
-  const sim::SceneSpec office = sim::make_scene("office", sim::Preset::kFull, 1, true);
-  const sim::FlightTrajectory eight(office.design, office.duration);
-  const Eigen::Vector3d start = eight.position(0);
-  const double yaw = eight.yaw(0);
+  const OfficeEvoRig rig;
+  const Eigen::Vector3d start = rig.start;
+  const double yaw = rig.yaw;
   const sim::FlightTrajectory hover(
       [=](double t) {
         return sim::Waypoint{start + Eigen::Vector3d(0, 0, 1.15 * smooth((t - 0.5) / 3.0)), yaw};
       },
       14.0);
-  const camera::MountedCamera camera = camera::make_camera("cata480");
-  sim::RenderOptions ro;
-  ro.supersampling = 1;
-  ro.threads = 1;
-  const sim::Renderer renderer(office.scene, camera, ro);
-  SimFlightOptions o;
-  o.renderer = &renderer;
-  o.camera = &camera;
-  o.pose_latency_s = 0.03;
+  SimFlightOptions o = rig.options();
   o.pose_dropout_s = 6.0;
   const SimFlightResult r = fly(hover, o);
   ASSERT_TRUE(r.evo);
