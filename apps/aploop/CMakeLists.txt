@@ -10,6 +10,11 @@ endforeach()
 # CLI11 and nlohmann/json are header-only and slow to parse; every cmd_*.cpp
 # includes both, so they are parsed once for the program.
 target_precompile_headers(aploop PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
+# Commands are compiled in unity batches like the modules (a fresh CI build
+# compiles the CLI twice, release and sanitizers); each cmd_<name>.cpp keeps
+# its helpers in its own namespace aploop::cli::cmd_<name>, so two commands'
+# `run` or `setup` never meet in a batch.
+set_target_properties(aploop PROPERTIES UNITY_BUILD ${APLOOP_UNITY_BUILD})
 install(TARGETS aploop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # End-to-end CLI checks (exit codes, one-line errors, no partial outputs):

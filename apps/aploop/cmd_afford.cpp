@@ -8,7 +8,7 @@
 #include "aploop/sec/scene_json.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_afford {
 namespace {
 
 struct AffordArgs {
@@ -104,4 +104,4 @@ void setup(CLI::App& app, Context&) {
 
 APLOOP_COMMAND("afford", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_afford

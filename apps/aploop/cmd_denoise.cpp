@@ -25,7 +25,7 @@
 #include "aploop/epf/stream.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_denoise {
 namespace {
 namespace fs = std::filesystem;
 
@@ -427,4 +427,4 @@ void setup(CLI::App& app, Context& /*ctx*/) {
 
 APLOOP_COMMAND("denoise", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_denoise

@@ -10,6 +10,7 @@
 #include "aploop/eval/trajectory.hpp"
 #include "command.hpp"
 
+namespace aploop::cli::cmd_eval {
 namespace {
 
 struct EvalArgs {
@@ -72,3 +73,5 @@ void setup_eval(CLI::App& app, aploop::cli::Context& ctx) {
 }  // namespace
 
 APLOOP_COMMAND("eval", setup_eval);
+
+}  // namespace aploop::cli::cmd_eval

@@ -24,7 +24,7 @@
 #include "aploop/sim/tabletop_catalog.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_execute {
 namespace {
 
 namespace fs = std::filesystem;
@@ -69,12 +69,6 @@ std::vector<exec::PhysicsBody> bodies_for(const sim::TabletopWorld& world, const
   return bodies;
 }
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 std::string step_line(const exec::ExecStep& s) {
   std::ostringstream out;
   out << "[plan " << s.replan << "] " << s.action << ": " << s.main;
@@ -83,7 +77,8 @@ std::string step_line(const exec::ExecStep& s) {
   out << " — " << exec::to_string(s.primitive.status);
   if (!s.primitive.message.empty()) out << ": " << s.primitive.message;
   if (s.primitive.content_in_target >= 0.0)
-    out << " (" << fixed(100.0 * s.primitive.content_in_target, 0) << " % of the content inside)";
+    out << " (" << format_fixed(100.0 * s.primitive.content_in_target, 0)
+        << " % of the content inside)";
   if (s.action == "cut") out << (s.primitive.separated ? " (came apart)" : " (did not come apart)");
   char t[64];
   std::snprintf(t, sizeof t, "  [t %.1f–%.1f s]", s.t_start, s.t_end);
@@ -223,12 +218,12 @@ void run(const ExecuteArgs& a, Context& ctx) {
          << "`, perception `" << a.perception << "`, seed " << a.seed << ".\n\n"
          << "**" << exec::to_string(first.status) << "**"
          << (first.reason.empty() ? "" : ": " + first.reason) << " — " << first.steps.size()
-         << " actions, " << first.replans << " re-plans, " << fixed(first.sim_time, 1)
-         << " s simulated in " << fixed(first.wall_time, 2) << " s of wall time.\n\n";
+         << " actions, " << first.replans << " re-plans, " << format_fixed(first.sim_time, 1)
+         << " s simulated in " << format_fixed(first.wall_time, 2) << " s of wall time.\n\n";
   if (a.trials > 0) {
     report << "Trials: " << successes << " of " << runs << " achieved, " << escalations
            << " escalated, " << silent << " silent failures, "
-           << fixed(replans / static_cast<double>(runs), 2) << " re-plans per run.\n\n";
+           << format_fixed(replans / static_cast<double>(runs), 2) << " re-plans per run.\n\n";
   }
   report << "| # | action | result | faults | differences |\n|---|---|---|---|---|\n";
   int k = 0;
@@ -299,4 +294,4 @@ void setup(CLI::App& app, Context& ctx) {
 
 APLOOP_COMMAND("execute", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_execute

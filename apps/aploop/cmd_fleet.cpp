@@ -28,16 +28,12 @@
 #include "command.hpp"
 #include "fleet_cli.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_fleet {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using Steady = std::chrono::steady_clock;
-
-double since(Steady::time_point t) {
-  return std::chrono::duration<double>(Steady::now() - t).count();
-}
 
 // SIGTERM stops like Ctrl-C (a supervisor or a test script ends the node).
 class SigtermScope {
@@ -84,18 +80,18 @@ void merge(const MergeArgs& a) {
   SigtermScope sigterm;
   const auto start = Steady::now();
   std::size_t merged_before = 0;
-  while (!g_interrupted && (a.duration == 0 || since(start) < a.duration)) {
-    node.poll(since(start));
+  while (!g_interrupted && (a.duration == 0 || seconds_since(start) < a.duration)) {
+    node.poll(seconds_since(start));
     std::size_t merged = 0;
     for (const auto& f : node.merger().frames()) merged += f.merged;
     if (!a.quiet && merged != merged_before)
-      std::cerr << "fleet merge: " << std::fixed << std::setprecision(1) << since(start)
+      std::cerr << "fleet merge: " << std::fixed << std::setprecision(1) << seconds_since(start)
                 << " s: " << merged << " of " << node.merger().frames().size()
                 << " sessions merged\n";
     merged_before = merged;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  const double elapsed = since(start);
+  const double elapsed = seconds_since(start);
   node.publish(elapsed);
   const std::string summary = node.summary_json(elapsed);
   if (!a.out.empty()) write_text_atomically(a.out, summary, {{}, a.overwrite});
@@ -201,8 +197,9 @@ void replay(const ReplayArgs& a) {
   for (const fleet::Keyframe& kf : kfs) {
     // Paced from --from, so processes started together keep the scenario's timing.
     const double at = (kf.stamp - a.from) / a.rate;
-    while (!g_interrupted && since(start) < at)
-      std::this_thread::sleep_for(std::chrono::duration<double>(std::min(0.05, at - since(start))));
+    while (!g_interrupted && seconds_since(start) < at)
+      std::this_thread::sleep_for(
+          std::chrono::duration<double>(std::min(0.05, at - seconds_since(start))));
     if (g_interrupted) break;
     pub.publish(fleet::to_message(kf));
     ++sent;
@@ -395,6 +392,7 @@ void setup_fleet(CLI::App& app, Context& ctx) {
 }
 
 }  // namespace
-}  // namespace aploop::cli
 
-APLOOP_COMMAND("fleet", aploop::cli::setup_fleet);
+APLOOP_COMMAND("fleet", setup_fleet);
+
+}  // namespace aploop::cli::cmd_fleet

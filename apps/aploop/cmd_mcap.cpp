@@ -9,7 +9,7 @@
 #include "aploop/fleet/mcap.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_mcap {
 namespace {
 
 std::string seconds(std::uint64_t ns) {
@@ -72,6 +72,7 @@ void setup_mcap(CLI::App& app, Context&) {
 }
 
 }  // namespace
-}  // namespace aploop::cli
 
-APLOOP_COMMAND("mcap", aploop::cli::setup_mcap);
+APLOOP_COMMAND("mcap", setup_mcap);
+
+}  // namespace aploop::cli::cmd_mcap

@@ -12,7 +12,7 @@
 #include "aploop/epf/noise_model.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_noise {
 namespace {
 
 void setup(CLI::App& app, Context& /*ctx*/) {
@@ -47,4 +47,4 @@ void setup(CLI::App& app, Context& /*ctx*/) {
 
 APLOOP_COMMAND("noise", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_noise

@@ -18,7 +18,7 @@
 #include "aploop/sim/tabletop_truth_io.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_perceive {
 namespace {
 
 using geometry::ConeMethod;
@@ -224,4 +224,4 @@ void setup(CLI::App& app, Context&) {
 
 APLOOP_COMMAND("perceive", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_perceive

@@ -13,7 +13,7 @@
 #include "aploop/sec/task.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_plan {
 namespace {
 
 struct PlanArgs {
@@ -185,4 +185,4 @@ void setup(CLI::App& app, Context& ctx) {
 
 APLOOP_COMMAND("plan", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_plan

@@ -19,15 +19,11 @@
 #include "command.hpp"
 #include "fleet_cli.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_record {
 namespace {
 
 namespace fs = std::filesystem;
 using Steady = std::chrono::steady_clock;
-
-double since(Steady::time_point t) {
-  return std::chrono::duration<double>(Steady::now() - t).count();
-}
 
 struct RecordArgs {
   std::vector<std::string> topics;
@@ -84,11 +80,11 @@ void record(const RecordArgs& a) {
   auto last_report = Steady::now();
   std::uint64_t total = 0;
   if (!a.quiet) std::cerr << "record: " << transport->describe() << ", Ctrl-C stops\n";
-  while (!g_interrupted && (a.duration == 0 || since(start) < a.duration) &&
+  while (!g_interrupted && (a.duration == 0 || seconds_since(start) < a.duration) &&
          (a.max_messages == 0 || total < static_cast<std::uint64_t>(a.max_messages))) {
     // Topics come and go: look again four times a second for new ones (a
     // topic found late loses its first samples).
-    if (since(last_discovery) >= 0.25) {
+    if (seconds_since(last_discovery) >= 0.25) {
       last_discovery = Steady::now();
       for (const fleet::TopicInfo& info :
            transport->discover(recorded.empty() ? a.discovery : 0.0)) {
@@ -114,10 +110,10 @@ void record(const RecordArgs& a) {
       r.count += n;
       total += n;
     }
-    if (!a.quiet && since(last_report) >= 1.0) {
+    if (!a.quiet && seconds_since(last_report) >= 1.0) {
       last_report = Steady::now();
       std::cerr << "record: " << total << " messages on " << recorded.size() << " topics, "
-                << static_cast<int>(since(start)) << " s\r" << std::flush;
+                << static_cast<int>(seconds_since(start)) << " s\r" << std::flush;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -200,7 +196,7 @@ void play(const PlayArgs& a) {
       if (it == replay.end()) return;
       const double at =
           static_cast<double>(m.log_time_ns - summary.message_start_time) * 1e-9 / a.rate;
-      const double wait = at - since(start);
+      const double wait = at - seconds_since(start);
       if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
       it->second(m.cdr, a.file);
       ++sent;
@@ -249,6 +245,7 @@ void setup_record(CLI::App& app, Context&) {
 }
 
 }  // namespace
-}  // namespace aploop::cli
 
-APLOOP_COMMAND("record", aploop::cli::setup_record);
+APLOOP_COMMAND("record", setup_record);
+
+}  // namespace aploop::cli::cmd_record

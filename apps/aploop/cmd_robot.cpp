@@ -18,6 +18,7 @@
 #include "aploop/robot/run_report.hpp"
 #include "command.hpp"
 
+namespace aploop::cli::cmd_robot {
 namespace {
 
 namespace robot = aploop::robot;
@@ -212,3 +213,5 @@ void setup_robot(CLI::App& app, aploop::cli::Context& ctx) {
 }  // namespace
 
 APLOOP_COMMAND("robot", setup_robot);
+
+}  // namespace aploop::cli::cmd_robot

@@ -8,7 +8,7 @@
 #include "aploop/sec/structure.hpp"
 #include "command.hpp"
 
-namespace aploop::cli {
+namespace aploop::cli::cmd_scene {
 namespace {
 
 struct SceneArgs {
@@ -56,4 +56,4 @@ void setup(CLI::App& app, Context&) {
 
 APLOOP_COMMAND("scene", setup);
 
-}  // namespace aploop::cli
+}  // namespace aploop::cli::cmd_scene

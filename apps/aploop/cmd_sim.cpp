@@ -11,6 +11,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/image_io.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/sim/euroc_writer.hpp"
 #include "aploop/sim/scene_catalog.hpp"
@@ -18,6 +19,7 @@
 #include "aploop/sim/tabletop_dataset.hpp"
 #include "command.hpp"
 
+namespace aploop::cli::cmd_sim {
 namespace {
 
 struct SimArgs {
@@ -33,12 +35,6 @@ struct SimArgs {
   aploop::sim::ImuNoise imu;
   double aa_threshold = aploop::sim::RenderOptions{}.adaptive_threshold;
 };
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
 
 struct TabletopArgs {
   std::string world, out;
@@ -237,3 +233,5 @@ void setup_sim(CLI::App& app, aploop::cli::Context& /*ctx*/) {
 }  // namespace
 
 APLOOP_COMMAND("sim", setup_sim);
+
+}  // namespace aploop::cli::cmd_sim

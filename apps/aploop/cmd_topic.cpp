@@ -18,32 +18,13 @@
 #include "command.hpp"
 #include "fleet_cli.hpp"
 
+namespace aploop::cli::cmd_topic {
 namespace {
 
 namespace fleet = aploop::fleet;
 using Steady = std::chrono::steady_clock;
 
-using aploop::cli::g_interrupted;
-using aploop::cli::SigintScope;
-using aploop::cli::wall_time;
-
-std::string join(const std::vector<std::string>& parts) {
-  std::string s;
-  for (const std::string& p : parts) s += (s.empty() ? "" : ", ") + p;
-  return s;
-}
-
 // Fixed decimals, as ros2 topic hz prints its figures.
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
-
-double seconds_since(Steady::time_point t) {
-  return std::chrono::duration<double>(Steady::now() - t).count();
-}
-
 struct TopicArgs {
   std::string topic, type, values = "{}", qos;
   double timeout = 0.0, rate = 1.0, duration = 0.0;
@@ -223,9 +204,10 @@ void print_rate(const std::deque<double>& arrivals) {
   for (double p : periods) var += (p - mean) * (p - mean);
   const double std_dev = std::sqrt(var / static_cast<double>(periods.size()));
   const auto [lo, hi] = std::minmax_element(periods.begin(), periods.end());
-  std::cout << "average rate: " << fixed(1.0 / mean, 3) << "\n"
-            << "\tmin: " << fixed(*lo, 3) << "s max: " << fixed(*hi, 3)
-            << "s std dev: " << fixed(std_dev, 5) << "s window: " << arrivals.size() << std::endl;
+  std::cout << "average rate: " << format_fixed(1.0 / mean, 3) << "\n"
+            << "\tmin: " << format_fixed(*lo, 3) << "s max: " << format_fixed(*hi, 3)
+            << "s std dev: " << format_fixed(std_dev, 5) << "s window: " << arrivals.size()
+            << std::endl;
 }
 
 void setup_hz(CLI::App& parent, aploop::cli::Context& ctx) {
@@ -366,3 +348,5 @@ void setup_topic(CLI::App& app, aploop::cli::Context& ctx) {
 }  // namespace
 
 APLOOP_COMMAND("topic", setup_topic);
+
+}  // namespace aploop::cli::cmd_topic

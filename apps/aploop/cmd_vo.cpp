@@ -28,6 +28,7 @@
 
 namespace fs = std::filesystem;
 
+namespace aploop::cli::cmd_vo {
 namespace {
 
 struct VoArgs {
@@ -320,3 +321,5 @@ void setup_vo(CLI::App& app, aploop::cli::Context& ctx) {
 }  // namespace
 
 APLOOP_COMMAND("vo", setup_vo);
+
+}  // namespace aploop::cli::cmd_vo

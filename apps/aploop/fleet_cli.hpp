@@ -24,6 +24,12 @@ class SigintScope {
   void (*previous_)(int);
 };
 
+// Seconds on the steady clock since `start`: the tools' loops run for a
+// --duration and report progress once a second.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // ROS time as rclcpp's system clock gives it: seconds and nanoseconds since 1970.
 inline fleet::msg::Time wall_time() {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(

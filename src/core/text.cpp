@@ -1,6 +1,7 @@
 #include "aploop/core/text.hpp"
 
 #include <charconv>
+#include <cstdio>
 
 namespace aploop {
 
@@ -56,6 +57,24 @@ std::string format_number(float value) {
   char buf[32];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
   return {buf, ptr};
+}
+
+std::string format_fixed(double value, int decimals) {
+  char buf[64];
+  const int n = std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  // Beyond 63 characters (|value| > 1e50 at few decimals) fall back to the
+  // exact shortest form rather than a truncated number.
+  if (n < 0 || n >= static_cast<int>(sizeof buf)) return format_number(value);
+  return {buf, static_cast<std::size_t>(n)};
+}
+
+std::string join(const std::vector<std::string>& parts, std::string_view separator) {
+  std::string s;
+  for (const std::string& p : parts) {
+    if (!s.empty()) s += separator;
+    s += p;
+  }
+  return s;
 }
 
 std::string at_line(std::string_view source, std::size_t line) {

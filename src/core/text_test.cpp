@@ -32,6 +32,15 @@ TEST(Text, BomAndPrintable) {
   EXPECT_EQ(format_number(0.1), "0.1");
 }
 
+TEST(Text, FormatFixedAndJoin) {
+  EXPECT_EQ(format_fixed(2.0 / 3.0, 3), "0.667");
+  EXPECT_EQ(format_fixed(-1.5, 0), "-2");
+  EXPECT_EQ(format_fixed(1e300, 2), format_number(1e300));  // no truncated text
+  EXPECT_EQ(join({"a", "b", "c"}), "a, b, c");
+  EXPECT_EQ(join({"x"}, "|"), "x");
+  EXPECT_EQ(join({}), "");
+}
+
 TEST(FileIo, ReadsAndRefusesWithOneLine) {
   const testing::TempDir dir("file-io");
   EXPECT_THROW((void)read_text_file(dir / "missing.txt"), Error);

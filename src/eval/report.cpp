@@ -8,15 +8,10 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/image_io.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::eval {
 namespace {
-
-std::string fixed(double v, int decimals = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 // "Nice" tick step for a range (1, 2 or 5 times a power of ten).
 double tick_step(double range, int target) {
@@ -95,13 +90,13 @@ Axes draw_axes(cv::Mat& img, double x0, double x1, double y0, double y1, bool eq
   for_each_tick(x0, x1, sx, [&](double x) {
     const cv::Point p = ax.to_px(x, y0);
     cv::line(img, {p.x, ax.area.y}, {p.x, ax.area.y + ax.area.height}, grid, 1);
-    cv::putText(img, fixed(std::abs(x) < 1e-12 ? 0.0 : x, sx < 1 ? (sx < 0.1 ? 2 : 1) : 0),
+    cv::putText(img, format_fixed(std::abs(x) < 1e-12 ? 0.0 : x, sx < 1 ? (sx < 0.1 ? 2 : 1) : 0),
                 {p.x - 15, ax.area.y + ax.area.height + 20}, font, 0.45, ink, 1, cv::LINE_AA);
   });
   for_each_tick(y0, y1, sy, [&](double y) {
     const cv::Point p = ax.to_px(x0, y);
     cv::line(img, {ax.area.x, p.y}, {ax.area.x + ax.area.width, p.y}, grid, 1);
-    cv::putText(img, fixed(std::abs(y) < 1e-12 ? 0.0 : y, sy < 1 ? (sy < 0.1 ? 3 : 2) : 0),
+    cv::putText(img, format_fixed(std::abs(y) < 1e-12 ? 0.0 : y, sy < 1 ? (sy < 0.1 ? 3 : 2) : 0),
                 {8, p.y + 5}, font, 0.45, ink, 1, cv::LINE_AA);
   });
   cv::rectangle(img, ax.area, ink, 1);
@@ -137,18 +132,20 @@ void legend(cv::Mat& img, const Axes& ax,
 std::string format_summary(const EvalResult& r) {
   std::string s;
   s += "matched poses        " + std::to_string(r.matched) + "\n";
-  s += "alignment            " + to_string(r.alignment) + " (scale " + fixed(r.scale, 6) + ")\n";
-  s += "ATE RMSE             " + fixed(r.ate_rmse_m) + " m (mean " + fixed(r.ate_mean_m) +
-       ", median " + fixed(r.ate_median_m) + ", max " + fixed(r.ate_max_m) + ")\n";
-  s += "path length          " + fixed(r.path_length_m, 3) + " m\n";
-  s += "final displacement   " + fixed(r.final_displacement_m) + " m (start-aligned; " +
-       fixed(r.final_displacement_global_m) + " m after global alignment)\n";
-  s += "drift                " + fixed(r.drift_percent, 3) + " % of the path length\n";
-  s += "scale error (Sim3)   " + fixed(r.scale_error_percent, 3) + " %\n";
+  s += "alignment            " + to_string(r.alignment) + " (scale " + format_fixed(r.scale, 6) +
+       ")\n";
+  s += "ATE RMSE             " + format_fixed(r.ate_rmse_m, 4) + " m (mean " +
+       format_fixed(r.ate_mean_m, 4) + ", median " + format_fixed(r.ate_median_m, 4) + ", max " +
+       format_fixed(r.ate_max_m, 4) + ")\n";
+  s += "path length          " + format_fixed(r.path_length_m, 3) + " m\n";
+  s += "final displacement   " + format_fixed(r.final_displacement_m, 4) + " m (start-aligned; " +
+       format_fixed(r.final_displacement_global_m, 4) + " m after global alignment)\n";
+  s += "drift                " + format_fixed(r.drift_percent, 3) + " % of the path length\n";
+  s += "scale error (Sim3)   " + format_fixed(r.scale_error_percent, 3) + " %\n";
   for (const auto& seg : r.rpe) {
-    s += "RPE " + fixed(seg.length_m, 2) + " m  " + fixed(seg.trans_rmse_m) + " m RMSE, " +
-         fixed(seg.trans_mean_percent, 3) + " %, " + fixed(seg.rot_mean_deg, 3) + " deg (" +
-         std::to_string(seg.count) + " segments)\n";
+    s += "RPE " + format_fixed(seg.length_m, 2) + " m  " + format_fixed(seg.trans_rmse_m, 4) +
+         " m RMSE, " + format_fixed(seg.trans_mean_percent, 3) + " %, " +
+         format_fixed(seg.rot_mean_deg, 3) + " deg (" + std::to_string(seg.count) + " segments)\n";
   }
   return s;
 }
@@ -157,19 +154,19 @@ std::string format_markdown(const EvalResult& r) {
   std::string s = "| metric | value |\n|---|---|\n";
   s += "| matched poses | " + std::to_string(r.matched) + " |\n";
   s += "| alignment | " + to_string(r.alignment) + " |\n";
-  s += "| ATE RMSE [m] | " + fixed(r.ate_rmse_m) + " |\n";
-  s += "| path length [m] | " + fixed(r.path_length_m, 3) + " |\n";
-  s += "| final displacement [m] | " + fixed(r.final_displacement_m) + " |\n";
-  s += "| drift [%] | " + fixed(r.drift_percent, 3) + " |\n";
-  s += "| scale | " + fixed(r.scale, 6) + " |\n";
-  s += "| scale error [%] | " + fixed(r.scale_error_percent, 3) + " |\n";
+  s += "| ATE RMSE [m] | " + format_fixed(r.ate_rmse_m, 4) + " |\n";
+  s += "| path length [m] | " + format_fixed(r.path_length_m, 3) + " |\n";
+  s += "| final displacement [m] | " + format_fixed(r.final_displacement_m, 4) + " |\n";
+  s += "| drift [%] | " + format_fixed(r.drift_percent, 3) + " |\n";
+  s += "| scale | " + format_fixed(r.scale, 6) + " |\n";
+  s += "| scale error [%] | " + format_fixed(r.scale_error_percent, 3) + " |\n";
   if (!r.rpe.empty()) {
     s += "\n| RPE segment [m] | segments | RMSE [m] | mean [%] | rotation [deg] "
          "|\n|---|---|---|---|---|\n";
     for (const auto& seg : r.rpe) {
-      s += "| " + fixed(seg.length_m, 2) + " | " + std::to_string(seg.count) + " | " +
-           fixed(seg.trans_rmse_m) + " | " + fixed(seg.trans_mean_percent, 3) + " | " +
-           fixed(seg.rot_mean_deg, 3) + " |\n";
+      s += "| " + format_fixed(seg.length_m, 2) + " | " + std::to_string(seg.count) + " | " +
+           format_fixed(seg.trans_rmse_m, 4) + " | " + format_fixed(seg.trans_mean_percent, 3) +
+           " | " + format_fixed(seg.rot_mean_deg, 3) + " |\n";
     }
   }
   return s;
@@ -222,9 +219,9 @@ cv::Mat plot_top_view(const EvalResult& r, int width, int height) {
     x0 = y0 = 0;
     x1 = y1 = 1;
   }
-  const Axes ax = draw_axes(
-      img, x0, x1, y0, y1, true, "x [m]", "y [m]",
-      "top view, ATE RMSE " + fixed(r.ate_rmse_m, 3) + " m (" + to_string(r.alignment) + ")");
+  const Axes ax = draw_axes(img, x0, x1, y0, y1, true, "x [m]", "y [m]",
+                            "top view, ATE RMSE " + format_fixed(r.ate_rmse_m, 3) + " m (" +
+                                to_string(r.alignment) + ")");
   polyline(img, ax, g, {60, 160, 60}, 5);
   polyline(img, ax, e, {40, 40, 220}, 2);
   if (!g.empty()) cv::circle(img, ax.to_px(g.front().x, g.front().y), 6, {0, 0, 0}, 2, cv::LINE_AA);

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "aploop/core/error.hpp"
+#include "aploop/core/log.hpp"
 #include "aploop/core/validate.hpp"
 #include "mjcf.hpp"
 
@@ -21,9 +22,20 @@ namespace {
   throw InternalError(std::string("MuJoCo: ") + message);
 }
 
+// MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the current
+// folder, a file the user never named; its warnings (a full contact buffer:
+// contacts dropped) go to our log instead, once per kind and model as MuJoCo
+// raises them.
+void log_mujoco_warning(const char* message) {
+  APLOOP_LOG(warn, std::string("MuJoCo: ") + message);
+}
+
 void install_error_handler() {
   static std::once_flag once;
-  std::call_once(once, [] { mju_user_error = throw_mujoco_error; });
+  std::call_once(once, [] {
+    mju_user_error = throw_mujoco_error;
+    mju_user_warning = log_mujoco_warning;
+  });
 }
 
 struct ModelDeleter {

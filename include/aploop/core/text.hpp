@@ -31,6 +31,14 @@ std::string format_number(double value);
 /// Shortest text that reads back as the same float (for float results).
 std::string format_number(float value);
 
+/// `value` with exactly `decimals` digits after the point ("%.*f"), for
+/// tables and reports where columns must line up.
+std::string format_fixed(double value, int decimals);
+
+/// The parts separated by `separator` ("a, b, c"), e.g. the known names in a
+/// message or a --help footer.
+std::string join(const std::vector<std::string>& parts, std::string_view separator = ", ");
+
 /// Up to 40 characters of `s`, non-printable ones as '?': for quoting
 /// untrusted text in a one-line error message.
 std::string printable(std::string_view s);
