@@ -17,20 +17,10 @@ rate="${4:-1}"
 here="$(cd "$(dirname "$0")" && pwd)"
 # shellcheck source=../scripts/netns-hosts.sh
 source "$here/../scripts/netns-hosts.sh"
-if netns_skip_reason; then echo "$NETNS_REASON"; exit 2; fi
 command -v nft >/dev/null || { echo "needs nft (apt-get install nftables)"; exit 2; }
-tmp="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  netns_hosts_down
-  echo "outputs in $tmp"
-}
-trap cleanup EXIT
-netns_hosts_up 4 || { echo "$NETNS_REASON"; exit 2; }
+NETNS_UNAVAILABLE_EXIT=2 netns_session 4 keep
+tmp="$NETNS_TMP"
 export ROS_DOMAIN_ID=$(( ($$ % 200) + 1 ))
-on() { local h="$1"; shift; ip netns exec "${NETNS_NAMES[$h]}" "$@"; }
 for h in 0 1 2 3; do netns_count "$h"; done
 if [ "$loss" -gt 0 ]; then for h in 1 2 3; do netns_loss "$h" "$loss"; done; fi
 duration=40
@@ -39,11 +29,11 @@ scenario=(--world indoor --seed 1 --duration "$duration" --rate "$rate" --quiet)
 start=$(date +%s.%N)
 ip netns exec "${NETNS_NAMES[0]}" "$bin" fleet merge --duration "$wall" --out "$tmp/merge.json" >"$tmp/merge.out" 2>"$tmp/merge.err" &
 merge=$!
-pids+=($merge)
+netns_track $merge
 n=1
 for r in wheelpi1 wheelpi2 flypi; do
   ip netns exec "${NETNS_NAMES[$n]}" "$bin" fleet replay --robot $r "${scenario[@]}" --truth "$tmp/$r.json" >"$tmp/$r.out" 2>&1 &
-  pids+=($!)
+  netns_track $!
   n=$(( n + 1 ))
 done
 # The FlyPi flies from sim 10 s: cut its link at sim 20 s for CUT seconds.

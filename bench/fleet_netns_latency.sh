@@ -11,17 +11,11 @@ count="${3:-2000}"
 here="$(cd "$(dirname "$0")" && pwd)"
 # shellcheck source=../scripts/netns-hosts.sh
 source "$here/../scripts/netns-hosts.sh"
-if netns_skip_reason; then echo "$NETNS_REASON"; exit 2; fi
-cleanup() {
-  [ -n "${pong:-}" ] && kill "$pong" 2>/dev/null || true
-  netns_hosts_down
-}
-trap cleanup EXIT
-netns_hosts_up 2 || { echo "$NETNS_REASON"; exit 2; }
+NETNS_UNAVAILABLE_EXIT=2 netns_session 2
 domain=$(( ($$ % 200) + 1 ))
 ip netns exec "${NETNS_NAMES[1]}" "$bin" --role pong --domain "$domain" --payload "$payload" &
 pong=$!
+netns_track "$pong"
 ip netns exec "${NETNS_NAMES[0]}" "$bin" --role ping --domain "$domain" --payload "$payload" \
   --count "$count"
 wait "$pong" || true
-pong=""

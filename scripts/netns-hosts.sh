@@ -4,10 +4,10 @@
 # apps/aploop/tests/fleet_netns_test.sh and bench/fleet_netns_latency.sh.
 #
 #   source scripts/netns-hosts.sh
-#   netns_skip_reason && { echo "SKIPPED: $NETNS_REASON"; exit 0; }
-#   trap netns_hosts_down EXIT
-#   netns_hosts_up 3 || { echo "SKIPPED: $NETNS_REASON"; exit 0; }
-#   ip netns exec "${NETNS_NAMES[0]}" cmd ...      # address ${NETNS_ADDRS[0]}
+#   netns_session 3                 # or skip (tests) / fail (benches), see below
+#   netns_on 0 cmd ... &            # in host 0's namespace, address ${NETNS_ADDRS[0]}
+#   netns_track $!                  # killed when the script ends
+#   ... "$NETNS_TMP/out.txt"        # a temp folder, removed at the end
 #
 # Needs root (or CAP_NET_ADMIN). Names carry this shell's pid, so runs in
 # parallel do not collide; interface names stay within Linux's 15 characters.
@@ -67,6 +67,43 @@ netns_hosts_down() {
   for ns in "${NETNS_NAMES[@]}"; do ip netns del "$ns" 2>/dev/null || true; done
   [ -n "$NETNS_BRIDGE" ] && ip link del "$NETNS_BRIDGE" 2>/dev/null || true
   NETNS_NAMES=() NETNS_IFACES=()
+}
+
+# What a namespace script does first: netns_session N [KEEP]. When namespaces
+# cannot be made here it prints "SKIPPED: <reason>" and exits
+# NETNS_UNAVAILABLE_EXIT (77 by default, the SKIP_RETURN_CODE of the CLI
+# tests, so ctest counts a skip as a skip; benchmarks set 2: they were asked
+# to run). Otherwise N hosts come up, NETNS_TMP is a new temp folder and, at
+# exit, every process given to netns_track is killed (SIGKILL: a robot dies
+# as on a power cut), the hosts go down and NETNS_TMP is removed (KEEP=keep:
+# kept and printed, for a benchmark's outputs).
+NETNS_UNAVAILABLE_EXIT="${NETNS_UNAVAILABLE_EXIT:-77}"
+NETNS_PIDS=() NETNS_TMP="" netns_keep_tmp=""
+netns_unavailable() {
+  echo "SKIPPED: $*"
+  exit "$NETNS_UNAVAILABLE_EXIT"
+}
+netns_track() { NETNS_PIDS+=("$@"); }
+netns_session_end() {
+  local p
+  for p in "${NETNS_PIDS[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  netns_hosts_down
+  if [ -n "$netns_keep_tmp" ]; then echo "outputs in $NETNS_TMP"; else rm -rf "$NETNS_TMP"; fi
+}
+netns_session() {
+  netns_skip_reason && netns_unavailable "$NETNS_REASON"
+  netns_keep_tmp="${2:-}"
+  [ -z "$netns_keep_tmp" ] || [ "$netns_keep_tmp" = keep ] || { echo "netns_session: KEEP must be 'keep'"; exit 2; }
+  NETNS_TMP="$(mktemp -d)"
+  trap netns_session_end EXIT
+  netns_hosts_up "$1" || netns_unavailable "$NETNS_REASON"
+}
+# netns_on H CMD...: runs CMD in host H's namespace.
+netns_on() {
+  local host="$1"
+  shift
+  ip netns exec "${NETNS_NAMES[$host]}" "$@"
 }
 
 # CYCLONEDDS_URI for a host with multicast off: its own interface, the

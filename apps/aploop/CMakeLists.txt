@@ -28,6 +28,9 @@ if(APLOOP_BUILD_TESTS)
     # The scripts take 10-200 s where a unit test takes one; a high COST
     # makes a parallel ctest start them first, so that a fresh run (no
     # timing history yet) does not end with two of them running alone.
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600 COST 1000)
+    # A script that cannot run here (no root for network namespaces) prints
+    # "SKIPPED: <reason>" and exits 77, which ctest reports as a skip.
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600 COST 1000
+                                                SKIP_RETURN_CODE 77)
   endforeach()
 endif()

@@ -21,28 +21,9 @@ src="$(realpath "$2")"
 # shellcheck source=../../../scripts/netns-hosts.sh
 source "$src/scripts/netns-hosts.sh"
 
-skip() {
-  echo "SKIPPED: $*"
-  exit 0
-}
-netns_skip_reason && skip "$NETNS_REASON"
-
-tmp="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  netns_hosts_down
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-netns_hosts_up 5 || skip "$NETNS_REASON"
+netns_session 5
+tmp="$NETNS_TMP"
 export ROS_DOMAIN_ID=$(( ($$ % 200) + 1 ))
-on() {  # on HOST CMD...: run in namespace HOST
-  local host="$1"
-  shift
-  ip netns exec "${NETNS_NAMES[$host]}" "$@"
-}
 scenario=(--world indoor --seed 1 --duration 34 --rate 2 --quiet)
 # Waits up to 20 s for a line matching $2 in file $1.
 wait_for_line() {
@@ -53,18 +34,18 @@ wait_for_line() {
 }
 
 ip netns exec "${NETNS_NAMES[0]}" "$bin" --log-level info fleet merge --duration 30 --out "$tmp/merge.json" >"$tmp/merge.out" 2>"$tmp/merge.err" &
-pids+=($!)
+netns_track $!
 merge=$!
 ip netns exec "${NETNS_NAMES[1]}" "$bin" fleet replay --robot wheelpi1 "${scenario[@]}" --truth "$tmp/w1.json" \
   >"$tmp/w1.out" 2>&1 &
-pids+=($!)
+netns_track $!
 ip netns exec "${NETNS_NAMES[2]}" "$bin" fleet replay --robot wheelpi2 "${scenario[@]}" --truth "$tmp/w2a.json" \
   >"$tmp/w2a.out" 2>&1 &
 w2=$!
-pids+=($w2)
+netns_track $w2
 ip netns exec "${NETNS_NAMES[3]}" "$bin" fleet replay --robot flypi "${scenario[@]}" --truth "$tmp/fly.json" \
   >"$tmp/fly.out" 2>&1 &
-pids+=($!)
+netns_track $!
 
 # wall = sim / 2 from when a replay starts publishing. The duplicate:
 # another wheelpi1 (another seed: another frame and other keyframes) while
@@ -73,7 +54,7 @@ wait_for_line "$tmp/merge.err" "listening to /wheelpi1/keyframes"
 sleep 2
 ip netns exec "${NETNS_NAMES[4]}" "$bin" fleet replay --robot wheelpi1 --world indoor --seed 2 \
   --duration 34 --rate 2 --from 8 --until 16 --quiet --wait-matching 0 >"$tmp/dup.out" 2>&1 &
-pids+=($!)
+netns_track $!
 # wheelpi2 (from sim 4) dies after about 5 s of its run and comes back
 # 3.5 s later, from sim 22: longer than the merge node's 3 s takeover
 # silence (SIGKILL leaves its DDS lease alive for 10 s).
@@ -84,11 +65,11 @@ wait "$w2" 2>/dev/null || true
 sleep 3.5
 ip netns exec "${NETNS_NAMES[2]}" "$bin" fleet replay --robot wheelpi2 "${scenario[@]}" --from 22 \
   --truth "$tmp/w2b.json" >"$tmp/w2b.out" 2>&1 &
-pids+=($!)
+netns_track $!
 
 # /tf as a ROS 2 tool would see it, from another host.
 set +e
-on 4 "$bin" topic echo /tf --count 1 --timeout 20 >"$tmp/tf.txt" 2>"$tmp/tf.err"
+netns_on 4 "$bin" topic echo /tf --count 1 --timeout 20 >"$tmp/tf.txt" 2>"$tmp/tf.err"
 tf_code=$?
 wait "$merge"
 merge_code=$?

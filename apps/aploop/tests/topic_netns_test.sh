@@ -12,22 +12,8 @@ src="$(realpath "$2")"
 # shellcheck source=../../../scripts/netns-hosts.sh
 source "$src/scripts/netns-hosts.sh"
 
-skip() {
-  echo "SKIPPED: $*"
-  exit 0
-}
-netns_skip_reason && skip "$NETNS_REASON"
-
-tmp="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  netns_hosts_down
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-netns_hosts_up 2 || skip "$NETNS_REASON"
+netns_session 2
+tmp="$NETNS_TMP"
 na="${NETNS_NAMES[0]}" nb="${NETNS_NAMES[1]}"
 
 export ROS_DOMAIN_ID=$(( ($$ % 200) + 1 ))
@@ -39,7 +25,7 @@ run_pair() {
     geometry_msgs/msg/PoseStamped "{header: {frame_id: $mode}, pose: {position: {x: 2.5}}}" \
     --rate 10 >"$tmp/pub.txt" 2>&1 &
   local pub=$!
-  pids+=("$pub")
+  netns_track "$pub"
   set +e
   CYCLONEDDS_URI="$uri_b" ip netns exec "$nb" "$bin" topic echo /wheelpi1/pose --count 3 \
     --timeout 10 >"$tmp/echo.txt" 2>"$tmp/echo.err"
