@@ -63,6 +63,7 @@ struct Row {
   unsigned seed = 0;
   bool ok = false;
   double ate = 0, xy = 0, displacement = 0, drift = 0, rpe_percent = 0, path = 0, scale = 1;
+  double end_scale = 0;  ///< estimated / true path length over the last 3 s
   std::size_t losses = 0, poses = 0, frames = 0;
   double median_ms = 0;
   double solve_median_ms = 0, solve_p90_ms = 0, solve_max_ms = 0, init_t = -1, init_scale = 0;
@@ -75,6 +76,18 @@ double xy_rmse(const aploop::eval::EvalResult& e) {
     ss += (e.gt_positions[i] - e.est_positions[i]).head<2>().squaredNorm();
   }
   return e.gt_positions.empty() ? 0 : std::sqrt(ss / static_cast<double>(e.gt_positions.size()));
+}
+
+// The estimate's metric scale at the end of the run: its path length over
+// the true one across the last `seconds` of matched poses (1 when right).
+double end_scale_ratio(const aploop::eval::EvalResult& e, double seconds) {
+  double est = 0, gt = 0;
+  for (std::size_t i = 1; i < e.stamps.size(); ++i) {
+    if (e.stamps[i] < e.stamps.back() - seconds) continue;
+    est += (e.est_positions[i] - e.est_positions[i - 1]).norm();
+    gt += (e.gt_positions[i] - e.gt_positions[i - 1]).norm();
+  }
+  return gt > 0 ? est / gt : 0;
 }
 
 std::string stat(const std::vector<double>& v, int digits) {
@@ -112,6 +125,9 @@ int main(int argc, char** argv) try {
                    "       [--window-size N] [--bearing-sigma RAD] [--min-parallax DEG] "
                    "[--init-seconds S]\n"
                    "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
+                   "       [--no-prior]  (no marginalisation prior: the oldest keyframe fixed)\n"
+                   "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
+                   "       [--trust-region R]  (its first trust region radius)\n"
                    "       [--accel-walk S]  (the window's accelerometer bias random walk)\n"
                    "       [--gyro-prior | --no-gyro-prior] [--no-rotation-warp] [--scale-walk S]\n"
                    "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
@@ -139,6 +155,12 @@ int main(int argc, char** argv) try {
       window.bearing_sigma_rad = std::stod(argv[++i]);
     } else if (a == "--accel-walk" && i + 1 < argc) {
       window.noise.accel_random_walk = std::stod(argv[++i]);
+    } else if (a == "--iterations" && i + 1 < argc) {
+      window.iterations = std::stoi(argv[++i]);
+    } else if (a == "--trust-region" && i + 1 < argc) {
+      window.initial_trust_region = std::stod(argv[++i]);
+    } else if (a == "--no-prior") {
+      window.marginalisation_prior = false;
     } else if (a == "--reanchor") {
       window.reanchor_on_used_observations = true;
     } else if (a == "--init-seconds" && i + 1 < argc) {
@@ -240,6 +262,7 @@ int main(int argc, char** argv) try {
           row.displacement = e.final_displacement_m;
           row.drift = e.drift_percent;
           row.path = e.path_length_m;
+          row.end_scale = end_scale_ratio(e, 3.0);
           double rpe = 0;
           for (const auto& seg : e.rpe) rpe += seg.trans_mean_percent;
           row.rpe_percent = e.rpe.empty() ? 0 : rpe / static_cast<double>(e.rpe.size());
@@ -255,17 +278,18 @@ int main(int argc, char** argv) try {
   std::ostringstream md;
   md << "| dataset | camera | mode | poses/frames | losses | ATE RMSE [m] | x-y RMSE [m] | final "
         "displ. [m] | path [m] | drift [%] | RPE [%] | median ms | keyframes | init [s] | solve "
-        "median / p90 / max [ms] "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "median / p90 / max [ms] | end scale "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::ordered_json js = nlohmann::ordered_json::array();
   for (const auto& r : rows) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "| %s | %s | %s | %zu/%zu | %zu | %.3f | %.3f | %.3f | %.2f | %.2f | %.2f | "
-                  "%.1f | %zu | %.2f | %.1f / %.1f / %.1f |\n",
+                  "%.1f | %zu | %.2f | %.1f / %.1f / %.1f | %.3f |\n",
                   r.dataset.c_str(), r.camera.c_str(), r.mode.c_str(), r.poses, r.frames, r.losses,
                   r.ate, r.xy, r.displacement, r.path, r.drift, r.rpe_percent, r.median_ms,
-                  r.keyframes, r.init_t, r.solve_median_ms, r.solve_p90_ms, r.solve_max_ms);
+                  r.keyframes, r.init_t, r.solve_median_ms, r.solve_p90_ms, r.solve_max_ms,
+                  r.end_scale);
     md << (r.ok ? std::string(line)
                 : "| " + r.dataset + " | " + r.camera + " | " + r.mode +
                       " | FAILED (no evaluation) |\n");
@@ -286,6 +310,7 @@ int main(int argc, char** argv) try {
                   {"frames", r.frames},
                   {"median_total_ms", r.median_ms},
                   {"final_scale", r.scale},
+                  {"end_scale_ratio", r.end_scale},
                   {"keyframes", r.keyframes},
                   {"window_init_t", r.init_t},
                   {"window_init_scale", r.init_scale},

@@ -222,6 +222,12 @@ struct KeyframeWindow::Impl {
     for (auto& k : kfs) {
       if (problem.HasParameterBlock(k->q)) problem.SetManifold(k->q, &manifold);
     }
+    if (!options.marginalisation_prior && marginalised > 0) {
+      // Pose only: a fixed velocity would carry the scale on.
+      for (double* b : {kfs.front()->q, kfs.front()->p}) {
+        if (problem.HasParameterBlock(b)) problem.SetParameterBlockConstant(b);
+      }
+    }
     for (auto& [id, f] : features) {
       if (f.anchor_seq >= 0 && problem.HasParameterBlock(&f.rho)) {
         problem.SetParameterLowerBound(&f.rho, 0, 1e-4);
@@ -231,6 +237,7 @@ struct KeyframeWindow::Impl {
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_SCHUR;
     so.max_num_iterations = options.iterations;
+    so.initial_trust_region_radius = options.initial_trust_region;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
@@ -270,7 +277,8 @@ struct KeyframeWindow::Impl {
         anchored.push_back(id);
       }
     }
-    LinearPrior prior = marginalise(terms.list, remove);
+    LinearPrior prior;
+    if (options.marginalisation_prior) prior = marginalise(terms.list, remove);
     // The priors that touched the old keyframe are inside the new one.
     std::vector<std::unique_ptr<LinearPriorCost>> rest;
     for (auto& p : priors) {

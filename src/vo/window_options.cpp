@@ -19,6 +19,7 @@ std::string WindowOptions::validate(std::string_view owner) const {
       .positive("huber_sigmas", huber_sigmas)
       .positive("outlier_sigmas", outlier_sigmas)
       .at_least("iterations", iterations, 1)
+      .positive("initial_trust_region", initial_trust_region)
       .at_least("init_keyframes", init_keyframes, 3)
       .non_negative("init_min_s", init_min_s)
       .positive("init_agreement", init_agreement)

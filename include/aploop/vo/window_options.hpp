@@ -45,7 +45,19 @@ struct WindowOptions {
   /// prior); true re-anchors it at the next keyframe that saw it and keeps
   /// those observations (VINS-Mono's depth shift, which counts them twice).
   bool reanchor_on_used_observations = false;
+  /// Diagnosis (issue 14, the scale shrink): false replaces the
+  /// marginalisation prior by holding the oldest kept keyframe fixed.
+  bool marginalisation_prior = true;
   int iterations = 6;  ///< Levenberg-Marquardt iterations per solve.
+  /// Levenberg-Marquardt's first trust region radius (the inverse of its
+  /// first damping) in every solve. Ceres's default, 1e4, damps each step by
+  /// 1e-4 times the Hessian's diagonal: along the scale, the window's
+  /// weakest direction (a joint move of every position, velocity and depth),
+  /// that damping outweighs the accelerometer's information, so 6 iterations
+  /// left the scale where the guesses put it (the VO's, at the last scale):
+  /// the scale shrink of issue 14. 1e10 starts near Gauss-Newton; a step
+  /// that fails still shrinks the region.
+  double initial_trust_region = 1e10;
   /// Visual-inertial initialisation: tried at every keyframe once this many
   /// keyframes span at least init_min_s seconds.
   int init_keyframes = 5;
