@@ -177,9 +177,10 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
         if (rec->name() == "estimate") estimate = rec;
       }
       if (truth && intended && truth->trajectory().size() >= 2) {
-        flight = robot::format_flight_metrics(
-            robot::flight_metrics(truth->trajectory(), intended->trajectory(),
-                                  estimate ? estimate->trajectory() : aploop::eval::Trajectory{}));
+        flight = robot::format_flight_metrics(robot::flight_metrics(
+                     truth->trajectory(), intended->trajectory(),
+                     estimate ? estimate->trajectory() : aploop::eval::Trajectory{})) +
+                 robot::format_fault_count(summary);
         aploop::write_text_atomically(out.path() / "flight.txt", flight);
       }
     }

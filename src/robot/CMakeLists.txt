@@ -10,7 +10,7 @@ set(ROBOT_DEVICE_SOURCES i2c_bus.cpp linux_i2c_bus.cpp fake_i2c.cpp mpu6050.cpp 
     pca9685.cpp fake_pca9685.cpp esc_motors.cpp linux_gpio.cpp fake_gpio.cpp hc_sr04.cpp
     wheel_encoder.cpp battery.cpp ina219.cpp fake_ina219.cpp)
 # Simulated devices (driven by sim).
-set(ROBOT_SIM_SOURCES sim_imu.cpp sim_camera.cpp sim_world.cpp)
+set(ROBOT_SIM_SOURCES sim_imu.cpp sim_camera.cpp sim_world.cpp imu_fault.cpp)
 # Robot descriptions (YAML) and the nodes they name.
 set(ROBOT_DESCRIPTION_SOURCES params.cpp description_yaml.cpp device_factory.cpp device_nodes.cpp
     robot_builder.cpp run_report.cpp description_dot.cpp)
@@ -21,8 +21,10 @@ set(ROBOT_DEVICE_TESTS mpu6050_test.cpp pca9685_test.cpp gpio_devices_test.cpp s
 # Control: PID, the cascaded quadrotor controller, the quad-X mixer.
 set(ROBOT_CONTROL_SOURCES pid.cpp quad_mixer.cpp quad_controller.cpp pose_imu_filter.cpp evo_ekf.cpp sim_flight.cpp
     sim_vehicle.cpp control_nodes.cpp wheel_odometry.cpp waypoint_follower.cpp
-    sim_ground_vehicle.cpp wheel_nodes.cpp flight_supervisor.cpp flight_metrics.cpp)
-set(ROBOT_CONTROL_TESTS pid_test.cpp quad_control_test.cpp wheel_control_test.cpp evo_ekf_test.cpp)
+    sim_ground_vehicle.cpp wheel_nodes.cpp flight_supervisor.cpp flight_metrics.cpp
+    imu_loss_observer.cpp)
+set(ROBOT_CONTROL_TESTS pid_test.cpp quad_control_test.cpp wheel_control_test.cpp evo_ekf_test.cpp
+    fault_flight_test.cpp)
 
 aploop_module(robot
   SOURCES ${ROBOT_GRAPH_SOURCES} ${ROBOT_DEVICE_SOURCES} ${ROBOT_SIM_SOURCES}

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "aploop/core/error.hpp"
 
@@ -50,10 +51,20 @@ bool SimClock::sleep_until(double t, std::stop_token stop) const {
   return !stop.stop_requested();
 }
 
-bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop) {
+bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
+                                 const std::function<bool()>& quiet) {
   {
     std::unique_lock lock(mutex_);
     if (!changed_.wait(lock, stop, [&] { return wake_times_.size() >= sleepers; })) return false;
+    if (quiet) {
+      // The sleepers cannot wake before the time moves, so they stay counted.
+      lock.unlock();
+      while (!quiet()) {
+        if (stop.stop_requested()) return false;
+        std::this_thread::yield();
+      }
+      lock.lock();
+    }
     now_ = std::max(now_, *wake_times_.begin());
   }
   changed_.notify_all();

@@ -1,10 +1,29 @@
 #include "aploop/robot/control_nodes.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "aploop/core/log.hpp"
+#include "aploop/core/text.hpp"
+#include "fault_text.hpp"
 
 namespace aploop::robot {
+namespace {
+
+// After the IMU is lost: a vision pose as a state flagged imu_lost (for the
+// controller's observer) and on the estimate trajectory.
+void publish_vision_only(Output<EstimatedState>& state, Output<Pose>& estimate, double t,
+                         const Pose& T) {
+  EstimatedState e;
+  e.t = t;
+  e.p_world = T.translation();
+  e.q_world_body = Eigen::Quaterniond(T.linear());
+  e.imu_lost = true;
+  state.publish(t, e);
+  estimate.publish(t, T);
+}
+
+}  // namespace
 
 VehicleNode::VehicleNode(std::string name, NodeOptions options, std::shared_ptr<SimVehicle> vehicle)
     : Node(std::move(name), options), vehicle_(std::move(vehicle)) {}
@@ -27,13 +46,20 @@ void PoseFixNode::step(StepContext& ctx) {
   out.publish(t, pose);
 }
 
-EstimatorNode::EstimatorNode(std::string name, NodeOptions options, PoseImuFilterOptions filter)
-    : Node(std::move(name), options), filter_(filter) {}
+EstimatorNode::EstimatorNode(std::string name, NodeOptions options, PoseImuFilterOptions filter,
+                             double imu_timeout_s)
+    : Node(std::move(name), options), filter_(filter), imu_timeout_s_(imu_timeout_s) {}
 
-void EstimatorNode::step(StepContext&) {
+void EstimatorNode::step(StepContext& ctx) {
+  const double now = ctx.clock.now();
+  const bool imu_lost = last_imu_ >= 0 && now - last_imu_ > imu_timeout_s_;
   // Fixes first (they are older than the IMU samples that woke us), then
-  // the IMU in order.
+  // the IMU in order. Without the IMU the fixes go on as vision-only poses.
   while (auto p = pose.take()) {
+    if (imu_lost) {
+      publish_vision_only(state, estimate, p->stamp, p->value);
+      continue;
+    }
     filter_.correct(p->stamp, p->value);
     fix_stamp_ = p->stamp;
     has_fix_ = true;
@@ -42,6 +68,7 @@ void EstimatorNode::step(StepContext&) {
   while (auto m = imu.take()) {
     filter_.predict(m->value);
     any = true;
+    last_imu_ = now;
   }
   if (!any || !has_fix_) return;
   state.publish(fix_stamp_, filter_.state());
@@ -52,10 +79,14 @@ void EstimatorNode::step(StepContext&) {
 }
 
 EvoEkfNode::EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filter,
-                       const Eigen::Vector3d& start_position, double start_yaw)
-    : Node(std::move(name), options), filter_(std::move(filter), start_position, start_yaw) {}
+                       const Eigen::Vector3d& start_position, double start_yaw,
+                       double imu_timeout_s)
+    : Node(std::move(name), options),
+      filter_(std::move(filter), start_position, start_yaw),
+      imu_timeout_s_(imu_timeout_s) {}
 
 void EvoEkfNode::step(StepContext& ctx) {
+  const double now = ctx.clock.now();
   // The IMU first: a vision measurement is older than the samples queued
   // with it, and the replay needs them in the buffer.
   bool any = false;
@@ -66,6 +97,15 @@ void EvoEkfNode::step(StepContext& ctx) {
     s.accel = m->value.accel;
     filter_.add_imu(s);
     any = true;
+    last_imu_ = now;
+  }
+  if (filter_.ready() && last_imu_ >= 0 && now - last_imu_ > imu_timeout_s_) {
+    // The IMU is lost: EVO's motions chained at the last scale, as
+    // vision-only poses for the controller's observer.
+    while (auto m = evo.take())
+      if (auto T = filter_.chain_vision(m->value))
+        publish_vision_only(state, estimate, m->value.t, *T);
+    return;
   }
   while (auto m = evo.take()) {
     ctx.record_latency(m->stamp);  // exposure -> fused (or refused)
@@ -102,22 +142,86 @@ EvoEkfNode::~EvoEkfNode() {
                        std::to_string(filter_.scale()));
 }
 
+namespace {
+ImuLossObserverOptions observer_for(const QuadControllerOptions& c) {
+  ImuLossObserverOptions o;
+  o.mass = c.mass;
+  o.inertia = c.inertia;
+  return o;
+}
+}  // namespace
+
 ControllerNode::ControllerNode(std::string name, NodeOptions options,
                                QuadControllerOptions controller,
                                std::shared_ptr<const sim::FlightTrajectory> path,
-                               FlightSupervisorOptions supervisor)
+                               FlightSupervisorOptions supervisor, double imu_timeout_s)
     : Node(std::move(name), options),
-      controller_(std::move(controller)),
+      controller_(controller),
       supervisor_(supervisor),
-      path_(std::move(path)) {}
+      observer_(observer_for(controller)),
+      imu_timeout_s_(imu_timeout_s),
+      path_(std::move(path)) {
+  require(imu_timeout_s_ > 0, "quad_controller: imu_timeout_s must be > 0");
+}
+
+void ControllerNode::start_observer(double now) {
+  // From the last estimate with the IMU, through the commands sent since.
+  const EstimatedState& last = latest_->value;
+  std::size_t first = 0;  // oldest sent command at or after last.t (ring index from the oldest)
+  while (first < sent_size_ &&
+         sent_[(sent_head_ + sent_.size() - sent_size_ + first) % sent_.size()].t < last.t)
+    ++first;
+  auto sent = [&](std::size_t k) -> const Sent& {
+    return sent_[(sent_head_ + sent_.size() - sent_size_ + k) % sent_.size()];
+  };
+  const ControlOutput applied =
+      sent_size_ == 0 ? ControlOutput{} : sent(first > 0 ? first - 1 : 0).c;
+  observer_.start(last, applied);
+  ControlOutput held = applied;
+  for (std::size_t k = first; k < sent_size_; ++k) {
+    observer_.predict(held, sent(k).t);
+    held = sent(k).c;
+  }
+  observer_.predict(held, now);
+}
 
 void ControllerNode::step(StepContext& ctx) {
-  if (auto s = in.take_latest()) latest_ = std::move(s);
+  if (auto s = in.take_latest()) {
+    if (s->value.imu_lost) {
+      vision_ = std::move(s);
+      vision_pending_ = true;
+    } else if (!imu_lost_) {
+      latest_ = std::move(s);
+    }
+  }
   if (!latest_) return;
   const double now = ctx.clock.now();
   if (start_ < 0) start_ = last_ = now;
   const double dt = std::clamp(now - last_, 1e-4, 0.05);
   last_ = now;
+  if (!imu_lost_ && (vision_pending_ || now - latest_->value.t > imu_timeout_s_)) {
+    imu_lost_ = true;
+    const double age = now - latest_->value.t;
+    start_observer(now);
+    supervisor_.imu_lost(observer_.state(), now);
+    ctx.report_fault("IMU lost (estimate " + fault_seconds(age) +
+                     " s old): hovering on the motor model and vision poses, then landing");
+  }
+  const ControlOutput held =
+      sent_size_ > 0 ? sent_[(sent_head_ + sent_.size() - 1) % sent_.size()].c : ControlOutput{};
+  if (imu_lost_) {
+    observer_.predict(held, now);
+    if (vision_pending_) {
+      const EstimatedState& v = vision_->value;
+      Pose T = Pose::Identity();
+      T.linear() = v.q_world_body.toRotationMatrix();
+      T.translation() = v.p_world;
+      observer_.correct(v.t, T);
+      vision_pending_ = false;
+    }
+  }
+  const EstimatedState& estimate = imu_lost_ ? observer_.state() : latest_->value;
+  const double fix_stamp = imu_lost_ && vision_ ? vision_->stamp : latest_->stamp;
   const double t = std::min(now - start_, path_->duration());
   PathSetpoint sp;
   sp.p_world = path_->position(t);
@@ -133,18 +237,21 @@ void ControllerNode::step(StepContext& ctx) {
     T.translation() = sp.p_world;
     setpoint.publish(now, T);
   }
-  const ControlOutput c =
-      supervisor_.control(controller_, sp, latest_->value, latest_->stamp, now, dt);
+  const ControlOutput c = supervisor_.control(controller_, sp, estimate, fix_stamp, now, dt);
   if (supervisor_.landing() && !landing_reported_) {
     landing_reported_ = true;
-    ctx.report_fault("no fresh pose for " + std::to_string(now - latest_->stamp) +
-                     " s: landing where it is");
+    if (!imu_lost_)
+      ctx.report_fault("no fresh pose for " + fault_seconds(now - fix_stamp) +
+                       " s: landing where it is");
   }
   if (supervisor_.halted() && !halt_reported_) {
     halt_reported_ = true;
     ctx.report_fault("landed: motors off");
   }
-  out.publish(latest_->stamp, c);
+  sent_[sent_head_] = Sent{now, c};
+  sent_head_ = (sent_head_ + 1) % sent_.size();
+  sent_size_ = std::min(sent_size_ + 1, sent_.size());
+  out.publish(fix_stamp, c);
 }
 
 MixerNode::MixerNode(std::string name, NodeOptions options, QuadMixerOptions mixer)

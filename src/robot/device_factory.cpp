@@ -1,11 +1,13 @@
 #include "device_factory.hpp"
 
 #include <functional>
+#include <limits>
 #include <map>
 
 #include "aploop/camera/calibration_io.hpp"
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/error.hpp"
+#include "aploop/robot/imu_fault.hpp"
 #include "aploop/robot/ina219.hpp"
 #include "aploop/robot/linux_gpio.hpp"
 #include "aploop/robot/linux_i2c_bus.hpp"
@@ -216,10 +218,25 @@ void image_folder_camera(Ctx& c) {
   c.handle.camera_model = model;
 }
 
+// Injected IMU faults (simulation only): `<prefix>nan_after_s`, `<prefix>stop_after_s`.
+ImuFaultOptions imu_faults(Ctx& c, const std::string& prefix) {
+  ImuFaultOptions f;
+  f.nan_after_s = c.p().number(prefix + "nan_after_s", f.nan_after_s);
+  f.stop_after_s = c.p().number(prefix + "stop_after_s", f.stop_after_s);
+  if (const std::string m = f.validate("devices." + c.spec.name); !m.empty()) c.p().problem("", m);
+  return f;
+}
+
+std::shared_ptr<Imu> with_faults(std::shared_ptr<Imu> imu, const ImuFaultOptions& f) {
+  if (!f.any()) return imu;
+  return std::make_shared<FaultyImu>(std::move(imu), f);
+}
+
 void sim_imu(Ctx& c) {
   const double rate = c.p().number("rate_hz", 200.0);
   const bool noise = c.p().boolean("noise", true);
   const int seed = c.p().integer("seed", 1);
+  const ImuFaultOptions faults = imu_faults(c, "");
   if (!(rate > 0 && rate <= 10000)) c.p().problem("rate_hz", "must be in (0, 10000]");
   c.p().report_unread();
   const SimWorld& w = world(c);
@@ -227,7 +244,7 @@ void sim_imu(Ctx& c) {
                                       noise ? sim::ImuNoise{} : sim::ImuNoise::none(),
                                       static_cast<unsigned>(seed));
   c.handle.description = imu->describe() + " in " + w.spec.name;
-  c.handle.imu = imu;
+  c.handle.imu = with_faults(imu, faults);
 }
 
 void sim_camera(Ctx& c) {
@@ -246,6 +263,9 @@ void sim_camera(Ctx& c) {
   sim::RenderOptions o;
   o.supersampling = c.p().integer("supersampling", 1);
   o.threads = 1;  // one core per node: the graph's threads are the parallelism
+  // Injected fault: no frame from this time on (the camera stops).
+  const double stop_after = c.p().number("stop_after_s", std::numeric_limits<double>::infinity());
+  if (!(stop_after >= 0)) c.p().problem("stop_after_s", "must be >= 0");
   c.p().report_unread();
   std::shared_ptr<camera::MountedCamera> model;
   try {
@@ -259,16 +279,17 @@ void sim_camera(Ctx& c) {
   auto renderer = std::make_shared<sim::Renderer>(w.spec.scene, *model, o);
   c.handle.owned.push_back(renderer);
   if (vehicle && !vehicle->ok) throw Error("its vehicle '" + vehicle_name + "' failed");
+  std::shared_ptr<SimCamera> camera;
   if (vehicle && vehicle->vehicle) {
     std::shared_ptr<SimVehicle> v = vehicle->vehicle;
     c.handle.owned.push_back(v);
-    c.handle.camera = std::make_shared<SimCamera>(
+    camera = std::make_shared<SimCamera>(
         *renderer, [v](double) -> std::optional<Eigen::Isometry3d> { return v->true_pose(); },
         *c.options.clock);
   } else if (vehicle && vehicle->ground_vehicle) {
     std::shared_ptr<SimGroundVehicle> v = vehicle->ground_vehicle;
     c.handle.owned.push_back(v);
-    c.handle.camera = std::make_shared<SimCamera>(
+    camera = std::make_shared<SimCamera>(
         *renderer,
         [v, height](double) -> std::optional<Eigen::Isometry3d> {
           Eigen::Isometry3d T = v->true_pose();
@@ -277,8 +298,10 @@ void sim_camera(Ctx& c) {
         },
         *c.options.clock);
   } else {
-    c.handle.camera = std::make_shared<SimCamera>(*renderer, w.truth, *c.options.clock);
+    camera = std::make_shared<SimCamera>(*renderer, w.truth, *c.options.clock);
   }
+  camera->stop_after(stop_after);
+  c.handle.camera = camera;
   c.handle.camera_model = model;
   c.handle.description = "simulated camera " + name + " in " + w.spec.name;
 }
@@ -309,6 +332,7 @@ void sim_quadrotor(Ctx& c) {
   o.imu_rate_hz = c.p().number("imu_rate_hz", o.imu_rate_hz);
   o.seed = static_cast<unsigned>(c.p().integer("seed", 1));
   o.vehicle.mass = c.p().number("mass", o.vehicle.mass);
+  const ImuFaultOptions faults = imu_faults(c, "imu_");
   if (!valid(c, o.validate("devices." + c.spec.name))) return;
   c.p().report_unread();
   const SimWorld& w = world(c);
@@ -316,7 +340,7 @@ void sim_quadrotor(Ctx& c) {
   start.translation() = w.truth.position(0);
   start.linear() = Eigen::AngleAxisd(w.truth.yaw(0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   c.handle.vehicle = std::make_shared<SimVehicle>(o, start);
-  c.handle.imu = c.handle.vehicle->imu();
+  c.handle.imu = with_faults(c.handle.vehicle->imu(), faults);
   c.handle.motors = c.handle.vehicle->motors();
   c.handle.battery = c.handle.vehicle->battery();
   c.handle.description = "simulated quadrotor in " + w.spec.name;

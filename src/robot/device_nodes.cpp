@@ -6,6 +6,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/vo/odometry.hpp"
+#include "fault_text.hpp"
 
 namespace aploop::robot {
 
@@ -15,32 +16,47 @@ ImuNode::ImuNode(std::string name, NodeOptions options, std::shared_ptr<Imu> imu
 }
 
 void ImuNode::step(StepContext& ctx) {
+  if (lost_) return;
   const double now = ctx.clock.now();
   if (last_sample_t_ < 0) last_sample_t_ = now;
   for (const ImuReading& r : imu_->read()) {
-    if (!r.gyro.allFinite() || !r.accel.allFinite())
-      throw Error(imu_->describe() + ": non-finite sample at t = " + format_number(r.t) + " s");
+    if (!r.gyro.allFinite() || !r.accel.allFinite()) {
+      lost_ = true;
+      ctx.report_fault(imu_->describe() + ": non-finite sample at t = " + fault_seconds(r.t) +
+                       " s: IMU lost");
+      return;
+    }
     out.publish(r.t, r);
     last_sample_t_ = now;
   }
-  if (now - last_sample_t_ > timeout_s_)
-    throw Error(imu_->describe() + ": no sample for " + format_number(now - last_sample_t_) +
-                " s (stopped)");
+  if (now - last_sample_t_ > timeout_s_) {
+    lost_ = true;
+    ctx.report_fault(imu_->describe() + ": no sample for " + fault_seconds(now - last_sample_t_) +
+                     " s (stopped): IMU lost");
+  }
 }
 
 CameraNode::CameraNode(std::string name, NodeOptions options,
-                       std::shared_ptr<vo::FrameSource> camera)
-    : Node(std::move(name), options), camera_(std::move(camera)) {
+                       std::shared_ptr<vo::FrameSource> camera, double timeout_s)
+    : Node(std::move(name), options), camera_(std::move(camera)), timeout_s_(timeout_s) {
   APLOOP_CHECK(camera_ != nullptr);
 }
 
 void CameraNode::step(StepContext& ctx) {
-  if (ended_) return;
+  const double now = ctx.clock.now();
+  if (last_frame_t_ < 0) last_frame_t_ = now;
+  // Asked every step: a source that ended returns nothing again (cheap), a
+  // live camera that stopped may come back.
   std::optional<vo::Frame> f = camera_->next();
   if (!f) {
-    ended_ = true;
+    if (timeout_s_ > 0 && now - last_frame_t_ > timeout_s_ && !reported_) {
+      reported_ = true;
+      ctx.report_fault(camera_->describe() + ": no frame for " +
+                       fault_seconds(now - last_frame_t_) + " s (stopped)");
+    }
     return;
   }
+  last_frame_t_ = now;
   const double t = f->t;
   // Exposure -> frame in memory (readout and transfer; for the simulated
   // camera the rendering, which a real camera does not have).

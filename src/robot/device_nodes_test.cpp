@@ -1,5 +1,7 @@
 // Device nodes in a graph: an IMU that starts returning NaN, or stops, is a
-// fault that stops the graph through the safe state (motors to zero).
+// handled fault, reported once with its cause; the IMU is lost for good and
+// nothing after it is published (the controller's IMU-loss landing is the
+// reaction: fault_flight_test.cpp).
 
 #include "aploop/robot/device_nodes.hpp"
 
@@ -8,7 +10,6 @@
 #include <limits>
 
 #include "aploop/robot/graph.hpp"
-#include "aploop/robot/sim_motors.hpp"
 #include "test_support.hpp"
 
 namespace aploop::robot {
@@ -37,35 +38,62 @@ class ScriptedImu final : public Imu {
   int nan_at_, stop_at_, k_ = 0;
 };
 
-RunSummary run_imu(int nan_at, int stop_at, SimMotors& motors) {
+// Counts the samples that reach a consumer.
+class SampleCounter final : public Node {
+ public:
+  SampleCounter() : Node("counter", {}) {}
+  void step(StepContext&) override {
+    while (auto m = in.take()) {
+      ++count;
+      finite = finite && m->value.accel.allFinite();
+    }
+  }
+  Input<ImuReading>& in = add_input<ImuReading>("imu");
+  int count = 0;
+  bool finite = true;
+};
+
+struct ImuRun {
+  RunSummary summary;
+  int delivered = 0;
+  bool finite = true;
+};
+
+ImuRun run_imu(int nan_at, int stop_at) {
   auto clock = std::make_shared<SimClock>();
   Graph g(clock);
   auto imu = std::make_shared<ScriptedImu>(*clock, nan_at, stop_at);
   g.add(std::make_unique<ImuNode>("imu_reader", NodeOptions{100, 0}, imu, 0.05));
-  g.on_safe_state("motors stop", [&motors] { motors.stop(); });
-  testing::Lockstep driver(*clock, 1);  // run() waits for the fault, not on the clock
-  return testing::within(30s, "graph run", [&] { return g.run({}); });
+  auto& counter = g.add(std::make_unique<SampleCounter>());
+  g.connect("imu_reader.imu", "counter.imu", EdgePolicy::fifo(64));
+  // The IMU node and run() sleep on the clock; the counter waits on its input.
+  testing::Lockstep driver(*clock, 2, [&g] { return g.idle(); });
+  ImuRun r;
+  r.summary = testing::within(30s, "graph run", [&] { return g.run({0.5}); });
+  r.delivered = counter.count;
+  r.finite = counter.finite;
+  return r;
 }
 
-TEST(ImuNode, ANonFiniteSampleIsAFault) {
-  SimMotors motors(4);
-  motors.command(std::vector<double>(4, 0.5));
-  const RunSummary s = run_imu(5, 1000, motors);
-  EXPECT_EQ(s.stop_reason, "fault");
-  ASSERT_FALSE(s.faults.empty());
-  EXPECT_EQ(s.faults[0].what, "scripted IMU: non-finite sample at t = 0.05 s");
-  EXPECT_EQ(motors.throttle(), std::vector<double>(4, 0.0));
+TEST(ImuNode, ANonFiniteSampleIsAHandledFaultAndNothingMoreIsPublished) {
+  const ImuRun r = run_imu(5, 1000);
+  EXPECT_EQ(r.summary.stop_reason, "duration");  // handled: the graph goes on
+  ASSERT_EQ(r.summary.faults.size(), 1u);        // reported once
+  EXPECT_EQ(r.summary.faults[0].what, "scripted IMU: non-finite sample at t = 0.05 s: IMU lost");
+  EXPECT_FALSE(r.summary.faults[0].fatal);
+  EXPECT_EQ(r.delivered, 5);  // the samples before it, never the NaN or anything after
+  EXPECT_TRUE(r.finite);
 }
 
-TEST(ImuNode, AnImuThatStopsIsAFault) {
-  SimMotors motors(4);
-  const RunSummary s = run_imu(1000, 3, motors);
-  ASSERT_FALSE(s.faults.empty());
-  EXPECT_EQ(s.faults[0].source, "imu_reader");
-  EXPECT_NE(s.faults[0].what.find("scripted IMU: no sample for 0.0"), std::string::npos)
-      << s.faults[0].what;
-  EXPECT_NE(s.faults[0].what.find(" s (stopped)"), std::string::npos);
-  EXPECT_GE(motors.stops(), 1u);
+TEST(ImuNode, AnImuThatStopsIsAHandledFault) {
+  const ImuRun r = run_imu(1000, 3);
+  ASSERT_EQ(r.summary.faults.size(), 1u);
+  EXPECT_EQ(r.summary.faults[0].source, "imu_reader");
+  EXPECT_NE(r.summary.faults[0].what.find("scripted IMU: no sample for 0.0"), std::string::npos)
+      << r.summary.faults[0].what;
+  EXPECT_NE(r.summary.faults[0].what.find(" s (stopped): IMU lost"), std::string::npos);
+  EXPECT_FALSE(r.summary.faults[0].fatal);
+  EXPECT_EQ(r.delivered, 3);
 }
 
 }  // namespace

@@ -141,6 +141,28 @@ std::optional<std::string> EvoEkf::add_vision(const EvoMeasurement& m) {
   return problem;
 }
 
+std::optional<Eigen::Isometry3d> EvoEkf::chain_vision(const EvoMeasurement& m) {
+  if (!started_ || m.skipped) return std::nullopt;
+  bool first = false;
+  if (!chain_) {
+    chain_ = delayed_.pose();
+    chain_t_ = delayed_.time();
+    first = true;
+  }
+  if (m.segment_start) chain_broken_ = true;
+  if (chain_broken_ || !m.motion) return std::nullopt;
+  // The first link may start a frame before the delayed filter's time (its
+  // last frame had no motion): within 0.1 s the pose there is close enough.
+  const double gap = std::abs(m.motion->t_prev - chain_t_);
+  if (gap > (first ? 0.1 : options_.ekf.stamp_tolerance)) return std::nullopt;
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.linear() = m.motion->rotation.toRotationMatrix();
+  motion.translation() = current_.scale() * m.motion->translation;
+  *chain_ = *chain_ * motion;
+  chain_t_ = m.t;
+  return chain_;
+}
+
 void EvoEkf::rebuild_current() {
   current_ = delayed_;
   for (const vo::ImuSample& s : buffer_) current_.propagate(s);

@@ -286,15 +286,20 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
       auto step = [&]() -> bool {
         const double t0 = clock_->now();
         const double cpu0 = thread_cpu_seconds();
+        ++stepping_;
+        ++steps_started_;
         try {
           node.step(ctx);
         } catch (const std::exception& err) {
+          --stepping_;
           raise_fault(node.name(), err.what());
           return false;
         } catch (...) {
+          --stepping_;
           raise_fault(node.name(), "an exception that is not a std::exception");
           return false;
         }
+        --stepping_;
         const double dt = clock_->now() - t0;
         e->stats.cpu_seconds += thread_cpu_seconds() - cpu0;
         ++e->stats.steps;
@@ -366,6 +371,17 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
   std::lock_guard lock(fault_mutex_);
   summary.faults = faults_;
   return summary;
+}
+
+bool Graph::idle() const {
+  const std::uint64_t before = steps_started_.load();
+  if (stepping_.load() != 0) return false;
+  // A periodic node's inputs wait for its next step, which the clock brings.
+  for (const auto& n : nodes_)
+    if (n->options().rate_hz <= 0)
+      for (const auto& in : n->inputs())
+        if (in->queued() > 0) return false;
+  return steps_started_.load() == before && stepping_.load() == 0;
 }
 
 std::string Graph::dot() const {

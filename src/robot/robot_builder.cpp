@@ -87,7 +87,9 @@ struct RobotBuilder {
       const double timeout = p.number("timeout_s", 0.1);
       device_node<ImuNode>(spec, o, valid, "an IMU", &DeviceHandle::imu, timeout);
     } else if (t == "camera") {
-      device_node<CameraNode>(spec, o, valid, "a camera", &DeviceHandle::camera);
+      const double timeout = p.number("timeout_s", 0.0);
+      if (!(timeout >= 0)) p.problem("timeout_s", "must be >= 0");
+      device_node<CameraNode>(spec, o, valid, "a camera", &DeviceHandle::camera, timeout);
     } else if (t == "sonar") {
       device_node<SonarNode>(spec, o, valid, "a sonar", &DeviceHandle::sonar);
     } else if (t == "encoder") {
@@ -113,16 +115,20 @@ struct RobotBuilder {
       f.position_gain = p.number("position_gain", f.position_gain);
       f.velocity_gain = p.number("velocity_gain", f.velocity_gain);
       f.bias_gain = p.number("bias_gain", f.bias_gain);
+      const double imu_timeout = p.number("imu_timeout_s", 0.1);
+      if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       p.report_unread();
       if (const std::string m = f.validate(p.owner()); !m.empty())
         p.problem("", m);
       else if (valid)
-        g.add(std::make_unique<EstimatorNode>(spec.name, o, f));
+        g.add(std::make_unique<EstimatorNode>(spec.name, o, f, imu_timeout));
     } else if (t == "evo_ekf") {
       EvoEkfOptions f;
       f.max_replay_s = p.number("max_replay_s", f.max_replay_s);
       f.max_imu_only_s = p.number("max_imu_only_s", f.max_imu_only_s);
       f.static_window_s = p.number("static_window_s", f.static_window_s);
+      const double imu_timeout = p.number("imu_timeout_s", 0.1);
+      if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       // The take-off pose in the mission frame [x, y, z, yaw]; "world": the
       // start of the --sim flight (where the simulated robot is placed).
       const std::string start_from = p.text("start", "world");
@@ -134,7 +140,7 @@ struct RobotBuilder {
       else if (valid && start_from == "world") {
         if (!world_) throw Error("start 'world' needs --sim WORLD");
         g.add(std::make_unique<EvoEkfNode>(spec.name, o, f, world_->truth.position(0),
-                                           world_->truth.yaw(0)));
+                                           world_->truth.yaw(0), imu_timeout));
       }
     } else if (t == "quad_controller") {
       QuadControllerOptions c;
@@ -145,6 +151,9 @@ struct RobotBuilder {
       FlightSupervisorOptions sup;
       sup.fix_timeout_s = p.number("fix_timeout_s", sup.fix_timeout_s);
       sup.descent_speed = p.number("descent_speed", sup.descent_speed);
+      sup.imu_loss_hover_s = p.number("imu_loss_hover_s", sup.imu_loss_hover_s);
+      const double imu_timeout = p.number("imu_timeout_s", 0.1);
+      if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       p.report_unread();
       if (const std::string m = sup.validate(p.owner()); !m.empty()) p.problem("", m);
       if (path != "world")
@@ -155,7 +164,7 @@ struct RobotBuilder {
         if (!world_) throw Error("path 'world' needs --sim WORLD");
         g.add(std::make_unique<ControllerNode>(
             spec.name, o, c, std::shared_ptr<const sim::FlightTrajectory>(world_, &world_->truth),
-            sup));
+            sup, imu_timeout));
       }
     } else if (t == "quad_mixer") {
       QuadMixerOptions m;

@@ -1,5 +1,6 @@
 #include "aploop/robot/run_report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -43,10 +44,23 @@ std::string format_run_summary(const RunSummary& s) {
     if (e.stats.dropped > 0)
       out += "edge " + e.from + " -> " + e.to + " (" + policy_name(e.policy) + "): dropped " +
              std::to_string(e.stats.dropped) + " of " + std::to_string(e.stats.pushed) + "\n";
+  out += format_fault_count(s);
   for (const Fault& f : s.faults)
     out += std::string(f.fatal ? "fault: " : "fault (handled): ") + f.source + " at " +
            fixed(f.time, 3) + " s: " + f.what + "\n";
   return out;
+}
+
+std::string format_fault_count(const RunSummary& s) {
+  const auto fatal =
+      std::count_if(s.faults.begin(), s.faults.end(), [](const Fault& f) { return f.fatal; });
+  std::string out = "faults: " + std::to_string(s.faults.size()) + " (" +
+                    std::to_string(s.faults.size() - static_cast<std::size_t>(fatal)) +
+                    " handled, " + std::to_string(fatal) + " fatal)";
+  // The first one names the cause (what the safe reaction answered).
+  if (!s.faults.empty())
+    out += "; first: " + s.faults.front().source + ": " + s.faults.front().what;
+  return out + "\n";
 }
 
 std::string run_summary_json(const RunSummary& s) {
@@ -79,6 +93,7 @@ std::string run_summary_json(const RunSummary& s) {
                      {"pushed", e.stats.pushed},
                      {"dropped", e.stats.dropped},
                      {"max_depth", e.stats.max_depth}});
+  j["fault_count"] = s.faults.size();
   auto& faults = j["faults"] = nlohmann::ordered_json::array();
   for (const Fault& f : s.faults)
     faults.push_back({{"source", f.source}, {"what", f.what}, {"t", f.time}, {"fatal", f.fatal}});

@@ -19,6 +19,7 @@ SimCamera::SimCamera(const sim::Renderer& renderer, const sim::FlightTrajectory&
 
 std::optional<vo::Frame> SimCamera::next() {
   const double t = clock_.now();
+  if (t >= stop_after_s_) return std::nullopt;
   const std::optional<Eigen::Isometry3d> pose = pose_at_(t);
   if (!pose) return std::nullopt;
   vo::Frame f;

@@ -142,6 +142,11 @@ double SimVehicle::time() const {
   return quad_.state().t;
 }
 
+std::array<double, 4> SimVehicle::throttle() const {
+  std::lock_guard lock(mutex_);
+  return throttle_;
+}
+
 double SimVehicle::voltage() const {
   std::lock_guard lock(mutex_);
   return quad_.state().voltage;

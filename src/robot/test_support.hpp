@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <future>
 #include <string>
 #include <string_view>
@@ -44,12 +45,12 @@ std::string error_of(F&& f) {
 }
 
 /// Drives a SimClock in lockstep on its own thread (SimClock::advance_when_idle
-/// with `sleepers`) until destroyed.
+/// with `sleepers`, and `quiet` when given: Graph::idle) until destroyed.
 class Lockstep {
  public:
-  Lockstep(SimClock& clock, std::size_t sleepers)
-      : thread_([&clock, sleepers](std::stop_token stop) {
-          while (clock.advance_when_idle(sleepers, stop)) {
+  Lockstep(SimClock& clock, std::size_t sleepers, std::function<bool()> quiet = {})
+      : thread_([&clock, sleepers, quiet = std::move(quiet)](std::stop_token stop) {
+          while (clock.advance_when_idle(sleepers, stop, quiet)) {
           }
         }) {}
 

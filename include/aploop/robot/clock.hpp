@@ -6,6 +6,7 @@
 
 #include <condition_variable>
 #include <cstddef>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <stop_token>
@@ -55,7 +56,10 @@ class SimClock final : public Clock {
   /// one of them waits for. Returns false on a stop. With every periodic
   /// thread counted, time moves only while all of them are idle, so what
   /// happens in a step does not depend on the machine's speed.
-  bool advance_when_idle(std::size_t sleepers, std::stop_token stop);
+  /// `quiet`, when given, must also hold before the time moves (polled:
+  /// Graph::idle, for the threads that wait on their inputs, not the clock).
+  bool advance_when_idle(std::size_t sleepers, std::stop_token stop,
+                         const std::function<bool()>& quiet = {});
 
  private:
   mutable std::mutex mutex_;

@@ -5,13 +5,16 @@
 // camera exposure it stands for), the controller and mixer pass it on, so
 // the motor node's latency is exposure -> motor command.
 
+#include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "aploop/robot/battery.hpp"
 #include "aploop/robot/device_nodes.hpp"
 #include "aploop/robot/evo_ekf.hpp"
 #include "aploop/robot/flight_supervisor.hpp"
+#include "aploop/robot/imu_loss_observer.hpp"
 #include "aploop/robot/pose_imu_filter.hpp"
 #include "aploop/robot/quad_controller.hpp"
 #include "aploop/robot/quad_mixer.hpp"
@@ -55,7 +58,10 @@ class PoseFixNode final : public Node {
 /// pose on `estimate` (for the trajectory files).
 class EstimatorNode final : public Node {
  public:
-  EstimatorNode(std::string name, NodeOptions options, PoseImuFilterOptions filter);
+  /// No IMU sample for `imu_timeout_s`: the IMU is lost, and the fixes go
+  /// out as vision-only states (EstimatedState::imu_lost).
+  EstimatorNode(std::string name, NodeOptions options, PoseImuFilterOptions filter,
+                double imu_timeout_s = 0.1);
   [[nodiscard]] std::string kind() const override { return "pose_imu_filter"; }
   void step(StepContext& ctx) override;
   Input<ImuReading>& imu = add_input<ImuReading>("imu");
@@ -65,6 +71,7 @@ class EstimatorNode final : public Node {
 
  private:
   PoseImuFilter filter_;
+  double imu_timeout_s_, last_imu_ = -1.0;
   double fix_stamp_ = 0.0;
   bool has_fix_ = false;
 };
@@ -75,11 +82,13 @@ class EstimatorNode final : public Node {
 /// supervisor lands when EVO stops and the motor node's latency is exposure
 /// -> motor command), and the estimated pose on `estimate`. A motion the
 /// EKF refuses for another reason than its gate is a handled fault (logged
-/// once per kind; the EKF goes on with the IMU and the next motions).
+/// once per kind; the EKF goes on with the IMU and the next motions). No IMU
+/// sample for `imu_timeout_s`: the IMU is lost, and EVO's motions go out
+/// chained (EvoEkf::chain_vision) as vision-only states.
 class EvoEkfNode final : public Node {
  public:
   EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filter,
-             const Eigen::Vector3d& start_position, double start_yaw);
+             const Eigen::Vector3d& start_position, double start_yaw, double imu_timeout_s = 0.1);
   ~EvoEkfNode() override;  ///< Logs what the filter fused.
   [[nodiscard]] std::string kind() const override { return "evo_ekf"; }
   void step(StepContext& ctx) override;
@@ -91,6 +100,7 @@ class EvoEkfNode final : public Node {
 
  private:
   EvoEkf filter_;
+  double imu_timeout_s_, last_imu_ = -1.0;
   std::string last_problem_;
   bool diverged_reported_ = false;
 };
@@ -100,11 +110,19 @@ class EvoEkfNode final : public Node {
 /// Before the first estimate it outputs nothing (the motors keep their state).
 /// The FlightSupervisor lands when the estimate's pose fixes get old (the
 /// state's stamp is its newest fix); that is reported as a handled fault.
+///
+/// IMU loss: when the estimate stops advancing (its time older than
+/// `imu_timeout_s`: the IMU node stopped publishing) or the estimator sends
+/// vision-only poses (EstimatedState::imu_lost), the controller flies on its
+/// ImuLossObserver from then on: started at the last estimate made with the
+/// IMU, brought to the present by replaying the commands sent since, then
+/// driven by its own commands and corrected by the vision poses. The
+/// supervisor hovers and lands on it; reported as a handled fault.
 class ControllerNode final : public Node {
  public:
   ControllerNode(std::string name, NodeOptions options, QuadControllerOptions controller,
                  std::shared_ptr<const sim::FlightTrajectory> path,
-                 FlightSupervisorOptions supervisor = {});
+                 FlightSupervisorOptions supervisor = {}, double imu_timeout_s = 0.1);
   [[nodiscard]] std::string kind() const override { return "quad_controller"; }
   void step(StepContext& ctx) override;
   Input<EstimatedState>& in = add_input<EstimatedState>("state");
@@ -112,13 +130,28 @@ class ControllerNode final : public Node {
   /// The path setpoint it flies to, at a quarter of its rate (the intended
   /// path of the run, on the controller's own time base).
   Output<Pose>& setpoint = add_output<Pose>("setpoint");
+  [[nodiscard]] bool imu_lost() const { return imu_lost_; }
+  [[nodiscard]] const ImuLossObserver& observer() const { return observer_; }
 
  private:
+  void start_observer(double now);
   QuadController controller_;
   FlightSupervisor supervisor_;
-  bool landing_reported_ = false, halt_reported_ = false;
+  ImuLossObserver observer_;
+  double imu_timeout_s_;
+  bool landing_reported_ = false, halt_reported_ = false, imu_lost_ = false;
   std::shared_ptr<const sim::FlightTrajectory> path_;
-  std::optional<Stamped<EstimatedState>> latest_;
+  std::optional<Stamped<EstimatedState>> latest_;  ///< Newest estimate made with the IMU.
+  std::optional<Stamped<EstimatedState>> vision_;  ///< Newest vision-only pose (IMU lost).
+  bool vision_pending_ = false;
+  /// The commands sent, newest last (a ring allocated once: nothing is
+  /// allocated in the rate loop), for the observer's start.
+  struct Sent {
+    double t;
+    ControlOutput c;
+  };
+  std::array<Sent, 128> sent_{};
+  std::size_t sent_head_ = 0, sent_size_ = 0;
   double start_ = -1.0, last_ = -1.0;
   std::size_t steps_ = 0;
 };

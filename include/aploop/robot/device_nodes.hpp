@@ -34,33 +34,45 @@ using Pose = Eigen::Isometry3d;  ///< T_world_body
 using Throttle = std::vector<double>;
 
 /// Polls an IMU at its rate and publishes every sample on `imu`. A sample
-/// with a non-finite value, or no sample for `timeout_s`, is a fault (the
-/// IMU returning NaN or stopping must stop the robot, not feed the EKF).
+/// with a non-finite value, or no sample for `timeout_s`, is a handled fault
+/// (reported once, naming the cause): the IMU is then lost for good and
+/// nothing more is published, so the estimators stop propagating and the
+/// controller's IMU-loss landing takes over (ControllerNode). A NaN never
+/// reaches the EKF; an IMU that comes back is not trusted again (a human
+/// decides that).
 class ImuNode final : public Node {
  public:
   ImuNode(std::string name, NodeOptions options, std::shared_ptr<Imu> imu, double timeout_s);
   [[nodiscard]] std::string kind() const override { return "imu"; }
   void step(StepContext& ctx) override;
   Output<ImuReading>& out = add_output<ImuReading>("imu");
+  [[nodiscard]] bool lost() const { return lost_; }
 
  private:
   std::shared_ptr<Imu> imu_;
   double timeout_s_;
   double last_sample_t_ = -1.0;
+  bool lost_ = false;
 };
 
 /// Grabs a frame per step and publishes it on `image`, stamped with its
-/// exposure time; the end of the source ends the stream (the node idles).
+/// exposure time; after the end of the source it publishes nothing.
+/// With `timeout_s` > 0, no frame for that long (a camera that stops, or a
+/// stream that ended) is a handled fault, reported once: what reacts to it
+/// is downstream (the supervisor lands on "no fresh pose").
 class CameraNode final : public Node {
  public:
-  CameraNode(std::string name, NodeOptions options, std::shared_ptr<vo::FrameSource> camera);
+  CameraNode(std::string name, NodeOptions options, std::shared_ptr<vo::FrameSource> camera,
+             double timeout_s = 0.0);
   [[nodiscard]] std::string kind() const override { return "camera"; }
   void step(StepContext& ctx) override;
   Output<vo::Frame>& out = add_output<vo::Frame>("image");
 
  private:
   std::shared_ptr<vo::FrameSource> camera_;
-  bool ended_ = false;
+  double timeout_s_;
+  double last_frame_t_ = -1.0;
+  bool reported_ = false;
 };
 
 /// One range per step on `range` [m] (nothing published without an echo).

@@ -82,6 +82,12 @@ class EvoEkf {
   /// another reason than its gate (a bug or a broken measurement).
   std::optional<std::string> add_vision(const EvoMeasurement& m);
 
+  /// Without the IMU (it failed): EVO's motion chained onto the pose of the
+  /// previous frame, at the present scale, starting from the delayed
+  /// filter's pose at its last frame. Nothing for a frame without a motion
+  /// or after a VO loss (a new segment has no link to the old frames).
+  std::optional<Eigen::Isometry3d> chain_vision(const EvoMeasurement& m);
+
   /// The filter has started (EVO's first frame met enough IMU samples).
   [[nodiscard]] bool ready() const { return started_; }
   /// The current estimate (at the newest IMU sample).
@@ -111,6 +117,9 @@ class EvoEkf {
   double last_imu_t_ = -std::numeric_limits<double>::infinity();
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
   EvoEkfCounters counters_;
+  std::optional<Eigen::Isometry3d> chain_;  ///< T_world_body at chain_t_ (chain_vision).
+  double chain_t_ = 0.0;
+  bool chain_broken_ = false;
 };
 
 }  // namespace aploop::robot

@@ -12,6 +12,11 @@
 // estimate that drifts would otherwise lift it off again. The landing is
 // latched: fixes that come back do not resume the mission (a human
 // decides that).
+//
+// Losing the IMU (imu_lost()) is worse: the estimate is then the
+// controller's ImuLossObserver (motor model + vision poses). The reaction is
+// to hover level for `imu_loss_hover_s` (holding the vertical speed at zero,
+// so the altitude as well as the observer can), then land level as above.
 
 #include <optional>
 #include <string>
@@ -22,9 +27,10 @@
 namespace aploop::robot {
 
 struct FlightSupervisorOptions {
-  double fix_timeout_s = 0.3;  ///< Age of the newest pose fix that starts a landing [s].
-  double descent_speed = 0.5;  ///< [m/s]
-  double halt_margin_s = 1.5;  ///< Time on the ground before the motors stop [s].
+  double fix_timeout_s = 0.3;     ///< Age of the newest pose fix that starts a landing [s].
+  double descent_speed = 0.5;     ///< [m/s]
+  double halt_margin_s = 1.5;     ///< Time on the ground before the motors stop [s].
+  double imu_loss_hover_s = 1.0;  ///< Hover after the IMU is lost, before landing [s].
   [[nodiscard]] std::string validate(std::string_view owner = "supervisor") const;
 };
 
@@ -35,6 +41,9 @@ class FlightSupervisor {
   /// fresh, else the landing.
   ControlOutput control(QuadController& controller, const PathSetpoint& planned,
                         const EstimatedState& estimate, double newest_fix_t, double now, double dt);
+  /// The IMU is lost at `now` (`estimate`: the observer's): hover, then
+  /// land. A landing under way goes on (its timing stays).
+  void imu_lost(const EstimatedState& estimate, double now);
   [[nodiscard]] bool landing() const { return landing_start_.has_value(); }
   /// Landed and the motors are off (the control output is zero).
   [[nodiscard]] bool halted() const { return halted_; }
@@ -44,7 +53,8 @@ class FlightSupervisor {
  private:
   FlightSupervisorOptions options_;
   std::optional<double> landing_start_;
-  double yaw_ = 0.0, halt_at_ = 0.0;
+  void start_landing(const EstimatedState& estimate, double now, double hover_s);
+  double yaw_ = 0.0, halt_at_ = 0.0, hover_until_ = 0.0;
   bool halted_ = false;
 };
 

@@ -15,6 +15,8 @@
 // they must be idempotent and thread-safe. Nodes never block without the stop
 // token (Clock::sleep_until, Wakeup::wait), so a stop never hangs.
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -67,6 +69,13 @@ class Graph {
   /// The graph in Graphviz dot: nodes with kind and rate, edges with ports and policy.
   [[nodiscard]] std::string dot() const;
 
+  /// No node is stepping and no reactive node's input has a message waiting (checked twice
+  /// around a step counter, so a step that starts in between is seen). With
+  /// the periodic nodes asleep on a SimClock, nothing will happen until the
+  /// clock moves: the lockstep driver advances only then, so reactive nodes
+  /// (estimator, mixer, motors) never lag the simulated time.
+  [[nodiscard]] bool idle() const;
+
   [[nodiscard]] const Clock& clock() const { return *clock_; }
   [[nodiscard]] Node* find(std::string_view name) const;
   [[nodiscard]] std::size_t size() const { return nodes_.size(); }
@@ -88,6 +97,8 @@ class Graph {
   std::mutex fault_mutex_;
   std::vector<Fault> faults_;
   std::stop_source stop_;
+  std::atomic<int> stepping_{0};
+  std::atomic<std::uint64_t> steps_started_{0};
   bool ran_ = false;
 };
 

@@ -26,6 +26,10 @@ struct EstimatedState {
   Eigen::Vector3d v_world = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_body = Eigen::Vector3d::Zero();  ///< Body rate (bias-corrected gyro).
+  /// The IMU is lost: this is only a vision pose at t (p_world and
+  /// q_world_body; v_world and w_body are not known), for the controller's
+  /// IMU-loss observer (ImuLossObserver), never to be flown on directly.
+  bool imu_lost = false;
 };
 
 struct PathSetpoint {

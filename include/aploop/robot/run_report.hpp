@@ -11,6 +11,9 @@ namespace aploop::robot {
 
 /// A fixed-width table, one node per line, then edges with drops and faults.
 std::string format_run_summary(const RunSummary& summary);
+/// One line: "faults: N (H handled, F fatal); first: <source>: <what>" (also
+/// in flight.txt, so a flight's figures say when a safe reaction shaped them).
+std::string format_fault_count(const RunSummary& summary);
 /// The same figures as JSON ("format": "aploop-robot-run 1").
 std::string run_summary_json(const RunSummary& summary);
 

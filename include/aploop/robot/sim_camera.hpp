@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "aploop/robot/clock.hpp"
@@ -23,6 +24,9 @@ class SimCamera final : public vo::FrameSource {
   SimCamera(const sim::Renderer& renderer, const sim::FlightTrajectory& truth, const Clock& clock);
   /// Renders the view at clock.now(); nothing once the flight is over.
   std::optional<vo::Frame> next() override;
+  /// Injected fault: no frame from time `t` on [s, graph clock] (the camera
+  /// stops; the stream does not end, it just delivers nothing).
+  void stop_after(double t) { stop_after_s_ = t; }
   [[nodiscard]] std::string describe() const override { return "simulated camera"; }
 
  private:
@@ -30,6 +34,7 @@ class SimCamera final : public vo::FrameSource {
   PoseAt pose_at_;
   const Clock& clock_;
   std::size_t index_ = 0;
+  double stop_after_s_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace aploop::robot

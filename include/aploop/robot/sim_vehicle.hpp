@@ -6,6 +6,7 @@
 // the vehicle, IMU, pose and motor nodes share it.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -43,6 +44,8 @@ class SimVehicle : public std::enable_shared_from_this<SimVehicle> {
   [[nodiscard]] Eigen::Isometry3d true_pose() const;
   [[nodiscard]] double time() const;
   [[nodiscard]] double voltage() const;
+  /// The throttles last commanded (zero after stop()).
+  [[nodiscard]] std::array<double, 4> throttle() const;
 
   [[nodiscard]] std::shared_ptr<Imu> imu();
   [[nodiscard]] std::shared_ptr<Motors> motors();
