@@ -137,10 +137,15 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
     FleetLink fleet(true);
     auto r = robot::Robot::load(args->file, fleet.options(clock, world.get()));
     if (!r->devices().all_ok()) {
-      print_devices(*r);
+      // One line naming every device that does not answer (exit 2, nothing
+      // written); `robot check` lists them one per line.
+      std::string failed;
+      std::size_t n = 0;
       for (const auto& d : r->devices().all())
-        aploop::require(d->ok,
-                        [&] { return args->file + ": device " + d->name + ": " + d->error; });
+        if (!d->ok) failed += std::string(n++ ? "; " : "") + d->name + ": " + d->error;
+      throw aploop::Error(args->file + ": " + std::to_string(n) +
+                          (n == 1 ? " device does not answer: " : " devices do not answer: ") +
+                          failed);
     }
     clock->restart();  // the run, and the simulated flight, start at 0
     std::stop_source stop;

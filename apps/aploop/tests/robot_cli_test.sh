@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # aploop robot end to end: check (one line per device, exit 1 when hardware
 # is absent, 2 on a bad file with every problem on one line), graph --dot,
-# a short simulated run with its summary and TUM files, and a fault while
-# running (the simulated IMU stops when the flight ends) that is named in
-# the summary and exits 1.
+# a short simulated run with its summary and TUM files, faults while running
+# (the simulated IMU stops, or turns NaN in flight; the pose fixes stop),
+# handled, named and counted in the summary, exit 1; hardware that does not
+# answer stops `run` with one line (exit 2).
 set -euo pipefail
 bin="$1"
 src="$2"
@@ -66,8 +67,9 @@ set -e
 test "$code" -eq 2
 
 # A fault while running: an open-loop robot whose simulated IMU follows the
-# short flight (3.2 s) stops getting samples; the IMU node reports it and
-# the graph stops safely (exit 1), the summary names it.
+# short flight (3.2 s) stops getting samples; the IMU node reports it once
+# as a handled fault (IMU lost), the run goes on to its end and exits 1, the
+# summary names and counts it.
 cat >"$tmp/imu-only.yaml" <<'YAML'
 format: aploop-robot 1
 name: imu-only
@@ -79,13 +81,44 @@ nodes:
   motor_out: {type: motors, device: motors}
 YAML
 set +e
-"$bin" robot run "$tmp/imu-only.yaml" --sim office --preset short --duration 20 \
+"$bin" robot run "$tmp/imu-only.yaml" --sim office --preset short --duration 4 \
   --out "$tmp/fault" >"$tmp/fault.txt" 2>/dev/null
 code=$?
 set -e
 test "$code" -eq 1 || { echo "fault run exited $code"; cat "$tmp/fault.txt"; exit 1; }
-grep -q '"stop_reason": "fault"' "$tmp/fault/summary.json"
-grep -q "fault: imu_reader at .*: simulated IMU at 200 Hz: no sample for .* s (stopped)" "$tmp/fault/summary.txt"
+grep -q '"stop_reason": "duration"' "$tmp/fault/summary.json"
+grep -q '"fault_count": 1' "$tmp/fault/summary.json"
+grep -q "fault (handled): imu_reader at .*: simulated IMU at 200 Hz: no sample for .* s (stopped): IMU lost" "$tmp/fault/summary.txt"
+grep -q "^faults: 1 (1 handled, 0 fatal); first: imu_reader: " "$tmp/fault/summary.txt"
+
+# A device that does not answer: run refuses to start, one line naming
+# every such device, exit 2, nothing written.
+set +e
+"$bin" robot run "$src/robots/flypi.yaml" --out "$tmp/hw" >"$tmp/hw.txt" 2>"$tmp/hw.err"
+code=$?
+set -e
+test "$code" -eq 2 || { echo "hardware run exited $code"; exit 1; }
+test "$(wc -l <"$tmp/hw.err")" -eq 1
+grep -q "^aploop: error: .*flypi.yaml: [0-9]* devices do not answer: imu: /dev/i2c-1" "$tmp/hw.err"
+test ! -e "$tmp/hw"
+
+# The IMU turning NaN 4 s into the FlyPi's flight (pose-fix variant, no
+# renderer): a handled fault; the controller hovers on its motor-model
+# observer corrected by the pose fixes, lands and stops the motors. The
+# summary and flight.txt name it.
+sed -e 's/  quad: {type: sim_quadrotor, /  quad: {type: sim_quadrotor, imu_nan_after_s: 4, /' \
+    -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim-posefix.yaml" >"$tmp/nan.yaml"
+grep -q "imu_nan_after_s: 4" "$tmp/nan.yaml"
+set +e
+"$bin" robot run "$tmp/nan.yaml" --sim office --duration 10 --out "$tmp/nan" >"$tmp/nan.txt" 2>/dev/null
+code=$?
+set -e
+test "$code" -eq 1 || { echo "NaN IMU run exited $code"; cat "$tmp/nan.txt"; exit 1; }
+grep -q '"stop_reason": "duration"' "$tmp/nan/summary.json"
+grep -q "fault (handled): imu_reader at .*: simulated quadrotor IMU: non-finite sample at t = 4.* s: IMU lost" "$tmp/nan/summary.txt"
+grep -q "fault (handled): controller at .*: IMU lost (estimate .* s old): hovering" "$tmp/nan/summary.txt"
+grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/nan/summary.txt"
+grep -q "^faults: 3 (3 handled, 0 fatal); first: imu_reader: " "$tmp/nan/flight.txt"
 
 # A handled fault: the FlyPi (the pose-fix variant, no renderer: fast) loses
 # its pose fixes 6 s into the flight; the controller lands where it is and
