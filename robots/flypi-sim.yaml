@@ -25,6 +25,9 @@ nodes:
   battery_monitor: {type: battery, device: quad, rate_hz: 10}
   camera_reader: {type: camera, device: camera, rate_hz: 30, deadline_s: 0.033,
                   realtime_priority: 40}
+  # The optional EPF stage (camera -> EPF -> EVO): off, frames pass through;
+  # `enabled: true` denoises each frame (epf options: mode, window, tau, ...).
+  epf: {type: epf, enabled: false, realtime_priority: 50}
   evo: {type: evo, device: camera, realtime_priority: 50}
   ekf: {type: evo_ekf, start: world, realtime_priority: 60}
   # fix_timeout_s: EVO's results reach the EKF 45-60 ms after exposure with
@@ -41,7 +44,8 @@ nodes:
   evo_trajectory: {type: trajectory}
 connections:
   - {from: imu_reader.imu, to: ekf.imu, policy: fifo, capacity: 64}
-  - {from: camera_reader.image, to: evo.image, policy: latest}
+  - {from: camera_reader.image, to: epf.image, policy: latest}
+  - {from: epf.denoised, to: evo.image, policy: latest}
   - {from: evo.motion, to: ekf.evo, policy: fifo, capacity: 8}
   - {from: ekf.state, to: controller.state, policy: latest}
   - {from: controller.wrench, to: mixer.wrench, policy: latest}

@@ -19,8 +19,12 @@ nodes:
   camera_reader: {type: camera, device: camera, rate_hz: 30, deadline_s: 0.033}
   altitude: {type: sonar, device: sonar, rate_hz: 10}
   battery_monitor: {type: battery, device: battery, rate_hz: 10}
+  # The optional EPF stage (camera -> EPF -> EVO): off, frames pass through;
+  # `enabled: true` denoises each frame (epf options: mode, window, tau, ...).
+  epf: {type: epf, enabled: false}
   evo: {type: evo, device: camera}
   evo_trajectory: {type: trajectory}
 connections:
-  - {from: camera_reader.image, to: evo.image, policy: latest}
+  - {from: camera_reader.image, to: epf.image, policy: latest}
+  - {from: epf.denoised, to: evo.image, policy: latest}
   - {from: evo.pose, to: evo_trajectory.pose, policy: fifo, capacity: 64}

@@ -13,8 +13,8 @@ set(ROBOT_DEVICE_SOURCES i2c_bus.cpp linux_i2c_bus.cpp fake_i2c.cpp mpu6050.cpp 
 set(ROBOT_SIM_SOURCES sim_imu.cpp sim_camera.cpp sim_world.cpp imu_fault.cpp)
 # Robot descriptions (YAML) and the nodes they name.
 set(ROBOT_DESCRIPTION_SOURCES params.cpp description_yaml.cpp device_factory.cpp device_nodes.cpp
-    robot_builder.cpp run_report.cpp description_dot.cpp)
-set(ROBOT_DESCRIPTION_TESTS description_test.cpp device_nodes_test.cpp)
+    robot_builder.cpp run_report.cpp description_dot.cpp epf_node.cpp)
+set(ROBOT_DESCRIPTION_TESTS description_test.cpp device_nodes_test.cpp epf_node_test.cpp)
 set(ROBOT_DEVICE_TESTS mpu6050_test.cpp pca9685_test.cpp gpio_devices_test.cpp sim_devices_test.cpp
     ina219_test.cpp)
 
@@ -33,7 +33,8 @@ aploop_module(robot
         ${ROBOT_CONTROL_TESTS}
   # sim and vo are public: the simulated devices take sim trajectories and
   # renderers, cameras are vo::FrameSource.
-  DEPS aploop::core aploop::sim aploop::vo Eigen3::Eigen Threads::Threads
+  # epf: the optional denoising node (epf_node.hpp names epf::Options).
+  DEPS aploop::core aploop::epf aploop::sim aploop::vo Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS PkgConfig::GPIOD yaml-cpp nlohmann_json::nlohmann_json)
 
 if(APLOOP_BUILD_TESTS)

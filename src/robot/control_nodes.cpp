@@ -197,9 +197,16 @@ void ControllerNode::step(StepContext& ctx) {
   if (!latest_) return;
   const double now = ctx.clock.now();
   if (start_ < 0) start_ = last_ = now;
-  const double dt = std::clamp(now - last_, 1e-4, 0.05);
+  const double gap = now - last_;
+  const double dt = std::clamp(gap, 1e-4, 0.05);
   last_ = now;
-  if (!imu_lost_ && (vision_pending_ || now - latest_->value.t > imu_timeout_s_)) {
+  // The estimate must be stale for imu_timeout_s of the controller's own
+  // running: after this thread itself was held up (the whole process stalled,
+  // as a loaded machine does), the IMU chain gets that long again to catch up.
+  const double period = options().rate_hz > 0 ? 1.0 / options().rate_hz : 0.0025;
+  if (gap > 4 * period) fresh_at_ = now;
+  fresh_at_ = std::max(fresh_at_, latest_->value.t);
+  if (!imu_lost_ && (vision_pending_ || now - fresh_at_ > imu_timeout_s_)) {
     imu_lost_ = true;
     const double age = now - latest_->value.t;
     start_observer(now);

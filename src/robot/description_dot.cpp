@@ -21,7 +21,12 @@ std::string description_dot(const RobotDescription& d) {
     std::string label = n.name + "\\n" + n.type;
     if (p.has("rate_hz")) label += " @ " + p.text("rate_hz", "") + " Hz";
     if (p.has("device")) label += "\\n[" + p.text("device", "") + "]";
-    out += "  " + quoted(n.name) + " [label=" + quoted(label) + "];\n";
+    // An optional stage switched off (epf `enabled: false`) stays in the
+    // picture, dashed.
+    const bool off = p.has("enabled") && p.text("enabled", "true") == "false";
+    if (off) label += "\\n(off: passes frames through)";
+    out +=
+        "  " + quoted(n.name) + " [label=" + quoted(label) + (off ? ", style=dashed" : "") + "];\n";
   }
   for (const ConnectionSpec& c : d.connections) {
     const auto dot = [](const std::string& s) { return s.find('.'); };

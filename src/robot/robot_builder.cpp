@@ -7,6 +7,7 @@
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/file_io.hpp"
 #include "aploop/robot/control_nodes.hpp"
+#include "aploop/robot/epf_node.hpp"
 #include "aploop/robot/robot.hpp"
 #include "aploop/robot/wheel_nodes.hpp"
 #include "device_factory.hpp"
@@ -99,6 +100,23 @@ struct RobotBuilder {
         Motors* m = &n->motors();
         g.on_safe_state(spec.name + " stop", [m] { m->stop(); });
       }
+    } else if (t == "epf") {
+      epf::Options f;
+      const bool enabled = p.boolean("enabled", true);
+      const std::string mode = p.text("mode", "improved");
+      if (mode == "reference")
+        f.mode = epf::Mode::kReference;
+      else if (mode != "improved")
+        p.problem("mode", "'" + mode + "': must be improved or reference");
+      f.window = p.integers("window", {});
+      f.tau = p.number("tau", f.tau);
+      f.outlier_stage = p.boolean("outlier_stage", f.outlier_stage);
+      f.noise_sigma = p.number("noise_sigma", f.noise_sigma);
+      p.report_unread();
+      if (const std::string m = f.validate(p.owner()); !m.empty())
+        p.problem("", m);
+      else if (valid)
+        g.add(std::make_unique<EpfNode>(spec.name, o, f, enabled));
     } else if (t == "evo") {
       device_node<EvoNode>(spec, o, valid, "a camera", &DeviceHandle::camera_model);
     } else if (t == "battery") {
@@ -223,7 +241,7 @@ struct RobotBuilder {
       for (const auto& [name, type] : extra_types) others += ", " + name;
       p.problem("type",
                 "unknown node type '" + t +
-                    "' (known: battery, camera, encoder, evo, evo_ekf, imu, motors, pose_fix, "
+                    "' (known: battery, camera, encoder, epf, evo, evo_ekf, imu, motors, pose_fix, "
                     "pose_imu_filter, quad_controller, quad_mixer, sim_ground_vehicle, "
                     "sim_vehicle, sonar, trajectory, waypoint_follower, wheel_odometry" +
                     others + ")");

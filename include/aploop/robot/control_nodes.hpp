@@ -112,7 +112,8 @@ class EvoEkfNode final : public Node {
 /// state's stamp is its newest fix); that is reported as a handled fault.
 ///
 /// IMU loss: when the estimate stops advancing (its time older than
-/// `imu_timeout_s`: the IMU node stopped publishing) or the estimator sends
+/// `imu_timeout_s` for that long of the controller's own steps: the IMU node
+/// stopped publishing, not the process stalling) or the estimator sends
 /// vision-only poses (EstimatedState::imu_lost), the controller flies on its
 /// ImuLossObserver from then on: started at the last estimate made with the
 /// IMU, brought to the present by replaying the commands sent since, then
@@ -153,6 +154,8 @@ class ControllerNode final : public Node {
   std::array<Sent, 128> sent_{};
   std::size_t sent_head_ = 0, sent_size_ = 0;
   double start_ = -1.0, last_ = -1.0;
+  /// The newest estimate's time, or the end of this thread's last stall.
+  double fresh_at_ = -std::numeric_limits<double>::infinity();
   std::size_t steps_ = 0;
 };
 
