@@ -25,9 +25,11 @@ double SteadyClock::now() const { return steady_seconds() - epoch_; }
 
 bool SteadyClock::sleep_until(double t, std::stop_token stop) const {
   // A private condition variable that is never notified: the wait ends at
-  // the deadline or through the stop token's callback.
-  std::mutex mutex;
-  std::condition_variable_any cv;
+  // the deadline or through the stop token's callback. One per thread, made
+  // once: libstdc++'s condition_variable_any allocates its internal mutex in
+  // its constructor, which every period of the 400 Hz rate loop would do.
+  thread_local std::mutex mutex;
+  thread_local std::condition_variable_any cv;
   std::unique_lock lock(mutex);
   const auto deadline = std::chrono::steady_clock::time_point(
       std::chrono::duration_cast<std::chrono::steady_clock::duration>(

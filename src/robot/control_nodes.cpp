@@ -160,6 +160,7 @@ ControllerNode::ControllerNode(std::string name, NodeOptions options,
       supervisor_(supervisor),
       observer_(observer_for(controller)),
       imu_timeout_s_(imu_timeout_s),
+      vision_timeout_s_(supervisor.fix_timeout_s),
       path_(std::move(path)) {
   require(imu_timeout_s_ > 0, "quad_controller: imu_timeout_s must be > 0");
 }
@@ -244,7 +245,11 @@ void ControllerNode::step(StepContext& ctx) {
     T.translation() = sp.p_world;
     setpoint.publish(now, T);
   }
-  const ControlOutput c = supervisor_.control(controller_, sp, estimate, fix_stamp, now, dt);
+  // Vision still corrects the observer: a pose within the supervisor's fix
+  // timeout (the same freshness the mission flies on).
+  const bool vision_fresh = imu_lost_ && vision_ && now - vision_->stamp <= vision_timeout_s_;
+  const ControlOutput c =
+      supervisor_.control(controller_, sp, estimate, fix_stamp, now, dt, vision_fresh);
   if (supervisor_.landing() && !landing_reported_) {
     landing_reported_ = true;
     if (!imu_lost_)

@@ -275,11 +275,14 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
     e->thread = std::thread([this, e, token] {
       Node& node = *e->node;
       apply_scheduling(node);
-      StepContext ctx(*clock_, token, e->stats.latencies_s, [this, &node](const std::string& what) {
-        APLOOP_LOG(warn, "robot: " + node.name() + ": " + one_line(what));
-        std::lock_guard lock(fault_mutex_);
-        faults_.push_back({node.name(), one_line(what), clock_->now(), false});
-      });
+      StepContext ctx(
+          *clock_, token, e->stats.latencies_s,
+          [this, &node](const std::string& what) {
+            APLOOP_LOG(warn, "robot: " + node.name() + ": " + one_line(what));
+            std::lock_guard lock(fault_mutex_);
+            faults_.push_back({node.name(), one_line(what), clock_->now(), false});
+          },
+          &e->stats.latency_stamps);
       const double deadline = node.options().deadline_s;
       // One step, timed on the graph clock (deadlines) and in thread CPU
       // time (the budget per node); false after a fault.

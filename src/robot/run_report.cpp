@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
 
 #include "aploop/core/stats.hpp"
 
@@ -22,7 +25,30 @@ std::string policy_name(const EdgePolicy& p) {
   return p.kind == EdgePolicy::Kind::kLatest ? "latest" : "fifo " + std::to_string(p.capacity);
 }
 
+const NodeStats* first_of_kind(const RunSummary& s, std::string_view kind) {
+  for (const NodeStats& n : s.nodes)
+    if (n.kind == kind && n.latency_stamps.size() == n.latencies_s.size() && !n.latencies_s.empty())
+      return &n;
+  return nullptr;
+}
+
 }  // namespace
+
+std::vector<double> frame_to_motor_latencies(const RunSummary& s) {
+  const NodeStats* camera = first_of_kind(s, "camera");
+  const NodeStats* motors = first_of_kind(s, "motors");
+  std::vector<double> out;
+  if (!camera || !motors) return out;
+  // The same stamp travels unchanged from the camera to the motors: pair
+  // the two records of each frame.
+  std::unordered_map<double, double> available;  // exposure -> (available - exposure)
+  for (std::size_t i = 0; i < camera->latencies_s.size(); ++i)
+    available.emplace(camera->latency_stamps[i], camera->latencies_s[i]);
+  for (std::size_t i = 0; i < motors->latencies_s.size(); ++i)
+    if (auto it = available.find(motors->latency_stamps[i]); it != available.end())
+      out.push_back(motors->latencies_s[i] - it->second);
+  return out;
+}
 
 std::string format_run_summary(const RunSummary& s) {
   char line[256];
@@ -44,6 +70,10 @@ std::string format_run_summary(const RunSummary& s) {
     if (e.stats.dropped > 0)
       out += "edge " + e.from + " -> " + e.to + " (" + policy_name(e.policy) + "): dropped " +
              std::to_string(e.stats.dropped) + " of " + std::to_string(e.stats.pushed) + "\n";
+  if (const std::vector<double> l = frame_to_motor_latencies(s); !l.empty())
+    out += "latency frame available -> first motor command: p50 " +
+           fixed(percentile(l, 50) * 1e3, 2) + " ms, p99 " + fixed(percentile(l, 99) * 1e3, 2) +
+           " ms (" + std::to_string(l.size()) + " frames)\n";
   out += format_fault_count(s);
   for (const Fault& f : s.faults)
     out += std::string(f.fatal ? "fault: " : "fault (handled): ") + f.source + " at " +
@@ -93,6 +123,11 @@ std::string run_summary_json(const RunSummary& s) {
                      {"pushed", e.stats.pushed},
                      {"dropped", e.stats.dropped},
                      {"max_depth", e.stats.max_depth}});
+  if (const std::vector<double> l = frame_to_motor_latencies(s); !l.empty()) {
+    j["frame_to_motor_latency_p50_s"] = percentile(l, 50);
+    j["frame_to_motor_latency_p99_s"] = percentile(l, 99);
+    j["frame_to_motor_latency_samples"] = l.size();
+  }
   j["fault_count"] = s.faults.size();
   auto& faults = j["faults"] = nlohmann::ordered_json::array();
   for (const Fault& f : s.faults)

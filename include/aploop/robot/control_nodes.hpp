@@ -139,7 +139,7 @@ class ControllerNode final : public Node {
   QuadController controller_;
   FlightSupervisor supervisor_;
   ImuLossObserver observer_;
-  double imu_timeout_s_;
+  double imu_timeout_s_, vision_timeout_s_;
   bool landing_reported_ = false, halt_reported_ = false, imu_lost_ = false;
   std::shared_ptr<const sim::FlightTrajectory> path_;
   std::optional<Stamped<EstimatedState>> latest_;  ///< Newest estimate made with the IMU.

@@ -15,8 +15,11 @@
 //
 // Losing the IMU (imu_lost()) is worse: the estimate is then the
 // controller's ImuLossObserver (motor model + vision poses). The reaction is
-// to hover level for `imu_loss_hover_s` (holding the vertical speed at zero,
-// so the altitude as well as the observer can), then land level as above.
+// to hover for `imu_loss_hover_s`, then land at `descent_speed`. While vision
+// poses keep correcting the observer (`vision_fresh`) the position is
+// observed, not dead-reckoned, so it is held: the robot brakes to where the
+// IMU was lost and comes down there. Without them it is level flight as
+// above (the vertical speed held at zero, then descending).
 
 #include <optional>
 #include <string>
@@ -39,8 +42,11 @@ class FlightSupervisor {
   explicit FlightSupervisor(FlightSupervisorOptions options);
   /// The control for time `now`: the planned setpoint while fixes are
   /// fresh, else the landing.
+  /// `vision_fresh`: after imu_lost(), vision poses still correct the
+  /// estimate (hold the position; otherwise level flight).
   ControlOutput control(QuadController& controller, const PathSetpoint& planned,
-                        const EstimatedState& estimate, double newest_fix_t, double now, double dt);
+                        const EstimatedState& estimate, double newest_fix_t, double now, double dt,
+                        bool vision_fresh = false);
   /// The IMU is lost at `now` (`estimate`: the observer's): hover, then
   /// land. A landing under way goes on (its timing stays).
   void imu_lost(const EstimatedState& estimate, double now);
@@ -55,6 +61,8 @@ class FlightSupervisor {
   std::optional<double> landing_start_;
   void start_landing(const EstimatedState& estimate, double now, double hover_s);
   double yaw_ = 0.0, halt_at_ = 0.0, hover_until_ = 0.0;
+  Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();  ///< Where the landing started.
+  bool imu_lost_ = false;
   bool halted_ = false;
 };
 

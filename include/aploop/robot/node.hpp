@@ -40,13 +40,20 @@ class StepContext {
  public:
   using Reporter = std::function<void(const std::string& what)>;
   StepContext(const Clock& clock, std::stop_token stop, std::vector<double>& latencies,
-              Reporter report = {})
-      : clock(clock), stop(std::move(stop)), latencies_(latencies), report_(std::move(report)) {}
+              Reporter report = {}, std::vector<double>* latency_stamps = nullptr)
+      : clock(clock),
+        stop(std::move(stop)),
+        latencies_(latencies),
+        stamps_(latency_stamps),
+        report_(std::move(report)) {}
   const Clock& clock;
   std::stop_token stop;
   /// Records now - `stamp`: how old the sensor data is when this node acts on
   /// it (the motor node records the camera exposure stamp it carries).
-  void record_latency(double stamp) { latencies_.push_back(clock.now() - stamp); }
+  void record_latency(double stamp) {
+    latencies_.push_back(clock.now() - stamp);
+    if (stamps_) stamps_->push_back(stamp);
+  }
   /// A fault the node handles itself (a safe reaction is under way): logged
   /// and counted in the run summary, the graph goes on. Throw to stop it.
   void report_fault(const std::string& what) const {
@@ -55,6 +62,7 @@ class StepContext {
 
  private:
   std::vector<double>& latencies_;
+  std::vector<double>* stamps_;  ///< The stamps of latencies_ (pairs nodes' records).
   Reporter report_;
 };
 

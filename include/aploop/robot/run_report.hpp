@@ -4,6 +4,7 @@
 // stamps), per edge the drops, and every fault. As a text table and as JSON.
 
 #include <string>
+#include <vector>
 
 #include "aploop/robot/run_summary.hpp"
 
@@ -11,6 +12,12 @@ namespace aploop::robot {
 
 /// A fixed-width table, one node per line, then edges with drops and faults.
 std::string format_run_summary(const RunSummary& summary);
+/// From the moment a frame is available to the graph (the camera node's
+/// record: exposure + readout, or the simulator's rendering) to the first
+/// motor command computed from it, per frame: what a robot with a real
+/// camera adds after the camera itself. Pairs the first `camera` node's and
+/// the first `motors` node's records by stamp; empty without both.
+std::vector<double> frame_to_motor_latencies(const RunSummary& summary);
 /// One line: "faults: N (H handled, F fatal); first: <source>: <what>" (also
 /// in flight.txt, so a flight's figures say when a safe reaction shaped them).
 std::string format_fault_count(const RunSummary& summary);

@@ -20,6 +20,7 @@ struct NodeStats {
   /// now - stamp for every stamp the node recorded (StepContext::record_latency):
   /// sensor time to this node, on the graph clock [s].
   std::vector<double> latencies_s;
+  std::vector<double> latency_stamps;  ///< The sensor stamp of each of latencies_s.
 };
 
 struct EdgeSummary {
