@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "aploop/robot/robot.hpp"
@@ -99,19 +100,24 @@ void expect_landed_safely(const FaultFlight& f, double fault_t, double max_drift
   for (double u : f.throttle) EXPECT_EQ(u, 0.0);
   const Eigen::Vector3d at_fault = truth_at(f.truth, fault_t);
   EXPECT_GT(at_fault.z(), 0.5) << "the fault must strike in flight";
-  EXPECT_LT((end.translation() - at_fault).head<2>().norm(), max_drift_m);
+  const double drift = (end.translation() - at_fault).head<2>().norm();
+  EXPECT_LT(drift, max_drift_m);
+  std::printf("landed %.3f m from where the fault struck, tilt %.4f rad\n", drift,
+              std::acos(std::clamp(up, -1.0, 1.0)));
   // Nothing was fatal: the graph ran to its end, the faults were handled.
   EXPECT_EQ(f.summary.stop_reason, "duration");
   for (const Fault& x : f.summary.faults) EXPECT_FALSE(x.fatal) << x.source << ": " << x.what;
   EXPECT_NE(format_run_summary(f.summary).find("faults: "), std::string::npos);
 }
 
-// The IMU-loss landing's horizontal drift: measured in this flight (session
-// 2026-12-25) 0.14 m with the observer's vision corrections, 0.71 m with the
-// motor model alone (corrections switched off; the simulated vehicle *is*
-// the model, so even that lands). 0.4 m lies between: the test fails when
-// the vision poses stop correcting the observer.
-constexpr double kImuLossDrift = 0.4;
+// The IMU-loss landing's horizontal drift. The supervisor holds the position
+// where the IMU was lost while vision poses correct the observer, so the
+// bound is the controller's tracking on pose fixes: 0.064 m at most over the
+// whole figure-of-eight (bench/robot_flight, docs/robot.md), so 0.1 m.
+// Measured (session 2026-12-25): 0.034 m; landing level instead (no hold)
+// gave 0.14 m, and the motor model alone (corrections off) 0.71 m, so the
+// bound fails when either the hold or the vision corrections stop working.
+constexpr double kImuLossDrift = 0.1;
 
 TEST(FaultFlight, AnImuThatTurnsNanHoversThenLands) {
   const FaultFlight f = fly_with(flypi(", imu_nan_after_s: 3.0"), 9.0);
