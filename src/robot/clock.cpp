@@ -61,9 +61,14 @@ bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
     if (quiet) {
       // The sleepers cannot wake before the time moves, so they stay counted.
       lock.unlock();
-      while (!quiet()) {
+      // Polled: a few yields, then short sleeps, so the driver does not take
+      // the core from the nodes it waits for (2 cores, a loaded machine).
+      for (int k = 0; !quiet(); ++k) {
         if (stop.stop_requested()) return false;
-        std::this_thread::yield();
+        if (k < 8)
+          std::this_thread::yield();
+        else
+          std::this_thread::sleep_for(std::chrono::microseconds(20));
       }
       lock.lock();
     }
