@@ -67,6 +67,15 @@ struct RobotBuilder {
     return &robot.graph_->add(std::make_unique<N>(spec.name, o, d->*member, extra...));
   }
 
+  // Adds the node when its options are valid; else their message is a problem.
+  template <class N, class... Args>
+  void add_if_valid(Params& p, bool valid, const std::string& problem, Args&&... args) {
+    if (!problem.empty())
+      p.problem("", problem);
+    else if (valid)
+      robot.graph_->add(std::make_unique<N>(std::forward<Args>(args)...));
+  }
+
   void make_node(ComponentSpec& spec) {
     Params& p = spec.params;
     const std::optional<NodeOptions> valid = node_options(p);
@@ -113,10 +122,7 @@ struct RobotBuilder {
       f.outlier_stage = p.boolean("outlier_stage", f.outlier_stage);
       f.noise_sigma = p.number("noise_sigma", f.noise_sigma);
       p.report_unread();
-      if (const std::string m = f.validate(p.owner()); !m.empty())
-        p.problem("", m);
-      else if (valid)
-        g.add(std::make_unique<EpfNode>(spec.name, o, f, enabled));
+      add_if_valid<EpfNode>(p, valid, f.validate(p.owner()), spec.name, o, f, enabled);
     } else if (t == "evo") {
       device_node<EvoNode>(spec, o, valid, "a camera", &DeviceHandle::camera_model);
     } else if (t == "battery") {
@@ -136,10 +142,7 @@ struct RobotBuilder {
       const double imu_timeout = p.number("imu_timeout_s", 0.1);
       if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       p.report_unread();
-      if (const std::string m = f.validate(p.owner()); !m.empty())
-        p.problem("", m);
-      else if (valid)
-        g.add(std::make_unique<EstimatorNode>(spec.name, o, f, imu_timeout));
+      add_if_valid<EstimatorNode>(p, valid, f.validate(p.owner()), spec.name, o, f, imu_timeout);
     } else if (t == "evo_ekf") {
       EvoEkfOptions f;
       f.max_replay_s = p.number("max_replay_s", f.max_replay_s);
@@ -192,10 +195,7 @@ struct RobotBuilder {
       m.max_rotor_speed = p.number("max_rotor_speed", m.max_rotor_speed);
       m.full_voltage = p.number("full_voltage", m.full_voltage);
       p.report_unread();
-      if (const std::string msg = m.validate(p.owner()); !msg.empty())
-        p.problem("", msg);
-      else if (valid)
-        g.add(std::make_unique<MixerNode>(spec.name, o, m));
+      add_if_valid<MixerNode>(p, valid, m.validate(p.owner()), spec.name, o, m);
     } else if (t == "sim_ground_vehicle") {
       device_node<GroundVehicleNode>(spec, o, valid, "a simulated WheelPi",
                                      &DeviceHandle::ground_vehicle);

@@ -45,7 +45,8 @@ grep -q "bad.yaml:6: nodes.imu_reader.device: unknown device 'gyro'" "$tmp/err.t
 
 # The graph, without opening devices.
 "$bin" robot graph "$src/robots/flypi.yaml" --dot >"$tmp/flypi.dot"
-grep -q '"camera_reader" -> "evo" \[label="image -> image\\nlatest"\]' "$tmp/flypi.dot"
+grep -q '"camera_reader" -> "epf" \[label="image -> image\\nlatest"\]' "$tmp/flypi.dot"
+grep -q '"epf" -> "evo" \[label="denoised -> image\\nlatest"\]' "$tmp/flypi.dot"
 
 # A short simulated closed-loop run: summary and trajectories. It flies on
 # the pose fixes: flypi-sim.yaml flies on EVO in real time, and under the
@@ -102,6 +103,17 @@ test "$(wc -l <"$tmp/hw.err")" -eq 1
 grep -q "^aploop: error: .*flypi.yaml: [0-9]* devices do not answer: imu: /dev/i2c-1" "$tmp/hw.err"
 test ! -e "$tmp/hw"
 
+# run_with_handled_fault NAME SECONDS: runs $tmp/NAME.yaml in the office for
+# SECONDS into $tmp/NAME; a handled fault lets it run to its end, exit 1.
+run_with_handled_fault() {
+  set +e
+  "$bin" robot run "$tmp/$1.yaml" --sim office --duration "$2" --out "$tmp/$1" >"$tmp/$1.txt" 2>/dev/null
+  local code=$?
+  set -e
+  test "$code" -eq 1 || { echo "$1 run exited $code"; cat "$tmp/$1.txt"; exit 1; }
+  grep -q '"stop_reason": "duration"' "$tmp/$1/summary.json"
+}
+
 # The IMU turning NaN 4 s into the FlyPi's flight (pose-fix variant, no
 # renderer): a handled fault; the controller hovers on its motor-model
 # observer corrected by the pose fixes, lands and stops the motors. The
@@ -109,12 +121,7 @@ test ! -e "$tmp/hw"
 sed -e 's/  quad: {type: sim_quadrotor, /  quad: {type: sim_quadrotor, imu_nan_after_s: 4, /' \
     -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim-posefix.yaml" >"$tmp/nan.yaml"
 grep -q "imu_nan_after_s: 4" "$tmp/nan.yaml"
-set +e
-"$bin" robot run "$tmp/nan.yaml" --sim office --duration 10 --out "$tmp/nan" >"$tmp/nan.txt" 2>/dev/null
-code=$?
-set -e
-test "$code" -eq 1 || { echo "NaN IMU run exited $code"; cat "$tmp/nan.txt"; exit 1; }
-grep -q '"stop_reason": "duration"' "$tmp/nan/summary.json"
+run_with_handled_fault nan 10
 grep -q "fault (handled): imu_reader at .*: simulated quadrotor IMU: non-finite sample at t = 4.* s: IMU lost" "$tmp/nan/summary.txt"
 grep -q "fault (handled): controller at .*: IMU lost (estimate .* s old): hovering" "$tmp/nan/summary.txt"
 grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/nan/summary.txt"
@@ -127,12 +134,7 @@ grep -q "^faults: 3 (3 handled, 0 fatal); first: imu_reader: " "$tmp/nan/flight.
 sed -e 's/  pose_fix: {type: pose_fix, device: quad, rate_hz: 30}/  pose_fix: {type: pose_fix, device: quad, rate_hz: 30, dropout_s: 6}/' \
     -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim-posefix.yaml" >"$tmp/lost.yaml"
 grep -q "dropout_s: 6" "$tmp/lost.yaml"
-set +e
-"$bin" robot run "$tmp/lost.yaml" --sim office --duration 12 --out "$tmp/lost" >"$tmp/lost.txt" 2>/dev/null
-code=$?
-set -e
-test "$code" -eq 1 || { echo "lost-fix run exited $code"; cat "$tmp/lost.txt"; exit 1; }
-grep -q '"stop_reason": "duration"' "$tmp/lost/summary.json"
+run_with_handled_fault lost 12
 grep -q "fault (handled): controller at .*: no fresh pose for .* s: landing where it is" "$tmp/lost/summary.txt"
 grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/lost/summary.txt"
 
