@@ -138,10 +138,15 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
     FleetLink fleet(true);
     auto r = robot::Robot::load(args->file, fleet.options(clock, world.get()));
     if (!r->devices().all_ok()) {
-      print_devices(*r);
+      // One line naming every device that does not answer (exit 2, nothing
+      // written); `robot check` lists them one per line.
+      std::string failed;
+      std::size_t n = 0;
       for (const auto& d : r->devices().all())
-        aploop::require(d->ok,
-                        [&] { return args->file + ": device " + d->name + ": " + d->error; });
+        if (!d->ok) failed += std::string(n++ ? "; " : "") + d->name + ": " + d->error;
+      throw aploop::Error(args->file + ": " + std::to_string(n) +
+                          (n == 1 ? " device does not answer: " : " devices do not answer: ") +
+                          failed);
     }
     clock->restart();  // the run, and the simulated flight, start at 0
     std::stop_source stop;
@@ -178,9 +183,10 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
         if (rec->name() == "estimate") estimate = rec;
       }
       if (truth && intended && truth->trajectory().size() >= 2) {
-        flight = robot::format_flight_metrics(
-            robot::flight_metrics(truth->trajectory(), intended->trajectory(),
-                                  estimate ? estimate->trajectory() : aploop::eval::Trajectory{}));
+        flight = robot::format_flight_metrics(robot::flight_metrics(
+                     truth->trajectory(), intended->trajectory(),
+                     estimate ? estimate->trajectory() : aploop::eval::Trajectory{})) +
+                 robot::format_fault_count(summary);
         aploop::write_text_atomically(out.path() / "flight.txt", flight);
       }
     }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "aploop/core/error.hpp"
 
@@ -24,9 +25,11 @@ double SteadyClock::now() const { return steady_seconds() - epoch_; }
 
 bool SteadyClock::sleep_until(double t, std::stop_token stop) const {
   // A private condition variable that is never notified: the wait ends at
-  // the deadline or through the stop token's callback.
-  std::mutex mutex;
-  std::condition_variable_any cv;
+  // the deadline or through the stop token's callback. One per thread, made
+  // once: libstdc++'s condition_variable_any allocates its internal mutex in
+  // its constructor, which every period of the 400 Hz rate loop would do.
+  thread_local std::mutex mutex;
+  thread_local std::condition_variable_any cv;
   std::unique_lock lock(mutex);
   const auto deadline = std::chrono::steady_clock::time_point(
       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -50,10 +53,25 @@ bool SimClock::sleep_until(double t, std::stop_token stop) const {
   return !stop.stop_requested();
 }
 
-bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop) {
+bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
+                                 const std::function<bool()>& quiet) {
   {
     std::unique_lock lock(mutex_);
     if (!changed_.wait(lock, stop, [&] { return wake_times_.size() >= sleepers; })) return false;
+    if (quiet) {
+      // The sleepers cannot wake before the time moves, so they stay counted.
+      lock.unlock();
+      // Polled: a few yields, then short sleeps, so the driver does not take
+      // the core from the nodes it waits for (2 cores, a loaded machine).
+      for (int k = 0; !quiet(); ++k) {
+        if (stop.stop_requested()) return false;
+        if (k < 8)
+          std::this_thread::yield();
+        else
+          std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
+      lock.lock();
+    }
     now_ = std::max(now_, *wake_times_.begin());
   }
   changed_.notify_all();

@@ -275,26 +275,34 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
     e->thread = std::thread([this, e, token] {
       Node& node = *e->node;
       apply_scheduling(node);
-      StepContext ctx(*clock_, token, e->stats.latencies_s, [this, &node](const std::string& what) {
-        APLOOP_LOG(warn, "robot: " + node.name() + ": " + one_line(what));
-        std::lock_guard lock(fault_mutex_);
-        faults_.push_back({node.name(), one_line(what), clock_->now(), false});
-      });
+      StepContext ctx(
+          *clock_, token, e->stats.latencies_s,
+          [this, &node](const std::string& what) {
+            APLOOP_LOG(warn, "robot: " + node.name() + ": " + one_line(what));
+            std::lock_guard lock(fault_mutex_);
+            faults_.push_back({node.name(), one_line(what), clock_->now(), false});
+          },
+          &e->stats.latency_stamps);
       const double deadline = node.options().deadline_s;
       // One step, timed on the graph clock (deadlines) and in thread CPU
       // time (the budget per node); false after a fault.
       auto step = [&]() -> bool {
         const double t0 = clock_->now();
         const double cpu0 = thread_cpu_seconds();
+        ++stepping_;
+        ++steps_started_;
         try {
           node.step(ctx);
         } catch (const std::exception& err) {
+          --stepping_;
           raise_fault(node.name(), err.what());
           return false;
         } catch (...) {
+          --stepping_;
           raise_fault(node.name(), "an exception that is not a std::exception");
           return false;
         }
+        --stepping_;
         const double dt = clock_->now() - t0;
         e->stats.cpu_seconds += thread_cpu_seconds() - cpu0;
         ++e->stats.steps;
@@ -366,6 +374,17 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
   std::lock_guard lock(fault_mutex_);
   summary.faults = faults_;
   return summary;
+}
+
+bool Graph::idle() const {
+  const std::uint64_t before = steps_started_.load();
+  if (stepping_.load() != 0) return false;
+  // A periodic node's inputs wait for its next step, which the clock brings.
+  for (const auto& n : nodes_)
+    if (n->options().rate_hz <= 0)
+      for (const auto& in : n->inputs())
+        if (in->queued() > 0) return false;
+  return steps_started_.load() == before && stepping_.load() == 0;
 }
 
 std::string Graph::dot() const {

@@ -7,6 +7,7 @@
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/file_io.hpp"
 #include "aploop/robot/control_nodes.hpp"
+#include "aploop/robot/epf_node.hpp"
 #include "aploop/robot/robot.hpp"
 #include "aploop/robot/wheel_nodes.hpp"
 #include "device_factory.hpp"
@@ -66,6 +67,15 @@ struct RobotBuilder {
     return &robot.graph_->add(std::make_unique<N>(spec.name, o, d->*member, extra...));
   }
 
+  // Adds the node when its options are valid; else their message is a problem.
+  template <class N, class... Args>
+  void add_if_valid(Params& p, bool valid, const std::string& problem, Args&&... args) {
+    if (!problem.empty())
+      p.problem("", problem);
+    else if (valid)
+      robot.graph_->add(std::make_unique<N>(std::forward<Args>(args)...));
+  }
+
   void make_node(ComponentSpec& spec) {
     Params& p = spec.params;
     const std::optional<NodeOptions> valid = node_options(p);
@@ -87,7 +97,9 @@ struct RobotBuilder {
       const double timeout = p.number("timeout_s", 0.1);
       device_node<ImuNode>(spec, o, valid, "an IMU", &DeviceHandle::imu, timeout);
     } else if (t == "camera") {
-      device_node<CameraNode>(spec, o, valid, "a camera", &DeviceHandle::camera);
+      const double timeout = p.number("timeout_s", 0.0);
+      if (!(timeout >= 0)) p.problem("timeout_s", "must be >= 0");
+      device_node<CameraNode>(spec, o, valid, "a camera", &DeviceHandle::camera, timeout);
     } else if (t == "sonar") {
       device_node<SonarNode>(spec, o, valid, "a sonar", &DeviceHandle::sonar);
     } else if (t == "encoder") {
@@ -97,6 +109,20 @@ struct RobotBuilder {
         Motors* m = &n->motors();
         g.on_safe_state(spec.name + " stop", [m] { m->stop(); });
       }
+    } else if (t == "epf") {
+      epf::Options f;
+      const bool enabled = p.boolean("enabled", true);
+      const std::string mode = p.text("mode", "improved");
+      if (mode == "reference")
+        f.mode = epf::Mode::kReference;
+      else if (mode != "improved")
+        p.problem("mode", "'" + mode + "': must be improved or reference");
+      f.window = p.integers("window", {});
+      f.tau = p.number("tau", f.tau);
+      f.outlier_stage = p.boolean("outlier_stage", f.outlier_stage);
+      f.noise_sigma = p.number("noise_sigma", f.noise_sigma);
+      p.report_unread();
+      add_if_valid<EpfNode>(p, valid, f.validate(p.owner()), spec.name, o, f, enabled);
     } else if (t == "evo") {
       device_node<EvoNode>(spec, o, valid, "a camera", &DeviceHandle::camera_model);
     } else if (t == "battery") {
@@ -113,16 +139,17 @@ struct RobotBuilder {
       f.position_gain = p.number("position_gain", f.position_gain);
       f.velocity_gain = p.number("velocity_gain", f.velocity_gain);
       f.bias_gain = p.number("bias_gain", f.bias_gain);
+      const double imu_timeout = p.number("imu_timeout_s", 0.1);
+      if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       p.report_unread();
-      if (const std::string m = f.validate(p.owner()); !m.empty())
-        p.problem("", m);
-      else if (valid)
-        g.add(std::make_unique<EstimatorNode>(spec.name, o, f));
+      add_if_valid<EstimatorNode>(p, valid, f.validate(p.owner()), spec.name, o, f, imu_timeout);
     } else if (t == "evo_ekf") {
       EvoEkfOptions f;
       f.max_replay_s = p.number("max_replay_s", f.max_replay_s);
       f.max_imu_only_s = p.number("max_imu_only_s", f.max_imu_only_s);
       f.static_window_s = p.number("static_window_s", f.static_window_s);
+      const double imu_timeout = p.number("imu_timeout_s", 0.1);
+      if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       // The take-off pose in the mission frame [x, y, z, yaw]; "world": the
       // start of the --sim flight (where the simulated robot is placed).
       const std::string start_from = p.text("start", "world");
@@ -134,7 +161,7 @@ struct RobotBuilder {
       else if (valid && start_from == "world") {
         if (!world_) throw Error("start 'world' needs --sim WORLD");
         g.add(std::make_unique<EvoEkfNode>(spec.name, o, f, world_->truth.position(0),
-                                           world_->truth.yaw(0)));
+                                           world_->truth.yaw(0), imu_timeout));
       }
     } else if (t == "quad_controller") {
       QuadControllerOptions c;
@@ -145,6 +172,9 @@ struct RobotBuilder {
       FlightSupervisorOptions sup;
       sup.fix_timeout_s = p.number("fix_timeout_s", sup.fix_timeout_s);
       sup.descent_speed = p.number("descent_speed", sup.descent_speed);
+      sup.imu_loss_hover_s = p.number("imu_loss_hover_s", sup.imu_loss_hover_s);
+      const double imu_timeout = p.number("imu_timeout_s", 0.1);
+      if (!(imu_timeout > 0)) p.problem("imu_timeout_s", "must be > 0");
       p.report_unread();
       if (const std::string m = sup.validate(p.owner()); !m.empty()) p.problem("", m);
       if (path != "world")
@@ -155,7 +185,7 @@ struct RobotBuilder {
         if (!world_) throw Error("path 'world' needs --sim WORLD");
         g.add(std::make_unique<ControllerNode>(
             spec.name, o, c, std::shared_ptr<const sim::FlightTrajectory>(world_, &world_->truth),
-            sup));
+            sup, imu_timeout));
       }
     } else if (t == "quad_mixer") {
       QuadMixerOptions m;
@@ -165,10 +195,7 @@ struct RobotBuilder {
       m.max_rotor_speed = p.number("max_rotor_speed", m.max_rotor_speed);
       m.full_voltage = p.number("full_voltage", m.full_voltage);
       p.report_unread();
-      if (const std::string msg = m.validate(p.owner()); !msg.empty())
-        p.problem("", msg);
-      else if (valid)
-        g.add(std::make_unique<MixerNode>(spec.name, o, m));
+      add_if_valid<MixerNode>(p, valid, m.validate(p.owner()), spec.name, o, m);
     } else if (t == "sim_ground_vehicle") {
       device_node<GroundVehicleNode>(spec, o, valid, "a simulated WheelPi",
                                      &DeviceHandle::ground_vehicle);
@@ -214,7 +241,7 @@ struct RobotBuilder {
       for (const auto& [name, type] : extra_types) others += ", " + name;
       p.problem("type",
                 "unknown node type '" + t +
-                    "' (known: battery, camera, encoder, evo, evo_ekf, imu, motors, pose_fix, "
+                    "' (known: battery, camera, encoder, epf, evo, evo_ekf, imu, motors, pose_fix, "
                     "pose_imu_filter, quad_controller, quad_mixer, sim_ground_vehicle, "
                     "sim_vehicle, sonar, trajectory, waypoint_follower, wheel_odometry" +
                     others + ")");
