@@ -3,7 +3,10 @@
 // success rate, escalations, silent failures (claimed success that the
 // simulator's own contacts contradict), re-plans and actions per success,
 // simulated time per task, wall time per loop iteration and the real-time
-// factor on one core.
+// factor on one core. It counts the faults that struck (per kind) and
+// sorts every run that did not succeed: a correct escalation when the
+// simulator's true state leaves no recovery (an object the task needs off
+// the table or out of reach, exec/recovery.hpp), a failure otherwise.
 //
 //   build/bench/exec_success_bench --trials 20
 #include <CLI/CLI.hpp>
@@ -15,6 +18,7 @@
 
 #include "aploop/core/data_dir.hpp"
 #include "aploop/exec/executor.hpp"
+#include "aploop/exec/recovery.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/ontology.hpp"
 #include "aploop/sec/rules.hpp"
@@ -27,6 +31,8 @@ struct Scenario {
   const char* world;
   aploop::sec::Target target;
   const char* rules = nullptr;  ///< high-level rules (data/rules/...), or none
+  /// Bodies the task needs besides the target's (the rules' cutting board).
+  std::vector<std::string> also_needed = {};
 };
 
 }  // namespace
@@ -43,13 +49,16 @@ int main(int argc, char** argv) {
   app.add_option("--setting", only_settings,
                  "Only these fault settings: none, slip, push, dropout, spurious, cut-miss, "
                  "cut-fail, all (default: all)");
+  bool details = false;
+  app.add_flag("--details", details,
+               "Print each run that did not succeed (its steps, reason and class) to stderr");
   CLI11_PARSE(app, argc, argv);
 
   const std::vector<Scenario> scenarios = {
       {"scenario1", {"push together", "red apple", "", "pedestal"}},
       {"scenario2", {"put on top", "cutting board", "", "plate"}},
       {"scenario3", {"pour", "bottle", "", "bowl"}},
-      {"scenario4", {"cut", "cucumber", "", "knife"}, "kitchen.json"},
+      {"scenario4", {"cut", "cucumber", "", "knife"}, "kitchen.json", {"cutting board"}},
   };
   const std::vector<std::pair<const char*, const char*>> settings = {
       {"none", "none"},
@@ -66,9 +75,10 @@ int main(int argc, char** argv) {
   };
   const sec::Planner planner(sec::Ontology::builtin());
   std::printf(
-      "| scenario | faults | trials | success | escalated | silent | re-plans/success | "
+      "| scenario | faults | trials | success | success where a recovery exists | escalated: no "
+      "recovery | failed: recovery existed | silent | faults struck | re-plans/success | "
       "actions/success | sim s/task | wall ms/iteration | real-time factor | poured |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& sc : scenarios) {
     if (!wanted(only_worlds, sc.world)) continue;
     const sim::TabletopWorld world = sim::load_tabletop_world(sc.world);
@@ -87,7 +97,8 @@ int main(int argc, char** argv) {
     for (const auto& [label, faults] : settings) {
       const std::string key(label);
       if (!wanted(only_settings, key.substr(0, key.find(' ')))) continue;
-      int successes = 0, silent = 0, pours = 0;
+      int successes = 0, silent = 0, pours = 0, no_recovery = 0, failed = 0;
+      exec::FaultCounts struck;
       double replans = 0, actions = 0, sim_time = 0, wall = 0, iterations = 0, poured = 0;
       for (int t = 0; t < trials; ++t) {
         exec::PhysicsWorld physics(bodies, exec::physics_options(world));
@@ -96,6 +107,28 @@ int main(int argc, char** argv) {
         options.seed = seed + static_cast<std::uint64_t>(t);
         const exec::ExecutionResult r =
             exec::execute(physics, planner, reference, {sc.target}, rules.get(), options);
+        struck += r.struck;
+        if (!r.achieved()) {
+          std::vector<std::string> needed = sc.also_needed;
+          for (const std::string* role : {&sc.target.main, &sc.target.primary, &sc.target.secondary})
+            if (!role->empty()) needed.push_back(*role);
+          const std::string why = exec::no_recovery_reason(physics, "table", needed);
+          ++(why.empty() ? failed : no_recovery);
+          if (details) {
+            std::fprintf(stderr, "%s %s seed %llu: %s -- %s; faults %s\n", sc.world, label,
+                         static_cast<unsigned long long>(options.seed), r.reason.c_str(),
+                         why.empty() ? "FAILED, a recovery existed" : ("no recovery: " + why).c_str(),
+                         exec::to_string(r.struck).c_str());
+            for (const auto& st : r.steps) {
+              std::fprintf(stderr, "  [plan %d] %s %s -> %s%s: %s %s\n", st.replan,
+                           st.action.c_str(), st.main.c_str(), st.secondary.c_str(),
+                           st.primary.c_str(), std::string(exec::to_string(st.primitive.status)).c_str(),
+                           st.primitive.message.c_str());
+              for (const auto& f : st.faults) std::fprintf(stderr, "      fault: %s\n", f.c_str());
+              for (const auto& d : st.differences) std::fprintf(stderr, "      diff: %s\n", d.c_str());
+            }
+          }
+        }
         if (r.poured_fraction >= 0.0) {
           ++pours;
           poured += r.poured_fraction;
@@ -113,9 +146,16 @@ int main(int argc, char** argv) {
       const double s = std::max(successes, 1);
       char pour[32] = "–";
       if (pours > 0) std::snprintf(pour, sizeof pour, "%.0f %%", 100.0 * poured / pours);
-      std::printf("| %s | %s | %d | %.0f %% | %d | %d | %.2f | %.2f | %.1f | %.0f | %.1f | %s |\n",
-                  sc.world, label, trials, 100.0 * successes / trials, trials - successes, silent,
-                  replans / s, actions / s, sim_time / trials,
+      const int recoverable = trials - no_recovery;
+      char rec[32] = "–";
+      if (recoverable > 0)
+        std::snprintf(rec, sizeof rec, "%.0f %% (%d/%d)", 100.0 * successes / recoverable,
+                      successes, recoverable);
+      std::printf(
+          "| %s | %s | %d | %.0f %% | %s | %d | %d | %d | %s | %.2f | %.2f | %.1f | %.0f | %.1f | "
+          "%s |\n",
+          sc.world, label, trials, 100.0 * successes / trials, rec, no_recovery, failed, silent,
+          exec::to_string(struck).c_str(), replans / s, actions / s, sim_time / trials,
                   1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9), pour);
       std::fflush(stdout);
     }

@@ -306,6 +306,7 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
     result.final_scene = scene;
     const Observation truth = observe_contacts(world, scene, options.observe);
     result.truth_agrees = truth.at_rest() && sec::compare_scenes(scene, truth.scene).empty();
+    result.struck = faults.struck();
     result.sim_time = world.time() - t0;
     result.wall_time = wall.elapsed_seconds();
     return result;
@@ -365,12 +366,20 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       }
       bool supported = true;
       record.primitive = run_step(world, step, observed.scene, step_options, supported);
+      if (record.primitive.stroked) {
+        // A cut fault strikes only if the stroke happened (not when the
+        // knife was lost on the way to it).
+        faults.struck().cut_miss += step_options.primitive.cut_offset != 0.0 ? 1 : 0;
+        faults.struck().cut_fail += step_options.primitive.cut_fails ? 1 : 0;
+      }
       // Stopped part-way, the hand may still hold or touch something: away
       // from it before looking, so that the next primitive starts free.
       if (supported && !record.primitive.ok()) (void)back_off(world, options.primitive);
       if (step_options.primitive.slip_fraction >= 0.0 &&
           record.primitive.status == PrimitiveStatus::slipped) {
         record.faults.push_back("slip: the grasp opened during the transport");
+        ++faults.struck().slip;
+        if (step.action->name == "cut") ++faults.struck().knife_drop;
       }
       if (record.primitive.content_in_target >= 0.0) {
         result.poured_fraction = record.primitive.content_in_target;

@@ -76,6 +76,34 @@ std::string to_string(const FaultRates& r) {
   return out.empty() ? "none" : out;
 }
 
+FaultCounts& FaultCounts::operator+=(const FaultCounts& o) {
+  slip += o.slip;
+  knife_drop += o.knife_drop;
+  push += o.push;
+  dropout += o.dropout;
+  spurious += o.spurious;
+  cut_miss += o.cut_miss;
+  cut_fail += o.cut_fail;
+  return *this;
+}
+
+std::string to_string(const FaultCounts& c) {
+  std::string out;
+  const auto add = [&](const char* name, int n) {
+    if (n <= 0) return;
+    if (!out.empty()) out += ", ";
+    out += std::string(name) + " " + std::to_string(n);
+  };
+  add("slip", c.slip);
+  add("knife-drop", c.knife_drop);
+  add("push", c.push);
+  add("dropout", c.dropout);
+  add("spurious", c.spurious);
+  add("cut-miss", c.cut_miss);
+  add("cut-fail", c.cut_fail);
+  return out.empty() ? "none" : out;
+}
+
 FaultInjector::FaultInjector(const FaultRates& rates, std::uint64_t seed)
     : rates_(rates), rng_(seed) {
   require_valid(rates.validate());
@@ -113,6 +141,7 @@ std::string FaultInjector::maybe_push(PhysicsWorld& world) {
   const double speed = std::uniform_real_distribution<double>(0.2, 0.5)(rng_);
   if (!push || free.empty()) return "";
   world.set_velocity(free[pick], speed * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0));
+  ++struck_.push;
   return "push: '" + free[pick] + "' at " + format_number(std::round(speed * 100) / 100) + " m/s";
 }
 
@@ -143,6 +172,7 @@ std::string FaultInjector::corrupt(Observation& o) {
       }
     }
     what = "dropout: '" + s.name(i) + "' not seen";
+    ++struck_.dropout;
   }
   if (spurious && present.size() >= 2) {
     const std::size_t i = present[a % present.size()];
@@ -152,6 +182,7 @@ std::string FaultInjector::corrupt(Observation& o) {
       s.set_rel(i, j, sec::Rel::kT);
       if (!what.empty()) what += "; ";
       what += "spurious: '" + s.name(i) + "'-'" + s.name(j) + "'";
+      ++struck_.spurious;
     }
   }
   return what;

@@ -722,6 +722,7 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   // The stroke: the blade edge goes down through the object along the cut
   // plane; reaching its bottom there cuts it.
   bool separated = false;
+  const bool stroked = !m.failed();
   m.each_period([&] {
     if (separated || options.cut_fails || world.separated(name)) return;
     const Eigen::Vector3d e = edge_world();
@@ -774,6 +775,7 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   m.line_move(retreat, "the retreat from '" + tool + "'");
   PrimitiveResult r = m.finish();
   r.separated = separated;
+  r.stroked = stroked;
   return r;
 }
 

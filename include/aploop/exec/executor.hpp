@@ -67,6 +67,8 @@ struct ExecutionResult {
   bool truth_agrees = true;
   /// The last pour's content fraction inside its target (negative: no pour).
   double poured_fraction = -1.0;
+  /// The faults that struck during the run, per kind.
+  FaultCounts struck;
   [[nodiscard]] bool achieved() const { return status == ExecStatus::achieved; }
 };
 

@@ -42,6 +42,23 @@ FaultRates parse_faults(std::string_view text);
 /// "slip=0.2,push=0.1" (non-zero rates only; "none").
 std::string to_string(const FaultRates& rates);
 
+/// How many faults of each kind struck in a run: drawn and applied (a slip
+/// counts when the object did leave the fingers; a knife drop is a slip of
+/// the knife on its way to the cut, counted in both).
+struct FaultCounts {
+  int slip = 0;
+  int knife_drop = 0;
+  int push = 0;
+  int dropout = 0;
+  int spurious = 0;
+  int cut_miss = 0;
+  int cut_fail = 0;
+  [[nodiscard]] int total() const { return slip + push + dropout + spurious + cut_miss + cut_fail; }
+  FaultCounts& operator+=(const FaultCounts& o);
+};
+/// "slip 2, push 1" (non-zero counts only; "none").
+std::string to_string(const FaultCounts& counts);
+
 struct CutFault {
   bool miss = false;  ///< the stroke passes beside the object
   bool fail = false;  ///< the object does not come apart
@@ -64,10 +81,15 @@ class FaultInjector {
   /// was done ("" for nothing).
   std::string corrupt(Observation& observation);
 
+  /// The faults that struck so far; push, dropout and spurious are counted
+  /// here, the ones only the executor sees strike (slip, cut) by it.
+  FaultCounts& struck() { return struck_; }
+
  private:
   bool draw(double rate);
   FaultRates rates_;
   std::mt19937_64 rng_;
+  FaultCounts struck_;
 };
 
 }  // namespace aploop::exec

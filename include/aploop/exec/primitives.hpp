@@ -66,6 +66,9 @@ struct PrimitiveResult {
   /// Cut: the blade passed through the object's full height and the object
   /// came apart.
   bool separated = false;
+  /// Cut: the stroke began (the knife reached the object's cut plane, or
+  /// beside it on a miss); false when the primitive stopped before it.
+  bool stroked = false;
   [[nodiscard]] bool ok() const { return status == PrimitiveStatus::done; }
 };
 
