@@ -110,22 +110,26 @@ int main(int argc, char** argv) {
         struck += r.struck;
         if (!r.achieved()) {
           std::vector<std::string> needed = sc.also_needed;
-          for (const std::string* role : {&sc.target.main, &sc.target.primary, &sc.target.secondary})
+          for (const std::string* role :
+               {&sc.target.main, &sc.target.primary, &sc.target.secondary})
             if (!role->empty()) needed.push_back(*role);
           const std::string why = exec::no_recovery_reason(physics, "table", needed);
           ++(why.empty() ? failed : no_recovery);
           if (details) {
-            std::fprintf(stderr, "%s %s seed %llu: %s -- %s; faults %s\n", sc.world, label,
-                         static_cast<unsigned long long>(options.seed), r.reason.c_str(),
-                         why.empty() ? "FAILED, a recovery existed" : ("no recovery: " + why).c_str(),
-                         exec::to_string(r.struck).c_str());
+            std::fprintf(
+                stderr, "%s %s seed %llu: %s -- %s; faults %s\n", sc.world, label,
+                static_cast<unsigned long long>(options.seed), r.reason.c_str(),
+                why.empty() ? "FAILED, a recovery existed" : ("no recovery: " + why).c_str(),
+                exec::to_string(r.struck).c_str());
             for (const auto& st : r.steps) {
               std::fprintf(stderr, "  [plan %d] %s %s -> %s%s: %s %s\n", st.replan,
                            st.action.c_str(), st.main.c_str(), st.secondary.c_str(),
-                           st.primary.c_str(), std::string(exec::to_string(st.primitive.status)).c_str(),
+                           st.primary.c_str(),
+                           std::string(exec::to_string(st.primitive.status)).c_str(),
                            st.primitive.message.c_str());
               for (const auto& f : st.faults) std::fprintf(stderr, "      fault: %s\n", f.c_str());
-              for (const auto& d : st.differences) std::fprintf(stderr, "      diff: %s\n", d.c_str());
+              for (const auto& d : st.differences)
+                std::fprintf(stderr, "      diff: %s\n", d.c_str());
             }
           }
         }
@@ -156,7 +160,7 @@ int main(int argc, char** argv) {
           "%s |\n",
           sc.world, label, trials, 100.0 * successes / trials, rec, no_recovery, failed, silent,
           exec::to_string(struck).c_str(), replans / s, actions / s, sim_time / trials,
-                  1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9), pour);
+          1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9), pour);
       std::fflush(stdout);
     }
   }

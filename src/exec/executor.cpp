@@ -353,10 +353,18 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       if (step.action->name == "cut") {
         const CutFault cf = faults.draw_cut();
         if (cf.miss) {
-          // Beyond the object's end along the cut plane's normal.
+          // Beyond the object's end along the cut plane's normal, on the
+          // side nearer the arm: on the far side the stroke's start was out
+          // of reach (measured in scenario 4), and a miss should be a miss.
           const PhysicsBody& b = body_named(world, step.main);
           const BodyExtent e = body_extent(b);
-          step_options.primitive.cut_offset = std::min(0.5, e.half.maxCoeff() + 0.03);
+          const Eigen::Isometry3d T = world.pose(step.main);
+          const Eigen::Vector3d n =
+              T.linear() * (b.split ? b.split->plane_normal : Eigen::Vector3d::UnitX());
+          const Eigen::Vector3d to_base =
+              world.options().T_world_base.translation() - T * e.center_body;
+          const double side = n.head<2>().dot(to_base.head<2>()) >= 0.0 ? 1.0 : -1.0;
+          step_options.primitive.cut_offset = side * std::min(0.5, e.half.maxCoeff() + 0.03);
           record.faults.push_back("cut-miss: the stroke passes beside '" + step.main + "'");
         }
         if (cf.fail) {

@@ -165,7 +165,7 @@ class Mover {
             std::find(allowed_.begin(), allowed_.end(), c.b) != allowed_.end()) {
           continue;
         }
-        if (c.a == "arm" || c.b == "arm") {
+        if ((c.a == "arm" || c.b == "arm") && c.distance < kCollisionDistance) {
           return fail(PrimitiveStatus::collided,
                       std::string(what) + ": the arm touched '" + (c.a == "arm" ? c.b : c.a) + "'");
         }
@@ -627,6 +627,58 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
   return r;
 }
 
+namespace {
+
+// The hand pose that puts the held tool at `T_world_place` (plus the
+// clearance), from where the tool sits in the fingers now: it turns and
+// slides in them while it cuts and travels.
+Eigen::Isometry3d hand_for_tool_at(PhysicsWorld& world, const std::string& tool,
+                                   const Eigen::Isometry3d& T_world_place, double clearance) {
+  Eigen::Isometry3d T = T_world_place * (world.hand_pose().inverse() * world.pose(tool)).inverse();
+  T.translation().z() += clearance;
+  return T;
+}
+
+// Puts the held `tool` back at `T_world_place` as the cut found it (the
+// knife into its holder's slot): carried over its place at `travel_z`, the
+// hand pose measured again from where the tool sits in the fingers (it turns
+// in them) 3 cm above the place, then down until it presses on something
+// (the slot's floor, or a wall's top when it missed the slot: then it
+// topples, and the loop sees it), opened, and the hand backs away.
+PrimitiveResult put_back_tool(PhysicsWorld& world, const std::string& tool,
+                              const Eigen::Isometry3d& T_world_place, double travel_z,
+                              double opening, const PrimitiveOptions& options) {
+  PrimitiveOptions o = options;
+  o.slip_fraction = -1.0;  // the slip fault strikes on the way to the cut
+  Mover m(world, o);
+  m.target(tool);
+  const auto back_pose = [&] {
+    return hand_for_tool_at(world, tool, T_world_place, options.place_clearance);
+  };
+  lift_and_carry(m, world, tool, back_pose(), travel_z, o);
+  Eigen::Isometry3d above = back_pose();
+  above.translation().z() += 0.03;
+  m.line_move(above, "putting back '" + tool + "'");
+  const Eigen::Isometry3d T_back = back_pose();
+  m.setting_down();
+  m.stop_when([&tool](const std::vector<ContactPair>& contacts) {
+    return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
+      return (c.a == tool || c.b == tool) && c.a != "hand" && c.b != "hand" && c.distance < -0.001;
+    });
+  });
+  m.line_move(T_back, "putting back '" + tool + "'");
+  m.release();
+  m.grip(opening, "the release of '" + tool + "'");
+  // Leaving it: the tool may lean on the fingers or the last link as they go.
+  m.allow(tool);
+  Eigen::Isometry3d retreat = world.hand_pose();
+  retreat.translation().z() += options.approach_height;
+  m.line_move(retreat, "the retreat from '" + tool + "'");
+  return m.finish();
+}
+
+}  // namespace
+
 PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_view knife,
                     const PrimitiveOptions& options) {
   require_valid(options.validate());
@@ -736,43 +788,13 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   up.translation().z() = travel_z;
   m.line_move(up, "the lift of '" + tool + "' out of '" + name + "'");
 
-  // The knife back where it was, as it was: the hand pose from the knife's
-  // place in the fingers now (it may have turned in them), so that the blade
-  // meets the holder's slot.
-  Eigen::Isometry3d T_back =
-      T_world_knife_start * (world.hand_pose().inverse() * world.pose(tool)).inverse();
-  T_back.translation().z() += options.place_clearance;
-  PrimitiveOptions no_slip = options;
-  no_slip.slip_fraction = -1.0;
-  if (!m.failed()) lift_and_carry(m, world, tool, T_back, travel_z, no_slip);
-  // Measured again above the slot (the carry may have turned it further),
-  // then once more 3 cm above its place.
-  const auto back_pose = [&] {
-    Eigen::Isometry3d T =
-        T_world_knife_start * (world.hand_pose().inverse() * world.pose(tool)).inverse();
-    T.translation().z() += options.place_clearance;
-    return T;
-  };
-  if (!m.failed()) {
-    Eigen::Isometry3d above = back_pose();
-    above.translation().z() += 0.03;
-    m.line_move(above, "putting back '" + tool + "'");
-    T_back = back_pose();
+  // The knife back where it was, also when the cut stopped part-way with
+  // the knife still in the fingers (backing off would drop it anywhere).
+  if (touching(world.contacts(), tool, "hand")) {
+    const PrimitiveResult back =
+        put_back_tool(world, tool, T_world_knife_start, travel_z, g.pre_grasp, options);
+    if (!back.ok()) m.fail(back.status, back.message);
   }
-  m.setting_down();
-  // Down until the knife presses on something (the slot's floor, or a wall's
-  // top when it missed the slot: then it topples, and the loop sees it).
-  m.stop_when([tool](const std::vector<ContactPair>& contacts) {
-    return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
-      return (c.a == tool || c.b == tool) && c.a != "hand" && c.b != "hand" && c.distance < -0.001;
-    });
-  });
-  m.line_move(T_back, "putting back '" + tool + "'");
-  m.release();
-  m.grip(g.pre_grasp, "the release of '" + tool + "'");
-  Eigen::Isometry3d retreat = world.hand_pose();
-  retreat.translation().z() += options.approach_height;
-  m.line_move(retreat, "the retreat from '" + tool + "'");
   PrimitiveResult r = m.finish();
   r.separated = separated;
   r.stroked = stroked;
