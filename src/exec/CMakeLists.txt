@@ -4,6 +4,6 @@ aploop_module(exec
           observe.cpp primitives.cpp world_builder.cpp executor.cpp faults.cpp snapshot.cpp
           recovery.cpp
   TESTS arm_kinematics_test.cpp physics_world_test.cpp observe_test.cpp primitives_test.cpp
-        world_builder_test.cpp executor_test.cpp
+        world_builder_test.cpp executor_test.cpp recovery_test.cpp
   DEPS aploop::core aploop::sim aploop::sec Eigen3::Eigen
   PRIVATE_DEPS mujoco::mujoco OpenCV::core)

@@ -106,6 +106,28 @@ TEST(Execute, CutThatNeverSeparatesIsNeverClaimed) {
                run.result.final_scene.present(*run.result.final_scene.find("cucumber piece")));
 }
 
+// A cut that misses: the stroke passes beside the cucumber on the arm's
+// side and is counted as struck (on the far side its start was out of reach,
+// and backing off then dropped the knife mid-air, seeds 2, 3 and 9 of the
+// benchmark); the knife is still in the world's hands, not lost.
+TEST(Execute, CutMissIsAMissThatStrikesAndKeepsTheKnife) {
+  ExecuteOptions options;
+  options.faults.cut_miss = 1.0;
+  options.max_replans = 1;
+  const ScenarioRun run =
+      run_scenario("scenario4", {"cut", "cucumber", "", "knife"}, "kitchen.json", options);
+  print(run.result);
+  EXPECT_FALSE(run.result.achieved());
+  EXPECT_GE(run.result.struck.cut_miss, 1);
+  EXPECT_FALSE(run.world->separated("cucumber"));
+  bool stroked = false;
+  for (const auto& step : run.result.steps) stroked = stroked || step.primitive.stroked;
+  EXPECT_TRUE(stroked) << "the miss is a stroke beside the object, not an unreachable one";
+  const sec::Scene& s = run.result.final_scene;
+  ASSERT_TRUE(s.find("knife").has_value());
+  EXPECT_TRUE(s.present(*s.find("knife")));
+}
+
 TEST(Execute, ActionWithoutAPrimitiveEscalatesAndSaysWhy) {
   // Chop (a piece off the cucumber by hand) has no movement primitive.
   const ScenarioRun run = run_scenario("scenario4", {"chop", "cucumber", "", ""});
@@ -169,6 +191,20 @@ TEST(Faults, PerceptionSlipsAreSeenThroughBySecondLooks) {
   for (const auto& s : r.steps) injected += static_cast<int>(s.faults.size());
   EXPECT_GT(injected, 0);
   ASSERT_TRUE(r.achieved()) << r.reason;
+}
+
+TEST(Faults, StruckFaultsAreCountedPerKind) {
+  FaultInjector injector(parse_faults("dropout=1"), 1);
+  Observation o;
+  o.scene = sec::load_scene(data_dir() / "scenarios" / "scenario1.json");
+  EXPECT_NE(injector.corrupt(o).find("dropout"), std::string::npos);
+  EXPECT_EQ(injector.struck().dropout, 1);
+  EXPECT_EQ(injector.struck().total(), 1);
+  FaultCounts sum;
+  sum += injector.struck();
+  sum += injector.struck();
+  EXPECT_EQ(to_string(sum), "dropout 2");
+  EXPECT_EQ(to_string(FaultCounts{}), "none");
 }
 
 TEST(Faults, GraspThatAlwaysSlipsEscalatesAndNeverClaimsSuccess) {
