@@ -306,6 +306,7 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
     result.final_scene = scene;
     const Observation truth = observe_contacts(world, scene, options.observe);
     result.truth_agrees = truth.at_rest() && sec::compare_scenes(scene, truth.scene).empty();
+    result.struck = faults.struck();
     result.sim_time = world.time() - t0;
     result.wall_time = wall.elapsed_seconds();
     return result;
@@ -352,10 +353,18 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       if (step.action->name == "cut") {
         const CutFault cf = faults.draw_cut();
         if (cf.miss) {
-          // Beyond the object's end along the cut plane's normal.
+          // Beyond the object's end along the cut plane's normal, on the
+          // side nearer the arm: on the far side the stroke's start was out
+          // of reach (measured in scenario 4), and a miss should be a miss.
           const PhysicsBody& b = body_named(world, step.main);
           const BodyExtent e = body_extent(b);
-          step_options.primitive.cut_offset = std::min(0.5, e.half.maxCoeff() + 0.03);
+          const Eigen::Isometry3d T = world.pose(step.main);
+          const Eigen::Vector3d n =
+              T.linear() * (b.split ? b.split->plane_normal : Eigen::Vector3d::UnitX());
+          const Eigen::Vector3d to_base =
+              world.options().T_world_base.translation() - T * e.center_body;
+          const double side = n.head<2>().dot(to_base.head<2>()) >= 0.0 ? 1.0 : -1.0;
+          step_options.primitive.cut_offset = side * std::min(0.5, e.half.maxCoeff() + 0.03);
           record.faults.push_back("cut-miss: the stroke passes beside '" + step.main + "'");
         }
         if (cf.fail) {
@@ -365,12 +374,20 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       }
       bool supported = true;
       record.primitive = run_step(world, step, observed.scene, step_options, supported);
+      if (record.primitive.stroked) {
+        // A cut fault strikes only if the stroke happened (not when the
+        // knife was lost on the way to it).
+        faults.struck().cut_miss += step_options.primitive.cut_offset != 0.0 ? 1 : 0;
+        faults.struck().cut_fail += step_options.primitive.cut_fails ? 1 : 0;
+      }
       // Stopped part-way, the hand may still hold or touch something: away
       // from it before looking, so that the next primitive starts free.
       if (supported && !record.primitive.ok()) (void)back_off(world, options.primitive);
       if (step_options.primitive.slip_fraction >= 0.0 &&
           record.primitive.status == PrimitiveStatus::slipped) {
         record.faults.push_back("slip: the grasp opened during the transport");
+        ++faults.struck().slip;
+        if (step.action->name == "cut") ++faults.struck().knife_drop;
       }
       if (record.primitive.content_in_target >= 0.0) {
         result.poured_fraction = record.primitive.content_in_target;
