@@ -85,6 +85,64 @@ bool slender(const std::vector<Eigen::Vector3f>& A, const Eigen::Vector3d& up) {
   return hi - lo > 4 * (whi - wlo);
 }
 
+/// An object as a solid: below each visible voxel it continues down through
+/// space no view saw free (objects stand on something; the part of a knife
+/// inside its holder, or of a cup inside a bowl, is hidden by the other
+/// object), down to `floor` above the table or to within a voxel of
+/// `other`'s voxels, by at most `depth`. The cells it adds.
+std::vector<Eigen::Vector3f> solid_below(const Observation& obs,
+                                         const std::vector<Eigen::Vector3f>& voxels,
+                                         const std::vector<Eigen::Vector3f>& other, double floor,
+                                         double depth) {
+  std::vector<Eigen::Vector3f> out;
+  if (obs.views.empty()) return out;
+  const float g = obs.voxel_size;
+  const PointIndex io(other, 2 * g);
+  const Eigen::Vector3f down = -obs.table.normal.cast<float>();
+  for (const auto& p : voxels)
+    for (int k = 1; k * g <= depth; ++k) {
+      const Eigen::Vector3f q = p + down * (k * g);
+      if (obs.table.height(q) < floor + g / 2 || io.any_within(q, g)) break;
+      bool seen_free = false;
+      for (const auto& v : obs.views) seen_free |= v.probe(q, g).seen == Seen::kFree;
+      if (seen_free) break;
+      out.push_back(q);
+    }
+  return out;
+}
+
+/// The axis along which a slender object inserted into its support is
+/// withdrawn, pointing out of the support: the table normal, unless the
+/// object's long axis (PCA of its voxels) is well defined (twice as long as
+/// wide) and tilted from it by more than twice its own resolution,
+/// atan(voxel / length). The voxels resolve the long axis only to 1.4-3.1
+/// deg (the knife of geo3, 5 mm voxels: its one-sided faces tilt it), and
+/// not at all for a blade about as wide as it stands out of its holder;
+/// both are coarser than a slot's play. The table normal is known to about
+/// 0.05 deg, and an object that stands in a holder stands upright.
+Eigen::Vector3d withdrawal_axis(const std::vector<Eigen::Vector3f>& voxels,
+                                const Eigen::Vector3d& up, float voxel) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : voxels) mean += p.cast<double>();
+  mean /= static_cast<double>(voxels.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : voxels) {
+    const Eigen::Vector3d q = p.cast<double>() - mean;
+    cov += q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(cov);
+  if (!(pca.eigenvalues()(2) > 4 * pca.eigenvalues()(1))) return up;
+  Eigen::Vector3d axis = pca.eigenvectors().col(2);
+  if (axis.dot(up) < 0) axis = -axis;
+  double lo = std::numeric_limits<double>::max(), hi = -lo;
+  for (const auto& p : voxels) {
+    const double s = axis.dot(p.cast<double>());
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  const double resolution = std::atan(voxel / std::max(hi - lo, double(voxel)));
+  return std::acos(std::clamp(axis.dot(up), -1.0, 1.0)) <= 2 * resolution ? up : axis;
+}
+
 }  // namespace
 
 namespace {
@@ -326,27 +384,22 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   // (an object too slender to stand on its own footprint -- a knife, a
   // pen, a spoon -- is inserted into its support instead: it continues down
   // through the space its support hides).
-  const double floor_height = known(a) && !slender(A, up) ? supports.rest_height[a] : 0.0;
+  const bool a_slender = slender(A, up);
+  const double floor_height = known(a) && !a_slender ? supports.rest_height[a] : 0.0;
+  // A is inserted into B (a knife into its holder), or B into A.
+  const bool a_inserted = a_on_b && a_slender;
 
   // 0. A as a solid: below each visible voxel, A continues down through
   // space no view saw free (objects stand on something; the part of a knife
   // inside its holder, or of a cup inside a bowl, is hidden by the other
   // object), down to the table or to B's points.
   std::vector<Eigen::Vector3f> samples(A.begin(), A.end());
-  if (!obs.views.empty()) {
+  {
     static const std::vector<Eigen::Vector3f> kNoVoxels;
-    const PointIndex ib(b == kTable ? kNoVoxels : obs.objects[static_cast<std::size_t>(b)].voxels,
-                        2 * g);
-    const Eigen::Vector3f down = -up.cast<float>();
-    for (const auto& p : A)
-      for (int k = 1; k * g <= o.hidden_depth; ++k) {
-        const Eigen::Vector3f q = p + down * (k * g);
-        if (obs.table.height(q) < floor_height + g / 2 || ib.any_within(q, g)) break;
-        bool seen_free = false;
-        for (const auto& v : obs.views) seen_free |= v.probe(q, g).seen == Seen::kFree;
-        if (seen_free) break;
-        samples.push_back(q);
-      }
+    const auto below = solid_below(
+        obs, A, b == kTable ? kNoVoxels : obs.objects[static_cast<std::size_t>(b)].voxels,
+        floor_height, o.hidden_depth);
+    samples.insert(samples.end(), below.begin(), below.end());
   }
   // 0b. (span_own_top) A's own top continues under what stands on it: the
   // unseen cells that A's surface spans, as for B below. Without them a box
@@ -383,8 +436,9 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   // B rests on its support, so it does not reach below the support's top
   // under it (unless it is slender and inserted): hidden space lower than
   // that is not B's (it is often A's own top, shadowed by B standing on it).
-  const double b_floor =
-      known(b) && !slender(Bob.voxels, up) ? supports.rest_height[b] - g / 2 : 0.0;
+  const bool b_slender = slender(Bob.voxels, up);
+  const double b_floor = known(b) && !b_slender ? supports.rest_height[b] - g / 2 : 0.0;
+  const bool b_inserted = b_on_a && b_slender;
   r.samples = samples.size();
   const PointIndex ia(samples, 2 * g);
   // 1. B's obstacle: its voxels themselves (not inflated: at a contact the
@@ -403,6 +457,11 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   std::vector<Eigen::Vector3f> cells;
   for (const auto& q : Bob.voxels)
     if (inside(q)) cells.push_back(q);
+  // B inserted into A is a solid too, as A is in step 0: the blade of a
+  // knife inside the holder that moves.
+  if (b_inserted)
+    for (const auto& q : solid_below(obs, Bob.voxels, A, 0.0, o.hidden_depth))
+      if (inside(q)) cells.push_back(q);
   if (!obs.views.empty()) {
     std::vector<bool> tried(std::size_t(n.x()) * n.y() * n.z(), false);
     for (const auto& q : Bob.voxels) {
@@ -588,6 +647,23 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
     if (contact && lattice.direction(i).dot(*contact) > contact_limit) r.free.set(i, false);
     const double du = lattice.direction(i).dot(up);
     if ((a_on_b && du < tilt) || (b_on_a && du > -tilt)) r.free.set(i, false);
+  }
+  // 6. An inserted object got in along its axis, so it comes out along it:
+  // a sweep whose cone does not hold the withdrawal axis (an empty cone, or
+  // stray directions through the gaps of interleaved points) has met a fit
+  // closer than the sensor resolves. A knife in geo3 has 2 mm of play, which
+  // the depth quantisation at 1 m (about 3 mm) exceeds, so its points and
+  // the slot's interleave, and its true cone (2 directions within 1.5 deg of
+  // the axis) is below the sweep's resolution, asin(voxel / travel). The
+  // cone is then the one lattice direction nearest the axis: the smallest
+  // cone that is right for every play.
+  if (a_inserted || b_inserted) {
+    const Eigen::Vector3d axis = withdrawal_axis(a_inserted ? A : Bob.voxels, up, g);
+    const std::size_t out = lattice.nearest(a_inserted ? axis : Eigen::Vector3d(-axis));
+    if (!r.free.test(out)) {
+      r.free = DirectionSet(o.directions);
+      r.free.set(out);
+    }
   }
   return r;
 }

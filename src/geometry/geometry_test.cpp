@@ -107,34 +107,52 @@ TEST(Geometry, KnifeInAHolder) {
   const Box knife{{0, 0, 0.08}, {0.001, 0.025, 0.07}, 2};
   auto boxes = holder;
   boxes.push_back(knife);
-  const auto views = views_of(boxes, {-0.6, -0.25, 0.5}, {0, 0, 0.07});
   const LabelTable names = labels({{2, "knife"}, {H, "holder"}});
-  ObserveOptions oo;
-  oo.voxel_size = 0.003f;
-  const Observation obs = observe(views, &names, oo, "knife.pcd");
-  SemOptions so;
-  so.noise_scale = 0;
-  const SemResult sem = extract_sem(obs, so);
-  const auto k = *sem.scene.find("knife"), h = *sem.scene.find("holder");
-  EXPECT_TRUE(sem.scene.touching(k, h));
-  EXPECT_EQ(sem.scene.support(k), static_cast<int>(h));
-  const auto truth =
-      testing::sweep_truth({knife}, holder, false, ConeOptions{}.travel, kDefaultDirectionCount);
-  const ConeResult ours = access_cone(obs, 0, 1, ConeMethod::kFreeSpace, {}, sem.supports);
-  const Verdict v = judge(ours.free, truth);
-  // The true cone is tiny (the knife can only be pulled out nearly straight
-  // up: about 3 deg); ours is never wrong (no direction that the holder
-  // blocks is called free) but it is below our angular resolution
-  // (asin(voxel / travel) = 1.7 deg here, plus the voxel grid), so it comes out empty: a
-  // documented miss (docs/geometry.md, "Failure cases").
-  EXPECT_LT(truth.fraction(), 0.005);
-  EXPECT_TRUE(ours.free.is_subset_of(truth)) << "free " << ours.free.count();
-  // The knife is blocked sideways by the holder: every horizontal
-  // direction is forbidden.
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
-                                   Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, -1, 0)})
-    EXPECT_FALSE(ours.free.contains(d)) << d.transpose();
-  (void)v;
+  const double travel = ConeOptions{}.travel;
+  // The true cones are tiny: the knife comes out only within about 2.5 deg
+  // of straight up (3 mm of play over the 7 cm inside the slot), the holder
+  // leaves the knife only straight down.
+  const auto truth_knife =
+      testing::sweep_truth({knife}, holder, false, travel, kDefaultDirectionCount);
+  const auto truth_holder =
+      testing::sweep_truth(holder, {knife}, false, travel, kDefaultDirectionCount);
+  EXPECT_LT(truth_knife.fraction(), 0.005);
+  EXPECT_LT(truth_holder.fraction(), 0.005);
+  // Without noise and with the sensor's depth noise (sigma 1.4 mm at 0.8 m,
+  // half the play: the knife's points and the slot's interleave).
+  for (const double noise : {0.0, 1.0}) {
+    SCOPED_TRACE("noise " + std::to_string(noise));
+    const auto views = views_of(boxes, {-0.6, -0.25, 0.5}, {0, 0, 0.07}, 3, noise);
+    ObserveOptions oo;
+    oo.voxel_size = 0.003f;
+    const Observation obs = observe(views, &names, oo, "knife.pcd");
+    SemOptions so;
+    so.noise_scale = noise;
+    const SemResult sem = extract_sem(obs, so);
+    const auto k = *sem.scene.find("knife"), h = *sem.scene.find("holder");
+    EXPECT_TRUE(sem.scene.touching(k, h));
+    EXPECT_EQ(sem.scene.support(k), static_cast<int>(h));
+    const int ko = static_cast<int>(*obs.find("knife")), ho = static_cast<int>(*obs.find("holder"));
+    // Both cones are right (inside the true ones, not empty) and centred
+    // in them: the knife is pulled out along its axis, the holder moves off
+    // it along the axis the other way -- not only "never wrong".
+    const ConeResult out = access_cone(obs, ko, ho, ConeMethod::kFreeSpace, {}, sem.supports);
+    const Verdict v = judge(out.free, truth_knife);
+    EXPECT_TRUE(v.strict) << "free " << out.free.count() << ", wrong "
+                          << (out.free - truth_knife).count();
+    EXPECT_TRUE(v.relaxed);
+    EXPECT_TRUE(out.free.contains(Eigen::Vector3d::UnitZ()));
+    const ConeResult off = access_cone(obs, ho, ko, ConeMethod::kFreeSpace, {}, sem.supports);
+    const Verdict w = judge(off.free, truth_holder);
+    EXPECT_TRUE(w.strict) << "free " << off.free.count() << ", wrong "
+                          << (off.free - truth_holder).count();
+    EXPECT_TRUE(w.relaxed);
+    // The knife is blocked sideways by the holder: every horizontal
+    // direction is forbidden.
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
+                                     Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, -1, 0)})
+      EXPECT_FALSE(out.free.contains(d)) << d.transpose();
+  }
 }
 
 TEST(Geometry, CameraFrameCloudNeedsNoZUp) {
