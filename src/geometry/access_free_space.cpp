@@ -27,6 +27,7 @@
 #include <numbers>
 #include <optional>
 #include <tuple>
+#include <unordered_set>
 
 #include "access_methods.hpp"
 #include "aploop/core/error.hpp"
@@ -108,6 +109,41 @@ std::vector<Eigen::Vector3f> solid_below(const Observation& obs,
       if (seen_free) break;
       out.push_back(q);
     }
+  return out;
+}
+
+/// The cells (voxel-grid centres) behind `voxels` along the viewing rays
+/// that the object `label` hides and no view sees free, at least `floor`
+/// above the table, not within a voxel of `other`, and no deeper than the
+/// object's largest visible extent (at most `depth`).
+std::vector<Eigen::Vector3f> hidden_behind(const Observation& obs,
+                                           const std::vector<Eigen::Vector3f>& voxels,
+                                           std::uint32_t label,
+                                           const std::vector<Eigen::Vector3f>& other, double floor,
+                                           double depth) {
+  std::vector<Eigen::Vector3f> out;
+  if (obs.views.empty() || voxels.empty()) return out;
+  const float g = obs.voxel_size;
+  Box box;
+  for (const auto& p : voxels) box.add(p);
+  const float deep = std::min(static_cast<float>(depth), (box.hi - box.lo).maxCoeff());
+  const PointIndex io(other, 2 * g);
+  std::unordered_set<std::int64_t> tried;
+  for (const auto& p : voxels) {
+    const Eigen::Vector3f ray = (p - obs.viewpoint).normalized();
+    for (int k = 1; k * g <= deep; ++k) {
+      const Eigen::Vector3f cg = ((p + ray * (k * g)) / g).array().floor();
+      const Eigen::Vector3i c = cg.cast<int>();
+      const std::int64_t key = (std::int64_t(c.x() & 0x1fffff) << 42) |
+                               (std::int64_t(c.y() & 0x1fffff) << 21) |
+                               std::int64_t(c.z() & 0x1fffff);
+      if (!tried.insert(key).second) continue;
+      const Eigen::Vector3f centre = (cg.array() + 0.5f).matrix() * g;
+      if (obs.table.height(centre) >= floor && !io.any_within(centre, g) &&
+          hidden_by(obs, label, centre, g, deep))
+        out.push_back(centre);
+    }
+  }
   return out;
 }
 
@@ -411,6 +447,19 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
     for (const auto& p : A) ab.add(p);
     const auto own =
         spanned_hidden_cells(obs, A, ab.lo, ab.hi, floor_height + g / 2, ib, o.hidden_depth);
+    samples.insert(samples.end(), own.begin(), own.end());
+  }
+  // 0c. A's own back: the cells behind A's visible voxels along the viewing
+  // rays that A hides and no view sees free, as for B in step 1, but only
+  // as deep as A is wide (its largest visible extent): a ball seen from the
+  // front is its front half, and moving away from the sensor its hidden back
+  // leads. Without it A reaches B up to A's depth later than it does, and a
+  // pair apart on the table gets wrong free directions toward B (the most
+  // frequent strict miss of the random tables, docs/benchmarks.md).
+  if (o.own_back && b != kTable && !obs.views.empty()) {
+    const auto own = hidden_behind(obs, A, obs.objects[static_cast<std::size_t>(a)].label,
+                                   obs.objects[static_cast<std::size_t>(b)].voxels,
+                                   floor_height + g / 2, o.hidden_depth);
     samples.insert(samples.end(), own.begin(), own.end());
   }
   if (b == kTable) {

@@ -55,6 +55,9 @@ struct ConeOptions {
   /// (the top of a box under a stack), like B's. Off by default: measured on
   /// geo1-3 and 3 random tables only (docs/benchmarks.md).
   bool span_own_top = false;
+  /// Ours: A's hidden back (behind its visible voxels along the viewing
+  /// rays, as deep as A is wide) is A's too.
+  bool own_back = true;
 
   [[nodiscard]] std::string validate(std::string_view owner = "cones") const;
 };
