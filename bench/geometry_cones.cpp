@@ -11,6 +11,7 @@
 //  - the time of SEM + cones of a 10-object table from one 640x480 view.
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -47,10 +48,12 @@ double thread_cpu_seconds() {
 
 struct Tally {
   int n = 0, strict = 0, relaxed = 0;
+  int empty = 0;  ///< strict failures with an empty cone (the others hold a wrong direction)
   double iou = 0, centre_deg = 0;
   int centres = 0;
   void add(const DirectionSet& c, const DirectionSet& t) {
     ++n;
+    empty += c.empty();
     const auto cc = c.centre();
     strict += !c.empty() && c.is_subset_of(t);
     relaxed += cc && t.contains(*cc);
@@ -59,7 +62,7 @@ struct Tally {
       centre_deg += angular_distance(*cc, *t.centre()) * 180 / std::numbers::pi, ++centres;
   }
   Tally& operator+=(const Tally& o) {
-    n += o.n, strict += o.strict, relaxed += o.relaxed, iou += o.iou;
+    n += o.n, strict += o.strict, relaxed += o.relaxed, iou += o.iou, empty += o.empty;
     centre_deg += o.centre_deg, centres += o.centres;
     return *this;
   }
@@ -72,7 +75,7 @@ struct Tally {
         << (n ? 100.0 * strict / n : 0) << " %  relaxed " << std::setw(5)
         << (n ? 100.0 * relaxed / n : 0) << " %  IoU " << std::setprecision(2) << (n ? iou / n : 0)
         << "  centre err " << std::setprecision(1) << (centres ? centre_deg / centres : 0)
-        << " deg\n";
+        << " deg  (strict misses: " << n - strict - empty << " wrong, " << empty << " empty)\n";
   }
 };
 
@@ -172,6 +175,7 @@ std::uint64_t hash(const DirectionSet& d) {
 /// What one table gives.
 struct TableResult {
   std::map<std::string, Tally> thesis_pair, ours_pair;  // per ordered pair
+  std::map<std::string, Tally> ours_class;  // ours, single view, per kind of pair (--breakdown)
   Tally thesis, ours, fused;
   std::map<std::string, PR> sem_touch, sem_support;
   std::vector<std::string> errors;  ///< runs refused with an error
@@ -184,13 +188,14 @@ struct TableResult {
 /// fused) and its SEM at noise 0, 1, 2; `tmp` is its own scratch folder.
 TableResult run_table(const std::string& wname, const sim::TabletopWorld& world, PerceiveOptions po,
                       bool skip_segmented, bool sensor_noise_only, bool dumping, int threads,
-                      const fs::path& tmp) {
+                      double cone_noise, const fs::path& tmp) {
   TableResult result;
   Times& times = result.times;
   std::ostringstream dump;
   CpuClock clock;
   // --- cones at the sensor's noise ---
-  const fs::path dir = render(world, 1.0, true, 7, tmp / "n1", threads);
+  const fs::path dir = render(world, cone_noise, true, 7, tmp / "n1", threads);
+  po.sem.noise_scale = cone_noise;  // (the SEM that feeds the cones)
   const sim::TruthFile truth = sim::read_tabletop_truth(dir / "truth.json");
   times.truth = clock.elapsed_seconds();
   po.cones.travel = truth.options.sweep_distance;
@@ -213,8 +218,24 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
       }
     }
     times.perceive = clock.elapsed_seconds();
+    const auto kind_of = [&](const std::string& name) {
+      for (const auto& ob : truth.objects)
+        if (ob.name == name) return ob.kind;
+      return std::string("?");
+    };
+    const auto has = [](const auto& list, const std::string& a, const std::string& b) {
+      return std::find(list.begin(), list.end(), std::pair(a, b)) != list.end();
+    };
     for (const auto& acc : truth.access) {
       const std::string key = wname + ": " + acc.from + " -> " + acc.to;
+      // The kind of pair: the kinds, and how they touch in the truth.
+      const std::string relation =
+          has(truth.supports, acc.from, acc.to)   ? "rests on"
+          : has(truth.supports, acc.to, acc.from) ? "carries"
+          : has(truth.touching, acc.from, acc.to) || has(truth.touching, acc.to, acc.from)
+              ? "touches"
+              : "near";
+      const std::string kind_key = kind_of(acc.from) + " " + relation + " " + kind_of(acc.to);
       const auto cone = [&](const Perception& p, ConeMethod m, const std::string& view,
                             double& seconds, int& count) -> std::optional<DirectionSet> {
         const auto& obs = p.observation;
@@ -244,6 +265,7 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
         }
         if (auto c = cone(*s, ConeMethod::kFreeSpace, view, times.ours, times.ours_n)) {
           result.ours.add(*c, acc.free), result.ours_pair[key].add(*c, acc.free);
+          result.ours_class[kind_key].add(*c, acc.free);
         }
       }
     }
@@ -256,10 +278,11 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
   for (const auto& [a, b] : truth.touching) t_touch.insert(sorted(a, b));
   for (const auto& s : truth.supports) t_sup.insert(s);
   for (double noise : {0.0, 1.0, 2.0}) {
-    if (sensor_noise_only && noise != 1.0) continue;
-    const fs::path d = noise == 1.0 ? dir : render(world, noise, false, 7, tmp / "nx", threads);
+    if (sensor_noise_only && noise != cone_noise) continue;
+    const fs::path d =
+        noise == cone_noise ? dir : render(world, noise, false, 7, tmp / "nx", threads);
     // (at noise 1 from labels the fused perception above is this very run)
-    const SceneInput sin = noise == 1.0 ? in : read_scene_input(d, ro);
+    const SceneInput sin = noise == cone_noise ? in : read_scene_input(d, ro);
     for (const std::string mode : {"labels", "lccp", "euclidean"}) {
       if (skip_segmented && mode != "labels") continue;
       const std::string key = mode + " noise " + std::to_string(static_cast<int>(noise));
@@ -269,7 +292,7 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
         so.observe.use_labels = mode == "labels";
         so.observe.segment = mode == "lccp" ? SegmentMethod::kLccp : SegmentMethod::kEuclidean;
         std::optional<SemResult> run;
-        if (mode == "labels" && noise == 1.0 && fused_sem) {
+        if (mode == "labels" && noise == cone_noise && fused_sem) {
           run = fused_sem;
         } else {
           Observation obs = observe(sin.views, &*sin.labels, so.observe, sin.source);
@@ -315,9 +338,20 @@ int main(int argc, char** argv) {
   bool span_own_top = false;
   app.add_flag("--span-own-top", span_own_top,
                "Ours with ConeOptions::span_own_top (A's top spans what is hidden under a stack)");
+  double cone_noise = 1.0;
+  app.add_option("--cone-noise", cone_noise,
+                 "Depth noise of the cone renders (x the sensor's: 0, 1 or 2)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({0.0, 1.0, 2.0}));
+  bool no_own_back = false;
+  app.add_flag("--no-own-back", no_own_back,
+               "Ours without ConeOptions::own_back (A's hidden back is not A's)");
   bool sensor_noise_only = false;
   app.add_flag("--sensor-noise-only", sensor_noise_only,
-               "SEM only at the sensor's noise (no renders at noise 0 and 2): for long cone runs");
+               "SEM only at the cones' noise (--cone-noise; no other renders): for long cone runs");
+  bool breakdown = false;
+  app.add_flag("--breakdown", breakdown,
+               "Ours per kind of pair and the worst pairs over all tables (single views)");
   bool speed_only = false;
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
   int jobs = 1;
@@ -358,6 +392,7 @@ int main(int argc, char** argv) {
     PerceiveOptions po;
     po.esec = false;
     po.cones.span_own_top = span_own_top;
+    po.cones.own_back = !no_own_back;
     if (speed_only) worlds.clear();
     std::ofstream dump;
     if (!dump_path.empty()) {
@@ -374,7 +409,7 @@ int main(int argc, char** argv) {
     parallel_for(worlds.size(), jobs, [&](std::size_t k) {
       results[k] =
           run_table(worlds[k].first, worlds[k].second, po, skip_segmented, sensor_noise_only,
-                    !dump_path.empty(), jobs > 1 ? 1 : 0, tmp / std::to_string(k));
+                    !dump_path.empty(), jobs > 1 ? 1 : 0, cone_noise, tmp / std::to_string(k));
       const std::lock_guard<std::mutex> lock(progress);
       ++done_tables;
       const Times& t = results[k].times;
@@ -397,6 +432,7 @@ int main(int argc, char** argv) {
     std::map<std::string, Tally> thesis_pair, ours_pair;  // geo scenes, per ordered pair
     Tally thesis_all, ours_all, fused_all, thesis_geo, ours_geo, fused_geo;
     std::map<std::string, PR> sem_touch, sem_support;
+    std::map<std::string, Tally> ours_class, ours_every_pair;
     Times total;
     int failures = 0;
     for (std::size_t k = 0; k < worlds.size(); ++k) {
@@ -408,6 +444,8 @@ int main(int argc, char** argv) {
         for (const auto& [key, t] : r.thesis_pair) thesis_pair[key] += t;
         for (const auto& [key, t] : r.ours_pair) ours_pair[key] += t;
       }
+      for (const auto& [key, t] : r.ours_class) ours_class[key] += t;
+      for (const auto& [key, t] : r.ours_pair) ours_every_pair[key] += t;
       for (const auto& [key, pr] : r.sem_touch) sem_touch[key] += pr;
       for (const auto& [key, pr] : r.sem_support) sem_support[key] += pr;
       failures += static_cast<int>(r.errors.size());
@@ -430,6 +468,23 @@ int main(int argc, char** argv) {
       thesis_all.print("thesis, single view");
       ours_all.print("ours, single view");
       fused_all.print("ours, 10 views fused");
+      if (breakdown) {
+        // Where the strict misses are: by kind of pair, most misses first,
+        // and the 30 pairs with most misses.
+        const auto by_misses = [](const std::map<std::string, Tally>& m) {
+          std::vector<std::pair<std::string, Tally>> v(m.begin(), m.end());
+          std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+            return a.second.n - a.second.strict > b.second.n - b.second.strict;
+          });
+          return v;
+        };
+        std::cout << "Ours, single view, per kind of pair (most strict misses first):\n";
+        for (const auto& [key, t] : by_misses(ours_class)) t.print(key);
+        std::cout << "Ours, single view, the 30 pairs with most strict misses:\n";
+        const auto worst = by_misses(ours_every_pair);
+        for (std::size_t k = 0; k < std::min<std::size_t>(30, worst.size()); ++k)
+          worst[k].second.print(worst[k].first);
+      }
       std::cout << "SEM (10 views fused), touching pairs | supports:\n";
       for (const auto& [key, pr] : sem_touch)
         std::cout << "  " << std::left << std::setw(20) << key << std::right << pr.text() << " | "
