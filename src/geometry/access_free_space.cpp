@@ -455,8 +455,12 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
   // front is its front half, and moving away from the sensor its hidden back
   // leads. Without it A reaches B up to A's depth later than it does, and a
   // pair apart on the table gets wrong free directions toward B (the most
-  // frequent strict miss of the random tables, docs/benchmarks.md).
-  if (o.own_back && b != kTable && !obs.views.empty()) {
+  // frequent strict miss of the random tables, docs/benchmarks.md). Not for
+  // a pair in contact: the space A hides may then be B's (a cube's shadow
+  // falls into the wall of the L-block it stands against), and it is left
+  // to neither.
+  if (o.own_back && b != kTable && !obs.views.empty() && !a_on_b && !b_on_a &&
+      !supports.touch(a, b)) {
     const auto own = hidden_behind(obs, A, obs.objects[static_cast<std::size_t>(a)].label,
                                    obs.objects[static_cast<std::size_t>(b)].voxels,
                                    floor_height + g / 2, o.hidden_depth);

@@ -56,7 +56,7 @@ struct ConeOptions {
   /// geo1-3 and 3 random tables only (docs/benchmarks.md).
   bool span_own_top = false;
   /// Ours: A's hidden back (behind its visible voxels along the viewing
-  /// rays, as deep as A is wide) is A's too.
+  /// rays, as deep as A is wide) is A's too, for pairs not in contact.
   bool own_back = true;
 
   [[nodiscard]] std::string validate(std::string_view owner = "cones") const;
