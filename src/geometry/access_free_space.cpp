@@ -114,18 +114,22 @@ std::vector<Eigen::Vector3f> solid_below(const Observation& obs,
 
 /// The cells (voxel-grid centres) behind `voxels` along the viewing rays
 /// that the object `label` hides and no view sees free, at least `floor`
-/// above the table, not within a voxel of `other`, and no deeper than the
-/// object's largest visible extent (at most `depth`).
+/// above the table, not within a voxel of `other`, no deeper than the
+/// object's largest visible extent (at most `depth`), and within `reach` of
+/// `other`'s box (farther cells cannot meet it). A ray's march stops at its
+/// first cell that is not the object's: it has left the shadow.
 std::vector<Eigen::Vector3f> hidden_behind(const Observation& obs,
                                            const std::vector<Eigen::Vector3f>& voxels,
                                            std::uint32_t label,
                                            const std::vector<Eigen::Vector3f>& other, double floor,
-                                           double depth) {
+                                           double depth, float reach) {
   std::vector<Eigen::Vector3f> out;
   if (obs.views.empty() || voxels.empty()) return out;
   const float g = obs.voxel_size;
-  Box box;
+  Box box, near;
   for (const auto& p : voxels) box.add(p);
+  for (const auto& q : other) near.add(q);
+  near.lo.array() -= reach, near.hi.array() += reach;
   const float deep = std::min(static_cast<float>(depth), (box.hi - box.lo).maxCoeff());
   const PointIndex io(other, 2 * g);
   std::unordered_set<std::int64_t> tried;
@@ -133,15 +137,18 @@ std::vector<Eigen::Vector3f> hidden_behind(const Observation& obs,
     const Eigen::Vector3f ray = (p - obs.viewpoint).normalized();
     for (int k = 1; k * g <= deep; ++k) {
       const Eigen::Vector3f cg = ((p + ray * (k * g)) / g).array().floor();
+      const Eigen::Vector3f centre = (cg.array() + 0.5f).matrix() * g;
+      if (!(centre.array() >= near.lo.array()).all() || !(centre.array() <= near.hi.array()).all())
+        continue;
       const Eigen::Vector3i c = cg.cast<int>();
       const std::int64_t key = (std::int64_t(c.x() & 0x1fffff) << 42) |
                                (std::int64_t(c.y() & 0x1fffff) << 21) |
                                std::int64_t(c.z() & 0x1fffff);
       if (!tried.insert(key).second) continue;
-      const Eigen::Vector3f centre = (cg.array() + 0.5f).matrix() * g;
-      if (obs.table.height(centre) >= floor && !io.any_within(centre, g) &&
-          hidden_by(obs, label, centre, g, deep))
-        out.push_back(centre);
+      if (obs.table.height(centre) < floor || io.any_within(centre, g) ||
+          !hidden_by(obs, label, centre, g, deep))
+        break;
+      out.push_back(centre);
     }
   }
   return out;
@@ -463,7 +470,7 @@ ConeResult free_space_cone(const Observation& obs, int a, int b, const ConeOptio
       !supports.touch(a, b)) {
     const auto own = hidden_behind(obs, A, obs.objects[static_cast<std::size_t>(a)].label,
                                    obs.objects[static_cast<std::size_t>(b)].voxels,
-                                   floor_height + g / 2, o.hidden_depth);
+                                   floor_height + g / 2, o.hidden_depth, L + 2 * g);
     samples.insert(samples.end(), own.begin(), own.end());
   }
   if (b == kTable) {
