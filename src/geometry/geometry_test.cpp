@@ -155,6 +155,37 @@ TEST(Geometry, KnifeInAHolder) {
   }
 }
 
+TEST(Geometry, HiddenBackOfAnObjectApartLeadsTowardTheOneBehind) {
+  // Seen from low in front, a box shows only its front face; 6 cm behind it
+  // stands a taller box. Moved 10 cm straight back, the front face alone
+  // would stop short of the far box, the whole box would not: its hidden
+  // back (own_back) is what reaches it.
+  const Box front{{0, -0.06, 0.03}, {0.03, 0.03, 0.03}, 2},
+      back{{0, 0.06, 0.06}, {0.03, 0.03, 0.06}, 3};
+  const auto views = views_of({front, back}, {0.0, -0.8, 0.045}, {0, 0, 0.03}, 1);
+  const LabelTable names = labels({{2, "front"}, {3, "back"}});
+  const Observation obs = observe(views, &names, {}, "apart.pcd");
+  SemOptions so;
+  so.noise_scale = 0;
+  const SemResult sem = extract_sem(obs, so);
+  EXPECT_FALSE(sem.supports.touch(0, 1));
+  ConeOptions co;
+  co.directions = 2000;  // (enough here, and a fifth of the exact sweep's time)
+  const auto truth = testing::sweep_truth({front}, {back}, false, co.travel, co.directions);
+  ASSERT_FALSE(truth.contains(Eigen::Vector3d::UnitY()));
+  const ConeResult ours = access_cone(obs, 0, 1, ConeMethod::kFreeSpace, co, sem.supports);
+  EXPECT_TRUE(judge(ours.free, truth).relaxed);
+  EXPECT_FALSE(ours.free.contains(Eigen::Vector3d::UnitY()));
+  // Without A's hidden back, straight back is called free, and more of the
+  // cone is wrong. (Some stays wrong with it: the lower front of the far
+  // box, which the near one hides, is known to nobody.)
+  ConeOptions no_back = co;
+  no_back.own_back = false;
+  const ConeResult visible = access_cone(obs, 0, 1, ConeMethod::kFreeSpace, no_back, sem.supports);
+  EXPECT_TRUE(visible.free.contains(Eigen::Vector3d::UnitY()));
+  EXPECT_LT((ours.free - truth).count(), (visible.free - truth).count());
+}
+
 TEST(Geometry, CameraFrameCloudNeedsNoZUp) {
   // The box-on-table scene expressed in the camera frame of its view, as a
   // user's real cloud is: up is then whatever the table says.
