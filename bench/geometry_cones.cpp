@@ -335,9 +335,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", seed, "First random table's seed")->capture_default_str();
   app.add_flag("--no-segmented", skip_segmented, "Skip the LCCP / Euclidean SEM runs");
-  bool span_own_top = false;
-  app.add_flag("--span-own-top", span_own_top,
-               "Ours with ConeOptions::span_own_top (A's top spans what is hidden under a stack)");
+  bool no_span_own_top = false;
+  app.add_flag(
+      "--no-span-own-top", no_span_own_top,
+      "Ours without ConeOptions::span_own_top (A's top spans what is hidden under a stack)");
   double cone_noise = 1.0;
   app.add_option("--cone-noise", cone_noise,
                  "Depth noise of the cone renders (x the sensor's: 0, 1 or 2)")
@@ -391,7 +392,7 @@ int main(int argc, char** argv) {
 
     PerceiveOptions po;
     po.esec = false;
-    po.cones.span_own_top = span_own_top;
+    po.cones.span_own_top = !no_span_own_top;
     po.cones.own_back = !no_own_back;
     if (speed_only) worlds.clear();
     std::ofstream dump;

@@ -52,9 +52,9 @@ struct ConeOptions {
   /// beyond the contact is widened by it.
   double contact_margin_deg = 15.0;
   /// Ours: A's own surface spans the cells hidden under what stands on it
-  /// (the top of a box under a stack), like B's. Off by default: measured on
-  /// geo1-3 and 3 random tables only (docs/benchmarks.md).
-  bool span_own_top = false;
+  /// (the top of a box under a stack), like B's. On by default since
+  /// measured on geo1-3 and random tables 101-120 (docs/benchmarks.md).
+  bool span_own_top = true;
   /// Ours: A's hidden back (behind its visible voxels along the viewing
   /// rays, as deep as A is wide) is A's too, for pairs not in contact.
   bool own_back = true;
