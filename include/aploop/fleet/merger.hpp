@@ -141,6 +141,8 @@ class Merger {
   [[nodiscard]] std::optional<SessionFrame> frame(const SessionKey& key) const;
   [[nodiscard]] const std::vector<MergeEvent>& events() const { return events_; }
   [[nodiscard]] const MergerCounters& counters() const { return counters_; }
+  /// Keyframes held in memory now.
+  [[nodiscard]] std::size_t stored_keyframes() const { return keyframes_.size(); }
   /// Every merged session's map points (the latest observation of each id)
   /// and keyframe path, in the common frame.
   [[nodiscard]] MergedMap merged_map() const;
