@@ -105,6 +105,18 @@ int main(int argc, char** argv) {
   app.add_option("--robots", counts, "Robot counts")->delimiter(',')->capture_default_str();
   app.add_option("--duration", duration, "Scenario length [s]")->capture_default_str();
   app.add_option("--world", world_name, "office or indoor")->capture_default_str();
+  fleet::MergerOptions options;
+  app.add_option("--max-keyframes", options.max_keyframes_per_session,
+                 "Memory bound: keyframes held per session")
+      ->capture_default_str();
+  app.add_option("--max-constraints", options.max_constraints_per_pair,
+                 "Pose-graph constraints kept per pair of sessions")
+      ->capture_default_str();
+  app.add_option("--solve-every", options.solve_every, "Pose-graph solve every N constraints")
+      ->capture_default_str();
+  app.add_option("--max-candidates", options.place.max_candidates,
+                 "Place candidates verified per keyframe")
+      ->capture_default_str();
   app.footer("Example:\n  build/bench/fleet_merge_scaling --robots 2,4,8 --duration 25");
   if (auto rc = bench::parse_command_line(app, argc, argv)) return *rc;
 
@@ -122,7 +134,7 @@ int main(int argc, char** argv) {
     std::stable_sort(order.begin(), order.end(),
                      [](const Item& a, const Item& b) { return a.stamp < b.stamp; });
 
-    fleet::Merger merger;
+    fleet::Merger merger(options);
     std::vector<double> add_ms;
     double add_s = 0, map_s = 0, node_t = 0, next_publish = 0;
     std::size_t held_max = 0;

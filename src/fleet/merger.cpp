@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -25,9 +27,59 @@ std::string MergerOptions::validate(std::string_view owner) const {
       .positive("agree_distance", agree_distance)
       .non_negative("min_independent_distance", min_independent_distance)
       .at_least("dominance", dominance, 1.0)
-      .at_least("merged_verify_every", merged_verify_every, 1);
+      .at_least("merged_verify_every", merged_verify_every, 1)
+      .at_least("max_keyframes_per_session", max_keyframes_per_session, 2)
+      .at_least("max_path_per_session", max_path_per_session, 2)
+      .at_least("max_constraints_per_pair", max_constraints_per_pair, 1)
+      .at_least("max_pending_per_session", max_pending_per_session, 2)
+      .at_least("solve_every", solve_every, 1);
   return v.message();
 }
+
+namespace {
+
+// Records `id` in a session's seen ranges; false if it was there already.
+// Ids arrive mostly in order, so a long stream stays a few ranges.
+bool insert_id(std::map<std::uint64_t, std::uint64_t>& ranges, std::uint64_t id) {
+  auto next = ranges.upper_bound(id);  // the first range starting after id
+  if (next != ranges.begin()) {
+    const auto prev = std::prev(next);
+    if (id <= prev->second) return false;
+    if (prev->second + 1 == id) {
+      prev->second = id;
+      if (next != ranges.end() && next->first == id + 1) {
+        prev->second = next->second;
+        ranges.erase(next);
+      }
+      return true;
+    }
+  }
+  if (next != ranges.end() && next->first == id + 1) {
+    const std::uint64_t last = next->second;
+    ranges.erase(next);
+    ranges.emplace(id, last);
+    return true;
+  }
+  ranges.emplace(id, id);
+  return true;
+}
+
+// The index in `positions` of the older of the two nearest entries (entries
+// are in arrival order, so the older is the lower index).
+template <class Distance>
+std::size_t older_of_nearest(std::size_t n, const Distance& distance) {
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t victim = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (const double d = distance(i, j); d < best) {
+        best = d;
+        victim = i;
+      }
+  return victim;
+}
+
+}  // namespace
 
 Merger::Merger(const MergerOptions& options) : options_(options), index_(options.place) {
   require_valid(options.validate());
@@ -65,45 +117,124 @@ AddResult Merger::add(const Keyframe& kf) {
     return result;
   }
   const std::size_t s = session_index(kf);
-  if (!seen_ids_.emplace(std::make_pair(s, kf.id), keyframes_.size()).second) {
+  if (!insert_id(sessions_[s].seen, kf.id)) {
     ++counters_.duplicates;
     result.reason =
         "duplicate keyframe " + sessions_[s].frame.key.str() + "/" + std::to_string(kf.id);
     return result;
   }
-  const std::size_t k = keyframes_.size();
-  keyframes_.push_back(kf);
-  keyframe_session_.push_back(s);
+  const std::size_t k = store(kf, s);
   Session& session = sessions_[s];
-  session.keyframes.push_back(k);
   ++session.frame.keyframes;
   result.used = true;
 
   const bool verify_now =
       !session.frame.merged ||
-      session.keyframes.size() % static_cast<std::size_t>(options_.merged_verify_every) == 0;
+      session.frame.keyframes % static_cast<std::size_t>(options_.merged_verify_every) == 0;
   if (verify_now) {
-    const auto candidates =
-        index_.query(kf, [&](std::size_t i) { return keyframe_session_[i] != s; });
-    result.candidates = candidates.size();
-    counters_.candidates += candidates.size();
-    for (const PlaceCandidate& c : candidates) {
+    const auto found = candidates(k, s);
+    result.candidates = found.size();
+    counters_.candidates += found.size();
+    for (const PlaceCandidate& c : found) {
       ++counters_.verifications;
       if (auto constraint = verify(k, c.keyframe)) {
         ++counters_.verified;
         ++result.verified;
+        const std::size_t other = constraint->a;
         pending_.push_back(std::move(*constraint));
+        bound_pending(s);
+        bound_pending(other);
       }
     }
   }
   index_.add(k, kf);
+  thin(s);
   resolve(result);
   return result;
 }
 
+std::vector<PlaceCandidate> Merger::candidates(std::size_t k, std::size_t s) const {
+  // The index ranks keyframes by votes. Taking its best few lets one other
+  // session, or robots on the same path that are not merged yet, use up
+  // every verification (measured with 8 robots: the last one merged 7.7 s
+  // after its first keyframe in sequence time, with an infinitely fast
+  // merger). So: one keyframe per session, and sessions whose match tells
+  // the most first: a merged and an unmerged side (a hypothesis that can
+  // merge a robot), then both merged (refinement), then neither.
+  const auto ranked =
+      index_.ranked(keyframe(k), [&](std::size_t i) { return slots_[i]->session != s; });
+  const bool merged = sessions_[s].frame.merged;
+  std::vector<PlaceCandidate> out;
+  std::set<std::size_t> used;
+  for (int pass = 0; pass < 3; ++pass)
+    for (const PlaceCandidate& c : ranked) {
+      if (out.size() >= static_cast<std::size_t>(options_.place.max_candidates)) return out;
+      const std::size_t other = slots_[c.keyframe]->session;
+      const bool other_merged = sessions_[other].frame.merged;
+      const int rank = merged != other_merged ? 0 : merged ? 1 : 2;
+      if (rank == pass && used.insert(other).second) out.push_back(c);
+    }
+  return out;
+}
+
+std::size_t Merger::store(const Keyframe& kf, std::size_t s) {
+  std::size_t k = slots_.size();
+  if (!free_slots_.empty()) {
+    k = free_slots_.back();
+    free_slots_.pop_back();
+    slots_[k] = Stored{kf, s};
+  } else {
+    slots_.push_back(Stored{kf, s});
+  }
+  ++held_;
+  Session& session = sessions_[s];
+  session.keyframes.push_back(k);
+  session.path.emplace_back(kf.stamp, kf.T_odom_body.translation());
+  if (session.path.size() > static_cast<std::size_t>(options_.max_path_per_session)) {
+    // Every other position: the path keeps its extent at twice the step.
+    std::vector<std::pair<double, Eigen::Vector3d>> kept;
+    for (std::size_t i = 0; i < session.path.size(); i += 2) kept.push_back(session.path[i]);
+    if (kept.back().first != session.path.back().first) kept.push_back(session.path.back());
+    session.path = std::move(kept);
+  }
+  return k;
+}
+
+void Merger::thin(std::size_t s) {
+  Session& session = sessions_[s];
+  while (session.keyframes.size() > static_cast<std::size_t>(options_.max_keyframes_per_session)) {
+    std::vector<Eigen::Vector3d> at;
+    at.reserve(session.keyframes.size());
+    for (std::size_t k : session.keyframes) at.push_back(keyframe(k).T_odom_cam().translation());
+    const std::size_t victim = older_of_nearest(
+        at.size(), [&](std::size_t i, std::size_t j) { return (at[i] - at[j]).squaredNorm(); });
+    const std::size_t k = session.keyframes[victim];
+    index_.remove(k, keyframe(k));
+    slots_[k].reset();
+    free_slots_.push_back(k);
+    --held_;
+    session.keyframes.erase(session.keyframes.begin() + static_cast<std::ptrdiff_t>(victim));
+    ++counters_.evicted;
+  }
+}
+
+void Merger::bound_pending(std::size_t s) {
+  if (sessions_[s].frame.merged) return;  // its constraints are resolved at once
+  std::size_t n = 0;
+  for (const Constraint& c : pending_) n += c.a == s || c.b == s;
+  while (n > static_cast<std::size_t>(options_.max_pending_per_session)) {
+    // The oldest waiting match of s (pending_ is in arrival order).
+    const auto it = std::find_if(pending_.begin(), pending_.end(),
+                                 [&](const Constraint& c) { return c.a == s || c.b == s; });
+    pending_.erase(it);
+    ++counters_.dropped_pending;
+    --n;
+  }
+}
+
 std::optional<Merger::Constraint> Merger::verify(std::size_t query, std::size_t train) {
-  const Keyframe& q = keyframes_[query];
-  const Keyframe& t = keyframes_[train];
+  const Keyframe& q = keyframe(query);
+  const Keyframe& t = keyframe(train);
   const auto matches = match_features(q, t, options_.match);
   const Eigen::Isometry3d T_q = q.T_odom_cam(), T_t = t.T_odom_cam();
   std::vector<PointPair> pairs;
@@ -128,10 +259,10 @@ std::optional<Merger::Constraint> Merger::verify(std::size_t query, std::size_t 
                         " inliers, rms " + std::to_string(r.rms));
   if (!r.success) return std::nullopt;
   Constraint c;
-  c.a = keyframe_session_[train];
-  c.b = keyframe_session_[query];
-  c.kf_a = train;
-  c.kf_b = query;
+  c.a = slots_[train]->session;
+  c.b = slots_[query]->session;
+  c.cam_a = T_t.translation();
+  c.cam_b = T_q.translation();
   c.T_a_b = r.T_a_b;
   for (int i : r.inliers) c.pairs.push_back(pairs[static_cast<std::size_t>(i)]);
   c.stamp = std::max(q.stamp, t.stamp);
@@ -158,10 +289,6 @@ std::optional<Merger::Constraint> Merger::verify(std::size_t query, std::size_t 
   return c;
 }
 
-Eigen::Vector3d Merger::camera_position(std::size_t kf) const {
-  return keyframes_[kf].T_odom_cam().translation();
-}
-
 bool Merger::agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe,
                     double scene_depth) const {
   const Sim3Difference d = difference(x, y);
@@ -175,7 +302,36 @@ bool Merger::agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vecto
 void Merger::accept(const Constraint& c) {
   Session& a = sessions_[c.a];
   Session& b = sessions_[c.b];
-  graph_.add_edge({*a.node, *b.node, c.pairs, c.T_a_b.scale}, options_.graph);
+  PoseGraphEdge edge{*a.node, *b.node, c.pairs, c.T_a_b.scale};
+  // Bounded per pair of sessions: where the two keyframes were, in the
+  // common frame, tells which constraints say the same thing twice.
+  auto& kept = in_graph_[{std::min(c.a, c.b), std::max(c.a, c.b)}];
+  const Sim3& Ta = a.frame.T_common_session;
+  const Sim3& Tb = b.frame.T_common_session;
+  GraphConstraint g{graph_.edges(), Ta * c.cam_a, Tb * c.cam_b, c.stamp};
+  if (kept.size() < static_cast<std::size_t>(options_.max_constraints_per_pair)) {
+    graph_.add_edge(std::move(edge), options_.graph);
+    kept.push_back(g);
+  } else {
+    kept.push_back(g);
+    const auto distance = [&](std::size_t i, std::size_t j) {
+      // Each side's camera, whichever way round the pair was verified.
+      const auto d = [](const GraphConstraint& x, const GraphConstraint& y) {
+        return std::max((x.cam_a - y.cam_a).norm(), (x.cam_b - y.cam_b).norm());
+      };
+      const auto swapped = [](const GraphConstraint& x) {
+        return GraphConstraint{x.edge, x.cam_b, x.cam_a, x.stamp};
+      };
+      return std::min(d(kept[i], kept[j]), d(kept[i], swapped(kept[j])));
+    };
+    // Never the new one: it is the newest of any pair it is in.
+    const std::size_t victim = older_of_nearest(kept.size(), distance);
+    g.edge = kept[victim].edge;
+    graph_.set_edge(g.edge, std::move(edge), options_.graph);
+    kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(victim));
+    kept.back() = g;
+    ++counters_.replaced_constraints;
+  }
   ++a.frame.constraints;
   ++b.frame.constraints;
   ++counters_.accepted;
@@ -211,9 +367,10 @@ void Merger::resolve(AddResult& result) {
       const Sim3 current = b.frame.T_common_session;
       const Sim3 claimed = a.frame.T_common_session * c.T_a_b;
       const double depth = a.frame.T_common_session.scale * c.depth_a;
-      if (agrees(current, claimed, {camera_position(c.kf_b)}, depth)) {
+      if (agrees(current, claimed, {c.cam_b}, depth)) {
         accept(c);
         ++result.accepted;
+        ++unsolved_;
         accepted_any = true;
       } else {
         ++counters_.rejected_inconsistent;
@@ -235,13 +392,12 @@ void Merger::resolve(AddResult& result) {
       const Session& a = sessions_[c.a];
       const Session& b = sessions_[c.b];
       if (a.frame.merged && !b.frame.merged) {
-        hypotheses[c.b].push_back({a.frame.T_common_session * c.T_a_b, camera_position(c.kf_b),
-                                   a.frame.T_common_session * camera_position(c.kf_a), c.stamp,
+        hypotheses[c.b].push_back({a.frame.T_common_session * c.T_a_b, c.cam_b,
+                                   a.frame.T_common_session * c.cam_a, c.stamp,
                                    a.frame.T_common_session.scale * c.depth_a});
       } else if (b.frame.merged && !a.frame.merged) {
-        hypotheses[c.a].push_back({b.frame.T_common_session * c.T_a_b.inverse(),
-                                   camera_position(c.kf_a),
-                                   b.frame.T_common_session * camera_position(c.kf_b), c.stamp,
+        hypotheses[c.a].push_back({b.frame.T_common_session * c.T_a_b.inverse(), c.cam_a,
+                                   b.frame.T_common_session * c.cam_b, c.stamp,
                                    b.frame.T_common_session.scale * c.depth_b});
       }
     }
@@ -299,7 +455,12 @@ void Merger::resolve(AddResult& result) {
       merge_session(u, x.T_common_u, std::max(x.stamp, y.stamp), result);
       changed = true;  // its pending constraints are checked in the next pass
     }
-    if (accepted_any || changed) {
+    // A session merged by this keyframe is refined as soon as its
+    // constraints are in; otherwise solve every solve_every constraints.
+    const bool due =
+        !result.merged.empty() || unsolved_ >= static_cast<std::size_t>(options_.solve_every);
+    if (changed || (accepted_any && due)) {
+      unsolved_ = 0;
       if (graph_.edges() > 0) {
         graph_.optimise(options_.graph);
         ++counters_.optimisations;
@@ -331,11 +492,9 @@ MergedMap Merger::merged_map() const {
     std::map<std::int64_t, MapPoint> latest;
     MergedPath path;
     path.key = s.frame.key;
-    for (std::size_t k : s.keyframes) {
-      const Keyframe& kf = keyframes_[k];
-      for (const MapPoint& p : kf.map_points) latest[p.id] = p;
-      path.positions.emplace_back(kf.stamp, T * Eigen::Vector3d(kf.T_odom_body.translation()));
-    }
+    for (std::size_t k : s.keyframes)
+      for (const MapPoint& p : keyframe(k).map_points) latest[p.id] = p;
+    for (const auto& [stamp, p] : s.path) path.positions.emplace_back(stamp, T * p);
     std::sort(path.positions.begin(), path.positions.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [id, p] : latest)

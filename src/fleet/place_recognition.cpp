@@ -88,7 +88,28 @@ void PlaceIndex::add(std::size_t index, const Keyframe& keyframe) {
   ++stored_;
 }
 
+void PlaceIndex::remove(std::size_t index, const Keyframe& keyframe) {
+  const auto id = static_cast<std::uint32_t>(index);
+  for (const KeyframeFeature& f : keyframe.features)
+    for (int t = 0; t < options_.tables; ++t) {
+      auto& table = tables_[static_cast<std::size_t>(t)];
+      const auto it = table.find(key(t, f.descriptor));
+      if (it == table.end()) continue;
+      std::erase(it->second, id);
+      if (it->second.empty()) table.erase(it);
+    }
+  --stored_;
+}
+
 std::vector<PlaceCandidate> PlaceIndex::query(
+    const Keyframe& query, const std::function<bool(std::size_t)>& allowed) const {
+  std::vector<PlaceCandidate> out = ranked(query, allowed);
+  if (out.size() > static_cast<std::size_t>(options_.max_candidates))
+    out.resize(static_cast<std::size_t>(options_.max_candidates));
+  return out;
+}
+
+std::vector<PlaceCandidate> PlaceIndex::ranked(
     const Keyframe& query, const std::function<bool(std::size_t)>& allowed) const {
   std::unordered_map<std::uint32_t, int> votes;
   std::vector<std::uint32_t> hits;
@@ -111,8 +132,6 @@ std::vector<PlaceCandidate> PlaceIndex::query(
   std::sort(out.begin(), out.end(), [](const PlaceCandidate& a, const PlaceCandidate& b) {
     return a.votes != b.votes ? a.votes > b.votes : a.keyframe < b.keyframe;
   });
-  if (out.size() > static_cast<std::size_t>(options_.max_candidates))
-    out.resize(static_cast<std::size_t>(options_.max_candidates));
   return out;
 }
 

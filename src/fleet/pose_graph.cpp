@@ -81,9 +81,11 @@ std::size_t PoseGraph::add_node(const Sim3& T_common_node, bool fixed) {
   return nodes_.size() - 1;
 }
 
-void PoseGraph::add_edge(PoseGraphEdge edge, const PoseGraphOptions& options) {
+namespace {
+
+PoseGraphEdge checked_edge(PoseGraphEdge edge, std::size_t nodes, const PoseGraphOptions& options) {
   require_valid(options.validate());
-  APLOOP_CHECK(edge.a < nodes_.size() && edge.b < nodes_.size() && edge.a != edge.b);
+  APLOOP_CHECK(edge.a < nodes && edge.b < nodes && edge.a != edge.b);
   const auto keep = static_cast<std::size_t>(options.max_pairs_per_edge);
   if (edge.pairs.size() > keep) {
     // Evenly spaced, so the kept pairs cover the matched region as before.
@@ -92,7 +94,18 @@ void PoseGraph::add_edge(PoseGraphEdge edge, const PoseGraphOptions& options) {
     for (std::size_t k = 0; k < keep; ++k) kept.push_back(edge.pairs[k * edge.pairs.size() / keep]);
     edge.pairs = std::move(kept);
   }
-  edges_.push_back(std::move(edge));
+  return edge;
+}
+
+}  // namespace
+
+void PoseGraph::add_edge(PoseGraphEdge edge, const PoseGraphOptions& options) {
+  edges_.push_back(checked_edge(std::move(edge), nodes_.size(), options));
+}
+
+void PoseGraph::set_edge(std::size_t i, PoseGraphEdge edge, const PoseGraphOptions& options) {
+  APLOOP_CHECK(i < edges_.size());
+  edges_[i] = checked_edge(std::move(edge), nodes_.size(), options);
 }
 
 PoseGraphSummary PoseGraph::optimise(const PoseGraphOptions& options) {
@@ -132,7 +145,12 @@ PoseGraphSummary PoseGraph::optimise(const PoseGraphOptions& options) {
   }
   ceres::Solver::Options solver;
   solver.max_num_iterations = options.max_iterations;
-  solver.linear_solver_type = ceres::DENSE_QR;
+  // The Jacobian is block sparse (a pair touches two sessions) and tall (up
+  // to 40 pairs x 3 rows per constraint, a few hundred constraints), while
+  // the unknowns are 7 per session: the normal equations are tiny. DENSE_QR
+  // factorised the whole dense Jacobian each iteration (measured: most of
+  // the merger's time with 8 robots, bench/fleet_merge_scaling).
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver.num_threads = 1;
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary s;

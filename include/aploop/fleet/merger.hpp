@@ -71,6 +71,26 @@ struct MergerOptions {
   /// every this many keyframes (the constraints keep the graph up to date;
   /// verifying every keyframe costs time and adds little).
   int merged_verify_every = 3;
+  /// Memory bound per robot session: keyframes held for place recognition
+  /// and the merged map. Beyond it the merger drops the older of the two
+  /// held keyframes of that session whose cameras are nearest each other,
+  /// so what is held stays spread over everything the robot has covered
+  /// (a robot that comes back to a place replaces its old keyframe there).
+  int max_keyframes_per_session = 150;
+  /// Path positions kept per session for the merged map; beyond it every
+  /// other one is dropped (the path keeps its extent, at a coarser step).
+  int max_path_per_session = 2000;
+  /// Pose-graph constraints kept per pair of sessions; beyond it a new one
+  /// replaces the older of the two nearest (by where their keyframes are),
+  /// so the graph stays bounded and spread over the overlap.
+  int max_constraints_per_pair = 8;
+  /// Verified matches kept waiting per session not yet merged (the oldest
+  /// go first): a robot that never merges must not grow without bound.
+  int max_pending_per_session = 64;
+  /// Pose-graph solves: at once when a session merges, otherwise after this
+  /// many accepted constraints (each solve is over every constraint; the
+  /// estimate the next constraints are checked against moves little).
+  int solve_every = 4;
   [[nodiscard]] std::string validate(std::string_view owner = "merger") const;
 };
 
@@ -102,6 +122,9 @@ struct MergerCounters {
   std::size_t accepted = 0;               ///< Constraints in the pose graph.
   std::size_t rejected_inconsistent = 0;  ///< Verified but contradicting the estimate.
   std::size_t optimisations = 0;          ///< Pose-graph solves.
+  std::size_t evicted = 0;                ///< Keyframes dropped by the memory bound.
+  std::size_t replaced_constraints = 0;   ///< Graph constraints replaced by the bound.
+  std::size_t dropped_pending = 0;        ///< Waiting matches dropped by the bound.
 };
 
 /// What add() did with one keyframe.
@@ -141,8 +164,8 @@ class Merger {
   [[nodiscard]] std::optional<SessionFrame> frame(const SessionKey& key) const;
   [[nodiscard]] const std::vector<MergeEvent>& events() const { return events_; }
   [[nodiscard]] const MergerCounters& counters() const { return counters_; }
-  /// Keyframes held in memory now.
-  [[nodiscard]] std::size_t stored_keyframes() const { return keyframes_.size(); }
+  /// Keyframes held in memory now (bounded: max_keyframes_per_session).
+  [[nodiscard]] std::size_t stored_keyframes() const { return held_; }
   /// Every merged session's map points (the latest observation of each id)
   /// and keyframe path, in the common frame.
   [[nodiscard]] MergedMap merged_map() const;
@@ -150,24 +173,45 @@ class Merger {
  private:
   struct Constraint {
     std::size_t a = 0, b = 0;  ///< Session indices; T_a_b maps b's frame into a's.
-    std::size_t kf_a = 0, kf_b = 0;
+    /// The two keyframes' camera positions, each in its session's frame (the
+    /// keyframes themselves may be dropped by the memory bound meanwhile).
+    Eigen::Vector3d cam_a = Eigen::Vector3d::Zero(), cam_b = Eigen::Vector3d::Zero();
     Sim3 T_a_b;
     std::vector<PointPair> pairs;
     double stamp = 0;
     double depth_a = 0, depth_b = 0;  ///< Median distance of the inliers from each camera.
     double thickness = 0;  ///< sqrt(smallest / largest eigenvalue) of the inliers' spread.
   };
+  struct Stored {
+    Keyframe keyframe;
+    std::size_t session = 0;
+  };
+  /// A constraint in the pose graph, for the per-pair bound.
+  struct GraphConstraint {
+    std::size_t edge = 0;  ///< PoseGraph edge index.
+    Eigen::Vector3d cam_a, cam_b;
+    double stamp = 0;
+  };
   struct Session {
     SessionFrame frame;
-    std::optional<std::size_t> node;  ///< Pose-graph node when merged.
-    std::vector<std::size_t> keyframes;
+    std::optional<std::size_t> node;                       ///< Pose-graph node when merged.
+    std::vector<std::size_t> keyframes;                    ///< Held slots, in arrival order.
+    std::vector<std::pair<double, Eigen::Vector3d>> path;  ///< (stamp, body position), odometry.
+    std::map<std::uint64_t, std::uint64_t> seen;  ///< Keyframe ids seen, as [first, last] ranges.
   };
 
   std::size_t session_index(const Keyframe& kf);
+  /// Place candidates for slot k of session s: at most place.max_candidates,
+  /// one keyframe per other session, the most informative sessions first.
+  [[nodiscard]] std::vector<PlaceCandidate> candidates(std::size_t k, std::size_t s) const;
   std::optional<Constraint> verify(std::size_t query, std::size_t train);
   [[nodiscard]] bool agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe,
                             double scene_depth) const;
-  [[nodiscard]] Eigen::Vector3d camera_position(std::size_t kf) const;
+  [[nodiscard]] const Keyframe& keyframe(std::size_t slot) const { return slots_[slot]->keyframe; }
+  std::size_t store(const Keyframe& kf, std::size_t session);
+  /// The memory bound: drops keyframes of session `s` beyond the cap.
+  void thin(std::size_t s);
+  void bound_pending(std::size_t s);
   void accept(const Constraint& c);
   void merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result);
   /// Moves pending constraints into the graph or the bin until nothing changes.
@@ -175,13 +219,15 @@ class Merger {
 
   MergerOptions options_;
   PlaceIndex index_;
-  std::vector<Keyframe> keyframes_;
-  std::vector<std::size_t> keyframe_session_;
+  std::vector<std::optional<Stored>> slots_;  ///< Keyframes held; freed slots are reused.
+  std::vector<std::size_t> free_slots_;
+  std::size_t held_ = 0;
   std::vector<Session> sessions_;
   std::map<SessionKey, std::size_t> session_of_;
-  std::map<std::pair<std::size_t, std::uint64_t>, std::size_t> seen_ids_;
   std::vector<Constraint> pending_;
   PoseGraph graph_;
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<GraphConstraint>> in_graph_;
+  std::size_t unsolved_ = 0;  ///< Constraints accepted since the last solve.
   std::vector<MergeEvent> events_;
   MergerCounters counters_;
   std::set<std::string> logged_robots_;  ///< Senders of invalid keyframes already logged.

@@ -70,9 +70,16 @@ class PlaceIndex {
   explicit PlaceIndex(const PlaceIndexOptions& options = {});
   /// Stores the descriptors of `keyframe` under `index` (the caller's handle).
   void add(std::size_t index, const Keyframe& keyframe);
+  /// Forgets `index`, which was added with `keyframe` (the same features).
+  void remove(std::size_t index, const Keyframe& keyframe);
   /// The best candidates for `query` among stored keyframes for which
   /// `allowed(index)` holds, best first.
   [[nodiscard]] std::vector<PlaceCandidate> query(
+      const Keyframe& query, const std::function<bool(std::size_t)>& allowed) const;
+  /// Every stored keyframe with at least min_votes for which `allowed`
+  /// holds, best first (query() is its first max_candidates): a caller that
+  /// knows more about the keyframes, such as whose they are, picks from it.
+  [[nodiscard]] std::vector<PlaceCandidate> ranked(
       const Keyframe& query, const std::function<bool(std::size_t)>& allowed) const;
   [[nodiscard]] std::size_t size() const { return stored_; }
 

@@ -43,6 +43,8 @@ class PoseGraph {
   /// Returns the node index.
   std::size_t add_node(const Sim3& T_common_node, bool fixed);
   void add_edge(PoseGraphEdge edge, const PoseGraphOptions& options);
+  /// Replaces edge `i` (the merger's bound on constraints per pair).
+  void set_edge(std::size_t i, PoseGraphEdge edge, const PoseGraphOptions& options);
   [[nodiscard]] std::size_t nodes() const { return nodes_.size(); }
   [[nodiscard]] std::size_t edges() const { return edges_.size(); }
   [[nodiscard]] const Sim3& node(std::size_t i) const { return nodes_[i].T; }
