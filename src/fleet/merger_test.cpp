@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
+#include <set>
 
 #include "aploop/core/error.hpp"
 #include "aploop/fleet/synthetic_keyframes.hpp"
@@ -302,6 +304,66 @@ TEST(Merger, InvalidAndRepeatedKeyframesAreCountedAndDropped) {
   EXPECT_EQ(merger.counters().invalid, 2u);
   EXPECT_EQ(merger.counters().duplicates, 1u);
   EXPECT_EQ(merger.frames().size(), 1u);  // the invalid ones created nothing
+}
+
+// The memory bound: on a long stream the keyframes held stay at the cap,
+// a robot that joins after the first one has been thinned still merges from
+// what is held, and the merged map keeps (nearly) all it had unbounded,
+// because the keyframes dropped are the ones nearest another.
+TEST(Merger, ALongStreamStaysWithinTheKeyframeBoundAndStillMergesWithTheMapCovered) {
+  World& w = world();
+  // a laps its circle (12.6 s a lap) almost twice; b joins after a's first lap.
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 24, frame(0.3, {0, 0, 0}, 1.0));
+  const SyntheticRobot b = robot("flypi", 1, circle({1.2, 0.3}, 1.0, 0.5, 2.0, 1.2), 13, 24,
+                                 frame(-2.1, {1.5, -0.2, 1.2}, 0.45));
+  const auto all = interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1),
+                               synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2)});
+  MergerOptions bounded;
+  bounded.max_keyframes_per_session = 12;
+  bounded.max_path_per_session = 16;
+  Merger merger(bounded), unbounded;
+  std::size_t held_max = 0, a_received = 0;
+  for (const Keyframe& kf : all) {
+    merger.add(kf);
+    unbounded.add(kf);
+    a_received += kf.robot == "wheelpi1";
+    held_max = std::max(held_max, merger.stored_keyframes());
+  }
+  ASSERT_GT(a_received, 3u * 12u) << "the stream is not long enough to test the bound";
+  EXPECT_LE(held_max, 2u * 12u);
+  EXPECT_EQ(merger.stored_keyframes(), 2u * 12u);
+  EXPECT_EQ(merger.counters().evicted, all.size() - 2u * 12u);
+  EXPECT_EQ(unbounded.stored_keyframes(), all.size());
+  const auto fb = merger.frame({"flypi", 1});
+  ASSERT_TRUE(fb && fb->merged);
+  const FrameError e = frame_error(fb->T_common_session, a, b);
+  EXPECT_LT(e.rotation_deg, 1.0);
+  EXPECT_LT(e.translation_m, 0.02 * travelled(b));
+  EXPECT_LT(std::abs(e.scale), 0.02);
+  // Coverage: the landmarks (map point ids) in the merged map.
+  const auto ids = [](const MergedMap& m) {
+    std::set<std::pair<std::string, std::int64_t>> out;
+    for (const MergedPoint& p : m.points) out.insert({p.key.robot, p.id});
+    return out;
+  };
+  const MergedMap kept = merger.merged_map();
+  const auto kept_ids = ids(kept), all_ids = ids(unbounded.merged_map());
+  EXPECT_GE(static_cast<double>(kept_ids.size()), 0.8 * static_cast<double>(all_ids.size()))
+      << kept_ids.size() << " of " << all_ids.size() << " map points kept";
+  // The path is decimated, not cut: it still spans the whole stream.
+  std::map<std::string, std::pair<double, double>> span;  // robot: first, last stamp
+  for (const Keyframe& kf : all) {
+    auto [it, fresh] = span.try_emplace(kf.robot, kf.stamp, kf.stamp);
+    it->second.second = kf.stamp;
+  }
+  ASSERT_EQ(kept.paths.size(), 2u);
+  for (const MergedPath& p : kept.paths) {
+    ASSERT_FALSE(p.positions.empty());
+    EXPECT_LE(p.positions.size(), 16u) << p.key.str();
+    EXPECT_EQ(p.positions.front().first, span[p.key.robot].first) << p.key.str();
+    EXPECT_EQ(p.positions.back().first, span[p.key.robot].second) << p.key.str();
+  }
 }
 
 TEST(Merger, OptionsValidateNamesNestedFields) {
