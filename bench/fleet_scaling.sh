@@ -4,8 +4,9 @@
 # robot (wheelpi1, wheelpi2, flypi in turn) of seed 1 + i / 3 under the name
 # r<i>: the same paths with other odometry frames and descriptor noise.
 # Prints per N: sessions merged, keyframes, the merge process's CPU time,
-# the keyframe payload per second summed over robots, and fleet compare's
-# verdict (1 deg, 2 % of travelled, 2 % scale).
+# the slowest robot's first keyframe -> merged (node time), the keyframe
+# payload per second summed over robots, and fleet compare's verdict (1 deg,
+# 2 % of travelled, 2 % scale).
 # Usage: bench/fleet_scaling.sh build/bin/aploop [DURATION=25] [N...]
 set -euo pipefail
 bin="$(realpath "$1")"
@@ -35,7 +36,8 @@ for n in "${counts[@]}"; do
   merged=$(jq '[.sessions[] | select(.merged)] | length' "$d/merge.json")
   kfs=$(jq .merger.keyframes "$d/merge.json")
   bps=$(jq '[.robots[].keyframe_bytes_per_s] | add' "$d/merge.json")
+  slowest=$(jq '[.sessions[] | select(.merged_s) | .merged_s - .first_keyframe_s] | max' "$d/merge.json")
   verdict=$("$bin" fleet compare "$d/merge.json" "${truths[@]}" | tail -1)
-  awk -v n="$n" -v m="$merged" -v k="$kfs" -v u="$user" -v s="$sys" -v b="$bps" -v v="$verdict" \
-    'BEGIN { printf "N=%d: %d of %d merged, %d keyframes, merge CPU %.1f s (user %.1f), keyframe payload %.0f kB/s; %s\n", n, m, n, k, u + s, u, b / 1000, v }'
+  awk -v n="$n" -v m="$merged" -v k="$kfs" -v u="$user" -v s="$sys" -v b="$bps" -v v="$verdict" -v w="$slowest" \
+    'BEGIN { printf "N=%d: %d of %d merged, %d keyframes, merge CPU %.1f s (user %.1f), slowest first keyframe -> merged %.1f s, keyframe payload %.0f kB/s; %s\n", n, m, n, k, u + s, u, w, b / 1000, v }'
 done
