@@ -103,6 +103,18 @@ FrameError frame_error(const Sim3& estimate, const SyntheticRobot& reference,
           std::exp(d.log_scale) - 1};
 }
 
+// Issue 13's goal: merged, within 1 degree, 2 % of the travelled distance
+// and 2 % in scale.
+void expect_merged_within_goals(const Merger& merger, const SyntheticRobot& reference,
+                                const SyntheticRobot& robot) {
+  const auto f = merger.frame({robot.robot, robot.session});
+  ASSERT_TRUE(f && f->merged) << robot.robot;
+  const FrameError e = frame_error(f->T_common_session, reference, robot);
+  EXPECT_LT(e.rotation_deg, 1.0);
+  EXPECT_LT(e.translation_m, 0.02 * travelled(robot));
+  EXPECT_LT(std::abs(e.scale), 0.02);
+}
+
 TEST(Merger, TwoRobotsOnAShortSequenceRecoverTheirRelativeFrame) {
   World& w = world();
   const SyntheticRobot a = robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, 20,
@@ -114,13 +126,7 @@ TEST(Merger, TwoRobotsOnAShortSequenceRecoverTheirRelativeFrame) {
        interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1),
                    synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2)}))
     merger.add(kf);
-  const auto fb = merger.frame({"flypi", 1});
-  ASSERT_TRUE(fb && fb->merged);
-  const FrameError e = frame_error(fb->T_common_session, a, b);
-  // Issue 13's goal: within 1 degree and 2 % of the travelled distance.
-  EXPECT_LT(e.rotation_deg, 1.0);
-  EXPECT_LT(e.translation_m, 0.02 * travelled(b));
-  EXPECT_LT(std::abs(e.scale), 0.02);
+  expect_merged_within_goals(merger, a, b);
   ASSERT_EQ(merger.events().size(), 2u);
   EXPECT_TRUE(merger.events()[0].reference);
   EXPECT_EQ(merger.events()[1].key.robot, "flypi");
@@ -335,12 +341,7 @@ TEST(Merger, ALongStreamStaysWithinTheKeyframeBoundAndStillMergesWithTheMapCover
   EXPECT_EQ(merger.stored_keyframes(), 2u * 12u);
   EXPECT_EQ(merger.counters().evicted, all.size() - 2u * 12u);
   EXPECT_EQ(unbounded.stored_keyframes(), all.size());
-  const auto fb = merger.frame({"flypi", 1});
-  ASSERT_TRUE(fb && fb->merged);
-  const FrameError e = frame_error(fb->T_common_session, a, b);
-  EXPECT_LT(e.rotation_deg, 1.0);
-  EXPECT_LT(e.translation_m, 0.02 * travelled(b));
-  EXPECT_LT(std::abs(e.scale), 0.02);
+  expect_merged_within_goals(merger, a, b);
   // Coverage: the landmarks (map point ids) in the merged map.
   const auto ids = [](const MergedMap& m) {
     std::set<std::pair<std::string, std::int64_t>> out;
