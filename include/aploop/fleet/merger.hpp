@@ -24,6 +24,9 @@
 // leaves keeps its frame and map; a restart (new session id) is a new
 // unknown, merged again like a new robot (its earlier sessions' keyframes
 // are candidates too).
+// Memory is bounded per session (max_keyframes_per_session and the other
+// max_* options): over the cap, the older of the two nearest held keyframes
+// goes, so a long stream keeps the map's coverage at a bounded size.
 
 #include <cstddef>
 #include <cstdint>
