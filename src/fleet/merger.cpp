@@ -308,21 +308,16 @@ void Merger::accept(const Constraint& c) {
   auto& kept = in_graph_[{std::min(c.a, c.b), std::max(c.a, c.b)}];
   const Sim3& Ta = a.frame.T_common_session;
   const Sim3& Tb = b.frame.T_common_session;
-  GraphConstraint g{graph_.edges(), Ta * c.cam_a, Tb * c.cam_b, c.stamp};
+  const Eigen::Vector3d ca = Ta * c.cam_a, cb = Tb * c.cam_b;
+  GraphConstraint g{graph_.edges(), c.a < c.b ? ca : cb, c.a < c.b ? cb : ca, c.stamp};
   if (kept.size() < static_cast<std::size_t>(options_.max_constraints_per_pair)) {
     graph_.add_edge(std::move(edge), options_.graph);
     kept.push_back(g);
   } else {
     kept.push_back(g);
     const auto distance = [&](std::size_t i, std::size_t j) {
-      // Each side's camera, whichever way round the pair was verified.
-      const auto d = [](const GraphConstraint& x, const GraphConstraint& y) {
-        return std::max((x.cam_a - y.cam_a).norm(), (x.cam_b - y.cam_b).norm());
-      };
-      const auto swapped = [](const GraphConstraint& x) {
-        return GraphConstraint{x.edge, x.cam_b, x.cam_a, x.stamp};
-      };
-      return std::min(d(kept[i], kept[j]), d(kept[i], swapped(kept[j])));
+      return std::max((kept[i].cam_low - kept[j].cam_low).norm(),
+                      (kept[i].cam_high - kept[j].cam_high).norm());
     };
     // Never the new one: it is the newest of any pair it is in.
     const std::size_t victim = older_of_nearest(kept.size(), distance);

@@ -192,7 +192,9 @@ class Merger {
   /// A constraint in the pose graph, for the per-pair bound.
   struct GraphConstraint {
     std::size_t edge = 0;  ///< PoseGraph edge index.
-    Eigen::Vector3d cam_a, cam_b;
+    /// The keyframes' cameras in the common frame: of the session with the
+    /// lower index, and of the other.
+    Eigen::Vector3d cam_low, cam_high;
     double stamp = 0;
   };
   struct Session {
