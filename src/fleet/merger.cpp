@@ -164,16 +164,24 @@ std::vector<PlaceCandidate> Merger::candidates(std::size_t k, std::size_t s) con
   const auto ranked =
       index_.ranked(keyframe(k), [&](std::size_t i) { return slots_[i]->session != s; });
   const bool merged = sessions_[s].frame.merged;
+  // Slots left over (fewer sessions than max_candidates) go to the next
+  // best keyframes in the same order, so two robots still get three
+  // verifications per keyframe (one per session cost the bench's worst
+  // merge time: 4.4 -> 6.1 s over 100 indoor runs).
   std::vector<PlaceCandidate> out;
-  std::set<std::size_t> used;
-  for (int pass = 0; pass < 3; ++pass)
-    for (const PlaceCandidate& c : ranked) {
-      if (out.size() >= static_cast<std::size_t>(options_.place.max_candidates)) return out;
-      const std::size_t other = slots_[c.keyframe]->session;
-      const bool other_merged = sessions_[other].frame.merged;
-      const int rank = merged != other_merged ? 0 : merged ? 1 : 2;
-      if (rank == pass && used.insert(other).second) out.push_back(c);
-    }
+  std::set<std::size_t> sessions_used, chosen;
+  for (int round = 0; round < 2; ++round)
+    for (int pass = 0; pass < 3; ++pass)
+      for (const PlaceCandidate& c : ranked) {
+        if (out.size() >= static_cast<std::size_t>(options_.place.max_candidates)) return out;
+        const std::size_t other = slots_[c.keyframe]->session;
+        const bool other_merged = sessions_[other].frame.merged;
+        const int rank = merged != other_merged ? 0 : merged ? 1 : 2;
+        if (rank != pass || chosen.count(c.keyframe)) continue;
+        if (round == 0 && !sessions_used.insert(other).second) continue;
+        chosen.insert(c.keyframe);
+        out.push_back(c);
+      }
   return out;
 }
 
