@@ -207,7 +207,7 @@ class Merger {
 
   std::size_t session_index(const Keyframe& kf);
   /// Place candidates for slot k of session s: at most place.max_candidates,
-  /// one keyframe per other session, the most informative sessions first.
+  /// first one keyframe per other session, the most informative first.
   [[nodiscard]] std::vector<PlaceCandidate> candidates(std::size_t k, std::size_t s) const;
   std::optional<Constraint> verify(std::size_t query, std::size_t train);
   [[nodiscard]] bool agrees(const Sim3& x, const Sim3& y, const std::vector<Eigen::Vector3d>& probe,
