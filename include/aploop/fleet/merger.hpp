@@ -89,7 +89,7 @@ struct MergerOptions {
   int max_constraints_per_pair = 8;
   /// Verified matches kept waiting per session not yet merged (the oldest
   /// go first): a robot that never merges must not grow without bound.
-  int max_pending_per_session = 64;
+  int max_pending_per_session = 256;
   /// Pose-graph solves: at once when a session merges, otherwise after this
   /// many accepted constraints (each solve is over every constraint; the
   /// estimate the next constraints are checked against moves little).
