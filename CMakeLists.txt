@@ -25,6 +25,15 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
+# Modules, lowest first (docs: ../shared/design.md). A module folder that does
+# not exist yet is simply skipped, so modules can land one at a time.
+set(APLOOP_MODULES core epf camera sim eval vo sec geometry exec robot fleet)
+# The arm64 build (cmake/toolchain-aarch64.cmake) leaves out the modules a Pi
+# robot does not run, whose libraries (PCL, MuJoCo, Cyclone DDS) are not in
+# its sysroot; their packages are then not looked for.
+set(APLOOP_SKIP_MODULES "" CACHE STRING "Modules not to build, e.g. geometry;exec;fleet;sec")
+list(REMOVE_ITEM APLOOP_MODULES ${APLOOP_SKIP_MODULES})
+
 include(AploopDependencies)
 include(AploopHelpers)
 
@@ -33,9 +42,6 @@ if(APLOOP_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# Modules, lowest first (docs: ../shared/design.md). A module folder that does
-# not exist yet is simply skipped, so modules can land one at a time.
-set(APLOOP_MODULES core epf camera sim eval vo sec geometry exec robot fleet)
 foreach(module IN LISTS APLOOP_MODULES)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})

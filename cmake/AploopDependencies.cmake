@@ -22,19 +22,25 @@ find_package(opengv REQUIRED)
 # geometry: PCL 1.13 (clouds, segmentation, normals) and FCL (exact distances
 # and collisions for ground truth). PCL's headers are heavy: include them only
 # in src/geometry/pcl_*.cpp, never in a public header.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree sample_consensus
-             segmentation features filters)
+if(geometry IN_LIST APLOOP_MODULES)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree sample_consensus
+               segmentation features filters)
+endif()
 find_package(fcl 0.7 REQUIRED)
 # exec: MuJoCo 2.2 (physics, headless). robot: libgpiod (C++ bindings) and
 # i2c-dev (a kernel header; libi2c for the SMBus helpers). fleet: Cyclone DDS.
-find_package(mujoco 2.2 REQUIRED)
+if(exec IN_LIST APLOOP_MODULES)
+  find_package(mujoco 2.2 REQUIRED)
+endif()
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiodcxx)
 find_library(APLOOP_I2C_LIBRARY NAMES i2c REQUIRED)
-find_package(CycloneDDS REQUIRED)
 # fleet's MCAP files: CRC32 from zlib, zstd-compressed chunks (what Foxglove
 # and rosbag2 read).
-find_package(ZLIB REQUIRED)
-pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+if(fleet IN_LIST APLOOP_MODULES)
+  find_package(CycloneDDS REQUIRED)
+  find_package(ZLIB REQUIRED)
+  pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+endif()
 if(APLOOP_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
