@@ -25,6 +25,14 @@ list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES APLOOP_ARM64_SYSROOT)
 set(CMAKE_SYSROOT ${APLOOP_ARM64_SYSROOT})
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
+# ccache's base_dir turns --sysroot into a path relative to the compiler's
+# folder, which CMake then resolves from the wrong folder when it records the
+# compiler's implicit include directories; with the sysroot's /usr/include
+# not known as implicit, a package's -isystem .../usr/include would put the
+# sysroot's glibc headers before the cross compiler's and mix two glibc
+# versions. No rewriting (a base_dir nothing is under) while CMake probes
+# the compiler, at configure time; the build itself still shares the cache.
+set(ENV{CCACHE_BASEDIR} /nonexistent)
 # Libraries, headers and CMake packages only from the sysroot; programs
 # (pkg-config, protoc...) from the host.
 set(CMAKE_FIND_ROOT_PATH ${APLOOP_ARM64_SYSROOT})
