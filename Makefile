@@ -21,7 +21,7 @@ ASAN_LABELS = $(subst $(eval) ,|,$(strip $(ASAN_MODULES) cli))
 ASAN_EXCLUDE ?= slow|install
 
 .PHONY: all deps build test test-quick test-release test-asan check-format demo bench fuzz \
-        format tidy install clean
+        format tidy install clean cross-arm64 test-arm64
 
 all: build
 
@@ -66,6 +66,20 @@ fuzz: deps
 	@cmake --preset fuzz >/dev/null
 	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
 	@for f in build-fuzz/bin/*_fuzz; do echo "== $$f"; "$$f" -max_total_time=$${FUZZ_SECONDS:-60} -print_final_stats=1 || exit 1; done
+
+# Raspberry Pi (arm64): the modules a Pi robot runs, cross-compiled against an
+# arm64 sysroot folder (build-arm64/sysroot) and tested under qemu-user.
+# Not part of `make test` or CI (docs/development.md, "Raspberry Pi (arm64)").
+ARM64_MODULES ?= core epf camera sim eval vo robot
+ARM64_JOBS ?= 2
+cross-arm64:
+	@scripts/install-deps-arm64
+	@cmake --preset arm64 >/dev/null
+	@nice -n 15 cmake --build build-arm64/build -j $(ARM64_JOBS) \
+	  --target $(foreach m,$(ARM64_MODULES),aploop_$(m)_tests)
+
+test-arm64: cross-arm64
+	@scripts/test-arm64 build-arm64/build $(ARM64_JOBS) $(ARM64_MODULES)
 
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

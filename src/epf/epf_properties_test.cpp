@@ -155,6 +155,23 @@ TEST(EveryTarget, AgreesWithTheBestTarget) {
   }
 }
 
+// The kernels must run on a SIMD instruction set of the CPU, never on
+// Highway's portable fallbacks: on a Pi (aarch64) NEON, or SVE/SVE2 where the
+// CPU has them; on x86 SSE4/AVX2/AVX-512. `make test-arm64` prints this
+// line to show the target qemu's emulated CPU gets.
+TEST(Highway, DispatchesToASimdTarget) {
+  const std::string best = detail::target_name(detail::dispatched_target());
+  std::cout << "[ highway  ] dispatches to " << best << " (compiled and supported:";
+  for (const std::int64_t t : detail::available_targets())
+    std::cout << " " << detail::target_name(t);
+  std::cout << ")\n";
+  EXPECT_NE(best, "EMU128");
+  EXPECT_NE(best, "SCALAR");
+#if defined(__aarch64__)
+  EXPECT_TRUE(best == "NEON" || best.rfind("SVE", 0) == 0) << best;
+#endif
+}
+
 TEST(NoiseEstimate, RecoversSigmaOnStructuredDataWithImpulses) {
   for (float sigma : {2.0f, 5.0f, 10.0f}) {
     const Array in = testing::noisy_step(200, 200, 1, sigma, 0.04, 9);
