@@ -72,11 +72,13 @@ fuzz: deps
 # Not part of `make test` or CI (docs/development.md, "Raspberry Pi (arm64)").
 ARM64_MODULES ?= core epf camera sim eval vo robot
 ARM64_JOBS ?= 2
+# The renderer of vo's test flights (the fixture of its slow tests).
+ARM64_EXTRA_TARGETS ?= aploop_vo_testdata
 cross-arm64:
 	@scripts/install-deps-arm64
 	@cmake --preset arm64 >/dev/null
 	@nice -n 15 cmake --build build-arm64/build -j $(ARM64_JOBS) \
-	  --target $(foreach m,$(ARM64_MODULES),aploop_$(m)_tests)
+	  --target $(foreach m,$(ARM64_MODULES),aploop_$(m)_tests) $(ARM64_EXTRA_TARGETS)
 
 test-arm64: cross-arm64
 	@scripts/test-arm64 build-arm64/build $(ARM64_JOBS) $(ARM64_MODULES)
