@@ -57,9 +57,9 @@ bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
                                  const std::function<bool()>& quiet) {
   {
     std::unique_lock lock(mutex_);
-    if (!changed_.wait(lock, stop, [&] { return wake_times_.size() >= sleepers; })) return false;
-    if (quiet) {
-      // The sleepers cannot wake before the time moves, so they stay counted.
+    for (;;) {
+      if (!changed_.wait(lock, stop, [&] { return wake_times_.size() >= sleepers; })) return false;
+      if (!quiet) break;
       lock.unlock();
       // Polled: a few yields, then short sleeps, so the driver does not take
       // the core from the nodes it waits for (2 cores, a loaded machine).
@@ -71,6 +71,13 @@ bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
           std::this_thread::sleep_for(std::chrono::microseconds(20));
       }
       lock.lock();
+      // A sleeper woken by the last advance may still have been counted (its
+      // wake time is erased only when it holds the lock again) and may have
+      // left while quiet() was polled, before its next step began: advancing
+      // now would jump to the next sleeper's time and skip its periods (an
+      // IMU node that lost 45 of 50 steps in a 0.5 s lockstep run). Advance
+      // only while they are all still asleep.
+      if (wake_times_.size() >= sleepers) break;
     }
     now_ = std::max(now_, *wake_times_.begin());
   }
