@@ -8,17 +8,16 @@
 #include <vector>
 
 #include "aploop/core/stats.hpp"
+#include "aploop/core/text.hpp"
 
 namespace aploop::robot {
 namespace {
 
 double duration(const RunSummary& s) { return std::max(1e-9, s.end_time - s.start_time); }
 
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+// A figure that was never measured (no sample) prints as "-", not "nan".
+std::string fixed_or_dash(double v, int decimals) {
+  return std::isfinite(v) ? format_fixed(v, decimals) : "-";
 }
 
 std::string policy_name(const EdgePolicy& p) {
@@ -52,7 +51,8 @@ std::vector<double> frame_to_motor_latencies(const RunSummary& s) {
 
 std::string format_run_summary(const RunSummary& s) {
   char line[256];
-  std::string out = "run: " + fixed(duration(s), 2) + " s, ended by " + s.stop_reason + "\n";
+  std::string out =
+      "run: " + fixed_or_dash(duration(s), 2) + " s, ended by " + s.stop_reason + "\n";
   std::snprintf(line, sizeof line, "%-14s %-10s %8s %8s %8s %7s %9s %9s\n", "node", "kind", "steps",
                 "misses", "cpu s", "core %", "lat p50", "lat p99");
   out += line;
@@ -60,10 +60,11 @@ std::string format_run_summary(const RunSummary& s) {
     const double p50 = percentile(n.latencies_s, 50) * 1e3;
     const double p99 = percentile(n.latencies_s, 99) * 1e3;
     std::snprintf(line, sizeof line, "%-14s %-10s %8zu %8zu %8s %7s %9s %9s\n", n.name.c_str(),
-                  n.kind.c_str(), n.steps, n.deadline_misses, fixed(n.cpu_seconds, 3).c_str(),
-                  fixed(100.0 * n.cpu_seconds / duration(s), 1).c_str(),
-                  n.latencies_s.empty() ? "-" : (fixed(p50, 2) + "ms").c_str(),
-                  n.latencies_s.empty() ? "-" : (fixed(p99, 2) + "ms").c_str());
+                  n.kind.c_str(), n.steps, n.deadline_misses,
+                  fixed_or_dash(n.cpu_seconds, 3).c_str(),
+                  fixed_or_dash(100.0 * n.cpu_seconds / duration(s), 1).c_str(),
+                  n.latencies_s.empty() ? "-" : (fixed_or_dash(p50, 2) + "ms").c_str(),
+                  n.latencies_s.empty() ? "-" : (fixed_or_dash(p99, 2) + "ms").c_str());
     out += line;
   }
   for (const EdgeSummary& e : s.edges)
@@ -72,12 +73,13 @@ std::string format_run_summary(const RunSummary& s) {
              std::to_string(e.stats.dropped) + " of " + std::to_string(e.stats.pushed) + "\n";
   if (const std::vector<double> l = frame_to_motor_latencies(s); !l.empty())
     out += "latency frame available -> first motor command: p50 " +
-           fixed(percentile(l, 50) * 1e3, 2) + " ms, p99 " + fixed(percentile(l, 99) * 1e3, 2) +
-           " ms (" + std::to_string(l.size()) + " frames)\n";
+           fixed_or_dash(percentile(l, 50) * 1e3, 2) + " ms, p99 " +
+           fixed_or_dash(percentile(l, 99) * 1e3, 2) + " ms (" + std::to_string(l.size()) +
+           " frames)\n";
   out += format_fault_count(s);
   for (const Fault& f : s.faults)
     out += std::string(f.fatal ? "fault: " : "fault (handled): ") + f.source + " at " +
-           fixed(f.time, 3) + " s: " + f.what + "\n";
+           fixed_or_dash(f.time, 3) + " s: " + f.what + "\n";
   return out;
 }
 
