@@ -19,8 +19,6 @@
 //   build/bench/fleet_merge_scaling --robots 2,4,8 --duration 25
 //   build/bench/fleet_merge_scaling --robots 8 --duration 300 --loops   # long stream
 
-#include <time.h>
-
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -32,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "aploop/core/cpu_time.hpp"
 #include "aploop/core/stats.hpp"
 #include "aploop/fleet/merger.hpp"
 #include "aploop/fleet/synthetic_fleet.hpp"
@@ -41,14 +40,6 @@ using namespace aploop;
 using fleet::Sim3;
 
 namespace {
-
-// This thread's CPU time [s]: the machine is shared, so wall-clock time
-// would measure the other processes too.
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 struct Robot {
   std::string name;
@@ -143,18 +134,18 @@ int main(int argc, char** argv) {
       const fleet::Keyframe& kf = robots[it.robot].keyframes[it.k];
       node_t = std::max(node_t, kf.stamp);
       first_arrival.try_emplace(kf.robot, kf.stamp);
-      const double t0 = cpu_seconds();
+      const double t0 = thread_cpu_seconds();
       const fleet::AddResult r = merger.add(kf);
-      const double dt = cpu_seconds() - t0;
+      const double dt = thread_cpu_seconds() - t0;
       add_s += dt;
       add_ms.push_back(dt * 1e3);
       node_t += dt;
       for (const auto& key : r.merged) node_merged.try_emplace(key.robot, node_t);
       held_max = std::max(held_max, merger.stored_keyframes());
       if (node_t >= next_publish) {
-        const double m0 = cpu_seconds();
+        const double m0 = thread_cpu_seconds();
         const auto map = merger.merged_map();
-        const double mt = cpu_seconds() - m0;
+        const double mt = thread_cpu_seconds() - m0;
         map_s += mt;
         node_t += mt;
         next_publish = node_t + 1.0;

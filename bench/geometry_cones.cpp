@@ -12,7 +12,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -22,6 +21,7 @@
 #include <numbers>
 #include <set>
 
+#include "aploop/core/cpu_time.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/core/parallel.hpp"
 #include "aploop/core/stopwatch.hpp"
@@ -37,14 +37,6 @@ using namespace aploop;
 using namespace aploop::geometry;
 
 namespace {
-
-/// CPU time of the calling thread [s]: on a shared machine, what the work
-/// cost regardless of how often it was preempted.
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 struct Tally {
   int n = 0, strict = 0, relaxed = 0;

@@ -3,7 +3,6 @@
 #include <cxxabi.h>
 #include <pthread.h>
 #include <sched.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "aploop/core/cpu_time.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/core/log.hpp"
 #include "aploop/core/text.hpp"
@@ -50,12 +50,6 @@ void apply_scheduling(const Node& node) {
       APLOOP_LOG(warn, "robot: " + node.name() + ": no SCHED_FIFO priority " +
                            std::to_string(o.realtime_priority) + ": " + std::strerror(err));
   }
-}
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // "node.port" -> {node, port}; throws Error naming the edge end.
