@@ -175,8 +175,12 @@ void Graph::connect(std::string_view from, std::string_view to, EdgePolicy polic
   const std::string edge = std::string(from) + " -> " + std::string(to);
   require(!ran_, "graph: cannot connect after the graph ran");
   require_valid(policy.validate("graph: edge " + edge));
-  const auto [from_node, from_port] = split_endpoint(from, edge);
-  const auto [to_node, to_port] = split_endpoint(to, edge);
+  // Plain names, not structured bindings: the messages' lambdas capture
+  // them, which clang before 16 (the fuzz build's clang 14) rejects.
+  const std::pair<std::string_view, std::string_view> from_end = split_endpoint(from, edge);
+  const std::pair<std::string_view, std::string_view> to_end = split_endpoint(to, edge);
+  const std::string_view from_node = from_end.first, from_port = from_end.second;
+  const std::string_view to_node = to_end.first, to_port = to_end.second;
   Node* src = find(from_node);
   Node* dst = find(to_node);
   require(src != nullptr, [&] {
