@@ -18,10 +18,9 @@ namespace aploop::exec {
 namespace {
 
 const PhysicsBody& body_named(const PhysicsWorld& world, const std::string& name) {
-  for (const auto& b : world.bodies()) {
-    if (b.name == name) return b;
-  }
-  throw Error("execute: '" + name + "' is not a body of the world");
+  const PhysicsBody* b = world.find_body(name);
+  if (b == nullptr) throw Error("execute: '" + name + "' is not a body of the world");
+  return *b;
 }
 
 // Centre and horizontal radius of a body's footprint, in the world.

@@ -335,6 +335,12 @@ bool PhysicsWorld::separated(std::string_view body) const {
 const ArmKinematics& PhysicsWorld::arm() const { return impl_->arm; }
 const PhysicsOptions& PhysicsWorld::options() const { return impl_->options; }
 const std::vector<PhysicsBody>& PhysicsWorld::bodies() const { return impl_->bodies; }
+
+const PhysicsBody* PhysicsWorld::find_body(std::string_view name) const {
+  for (const PhysicsBody& b : impl_->bodies)
+    if (b.name == name) return &b;
+  return nullptr;
+}
 const std::string& PhysicsWorld::mjcf() const { return impl_->xml; }
 
 }  // namespace aploop::exec

@@ -209,10 +209,9 @@ class Mover {
 };
 
 const PhysicsBody& find_body(const PhysicsWorld& world, std::string_view name) {
-  for (const auto& b : world.bodies()) {
-    if (b.name == name) return b;
-  }
-  throw Error("primitive: unknown object '" + std::string(name) + "'");
+  const PhysicsBody* b = world.find_body(name);
+  if (b == nullptr) throw Error("primitive: unknown object '" + std::string(name) + "'");
+  return *b;
 }
 
 // The grasp yaw whose joint solution is nearest the current joints, of the

@@ -10,13 +10,6 @@
 namespace aploop::exec {
 namespace {
 
-const PhysicsBody* body_or_null(const PhysicsWorld& world, const std::string& name) {
-  for (const auto& b : world.bodies()) {
-    if (b.name == name) return &b;
-  }
-  return nullptr;
-}
-
 // The body's bounding box centre and half-extent, turned into the world.
 void world_box(const PhysicsWorld& world, const PhysicsBody& body, Eigen::Vector3d& center,
                Eigen::Vector3d& half) {
@@ -45,13 +38,13 @@ bool reachable_from_above(const PhysicsWorld& world, const Eigen::Vector3d& abov
 
 std::string no_recovery_reason(const PhysicsWorld& world, const std::string& table,
                                const std::vector<std::string>& needed) {
-  const PhysicsBody* t = body_or_null(world, table);
+  const PhysicsBody* t = world.find_body(table);
   if (t == nullptr) return "no table '" + table + "' in the world";
   Eigen::Vector3d tc, th;
   world_box(world, *t, tc, th);
   const double table_top = tc.z() + th.z();
   for (const std::string& name : needed) {
-    const PhysicsBody* b = body_or_null(world, name);
+    const PhysicsBody* b = world.find_body(name);
     if (b == nullptr || b->fixed) continue;
     Eigen::Vector3d c, h;
     world_box(world, *b, c, h);

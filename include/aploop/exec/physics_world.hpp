@@ -87,6 +87,8 @@ class PhysicsWorld {
   [[nodiscard]] const ArmKinematics& arm() const;
   [[nodiscard]] const PhysicsOptions& options() const;
   [[nodiscard]] const std::vector<PhysicsBody>& bodies() const;
+  /// The body called `name`, or nullptr (callers say what the name was for).
+  [[nodiscard]] const PhysicsBody* find_body(std::string_view name) const;
   /// The generated MJCF model, to inspect with MuJoCo's own viewer.
   [[nodiscard]] const std::string& mjcf() const;
 
