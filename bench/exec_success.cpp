@@ -8,7 +8,12 @@
 // simulator's true state leaves no recovery (an object the task needs off
 // the table or out of reach, exec/recovery.hpp), a failure otherwise.
 //
+// With --perception cloud the loop sees through the simulated RGB-D camera
+// and the geometry module's SEM extraction (exec/observe_cloud.hpp); the
+// last column is then the time per look (rendering + cloud to SEM).
+//
 //   build/bench/exec_success_bench --trials 20
+//   build/bench/exec_success_bench --trials 20 --perception cloud --setting none
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -18,6 +23,7 @@
 
 #include "aploop/core/data_dir.hpp"
 #include "aploop/exec/executor.hpp"
+#include "aploop/exec/observe_cloud.hpp"
 #include "aploop/exec/recovery.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/ontology.hpp"
@@ -49,6 +55,9 @@ int main(int argc, char** argv) {
   app.add_option("--setting", only_settings,
                  "Only these fault settings: none, slip, push, dropout, spurious, cut-miss, "
                  "cut-fail, all (default: all)");
+  std::string perception = "contacts";
+  app.add_option("--perception", perception, "contacts (default) or cloud")
+      ->check(CLI::IsMember({"contacts", "cloud"}));
   bool details = false;
   app.add_flag("--details", details,
                "Print each run that did not succeed (its steps, reason and class) to stderr");
@@ -77,8 +86,10 @@ int main(int argc, char** argv) {
   std::printf(
       "| scenario | faults | trials | success | success where a recovery exists | escalated: no "
       "recovery | failed: recovery existed | silent | faults struck | re-plans/success | "
-      "actions/success | sim s/task | wall ms/iteration | real-time factor | poured |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "actions/success | sim s/task | wall ms/iteration | real-time factor | poured |%s\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n",
+      perception == "cloud" ? " looks/task | ms/look (render + SEM) |" : "",
+      perception == "cloud" ? "---|---|" : "");
   for (const auto& sc : scenarios) {
     if (!wanted(only_worlds, sc.world)) continue;
     const sim::TabletopWorld world = sim::load_tabletop_world(sc.world);
@@ -100,14 +111,25 @@ int main(int argc, char** argv) {
       int successes = 0, silent = 0, pours = 0, no_recovery = 0, failed = 0;
       exec::FaultCounts struck;
       double replans = 0, actions = 0, sim_time = 0, wall = 0, iterations = 0, poured = 0;
+      exec::CloudLookStats looks;
       for (int t = 0; t < trials; ++t) {
         exec::PhysicsWorld physics(bodies, exec::physics_options(world));
         exec::ExecuteOptions options;
         options.faults = exec::parse_faults(faults);
         options.seed = seed + static_cast<std::uint64_t>(t);
+        std::shared_ptr<exec::CloudObserver> camera;
+        if (perception == "cloud") {
+          camera = std::make_shared<exec::CloudObserver>(exec::CloudObserveOptions{}, options.seed);
+          options.observer = exec::cloud_observer(camera);
+        }
         const exec::ExecutionResult r =
             exec::execute(physics, planner, reference, {sc.target}, rules.get(), options);
         struck += r.struck;
+        if (camera) {
+          looks.looks += camera->stats().looks;
+          looks.render_seconds += camera->stats().render_seconds;
+          looks.perceive_seconds += camera->stats().perceive_seconds;
+        }
         if (!r.achieved()) {
           std::vector<std::string> needed = sc.also_needed;
           for (const std::string* role :
@@ -155,12 +177,19 @@ int main(int argc, char** argv) {
       if (recoverable > 0)
         std::snprintf(rec, sizeof rec, "%.0f %% (%d/%d)", 100.0 * successes / recoverable,
                       successes, recoverable);
+      char cloud[96] = "";
+      if (looks.looks > 0)
+        std::snprintf(cloud, sizeof cloud, " %.1f | %.0f (%.0f + %.0f) |",
+                      static_cast<double>(looks.looks) / trials,
+                      1e3 * (looks.render_seconds + looks.perceive_seconds) / looks.looks,
+                      1e3 * looks.render_seconds / looks.looks,
+                      1e3 * looks.perceive_seconds / looks.looks);
       std::printf(
           "| %s | %s | %d | %.0f %% | %s | %d | %d | %d | %s | %.2f | %.2f | %.1f | %.0f | %.1f | "
-          "%s |\n",
+          "%s |%s\n",
           sc.world, label, trials, 100.0 * successes / trials, rec, no_recovery, failed, silent,
           exec::to_string(struck).c_str(), replans / s, actions / s, sim_time / trials,
-          1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9), pour);
+          1e3 * wall / std::max(iterations, 1.0), sim_time / std::max(wall, 1e-9), pour, cloud);
       std::fflush(stdout);
     }
   }

@@ -16,6 +16,7 @@
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
 #include "aploop/exec/executor.hpp"
+#include "aploop/exec/observe_cloud.hpp"
 #include "aploop/exec/snapshot.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/ontology.hpp"
@@ -120,9 +121,8 @@ nlohmann::json run_json(const exec::ExecutionResult& r) {
 }
 
 void run(const ExecuteArgs& a, Context& ctx) {
-  require(a.perception == "contacts", [&] {
-    return "--perception " + printable(a.perception) +
-           ": only 'contacts' is implemented (cloud mode needs the geometry module in the loop)";
+  require(a.perception == "contacts" || a.perception == "cloud", [&] {
+    return "--perception " + printable(a.perception) + ": must be contacts or cloud";
   });
   require(a.trials >= 0 && a.trials <= 10'000, "--trials must be in [0, 10000]");
   require(a.seed >= 0, "--seed must be >= 0");
@@ -156,10 +156,16 @@ void run(const ExecuteArgs& a, Context& ctx) {
   nlohmann::json trials = nlohmann::json::array();
   int successes = 0, escalations = 0, silent = 0;
   double replans = 0.0;
+  exec::CloudLookStats looks;  // cloud mode: every trial's looks
   exec::ExecutionResult first;
   for (long long t = 0; t < runs; ++t) {
     exec::PhysicsWorld physics(bodies_for(world, target, ontology), exec::physics_options(world));
     options.seed = static_cast<std::uint64_t>(a.seed + t);
+    std::shared_ptr<exec::CloudObserver> camera;
+    if (a.perception == "cloud") {
+      camera = std::make_shared<exec::CloudObserver>(exec::CloudObserveOptions{}, options.seed);
+      options.observer = exec::cloud_observer(camera);
+    }
     int keyframe = 0;
     const bool pictures = a.pictures && t == 0;
     if (pictures) {
@@ -179,6 +185,11 @@ void run(const ExecuteArgs& a, Context& ctx) {
     };
     exec::ExecutionResult r =
         exec::execute(physics, planner, reference, {target}, rules.get(), options, on_step);
+    if (camera) {
+      looks.looks += camera->stats().looks;
+      looks.render_seconds += camera->stats().render_seconds;
+      looks.perceive_seconds += camera->stats().perceive_seconds;
+    }
     successes += r.achieved() ? 1 : 0;
     escalations += r.achieved() ? 0 : 1;
     silent += (r.achieved() && !r.truth_agrees) ? 1 : 0;
@@ -199,6 +210,11 @@ void run(const ExecuteArgs& a, Context& ctx) {
   summary["faults"] = exec::to_string(options.faults);
   summary["perception"] = a.perception;
   summary.update(run_json(first));
+  if (looks.looks > 0) {
+    summary["cloud"] = {{"looks", looks.looks},
+                        {"render_ms_per_look", 1e3 * looks.render_seconds / looks.looks},
+                        {"perception_ms_per_look", 1e3 * looks.perceive_seconds / looks.looks}};
+  }
   if (a.trials > 0) {
     summary["trials"] = runs;
     summary["successes"] = successes;
@@ -220,6 +236,12 @@ void run(const ExecuteArgs& a, Context& ctx) {
          << (first.reason.empty() ? "" : ": " + first.reason) << " — " << first.steps.size()
          << " actions, " << first.replans << " re-plans, " << format_fixed(first.sim_time, 1)
          << " s simulated in " << format_fixed(first.wall_time, 2) << " s of wall time.\n\n";
+  if (looks.looks > 0) {
+    report << "Cloud perception: " << looks.looks << " looks, "
+           << format_fixed(1e3 * looks.render_seconds / looks.looks, 0) << " ms rendering and "
+           << format_fixed(1e3 * looks.perceive_seconds / looks.looks, 0)
+           << " ms perception (cloud to SEM) per look.\n\n";
+  }
   if (a.trials > 0) {
     report << "Trials: " << successes << " of " << runs << " achieved, " << escalations
            << " escalated, " << silent << " silent failures, "
@@ -263,7 +285,9 @@ void setup(CLI::App& app, Context& ctx) {
   cmd->add_option("--secondary", args->secondary, "Secondary object (joins main)");
   cmd->add_option("--primary", args->primary, "Primary object (main separates from it)");
   cmd->add_option("--rules", args->rules, "High-level rules (aploop.rules/1 JSON)");
-  cmd->add_option("--perception", args->perception, "contacts (the simulator's contact list)");
+  cmd->add_option("--perception", args->perception,
+                  "contacts (the simulator's contact list, default) or cloud (a simulated RGB-D "
+                  "camera through the geometry module's SEM extraction)");
   cmd->add_option(
       "--faults", args->faults,
       "Fault rates per step: slip=R,push=R,dropout=R,spurious=R,cut-miss=R,cut-fail=R or all=R "
@@ -284,6 +308,8 @@ void setup(CLI::App& app, Context& ctx) {
       "      --secondary plate --out out/exec2\n"
       "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
       "      --secondary pedestal --faults all=0.2 --trials 20 --out out/exec1\n"
+      "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
+      "      --secondary pedestal --perception cloud --out out/exec1-cloud\n"
       "  aploop execute scenario3 --action pour --main bottle --secondary bowl --out out/exec3\n"
       "  aploop execute scenario4 --action cut --main cucumber --secondary knife \\\n"
       "      --rules data/rules/kitchen.json --out out/exec4");

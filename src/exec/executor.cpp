@@ -271,12 +271,16 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
 
   // One look once the scene has come to rest (or the timeout has passed);
   // the perception faults strike here.
+  const auto perceive = [&](const sec::Scene& ref) {
+    return options.observer ? options.observer(world, ref)
+                            : observe_contacts(world, ref, options.observe);
+  };
   const auto look = [&](const sec::Scene& ref, double settle) {
     world.step(settle);
-    Observation o = observe_contacts(world, ref, options.observe);
+    Observation o = perceive(ref);
     for (double waited = 0.0; !o.at_rest() && waited < options.rest_timeout; waited += 0.25) {
       world.step(0.25);
-      o = observe_contacts(world, ref, options.observe);
+      o = perceive(ref);
     }
     if (o.at_rest()) {
       const std::string what = faults.corrupt(o);

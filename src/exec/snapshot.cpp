@@ -32,27 +32,8 @@ sim::Primitive box(const Eigen::Vector3d& size, const Eigen::Isometry3d& T) {
 
 }  // namespace
 
-sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld& original) {
-  sim::TabletopWorld out = original;
-  out.objects.clear();
-  for (const auto& o : original.objects) {
-    sim::TabletopObject moved = o;
-    moved.T_world_object = world.pose(o.name);
-    out.objects.push_back(std::move(moved));
-  }
-  // A content's particles (the sauce), as the spheres they are.
-  for (const auto& b : world.bodies()) {
-    if (b.content.empty() || b.shapes.empty()) continue;
-    sim::TabletopObject particle;
-    particle.name = b.name;
-    particle.kind = "particle";
-    particle.shape.type = sim::ShapeType::kSphere;
-    particle.shape.radius = b.shapes.front().size.x();
-    particle.T_world_object = Eigen::Isometry3d::Identity();
-    particle.T_world_object.translation() = world.pose(b.name).translation();
-    out.objects.push_back(std::move(particle));
-  }
-  // The arm: a capsule per link between consecutive joint frames, the palm
+sim::TabletopObject robot_object(const PhysicsWorld& world) {
+  // A capsule per link between consecutive joint frames, the palm
   // and the fingers as boxes at the hand pose.
   const Eigen::Isometry3d T_world_base = world.options().T_world_base;
   const auto frames = world.arm().frames(world.arm_q());
@@ -77,7 +58,30 @@ sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld&
         box({0.024, 0.016, 0.12},
             T_world_flange * Eigen::Translation3d(0, side * (opening + 0.008), 0.1)));
   }
-  out.objects.push_back(std::move(robot));
+  return robot;
+}
+
+sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld& original) {
+  sim::TabletopWorld out = original;
+  out.objects.clear();
+  for (const auto& o : original.objects) {
+    sim::TabletopObject moved = o;
+    moved.T_world_object = world.pose(o.name);
+    out.objects.push_back(std::move(moved));
+  }
+  // A content's particles (the sauce), as the spheres they are.
+  for (const auto& b : world.bodies()) {
+    if (b.content.empty() || b.shapes.empty()) continue;
+    sim::TabletopObject particle;
+    particle.name = b.name;
+    particle.kind = "particle";
+    particle.shape.type = sim::ShapeType::kSphere;
+    particle.shape.radius = b.shapes.front().size.x();
+    particle.T_world_object = Eigen::Isometry3d::Identity();
+    particle.T_world_object.translation() = world.pose(b.name).translation();
+    out.objects.push_back(std::move(particle));
+  }
+  out.objects.push_back(robot_object(world));
   return out;
 }
 

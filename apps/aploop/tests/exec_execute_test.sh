@@ -18,6 +18,14 @@ grep -q '"status": "achieved"' "$tmp/a/summary.json"
 grep -q '"silent_failure": false' "$tmp/a/summary.json"
 grep -q "predicted SEM" "$tmp/a/events.log"
 
+# Cloud mode: the camera in the loop, its time per look in the summary.
+"$bin" execute scenario1 --action "push together" --main "red apple" --secondary pedestal \
+  --perception cloud --no-pictures --out "$tmp/k" >"$tmp/k.txt" 2>/dev/null
+grep -q "^achieved" "$tmp/k.txt"
+grep -q '"perception": "cloud"' "$tmp/k/summary.json"
+grep -q '"render_ms_per_look"' "$tmp/k/summary.json"
+grep -q '"silent_failure": false' "$tmp/k/summary.json"
+
 # Trials with faults: the summary counts them; the same seed gives the same runs.
 set +e
 "$bin" execute scenario1 --action "push together" --main "red apple" --secondary pedestal \
@@ -67,7 +75,7 @@ check_bad "unknown fault 'wind'" scenario1 --action "push together" --main "red 
 check_bad "rate of 'slip' must be in \[0, 1\]" scenario1 --action "push together" --main "red apple" --secondary pedestal --faults slip=3
 check_bad "ghost" scenario1 --action "push together" --main ghost --secondary pedestal
 check_bad "unknown action" scenario1 --action "fly away" --main "red apple"
-check_bad "only 'contacts'" scenario1 --action "push together" --main "red apple" --secondary pedestal --perception cloud
+check_bad "must be contacts or cloud" scenario1 --action "push together" --main "red apple" --secondary pedestal --perception lidar
 check_bad "trials" scenario1 --action "push together" --main "red apple" --secondary pedestal --trials -1
 "$bin" execute --help | grep -q "Example:"
 check_bad "rate of 'cut-miss' must be in \[0, 1\]" scenario4 --action cut --main cucumber --secondary knife --faults cut-miss=2

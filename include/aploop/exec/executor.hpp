@@ -35,6 +35,11 @@ struct ExecuteOptions {
   double free_spot_clearance =
       0.06;  ///< around a spot an object is set down on: the open fingers reach that far [m]
   double drop_height = 0.03;  ///< drop: the object's bottom above the target's top at release [m]
+  /// What the loop sees: observe_contacts() with `observe` when empty; a
+  /// CloudObserver for the `cloud` mode (observe_cloud.hpp). The final check
+  /// of the simulator's truth (ExecutionResult::truth_agrees) always uses
+  /// the contacts.
+  std::function<Observation(const PhysicsWorld& world, const sec::Scene& reference)> observer;
   std::string validate(std::string_view owner = "execute") const;
 };
 

@@ -11,6 +11,11 @@
 
 namespace aploop::exec {
 
+/// The arm as the pictures draw it, in the physics world's frame: a capsule
+/// along each link, boxes for the palm and the fingers at their opening;
+/// a compound object named "robot" (kind "robot").
+sim::TabletopObject robot_object(const PhysicsWorld& world);
+
 /// `original` with the objects moved to where the simulator has them (cut
 /// pieces and other bodies not in `original` are added as boxes of their
 /// extent) plus the arm as a compound object named "robot".
