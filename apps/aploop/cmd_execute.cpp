@@ -15,6 +15,7 @@
 #include "aploop/core/progress.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/exec/animation.hpp"
 #include "aploop/exec/executor.hpp"
 #include "aploop/exec/observe_cloud.hpp"
 #include "aploop/exec/snapshot.hpp"
@@ -36,7 +37,7 @@ struct ExecuteArgs {
   long long seed = 1;
   long long trials = 0;
   int max_replans = 4;
-  bool overwrite = false, quiet = false, pictures = true;
+  bool overwrite = false, quiet = false, pictures = true, animation = false;
 };
 
 // The planner's scene for a world: the scenario's own scene file when the
@@ -157,6 +158,7 @@ void run(const ExecuteArgs& a, Context& ctx) {
   int successes = 0, escalations = 0, silent = 0;
   double replans = 0.0;
   exec::CloudLookStats looks;  // cloud mode: every trial's looks
+  std::size_t animation_frames = 0;
   exec::ExecutionResult first;
   for (long long t = 0; t < runs; ++t) {
     exec::PhysicsWorld physics(bodies_for(world, target, ontology), exec::physics_options(world));
@@ -182,9 +184,26 @@ void run(const ExecuteArgs& a, Context& ctx) {
       for (char& c : file) c = c == ' ' ? '_' : c;
       write_image_in_staged_folder(staged.path() / "keyframes" / file,
                                    exec::picture(physics, world));
+      // Cloud mode: what the loop's camera saw at its last look.
+      if (camera && !camera->last_view().empty()) {
+        file.replace(file.size() - 4, 4, "_camera.png");
+        write_image_in_staged_folder(staged.path() / "keyframes" / file, camera->last_view());
+      }
     };
+    // The first trial filmed (--animation): frames as the physics steps.
+    std::unique_ptr<exec::AnimationRecorder> film;
+    if (a.animation && t == 0) {
+      film = std::make_unique<exec::AnimationRecorder>(physics, world,
+                                                       staged.path() / "animation.mp4");
+      film->capture();
+    }
     exec::ExecutionResult r =
         exec::execute(physics, planner, reference, {target}, rules.get(), options, on_step);
+    if (film) {
+      film->capture();
+      film->finish();
+      animation_frames = film->frames();
+    }
     if (camera) {
       looks.looks += camera->stats().looks;
       looks.render_seconds += camera->stats().render_seconds;
@@ -210,6 +229,7 @@ void run(const ExecuteArgs& a, Context& ctx) {
   summary["faults"] = exec::to_string(options.faults);
   summary["perception"] = a.perception;
   summary.update(run_json(first));
+  if (a.animation) summary["animation"] = {{"file", "animation.mp4"}, {"frames", animation_frames}};
   if (looks.looks > 0) {
     summary["cloud"] = {{"looks", looks.looks},
                         {"render_ms_per_look", 1e3 * looks.render_seconds / looks.looks},
@@ -258,6 +278,8 @@ void run(const ExecuteArgs& a, Context& ctx) {
            << exec::to_string(s.primitive.status) << " | " << faults << " | " << diffs << " |\n";
   }
   if (a.pictures) report << "\nKeyframes (trial 0): `keyframes/`.\n";
+  if (a.animation)
+    report << "\nAnimation (trial 0): `animation.mp4`, " << animation_frames << " frames.\n";
   std::ofstream(staged.path() / "report.md") << report.str();
   staged.commit();
   std::cout << exec::to_string(first.status) << (first.reason.empty() ? "" : ": " + first.reason)
@@ -296,11 +318,14 @@ void setup(CLI::App& app, Context& ctx) {
   cmd->add_option("--trials", args->trials, "Run N seeded trials and report the success rate");
   cmd->add_option("--max-replans", args->max_replans, "Re-plans before escalating (default 4)");
   cmd->add_option("--out", args->out,
-                  "Output folder: events.log, report.md, summary.json, keyframes/")
+                  "Output folder: events.log, report.md, summary.json, keyframes/, "
+                  "animation.mp4")
       ->required();
   cmd->add_flag("--overwrite", args->overwrite, "Replace an earlier aploop output folder");
   cmd->add_flag("--quiet", args->quiet, "No progress");
   cmd->add_flag("!--no-pictures", args->pictures, "Skip the keyframe pictures");
+  cmd->add_flag("--animation", args->animation,
+                "Film the first trial: animation.mp4 (H.264), 5 frames per simulated second");
   cmd->footer(
       "Exit codes: 0 achieved (every trial), 1 escalated (or a trial failed), 2 bad input.\n"
       "Example:\n"
@@ -309,7 +334,7 @@ void setup(CLI::App& app, Context& ctx) {
       "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
       "      --secondary pedestal --faults all=0.2 --trials 20 --out out/exec1\n"
       "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
-      "      --secondary pedestal --perception cloud --out out/exec1-cloud\n"
+      "      --secondary pedestal --perception cloud --animation --out out/exec1-cloud\n"
       "  aploop execute scenario3 --action pour --main bottle --secondary bowl --out out/exec3\n"
       "  aploop execute scenario4 --action cut --main cucumber --secondary knife \\\n"
       "      --rules data/rules/kitchen.json --out out/exec4");

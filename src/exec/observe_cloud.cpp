@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <opencv2/core.hpp>
 #include <span>
 
 #include "aploop/core/error.hpp"
@@ -97,6 +98,13 @@ std::string CloudObserveOptions::validate(std::string_view owner) const {
   return v.message();
 }
 
+sim::Shape tabletop_shape(const std::vector<Shape>& shapes) {
+  sim::Shape out;
+  out.type = sim::ShapeType::kCompound;
+  for (const auto& s : shapes) out.parts.push_back(primitive_of_shape(s));
+  return out;
+}
+
 TabletopState tabletop_state(const PhysicsWorld& world, const sec::Scene& reference, bool robot) {
   const std::string table = table_name_of(reference);
   const PhysicsBody* table_body = world.find_body(table);
@@ -125,8 +133,7 @@ TabletopState tabletop_state(const PhysicsWorld& world, const sec::Scene& refere
     o.name = b.name;
     o.kind = kind_in(reference, b.piece_of.empty() ? b.name : b.piece_of);
     if (const std::string k = kind_in(reference, b.name); !k.empty()) o.kind = k;
-    o.shape.type = sim::ShapeType::kCompound;
-    for (const auto& s : b.shapes) o.shape.parts.push_back(primitive_of_shape(s));
+    o.shape = tabletop_shape(b.shapes);
     const Eigen::Isometry3d T_world_body = b.fixed ? b.T_world_body : world.pose(b.name);
     o.T_world_object = st.T_tabletop_world * T_world_body;
     std::string seen_as = b.name;
@@ -161,7 +168,7 @@ Eigen::Isometry3d cloud_camera(const PhysicsWorld& world, const sec::Scene& refe
 Observation observe_cloud(const PhysicsWorld& world, const sec::Scene& reference,
                           const Eigen::Isometry3d& T_world_camera,
                           const CloudObserveOptions& options, std::uint64_t seed,
-                          CloudLookStats* stats) {
+                          CloudLookStats* stats, cv::Mat* view) {
   require_valid(options.validate());
   Stopwatch clock;
   const TabletopState st = tabletop_state(world, reference, options.draw_robot);
@@ -199,6 +206,16 @@ Observation observe_cloud(const PhysicsWorld& world, const sec::Scene& reference
     cloud.labels.push_back(label);
     cloud.pixel.push_back(static_cast<std::uint32_t>(i));
     ++count[label];
+  }
+  if (view != nullptr) {
+    // The loop's view: colour where the cloud has a point, dark elsewhere
+    // (no depth, or the robot's pixels, removed by the self-filter).
+    *view = frame.rgb * 0.25;
+    for (const std::uint32_t i : cloud.pixel) {
+      const int u = static_cast<int>(i % static_cast<std::uint32_t>(frame.rgb.cols));
+      const int v = static_cast<int>(i / static_cast<std::uint32_t>(frame.rgb.cols));
+      view->at<cv::Vec3b>(v, u) = frame.rgb.at<cv::Vec3b>(v, u);
+    }
   }
   // Too few points to judge: not seen (geometry refuses to judge them).
   for (auto& l : cloud.labels)
@@ -289,7 +306,7 @@ Observation CloudObserver::observe(const PhysicsWorld& world, const sec::Scene& 
   if (!camera_) camera_ = cloud_camera(world, reference, options_);
   // A new noise draw per look, the same for the same seed: a run repeats.
   const std::uint64_t seed = seed_ * 1'000'003ULL + static_cast<std::uint64_t>(stats_.looks);
-  return observe_cloud(world, reference, *camera_, options_, seed, &stats_);
+  return observe_cloud(world, reference, *camera_, options_, seed, &stats_, &last_view_);
 }
 
 std::function<Observation(const PhysicsWorld&, const sec::Scene&)> cloud_observer(

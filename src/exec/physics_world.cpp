@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -100,6 +101,9 @@ struct PhysicsWorld::Impl {
     bool active = true;
   };
   std::vector<Weld> welds;  // bodies to be cut
+  // set_frame_callback(): a film of the run.
+  std::function<void(const PhysicsWorld&)> on_frame;
+  double frame_period = 0.0, next_frame = 0.0;
 
   int id(int type, const std::string& name) const {
     const int i = mj_name2id(model.get(), type, name.c_str());
@@ -172,6 +176,10 @@ void PhysicsWorld::step(double seconds) {
     for (int dof : w.arm_dof) w.data->qfrc_applied[dof] = w.data->qfrc_bias[dof];
     for (int dof : w.finger_dof) w.data->qfrc_applied[dof] = w.data->qfrc_bias[dof];
     mj_step2(w.model.get(), w.data.get());
+    if (w.on_frame && w.data->time >= w.next_frame - 1e-9) {
+      while (w.next_frame <= w.data->time + 1e-9) w.next_frame += w.frame_period;
+      w.on_frame(*this);
+    }
   }
   // MuJoCo resets a diverging simulation and counts it as a warning; a run
   // that went unstable must not be read as a result.
@@ -292,6 +300,15 @@ std::vector<ContactPair> PhysicsWorld::contacts() const {
   std::vector<ContactPair> out;
   for (auto& [key, pair] : nearest) out.push_back(std::move(pair));
   return out;
+}
+
+void PhysicsWorld::set_frame_callback(double period,
+                                      std::function<void(const PhysicsWorld&)> on_frame) {
+  require(!on_frame || (std::isfinite(period) && period > 0.0),
+          "physics: the frame period must be positive");
+  impl_->on_frame = std::move(on_frame);
+  impl_->frame_period = period;
+  impl_->next_frame = impl_->data->time + period;
 }
 
 bool PhysicsWorld::separate(std::string_view body) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "aploop/exec/observe_cloud.hpp"
 #include "aploop/sim/rgbd_camera.hpp"
 #include "aploop/sim/tabletop_views.hpp"
 
@@ -67,7 +68,20 @@ sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld&
   for (const auto& o : original.objects) {
     sim::TabletopObject moved = o;
     moved.T_world_object = world.pose(o.name);
+    // A cut body keeps only its half; the piece is drawn on its own below.
+    const PhysicsBody* b = world.find_body(o.name);
+    if (b != nullptr && world.separated(o.name)) moved.shape = tabletop_shape(b->shapes);
     out.objects.push_back(std::move(moved));
+  }
+  for (const auto& b : world.bodies()) {
+    if (b.piece_of.empty() || original.find(b.name) >= 0) continue;
+    sim::TabletopObject piece;
+    piece.name = b.name;
+    const int origin = original.find(b.piece_of);
+    piece.kind = origin >= 0 ? original.objects[static_cast<std::size_t>(origin)].kind : "";
+    piece.shape = tabletop_shape(b.shapes);
+    piece.T_world_object = world.pose(b.name);
+    out.objects.push_back(std::move(piece));
   }
   // A content's particles (the sauce), as the spheres they are.
   for (const auto& b : world.bodies()) {
@@ -85,7 +99,7 @@ sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld&
   return out;
 }
 
-cv::Mat picture(const PhysicsWorld& world, const sim::TabletopWorld& original) {
+cv::Mat picture(const PhysicsWorld& world, const sim::TabletopWorld& original, double scale) {
   const sim::TabletopWorld shot = snapshot(world, original);
   const Eigen::Vector3d centre = sim::scene_centre(original);
   // From the side of the table opposite the arm, raised, as a person
@@ -98,6 +112,13 @@ cv::Mat picture(const PhysicsWorld& world, const sim::TabletopWorld& original) {
   sim::RgbdRenderOptions options;
   options.noise.factor = 0.0;
   options.threads = 1;
+  sim::RgbdIntrinsics& k = options.intrinsics;
+  k.width = static_cast<int>(std::lround(k.width * scale));
+  k.height = static_cast<int>(std::lround(k.height * scale));
+  k.fx *= scale;
+  k.fy *= scale;
+  k.cx = 0.5 * (k.width - 1);
+  k.cy = 0.5 * (k.height - 1);
   return sim::render_rgbd(shot, sim::look_at(eye, centre), options, 0).rgb;
 }
 

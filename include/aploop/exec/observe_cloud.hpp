@@ -85,6 +85,10 @@ struct TabletopState {
   Eigen::Isometry3d T_tabletop_world = Eigen::Isometry3d::Identity();
 };
 
+/// A body's shapes (exec's MuJoCo half sizes, body frame) as one compound
+/// tabletop shape (full extents): the reverse of physics_bodies()' mapping.
+sim::Shape tabletop_shape(const std::vector<Shape>& shapes);
+
 /// The reverse of physics_bodies(): `reference` names the table (its global
 /// support, a fixed box body) and gives the kinds and the contents'
 /// containers; with `robot`, the arm is added as a compound object.
@@ -113,6 +117,9 @@ class CloudObserver {
   /// before the first look).
   [[nodiscard]] const std::optional<Eigen::Isometry3d>& camera() const { return camera_; }
   [[nodiscard]] const CloudLookStats& stats() const { return stats_; }
+  /// What the camera saw at the last look (BGR), the self-filtered robot
+  /// pixels and those without depth darkened: the loop's own view.
+  [[nodiscard]] const cv::Mat& last_view() const { return last_view_; }
   [[nodiscard]] const CloudObserveOptions& options() const { return options_; }
 
  private:
@@ -120,6 +127,7 @@ class CloudObserver {
   std::uint64_t seed_;
   std::optional<Eigen::Isometry3d> camera_;
   CloudLookStats stats_;
+  cv::Mat last_view_;
 };
 
 /// An ExecuteOptions::observer that looks through `observer` (shared: the
@@ -133,7 +141,7 @@ std::function<Observation(const PhysicsWorld&, const sec::Scene&)> cloud_observe
 Observation observe_cloud(const PhysicsWorld& world, const sec::Scene& reference,
                           const Eigen::Isometry3d& T_world_camera,
                           const CloudObserveOptions& options, std::uint64_t seed,
-                          CloudLookStats* stats = nullptr);
+                          CloudLookStats* stats = nullptr, cv::Mat* view = nullptr);
 
 /// The camera CloudObserver fixes at its first look: sim::front_views() of
 /// the world's tabletop state, in the physics frame.

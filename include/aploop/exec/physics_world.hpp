@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -75,6 +76,12 @@ class PhysicsWorld {
   [[nodiscard]] Eigen::Isometry3d pose(std::string_view body) const;
   /// Every pair of distinct bodies in contact or within the margin, sorted.
   [[nodiscard]] std::vector<ContactPair> contacts() const;
+
+  /// Calls `on_frame` while stepping, each time another `period` of
+  /// simulated time has passed since this call: the frames of an animation
+  /// of the run. It sees the world
+  /// between two steps and must not step it. An empty function stops it.
+  void set_frame_callback(double period, std::function<void(const PhysicsWorld&)> on_frame);
 
   /// Cuts a body built in halves (PhysicsBody::split): the weld between them
   /// is switched off and the second half becomes the body `split->piece`

@@ -16,13 +16,15 @@ namespace aploop::exec {
 /// a compound object named "robot" (kind "robot").
 sim::TabletopObject robot_object(const PhysicsWorld& world);
 
-/// `original` with the objects moved to where the simulator has them (cut
-/// pieces and other bodies not in `original` are added as boxes of their
-/// extent) plus the arm as a compound object named "robot".
+/// `original` with the objects moved to where the simulator has them (a cut
+/// body as its remaining half, the piece cut off it as an object of its own,
+/// a content's particles as spheres) plus the arm as a compound object named
+/// "robot".
 sim::TabletopWorld snapshot(const PhysicsWorld& world, const sim::TabletopWorld& original);
 
-/// An RGB picture (BGR, 640×480) of the snapshot, noise-free, from the front
-/// of the table opposite the arm, looking at the scene's centre.
-cv::Mat picture(const PhysicsWorld& world, const sim::TabletopWorld& original);
+/// An RGB picture (BGR, 640×480 times `scale`) of the snapshot, noise-free,
+/// from the front of the table opposite the arm, looking at the scene's
+/// centre.
+cv::Mat picture(const PhysicsWorld& world, const sim::TabletopWorld& original, double scale = 1.0);
 
 }  // namespace aploop::exec
