@@ -118,10 +118,17 @@ TabletopState tabletop_state(const PhysicsWorld& world, const sec::Scene& refere
   st.world.table.kind = "table";
   st.world.table.size = Eigen::Vector3d(t.size.x(), t.size.y(), 0.03);
   st.label_names = {"", table};
+  st.masked = {false, false};
 
   // Which container each content started in: its particles still inside it
   // are drawn as that container's (an opaque bottle hides its sauce).
   std::map<std::string, const PhysicsBody*, std::less<>> container_of;
+  struct Drop {
+    std::size_t label;  // render label of the particle
+    Eigen::Vector3d p;
+    double r;
+  };
+  std::map<std::string, std::vector<Drop>> loose;  // particles out of their container
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const auto c = reference.container_of(i);
     if (!c) continue;
@@ -145,15 +152,44 @@ TabletopState tabletop_state(const PhysicsWorld& world, const sec::Scene& refere
         const Eigen::Isometry3d T_c = c.fixed ? c.T_world_body : world.pose(c.name);
         if (c.cavity.contains(T_c.inverse() * T_world_body.translation())) seen_as = c.name;
       }
+      if (seen_as == b.content)
+        loose[b.content].push_back(
+            {st.label_names.size(), T_world_body.translation(), b.shapes.front().size.x()});
     }
     st.world.objects.push_back(std::move(o));
     st.label_names.push_back(seen_as);
+    st.masked.push_back(false);
+  }
+  // A content out of its container is the largest connected blob of its
+  // particles (touching within half a radius); drops apart from it are
+  // drawn but recognised as nothing, as a segmentation would leave a few
+  // stray blobs unnamed (the contacts mode ignores holders of less than
+  // content_touch of the particles for the same reason).
+  for (const auto& [content, drops] : loose) {
+    const std::size_t n = drops.size();
+    std::vector<std::size_t> root(n);
+    for (std::size_t k = 0; k < n; ++k) root[k] = k;
+    const auto root_of = [&](std::size_t k) {
+      while (root[k] != k) k = root[k] = root[root[k]];
+      return k;
+    };
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b)
+        if ((drops[a].p - drops[b].p).norm() < 2.5 * std::max(drops[a].r, drops[b].r))
+          root[root_of(a)] = root_of(b);
+    std::vector<std::size_t> size(n, 0);
+    for (std::size_t k = 0; k < n; ++k) ++size[root_of(k)];
+    const std::size_t biggest =
+        static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    for (std::size_t k = 0; k < n; ++k)
+      if (root_of(k) != biggest) st.label_names[drops[k].label].clear();
   }
   if (robot) {
     sim::TabletopObject arm = robot_object(world);
     arm.T_world_object = st.T_tabletop_world;  // its parts are in the physics frame
     st.world.objects.push_back(std::move(arm));
-    st.label_names.emplace_back();  // masked out: the robot's self-filter
+    st.label_names.emplace_back();
+    st.masked.push_back(true);  // the robot's self-filter
   }
   return st;
 }
@@ -199,8 +235,8 @@ Observation observe_cloud(const PhysicsWorld& world, const sec::Scene& reference
     const sim::LabelledPoint& p = frame.cloud[i];
     if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) continue;  // no depth here
     const std::uint32_t label = p.label < perceived.size() ? perceived[p.label] : 0;
-    if (p.label >= 2 && label == 0) continue;   // the robot, filtered out
-    if (p.z < -options.fallen_depth) continue;  // below the table: cropped
+    if (p.label < st.masked.size() && st.masked[p.label]) continue;  // the robot, filtered out
+    if (p.z < -options.fallen_depth) continue;                       // below the table: cropped
     cloud.points.emplace_back(p.x, p.y, p.z);
     cloud.rgb.push_back({p.r, p.g, p.b});
     cloud.labels.push_back(label);

@@ -59,6 +59,29 @@ TEST(CloudObserve, TabletopStateIsTheWorldTheBuilderStartedFrom) {
   }
 }
 
+// The sauce in its bottle is seen as the bottle (it is hidden inside it),
+// so the scene's content stays hidden at the start.
+TEST(CloudObserve, ASauceInItsBottleIsSeenAsTheBottle) {
+  const sim::TabletopWorld tabletop = sim::load_tabletop_world("scenario3");
+  PhysicsWorld world(physics_bodies(tabletop), physics_options(tabletop));
+  world.step(0.3);
+  const sec::Scene reference = sec::load_scene(data_dir() / "scenarios" / "scenario3.json");
+  const TabletopState st = tabletop_state(world, reference, false);
+  int particles = 0;
+  for (std::size_t i = 0; i < st.world.objects.size(); ++i) {
+    if (st.world.objects[i].name.rfind("sauce#", 0) != 0) continue;
+    ++particles;
+    EXPECT_EQ(st.label_names[i + 2], "bottle");
+  }
+  EXPECT_GT(particles, 0);
+  const Observation o = CloudObserver().observe(world, reference);
+  const auto sauce = o.scene.find("sauce");
+  ASSERT_TRUE(sauce.has_value());
+  EXPECT_FALSE(o.scene.present(*sauce));
+  EXPECT_EQ(o.scene.content(*o.scene.find("bottle")), static_cast<int>(*sauce));
+  expect_same_sem(observe_contacts(world, reference).scene, o.scene);
+}
+
 const char* kOneCube = R"({"format": "aploop.scene/1", "objects": [
     {"id": 0, "name": "table", "kinds": ["support"]},
     {"id": 1, "name": "a", "on": "table"}],
@@ -114,6 +137,8 @@ TEST(CloudObserve, StackedCubesAsInContactsModeAndTheHandIsNoObject) {
   const TabletopState st = tabletop_state(world, ref, true);
   EXPECT_EQ(st.world.objects.back().name, "robot");
   EXPECT_TRUE(st.label_names.back().empty());
+  EXPECT_TRUE(st.masked.back());
+  EXPECT_FALSE(st.masked[2]);
 }
 
 // Scenario 1 carried out with the camera in the loop instead of the contact

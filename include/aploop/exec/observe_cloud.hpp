@@ -19,8 +19,8 @@
 //  - A content's particles (the sauce) still inside the container they
 //    started in are drawn as part of that container (an opaque bottle hides
 //    its sauce; the tabletop shell is open at the top only because it is
-//    built from primitives); particles elsewhere are one object under the
-//    content's name.
+//    built from primitives); elsewhere, the largest blob of them is one
+//    object under the content's name, stray drops are nothing known.
 //  - An object with fewer than `min_object_points` visible points is not
 //    seen (absent, as the SEM's prior rule makes it); points more than
 //    `fallen_depth` below the table top are cropped away (off the table),
@@ -79,8 +79,11 @@ struct CloudObserveOptions {
 struct TabletopState {
   sim::TabletopWorld world;
   /// Per render label (0 nothing, 1 the table, i + 2 object i): the name
-  /// perception sees it as; "" for the robot (masked out).
+  /// perception sees it as; "" for nothing it knows (the robot, a stray drop
+  /// of a content).
   std::vector<std::string> label_names;
+  /// Per render label: removed from the cloud (the robot's self-filter).
+  std::vector<bool> masked;
   /// T_tabletop_world: the physics world's frame into the tabletop frame.
   Eigen::Isometry3d T_tabletop_world = Eigen::Isometry3d::Identity();
 };
