@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
         if (perception == "cloud") {
           camera = std::make_shared<exec::CloudObserver>(exec::CloudObserveOptions{}, options.seed);
           options.observer = exec::cloud_observer(camera);
+          options.clear_view = true;
         }
         const exec::ExecutionResult r =
             exec::execute(physics, planner, reference, {sc.target}, rules.get(), options);

@@ -167,6 +167,7 @@ void run(const ExecuteArgs& a, Context& ctx) {
     if (a.perception == "cloud") {
       camera = std::make_shared<exec::CloudObserver>(exec::CloudObserveOptions{}, options.seed);
       options.observer = exec::cloud_observer(camera);
+      options.clear_view = true;
     }
     int keyframe = 0;
     const bool pictures = a.pictures && t == 0;

@@ -386,6 +386,7 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
       // Stopped part-way, the hand may still hold or touch something: away
       // from it before looking, so that the next primitive starts free.
       if (supported && !record.primitive.ok()) (void)back_off(world, options.primitive);
+      if (supported && options.clear_view) (void)stand_up(world, options.primitive);
       if (step_options.primitive.slip_fraction >= 0.0 &&
           record.primitive.status == PrimitiveStatus::slipped) {
         record.faults.push_back("slip: the grasp opened during the transport");

@@ -151,6 +151,7 @@ TEST(CloudObserve, Scenario1InCloudModeSucceeds) {
   ExecuteOptions options;
   auto camera = std::make_shared<CloudObserver>();
   options.observer = cloud_observer(camera);
+  options.clear_view = true;
   const ExecutionResult r =
       execute(world, planner, reference, {{"push together", "red apple", "", "pedestal"}}, nullptr,
               options);

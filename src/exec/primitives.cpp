@@ -891,6 +891,20 @@ PrimitiveResult retreat_home(PhysicsWorld& world, const PrimitiveOptions& option
   return m.finish();
 }
 
+PrimitiveResult stand_up(PhysicsWorld& world, const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  Mover m(world, options);
+  // Straight up first, well above every object: the joint move from a
+  // hand reaching forward and down unfolds the elbow, and the hand dips on
+  // the way (from 0.12 m above scenario 1's apples it swept through them).
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() =
+      std::max(up.translation().z(), world.options().T_world_base.translation().z() + 0.45);
+  m.line_move(up, "lifting the hand to stand up");
+  m.joint_move(Eigen::VectorXd::Zero(world.arm().dof()), "standing up");
+  return m.finish();
+}
+
 std::string_view to_string(PrimitiveStatus status) {
   switch (status) {
     case PrimitiveStatus::done:

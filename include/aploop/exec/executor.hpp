@@ -40,6 +40,10 @@ struct ExecuteOptions {
   /// of the simulator's truth (ExecutionResult::truth_agrees) always uses
   /// the contacts.
   std::function<Observation(const PhysicsWorld& world, const sec::Scene& reference)> observer;
+  /// After each action, the arm stands up out of the camera's view before
+  /// the loop looks (stand_up()): a camera across the table cannot see
+  /// through the arm. For the cloud mode; the contacts do not need it.
+  bool clear_view = false;
   std::string validate(std::string_view owner = "execute") const;
 };
 

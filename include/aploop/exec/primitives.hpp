@@ -122,6 +122,11 @@ PrimitiveResult back_off(PhysicsWorld& world, const PrimitiveOptions& options = 
 /// Moves the arm back to its rest posture above the base.
 PrimitiveResult retreat_home(PhysicsWorld& world, const PrimitiveOptions& options = {});
 
+/// Moves the arm to its start posture (every joint at 0: straight up above
+/// its base), out of the view of a camera across the table; the cloud mode
+/// does this before it looks (ExecuteOptions::clear_view).
+PrimitiveResult stand_up(PhysicsWorld& world, const PrimitiveOptions& options = {});
+
 std::string_view to_string(PrimitiveStatus status);
 
 /// Half-extents of a body's axis-aligned bounding box in its own frame, and
