@@ -59,6 +59,24 @@ std::string ObserveOptions::validate(std::string_view owner) const {
   return v.message();
 }
 
+void add_pieces(const PhysicsWorld& world, sec::Scene& scene,
+                const std::function<bool(const std::string&)>& present) {
+  for (const auto& b : world.bodies()) {
+    if (b.piece_of.empty() || scene.find(b.name)) continue;
+    const auto origin = scene.find(b.piece_of);
+    if (!origin || !scene.present(*origin)) continue;
+    sec::ObjectInfo info;
+    for (std::size_t i = 0; i < scene.size(); ++i)
+      info.id = std::max(info.id, scene.object(i).id + 1);
+    info.name = b.name;
+    info.kinds = scene.object(*origin).kinds;
+    info.properties = scene.object(*origin).properties;
+    info.origin = static_cast<int>(*origin);
+    const bool seen = present(b.name);
+    scene.add_object(std::move(info), seen);
+  }
+}
+
 Observation observe_contacts(const PhysicsWorld& world, const sec::Scene& reference,
                              const ObserveOptions& options) {
   require_valid(options.validate());
@@ -97,23 +115,9 @@ Observation observe_contacts(const PhysicsWorld& world, const sec::Scene& refere
     }
     scene.add_object(reference.object(i), present);
   }
-  // Pieces cut off a present object join under their own name, as the
-  // planner's spawn names them.
-  for (const auto& b : world.bodies()) {
-    if (b.piece_of.empty() || scene.find(b.name)) continue;
-    const auto origin = scene.find(b.piece_of);
-    if (!origin || !scene.present(*origin)) continue;
-    sec::ObjectInfo info;
-    int id = 0;
-    for (std::size_t i = 0; i < scene.size(); ++i) id = std::max(id, scene.object(i).id + 1);
-    info.id = id;
-    info.name = b.name;
-    info.kinds = scene.object(*origin).kinds;
-    info.properties = scene.object(*origin).properties;
-    info.origin = static_cast<int>(*origin);
-    const bool present = world.pose(b.name).translation().z() > table_top - options.fallen_depth;
-    scene.add_object(std::move(info), present);
-  }
+  add_pieces(world, scene, [&](const std::string& piece) {
+    return world.pose(piece).translation().z() > table_top - options.fallen_depth;
+  });
   // Contents (hidden objects) stay with their container while still unseen.
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const int c = reference.content(i);

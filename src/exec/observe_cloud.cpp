@@ -287,19 +287,7 @@ Observation observe_cloud(const PhysicsWorld& world, const sec::Scene& reference
     const bool present = reference.is_global_support(i) || seen_present(reference.name(i));
     scene.add_object(reference.object(i), present);
   }
-  for (const auto& b : world.bodies()) {
-    if (b.piece_of.empty() || scene.find(b.name)) continue;
-    const auto origin = scene.find(b.piece_of);
-    if (!origin || !scene.present(*origin)) continue;
-    sec::ObjectInfo info;
-    for (std::size_t i = 0; i < scene.size(); ++i)
-      info.id = std::max(info.id, scene.object(i).id + 1);
-    info.name = b.name;
-    info.kinds = scene.object(*origin).kinds;
-    info.properties = scene.object(*origin).properties;
-    info.origin = static_cast<int>(*origin);
-    scene.add_object(std::move(info), seen_present(b.name));
-  }
+  add_pieces(world, scene, seen_present);
   // Contents not seen stay with their container while it is seen.
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const int c = reference.content(i);

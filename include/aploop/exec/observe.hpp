@@ -22,6 +22,7 @@
 //  - absent: an object below the table top by more than `fallen_depth`
 //    (fallen off the table) or farther than `reach` from the arm base.
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,6 +68,13 @@ struct Observation {
 /// (PhysicsBody::cavity); 0 when the world has no such particles.
 double content_fraction_in(const PhysicsWorld& world, std::string_view content,
                            std::string_view holder);
+
+/// Pieces cut off a present object of `scene` (bodies with piece_of) that
+/// it does not hold yet join it under their own name, as the planner's
+/// spawn makes them: a new id, the kinds and properties of the object they
+/// were cut from; `present` says whether each is seen.
+void add_pieces(const PhysicsWorld& world, sec::Scene& scene,
+                const std::function<bool(const std::string&)>& present);
 
 Observation observe_contacts(const PhysicsWorld& world, const sec::Scene& reference,
                              const ObserveOptions& options = {});
