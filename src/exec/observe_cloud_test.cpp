@@ -30,6 +30,17 @@ void expect_same_sem(const sec::Scene& contacts, const sec::Scene& cloud) {
          }();
 }
 
+// Lets the world settle, then looks with the contacts and the camera: the
+// camera's SEM must be the contact list's.
+Observation settle_and_compare(PhysicsWorld& world, const sec::Scene& ref, CloudObserver& camera) {
+  world.step(0.5);
+  const Observation contacts = observe_contacts(world, ref);
+  EXPECT_TRUE(contacts.at_rest());
+  Observation cloud = camera.observe(world, ref);
+  expect_same_sem(contacts.scene, cloud.scene);
+  return cloud;
+}
+
 // The world the builder made from a tabletop file comes back as the same
 // primitives at the same places: the mapping is the builder's, reversed.
 TEST(CloudObserve, TabletopStateIsTheWorldTheBuilderStartedFrom) {
@@ -96,12 +107,8 @@ TEST(CloudObserve, OneObjectAfterPickAndPlaceTouchesAsInContactsMode) {
   const sec::Scene ref = sec::parse_scene(kOneCube, "test");
   const PrimitiveResult r = pick_and_place(world, "a", {0.55, 0.12, 0.0});
   ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
-  world.step(0.5);
-  const Observation contacts = observe_contacts(world, ref);
-  ASSERT_TRUE(contacts.at_rest());
   CloudObserver camera;
-  const Observation cloud = camera.observe(world, ref);
-  expect_same_sem(contacts.scene, cloud.scene);
+  const Observation cloud = settle_and_compare(world, ref, camera);
   EXPECT_TRUE(cloud.scene.present(1));
   EXPECT_TRUE(cloud.scene.touching(0, 1));
   EXPECT_EQ(cloud.scene.support(1), 0);
@@ -125,12 +132,8 @@ TEST(CloudObserve, StackedCubesAsInContactsModeAndTheHandIsNoObject) {
   const Eigen::Vector3d b_top = world.pose("b").translation() + Eigen::Vector3d(0, 0, 0.03);
   const PrimitiveResult r = pick_and_place(world, "a", b_top);
   ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
-  world.step(0.5);
-  const Observation contacts = observe_contacts(world, ref);
-  ASSERT_TRUE(contacts.at_rest());
   CloudObserver camera;
-  const Observation cloud = camera.observe(world, ref);
-  expect_same_sem(contacts.scene, cloud.scene);
+  const Observation cloud = settle_and_compare(world, ref, camera);
   EXPECT_EQ(cloud.scene.support(1), 2);
   EXPECT_EQ(cloud.scene.size(), ref.size());
   // The robot is drawn: its label exists, perception never names it.
