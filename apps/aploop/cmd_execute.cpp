@@ -15,7 +15,9 @@
 #include "aploop/core/progress.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/exec/animation.hpp"
 #include "aploop/exec/executor.hpp"
+#include "aploop/exec/observe_cloud.hpp"
 #include "aploop/exec/snapshot.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/ontology.hpp"
@@ -35,7 +37,7 @@ struct ExecuteArgs {
   long long seed = 1;
   long long trials = 0;
   int max_replans = 4;
-  bool overwrite = false, quiet = false, pictures = true;
+  bool overwrite = false, quiet = false, pictures = true, animation = false;
 };
 
 // The planner's scene for a world: the scenario's own scene file when the
@@ -120,9 +122,8 @@ nlohmann::json run_json(const exec::ExecutionResult& r) {
 }
 
 void run(const ExecuteArgs& a, Context& ctx) {
-  require(a.perception == "contacts", [&] {
-    return "--perception " + printable(a.perception) +
-           ": only 'contacts' is implemented (cloud mode needs the geometry module in the loop)";
+  require(a.perception == "contacts" || a.perception == "cloud", [&] {
+    return "--perception " + printable(a.perception) + ": must be contacts or cloud";
   });
   require(a.trials >= 0 && a.trials <= 10'000, "--trials must be in [0, 10000]");
   require(a.seed >= 0, "--seed must be >= 0");
@@ -156,10 +157,18 @@ void run(const ExecuteArgs& a, Context& ctx) {
   nlohmann::json trials = nlohmann::json::array();
   int successes = 0, escalations = 0, silent = 0;
   double replans = 0.0;
+  exec::CloudLookStats looks;  // cloud mode: every trial's looks
+  std::size_t animation_frames = 0;
   exec::ExecutionResult first;
   for (long long t = 0; t < runs; ++t) {
     exec::PhysicsWorld physics(bodies_for(world, target, ontology), exec::physics_options(world));
     options.seed = static_cast<std::uint64_t>(a.seed + t);
+    std::shared_ptr<exec::CloudObserver> camera;
+    if (a.perception == "cloud") {
+      camera = std::make_shared<exec::CloudObserver>(exec::CloudObserveOptions{}, options.seed);
+      options.observer = exec::cloud_observer(camera);
+      options.clear_view = true;
+    }
     int keyframe = 0;
     const bool pictures = a.pictures && t == 0;
     if (pictures) {
@@ -176,9 +185,31 @@ void run(const ExecuteArgs& a, Context& ctx) {
       for (char& c : file) c = c == ' ' ? '_' : c;
       write_image_in_staged_folder(staged.path() / "keyframes" / file,
                                    exec::picture(physics, world));
+      // Cloud mode: what the loop's camera saw at its last look.
+      if (camera && !camera->last_view().empty()) {
+        file.replace(file.size() - 4, 4, "_camera.png");
+        write_image_in_staged_folder(staged.path() / "keyframes" / file, camera->last_view());
+      }
     };
+    // The first trial filmed (--animation): frames as the physics steps.
+    std::unique_ptr<exec::AnimationRecorder> film;
+    if (a.animation && t == 0) {
+      film = std::make_unique<exec::AnimationRecorder>(physics, world,
+                                                       staged.path() / "animation.mp4");
+      film->capture();
+    }
     exec::ExecutionResult r =
         exec::execute(physics, planner, reference, {target}, rules.get(), options, on_step);
+    if (film) {
+      film->capture();
+      film->finish();
+      animation_frames = film->frames();
+    }
+    if (camera) {
+      looks.looks += camera->stats().looks;
+      looks.render_seconds += camera->stats().render_seconds;
+      looks.perceive_seconds += camera->stats().perceive_seconds;
+    }
     successes += r.achieved() ? 1 : 0;
     escalations += r.achieved() ? 0 : 1;
     silent += (r.achieved() && !r.truth_agrees) ? 1 : 0;
@@ -199,6 +230,12 @@ void run(const ExecuteArgs& a, Context& ctx) {
   summary["faults"] = exec::to_string(options.faults);
   summary["perception"] = a.perception;
   summary.update(run_json(first));
+  if (a.animation) summary["animation"] = {{"file", "animation.mp4"}, {"frames", animation_frames}};
+  if (looks.looks > 0) {
+    summary["cloud"] = {{"looks", looks.looks},
+                        {"render_ms_per_look", 1e3 * looks.render_seconds / looks.looks},
+                        {"perception_ms_per_look", 1e3 * looks.perceive_seconds / looks.looks}};
+  }
   if (a.trials > 0) {
     summary["trials"] = runs;
     summary["successes"] = successes;
@@ -220,6 +257,12 @@ void run(const ExecuteArgs& a, Context& ctx) {
          << (first.reason.empty() ? "" : ": " + first.reason) << " — " << first.steps.size()
          << " actions, " << first.replans << " re-plans, " << format_fixed(first.sim_time, 1)
          << " s simulated in " << format_fixed(first.wall_time, 2) << " s of wall time.\n\n";
+  if (looks.looks > 0) {
+    report << "Cloud perception: " << looks.looks << " looks, "
+           << format_fixed(1e3 * looks.render_seconds / looks.looks, 0) << " ms rendering and "
+           << format_fixed(1e3 * looks.perceive_seconds / looks.looks, 0)
+           << " ms perception (cloud to SEM) per look.\n\n";
+  }
   if (a.trials > 0) {
     report << "Trials: " << successes << " of " << runs << " achieved, " << escalations
            << " escalated, " << silent << " silent failures, "
@@ -236,6 +279,8 @@ void run(const ExecuteArgs& a, Context& ctx) {
            << exec::to_string(s.primitive.status) << " | " << faults << " | " << diffs << " |\n";
   }
   if (a.pictures) report << "\nKeyframes (trial 0): `keyframes/`.\n";
+  if (a.animation)
+    report << "\nAnimation (trial 0): `animation.mp4`, " << animation_frames << " frames.\n";
   std::ofstream(staged.path() / "report.md") << report.str();
   staged.commit();
   std::cout << exec::to_string(first.status) << (first.reason.empty() ? "" : ": " + first.reason)
@@ -263,7 +308,9 @@ void setup(CLI::App& app, Context& ctx) {
   cmd->add_option("--secondary", args->secondary, "Secondary object (joins main)");
   cmd->add_option("--primary", args->primary, "Primary object (main separates from it)");
   cmd->add_option("--rules", args->rules, "High-level rules (aploop.rules/1 JSON)");
-  cmd->add_option("--perception", args->perception, "contacts (the simulator's contact list)");
+  cmd->add_option("--perception", args->perception,
+                  "contacts (the simulator's contact list, default) or cloud (a simulated RGB-D "
+                  "camera through the geometry module's SEM extraction)");
   cmd->add_option(
       "--faults", args->faults,
       "Fault rates per step: slip=R,push=R,dropout=R,spurious=R,cut-miss=R,cut-fail=R or all=R "
@@ -272,11 +319,14 @@ void setup(CLI::App& app, Context& ctx) {
   cmd->add_option("--trials", args->trials, "Run N seeded trials and report the success rate");
   cmd->add_option("--max-replans", args->max_replans, "Re-plans before escalating (default 4)");
   cmd->add_option("--out", args->out,
-                  "Output folder: events.log, report.md, summary.json, keyframes/")
+                  "Output folder: events.log, report.md, summary.json, keyframes/, "
+                  "animation.mp4")
       ->required();
   cmd->add_flag("--overwrite", args->overwrite, "Replace an earlier aploop output folder");
   cmd->add_flag("--quiet", args->quiet, "No progress");
   cmd->add_flag("!--no-pictures", args->pictures, "Skip the keyframe pictures");
+  cmd->add_flag("--animation", args->animation,
+                "Film the first trial: animation.mp4 (H.264), 5 frames per simulated second");
   cmd->footer(
       "Exit codes: 0 achieved (every trial), 1 escalated (or a trial failed), 2 bad input.\n"
       "Example:\n"
@@ -284,6 +334,8 @@ void setup(CLI::App& app, Context& ctx) {
       "      --secondary plate --out out/exec2\n"
       "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
       "      --secondary pedestal --faults all=0.2 --trials 20 --out out/exec1\n"
+      "  aploop execute scenario1 --action \"push together\" --main \"red apple\" \\\n"
+      "      --secondary pedestal --perception cloud --animation --out out/exec1-cloud\n"
       "  aploop execute scenario3 --action pour --main bottle --secondary bowl --out out/exec3\n"
       "  aploop execute scenario4 --action cut --main cucumber --secondary knife \\\n"
       "      --rules data/rules/kitchen.json --out out/exec4");
