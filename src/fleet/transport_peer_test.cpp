@@ -148,10 +148,8 @@ void publish_set(Transport& t, const std::string& ns, bool linger) {
   if (linger) detail::wait_until([&] { return poses.matched() == 0; }, 10);
 }
 
-// The peer: started by spawn_peer(), does one job and returns.
-TEST(PeerProcess, Serves) {
-  const char* job = std::getenv("APLOOP_FLEET_PEER");
-  if (!job) GTEST_SKIP() << "runs only as the peer process of the CrossProcess tests";
+// The peer's one job, named by APLOOP_FLEET_PEER ("<mode> <domain> <ns>").
+void serve_peer_job(const char* job) {
   std::istringstream in(job);
   std::string mode, ns;
   int domain = 0;
@@ -175,8 +173,28 @@ TEST(PeerProcess, Serves) {
     detail::wait_until([&] { return pub.matched() > 0; }, 10);
     pub.wait_for_acknowledgments(5);
     detail::wait_until([&] { return pub.matched() == 0; }, 10);
+  } else {
+    FAIL() << "unknown peer job '" << job << "'";
   }
 }
+
+class PeerServes : public ::testing::Test {
+ public:
+  void TestBody() override { serve_peer_job(std::getenv("APLOOP_FLEET_PEER")); }
+};
+
+// The peer (PeerProcess.Serves), started by the Peer class below, exists only
+// in a process started with APLOOP_FLEET_PEER set. A plain TEST would also be
+// found by ctest's test discovery and run on its own, with nothing to serve:
+// it could only skip, and every CI run reported it as a skipped test. Its
+// code runs in CI as the peer of the CrossProcess tests, which fail if it
+// does not do its job (they compare what it sent).
+[[maybe_unused]] const bool peer_test_registered = [] {
+  if (std::getenv("APLOOP_FLEET_PEER") == nullptr) return false;
+  ::testing::RegisterTest("PeerProcess", "Serves", nullptr, nullptr, __FILE__, __LINE__,
+                          []() -> ::testing::Test* { return new PeerServes; });
+  return true;
+}();
 
 class Peer {
  public:
