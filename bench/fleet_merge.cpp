@@ -110,6 +110,17 @@ double position_error(const Sim3& estimate, const Sim3& T_world_ref, const Robot
   return worst;
 }
 
+// Per run and session, where the time between the overlap and the merge
+// goes (--timeline): the first verified match that agrees with the truth
+// (with any session, and with one already merged, i.e. a hypothesis), and
+// how many true and false (off the truth by more than 5 deg or 10 % scale)
+// matches with merged sessions came before the merge.
+struct Timeline {
+  double first_true_any = NAN, first_true_merged = NAN;
+  int true_merged = 0, false_merged = 0, true_any = 0;
+  int keyframes_before_merge = 0;
+};
+
 struct RunResult {
   std::string world;
   unsigned seed = 0;
@@ -125,6 +136,7 @@ struct RunResult {
   fleet::MergedMap map;
   Sim3 T_world_ref;
   std::map<std::string, std::vector<Eigen::Vector3d>> true_paths;
+  std::map<std::string, Timeline> timeline;
 };
 
 struct Robots {
@@ -203,7 +215,26 @@ RunResult merge(const std::string& world, unsigned seed, bool e2e, Robots& robot
   const fleet::SessionKey ref_key{all.front().robot, all.front().session};
   out.T_world_ref = truth.at(ref_key)->T_world_odom;
   for (const auto& kf : all) {
-    merger.add(kf);
+    const fleet::SessionKey key{kf.robot, kf.session};
+    std::set<fleet::SessionKey> merged_before;
+    for (const auto& f : merger.frames())
+      if (f.merged) merged_before.insert(f.key);
+    const fleet::AddResult added = merger.add(kf);
+    if (key != ref_key && !merged_before.count(key) && truth.count(key)) {
+      Timeline& tl = out.timeline[key.str()];
+      ++tl.keyframes_before_merge;
+      for (const fleet::VerifiedMatch& m : added.matches) {
+        if (!truth.count(m.other)) continue;
+        const Sim3 T_true = truth.at(m.other)->T_world_odom.inverse() * truth.at(key)->T_world_odom;
+        const fleet::Sim3Difference d = difference(T_true, m.T_other_this);
+        const bool ok = d.rotation_rad * kDeg < 5 && d.log_scale < 0.1;
+        if (ok && std::isnan(tl.first_true_any)) tl.first_true_any = kf.stamp;
+        tl.true_any += ok;
+        if (!merged_before.count(m.other)) continue;
+        if (ok && std::isnan(tl.first_true_merged)) tl.first_true_merged = kf.stamp;
+        (ok ? tl.true_merged : tl.false_merged) += 1;
+      }
+    }
     positions[{kf.robot, kf.session}].push_back(kf.T_odom_body.translation());
     for (const auto& f : merger.frames()) {
       if (!f.merged || !truth.count(f.key)) continue;
@@ -470,7 +501,10 @@ int main(int argc, char** argv) {
   app.add_option("--e2e-duration", e2e_duration, "End-to-end sequence length [s]");
   app.add_option("--rate", rate_hz, "End-to-end frame rate [Hz]");
   app.add_option("--worlds", worlds_arg, "Comma-separated worlds");
-  bool verbose = false;
+  bool verbose = false, timeline = false;
+  app.add_flag("--timeline", timeline,
+               "Also write timeline.csv: per run and session, overlap, first true verified "
+               "match, first with a merged session, merge");
   app.add_flag("--ablation", g_ablation,
                "Consistency rules off (no independence, no dominance): what distractors do then");
   app.add_flag("--verbose", verbose, "Log every verification (stderr)");
@@ -482,7 +516,9 @@ int main(int argc, char** argv) {
     std::vector<std::string> worlds;
     std::stringstream ws(worlds_arg);
     for (std::string w; std::getline(ws, w, ',');) worlds.push_back(w);
-    std::ostringstream md;
+    std::ostringstream md, tl_csv;
+    tl_csv << "world,seed,session,overlap,first_true_match,first_true_with_merged,merge,"
+              "true_matches,true_with_merged,false_with_merged,keyframes_before_merge\n";
     for (const std::string& world : worlds) {
       const WorldData w = make_world(world);
       std::cerr << world << ": " << w.landmarks.positions.size() << " landmarks\n";
@@ -490,6 +526,18 @@ int main(int argc, char** argv) {
       for (int s = 1; s <= runs; ++s) {
         Robots robots = synthetic_robots(w, static_cast<unsigned>(s), true, duration);
         results.push_back(merge(world, static_cast<unsigned>(s), false, robots));
+        for (const RobotTruth& t : robots.truth) {
+          const RunResult& r = results.back();
+          const auto it = r.timeline.find(t.key.str());
+          if (it == r.timeline.end()) continue;
+          const Timeline& x = it->second;
+          const auto m = r.overlap_to_merge.find(t.key.str());
+          tl_csv << world << ',' << s << ',' << t.key.str() << ',' << num(t.overlap, 3) << ','
+                 << num(x.first_true_any, 3) << ',' << num(x.first_true_merged, 3) << ','
+                 << (m == r.overlap_to_merge.end() ? "-" : num(t.overlap + m->second, 3)) << ','
+                 << x.true_any << ',' << x.true_merged << ',' << x.false_merged << ','
+                 << x.keyframes_before_merge << '\n';
+        }
         if (s == 1) {
           std::map<std::string, std::vector<Eigen::Vector3d>> true_paths;
           for (const Plan& p : plans(world, duration))
@@ -558,6 +606,7 @@ int main(int argc, char** argv) {
       std::cerr << md.str();
     }
     write_text_atomically(fs::path(out_dir) / "results.md", md.str());
+    if (timeline) write_text_atomically(fs::path(out_dir) / "timeline.csv", tl_csv.str());
     std::cout << md.str();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fleet_merge: %s\n", e.what());

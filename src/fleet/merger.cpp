@@ -141,6 +141,8 @@ AddResult Merger::add(const Keyframe& kf) {
         ++counters_.verified;
         ++result.verified;
         const std::size_t other = constraint->a;
+        result.matches.push_back({sessions_[other].frame.key, keyframe(c.keyframe).id,
+                                  constraint->T_a_b, constraint->pairs.size()});
         pending_.push_back(std::move(*constraint));
         bound_pending(s);
         bound_pending(other);

@@ -130,12 +130,22 @@ struct MergerCounters {
   std::size_t dropped_pending = 0;        ///< Waiting matches dropped by the bound.
 };
 
+/// One verified match of add()'s keyframe against a held keyframe of
+/// another session (what the merger then does with it is in the counters).
+struct VerifiedMatch {
+  SessionKey other;            ///< The matched keyframe's session.
+  std::uint64_t other_id = 0;  ///< The matched keyframe's id.
+  Sim3 T_other_this;           ///< Maps the keyframe's session frame into the other's.
+  std::size_t inliers = 0;
+};
+
 /// What add() did with one keyframe.
 struct AddResult {
   bool used = false;
   std::string reason;  ///< Why not used ("" when used).
   std::size_t candidates = 0, verified = 0, accepted = 0;
-  std::vector<SessionKey> merged;  ///< Sessions merged by this keyframe.
+  std::vector<VerifiedMatch> matches;  ///< The `verified` matches, for diagnostics.
+  std::vector<SessionKey> merged;      ///< Sessions merged by this keyframe.
 };
 
 struct MergedPoint {
