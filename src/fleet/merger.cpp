@@ -151,7 +151,7 @@ AddResult Merger::add(const Keyframe& kf) {
   }
   index_.add(k, kf);
   thin(s);
-  resolve(result);
+  resolve(result, kf.stamp);
   return result;
 }
 
@@ -354,7 +354,7 @@ void Merger::merge_session(std::size_t s, const Sim3& T, double stamp, AddResult
              "merger: " + session.frame.key.str() + " merged at t = " + std::to_string(stamp));
 }
 
-void Merger::resolve(AddResult& result) {
+void Merger::resolve(AddResult& result, double stamp) {
   bool changed = true;
   while (changed) {
     changed = false;
@@ -420,6 +420,13 @@ void Merger::resolve(AddResult& result) {
                                          std::min(hs[i].depth, hs[j].depth));
           size[i] += agree[i][j];
         }
+      // The largest cluster whose centre disagrees with i's.
+      const auto largest_conflicting = [&](std::size_t i) {
+        std::size_t largest = 0;
+        for (std::size_t k = 0; k < n; ++k)
+          if (!agree[i][k]) largest = std::max(largest, size[k]);
+        return largest;
+      };
       std::optional<std::size_t> best;
       std::size_t best_partner = 0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -441,9 +448,7 @@ void Merger::resolve(AddResult& result) {
         // A place that repeats (a symmetric room, a copied one) gives a
         // second, self-consistent cluster: merge only when this cluster
         // outnumbers every conflicting one by `dominance`.
-        std::size_t conflicting = 0;
-        for (std::size_t k = 0; k < n; ++k)
-          if (!agree[i][k]) conflicting = std::max(conflicting, size[k]);
+        const std::size_t conflicting = largest_conflicting(i);
         if (static_cast<double>(size[i]) < options_.dominance * static_cast<double>(conflicting))
           continue;
         if (!best || size[i] > size[*best]) {
@@ -451,13 +456,32 @@ void Merger::resolve(AddResult& result) {
           best_partner = *partner;
         }
       }
-      if (!best) continue;
+      if (!best) {
+        if (log::enabled(log::Level::debug)) {
+          // Why it waits: the largest cluster and the largest one that
+          // conflicts with it (how the slow office merges were found).
+          std::size_t big = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            if (size[i] > size[big]) big = i;
+          const std::size_t conflicting = largest_conflicting(big);
+          double latest = 0;
+          for (const Hypothesis& h : hs) latest = std::max(latest, h.stamp);
+          APLOOP_LOG(debug, "merger: " + sessions_[u].frame.key.str() + " waits at t = " +
+                                std::to_string(latest) + ": " + std::to_string(n) +
+                                " hypotheses, largest cluster " + std::to_string(size[big]) +
+                                ", conflicting " + std::to_string(conflicting));
+        }
+        continue;
+      }
       const Hypothesis& x = hs[*best];
       const Hypothesis& y = hs[best_partner];
       APLOOP_LOG(debug, "merger: " + sessions_[u].frame.key.str() + " cluster of " +
                             std::to_string(size[*best]) + " of " + std::to_string(n) +
                             " hypotheses");
-      merge_session(u, x.T_common_u, std::max(x.stamp, y.stamp), result);
+      // Merged now, by the keyframe being added: its stamp is when the
+      // evidence was complete (the two hypotheses' own stamps can be much
+      // earlier when the dominance rule made the cluster wait).
+      merge_session(u, x.T_common_u, std::max({stamp, x.stamp, y.stamp}), result);
       changed = true;  // its pending constraints are checked in the next pass
     }
     // A session merged by this keyframe is refined as soon as its

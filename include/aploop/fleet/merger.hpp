@@ -229,8 +229,9 @@ class Merger {
   void bound_pending(std::size_t s);
   void accept(const Constraint& c);
   void merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result);
-  /// Moves pending constraints into the graph or the bin until nothing changes.
-  void resolve(AddResult& result);
+  /// Moves pending constraints into the graph or the bin until nothing
+  /// changes; `stamp` is the keyframe being added (a merge's time).
+  void resolve(AddResult& result, double stamp);
 
   MergerOptions options_;
   PlaceIndex index_;
