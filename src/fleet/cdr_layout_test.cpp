@@ -77,6 +77,12 @@ std::string hex(const std::vector<std::uint8_t>& b) {
   return s;
 }
 
+// What Cyclone puts on the wire for `m` is the sample spelled out in `e`.
+template <class T>
+void expect_on_the_wire(const T& m, const ExpectedCdr& e) {
+  EXPECT_EQ(hex(dds_serialized(m, testing::test_domain())), hex(e.bytes()));
+}
+
 TEST(CdrLayout, HostIsLittleEndian) {
   const std::uint32_t one = 1;
   std::uint8_t first = 0;
@@ -95,8 +101,7 @@ TEST(CdrLayout, PoseStampedIsXcdr1AsRos2Expects) {
   e.f64(1.5).f64(-2.0).f64(0.25);               // geometry_msgs/Point position
   e.f64(0.0).f64(0.0).f64(0.5).f64(0.75);       // geometry_msgs/Quaternion orientation
   ASSERT_EQ(e.bytes().size(), 4u + 24u + 56u);  // header 17 bytes padded to 24
-  const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
-  EXPECT_EQ(hex(got), hex(e.bytes()));
+  expect_on_the_wire(m, e);
 }
 
 TEST(CdrLayout, ImuIsXcdr1AsRos2Expects) {
@@ -121,8 +126,7 @@ TEST(CdrLayout, ImuIsXcdr1AsRos2Expects) {
   e.f64(-1.0).f64(-2.0).f64(9.81);
   for (double v : m.linear_acceleration_covariance) e.f64(v);
   ASSERT_EQ(e.bytes().size(), 4u + 24u + 32u + 72u + 24u + 72u + 24u + 72u);
-  const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
-  EXPECT_EQ(hex(got), hex(e.bytes()));
+  expect_on_the_wire(m, e);
 }
 
 // A uint8 followed by a uint32 (is_bigendian, step) and a uint8[] sequence.
@@ -139,8 +143,7 @@ TEST(CdrLayout, ImageAlignsAfterTheByteFieldAndCountsTheSequence) {
   ExpectedCdr e;
   e.header(5, 6u, "cam").u32(2).u32(2).str("mono8").u8(0).u32(2);
   e.u32(4).u8(1).u8(2).u8(3).u8(4);
-  const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
-  EXPECT_EQ(hex(got), hex(e.bytes()));
+  expect_on_the_wire(m, e);
 }
 
 // sensor_msgs/PointCloud2: a sequence of structs (PointField: string,
@@ -174,8 +177,7 @@ TEST(CdrLayout, PointCloud2PadsInsideItsFieldSequence) {
   // byte of final padding, so the options say 00 01.
   ASSERT_EQ(e.bytes().size(), 4u + 107u + 1u);
   ASSERT_EQ(e.bytes()[3], 1);
-  const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
-  EXPECT_EQ(hex(got), hex(e.bytes()));
+  expect_on_the_wire(m, e);
 }
 
 // nav_msgs/Odometry: a second string (child_frame_id) before the doubles and
@@ -200,8 +202,7 @@ TEST(CdrLayout, OdometryIsXcdr1AsRos2Expects) {
   e.f64(0.5).f64(0).f64(0).f64(0).f64(0).f64(-0.25);       // TwistWithCovariance.twist
   for (double v : m.twist.covariance) e.f64(v);
   ASSERT_EQ(e.bytes().size(), 4u + 40u + 56u + 288u + 48u + 288u);  // doubles from offset 40
-  const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
-  EXPECT_EQ(hex(got), hex(e.bytes()));
+  expect_on_the_wire(m, e);
 }
 
 // tf2_msgs/TFMessage against bytes from outside this project: the example
@@ -271,9 +272,8 @@ TEST(CdrLayout, KeyframeIsTheLayoutOfItsMsgFiles) {
   // features count 160, first feature 168..243, second 248..323 (4 bytes of
   // padding after the int32), map points count 324, first point 328..367.
   ASSERT_EQ(e.bytes().size(), 4u + 368u);
-  const std::vector<std::uint8_t> got = dds_serialized(m, testing::test_domain());
-  EXPECT_EQ(hex(got), hex(e.bytes()));
-  EXPECT_EQ(got.size(), cdr_size(m));
+  expect_on_the_wire(m, e);
+  EXPECT_EQ(e.bytes().size(), cdr_size(m));
 }
 
 }  // namespace
