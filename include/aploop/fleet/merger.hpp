@@ -130,12 +130,22 @@ struct MergerCounters {
   std::size_t dropped_pending = 0;        ///< Waiting matches dropped by the bound.
 };
 
+/// One verified match of add()'s keyframe against a held keyframe of
+/// another session (what the merger then does with it is in the counters).
+struct VerifiedMatch {
+  SessionKey other;            ///< The matched keyframe's session.
+  std::uint64_t other_id = 0;  ///< The matched keyframe's id.
+  Sim3 T_other_this;           ///< Maps the keyframe's session frame into the other's.
+  std::size_t inliers = 0;
+};
+
 /// What add() did with one keyframe.
 struct AddResult {
   bool used = false;
   std::string reason;  ///< Why not used ("" when used).
   std::size_t candidates = 0, verified = 0, accepted = 0;
-  std::vector<SessionKey> merged;  ///< Sessions merged by this keyframe.
+  std::vector<VerifiedMatch> matches;  ///< The `verified` matches, for diagnostics.
+  std::vector<SessionKey> merged;      ///< Sessions merged by this keyframe.
 };
 
 struct MergedPoint {
@@ -219,8 +229,9 @@ class Merger {
   void bound_pending(std::size_t s);
   void accept(const Constraint& c);
   void merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result);
-  /// Moves pending constraints into the graph or the bin until nothing changes.
-  void resolve(AddResult& result);
+  /// Moves pending constraints into the graph or the bin until nothing
+  /// changes; `stamp` is the keyframe being added (a merge's time).
+  void resolve(AddResult& result, double stamp);
 
   MergerOptions options_;
   PlaceIndex index_;
