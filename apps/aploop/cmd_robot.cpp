@@ -35,8 +35,9 @@ extern "C" void on_sigint(int) { g_interrupted = 1; }
 class FleetLink {
  public:
   explicit FleetLink(bool dds) : dds_(dds) {}
-  robot::BuildOptions options(std::shared_ptr<robot::Clock> clock, const robot::SimWorld* world) {
-    robot::BuildOptions o{std::move(clock), world, {}};
+  robot::BuildOptions options(std::shared_ptr<robot::Clock> clock, const robot::SimWorld* world,
+                              robot::FaultPlan faults = {}) {
+    robot::BuildOptions o{std::move(clock), world, {}, std::move(faults)};
     aploop::fleet::add_node_types(o.node_types, [this]() -> aploop::fleet::Transport& {
       if (!transport_) {
         transport_ = dds_ ? aploop::fleet::make_dds_transport({})
@@ -53,7 +54,7 @@ class FleetLink {
 };
 
 struct RobotArgs {
-  std::string file, world, out, preset = "full";
+  std::string file, world, out, preset = "full", faults;
   double duration = 0.0;
   bool dot = false, overwrite = false;
 };
@@ -122,21 +123,31 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
       "faults), a TUM file per trajectory node and, with --sim, path.tum (the world's flight).\n"
       "With trajectory nodes named truth and intended (and estimate), flight.txt: tracking\n"
       "RMSE/max of the truth against the controller's setpoints, landing errors.\n"
+      "--faults injects faults at times of the run (graph clock, from 0), where the imu and\n"
+      "camera nodes read their devices: imu-nan@T (every IMU sample NaN), imu-stop@T (no\n"
+      "more samples), camera-stop@T (no more frames); the summary names each with the faults\n"
+      "and safe reactions that followed.\n"
       "Example: aploop robot run robots/flypi-sim.yaml --sim office --duration 5 --out "
-      "out/flypi");
+      "out/flypi\n"
+      "         aploop robot run robots/flypi-sim-posefix.yaml --sim office --duration 10 "
+      "--faults imu-nan@4s --out out/nan");
   add_robot_and_world(*cmd, *args);
   cmd->add_option("--duration", args->duration, "Seconds to run (0: until Ctrl-C or a fault)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("--overwrite", args->overwrite, "Replace an --out folder that aploop wrote");
+  cmd->add_option("--faults", args->faults,
+                  "Faults to inject, KIND@SECONDS[,...]: imu-nan, imu-stop, camera-stop "
+                  "(e.g. imu-nan@5s,camera-stop@8s)");
   cmd->callback([args, &ctx] {
     aploop::require(args->duration >= 0, "--duration: must be >= 0");
+    robot::FaultPlan faults = robot::parse_fault_plan(args->faults);
     const aploop::OutputRules rules{{args->file}, args->overwrite};
     aploop::check_output_folder(args->out, rules);  // before any device is touched
     const auto world = make_world(*args);
     auto clock = std::make_shared<robot::SteadyClock>();
     FleetLink fleet(true);
-    auto r = robot::Robot::load(args->file, fleet.options(clock, world.get()));
+    auto r = robot::Robot::load(args->file, fleet.options(clock, world.get(), faults));
     if (!r->devices().all_ok()) {
       // One line naming every device that does not answer (exit 2, nothing
       // written); `robot check` lists them one per line.
@@ -160,7 +171,8 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
     });
     APLOOP_LOG(info, "robot run: started " + r->description().name + " (" +
                          std::to_string(r->graph().size()) + " nodes); Ctrl-C stops it");
-    const robot::RunSummary summary = r->graph().run({args->duration}, stop.get_token());
+    robot::RunSummary summary = r->graph().run({args->duration}, stop.get_token());
+    summary.injected = std::move(faults);
     watcher.request_stop();
     watcher.join();
     std::signal(SIGINT, previous);
@@ -186,7 +198,7 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
         flight = robot::format_flight_metrics(robot::flight_metrics(
                      truth->trajectory(), intended->trajectory(),
                      estimate ? estimate->trajectory() : aploop::eval::Trajectory{})) +
-                 robot::format_fault_count(summary);
+                 robot::format_fault_count(summary) + robot::format_injected_faults(summary);
         aploop::write_text_atomically(out.path() / "flight.txt", flight);
       }
     }

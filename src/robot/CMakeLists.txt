@@ -10,11 +10,12 @@ set(ROBOT_DEVICE_SOURCES i2c_bus.cpp linux_i2c_bus.cpp fake_i2c.cpp mpu6050.cpp 
     pca9685.cpp fake_pca9685.cpp esc_motors.cpp linux_gpio.cpp fake_gpio.cpp hc_sr04.cpp
     wheel_encoder.cpp battery.cpp ina219.cpp fake_ina219.cpp)
 # Simulated devices (driven by sim).
-set(ROBOT_SIM_SOURCES sim_imu.cpp sim_camera.cpp sim_world.cpp imu_fault.cpp)
+set(ROBOT_SIM_SOURCES sim_imu.cpp sim_camera.cpp sim_world.cpp imu_fault.cpp camera_fault.cpp)
 # Robot descriptions (YAML) and the nodes they name.
 set(ROBOT_DESCRIPTION_SOURCES params.cpp description_yaml.cpp device_factory.cpp device_nodes.cpp
-    robot_builder.cpp run_report.cpp description_dot.cpp epf_node.cpp)
-set(ROBOT_DESCRIPTION_TESTS description_test.cpp device_nodes_test.cpp epf_node_test.cpp)
+    robot_builder.cpp run_report.cpp description_dot.cpp epf_node.cpp fault_plan.cpp)
+set(ROBOT_DESCRIPTION_TESTS description_test.cpp device_nodes_test.cpp epf_node_test.cpp
+    fault_plan_test.cpp)
 set(ROBOT_DEVICE_TESTS mpu6050_test.cpp pca9685_test.cpp gpio_devices_test.cpp sim_devices_test.cpp
     ina219_test.cpp)
 

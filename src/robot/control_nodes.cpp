@@ -107,7 +107,9 @@ void EvoEkfNode::step(StepContext& ctx) {
         publish_vision_only(state, estimate, m->value.t, *T);
     return;
   }
+  bool vision = false;
   while (auto m = evo.take()) {
+    vision = true;
     ctx.record_latency(m->stamp);  // exposure -> fused (or refused)
     if (auto problem = filter_.add_vision(m->value); problem && *problem != last_problem_) {
       last_problem_ = *problem;
@@ -123,7 +125,10 @@ void EvoEkfNode::step(StepContext& ctx) {
   } else if (gated == 0) {
     diverged_reported_ = false;
   }
-  if (!any || !filter_.ready()) return;
+  // A fused frame goes out at once (the filter replays the buffered IMU up
+  // to its newest sample), not with the next IMU sample: that waited up to
+  // one IMU period (5 ms at 200 Hz) of the exposure -> motor latency.
+  if ((!any && !vision) || !filter_.ready()) return;
   const EstimatedState e = filter_.state();
   state.publish(filter_.vision_stamp(), e);
   Pose T = Pose::Identity();

@@ -262,7 +262,12 @@ void sim_camera(Ctx& c) {
   const double height = c.p().number("height_m", 0.3);
   sim::RenderOptions o;
   o.supersampling = c.p().integer("supersampling", 1);
-  o.threads = 1;  // one core per node: the graph's threads are the parallelism
+  // The renderer stands in for the camera hardware (sensor, readout, ISP),
+  // which costs the robot's CPU nothing; its time is the simulated frame's
+  // exposure -> available latency, so on a 2-core machine 2 threads halve it
+  // (the robot's own nodes keep one thread each).
+  o.threads = c.p().integer("threads", 1);
+  if (!(o.threads >= 1 && o.threads <= 64)) c.p().problem("threads", "must be in [1, 64]");
   // Injected fault: no frame from this time on (the camera stops).
   const double stop_after = c.p().number("stop_after_s", std::numeric_limits<double>::infinity());
   if (!(stop_after >= 0)) c.p().problem("stop_after_s", "must be >= 0");

@@ -3,8 +3,11 @@
 #include <cxxabi.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <condition_variable>
 #include <cstdlib>
@@ -49,6 +52,12 @@ void apply_scheduling(const Node& node) {
     if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0)
       APLOOP_LOG(warn, "robot: " + node.name() + ": no SCHED_FIFO priority " +
                            std::to_string(o.realtime_priority) + ": " + std::strerror(err));
+  } else if (o.nice != 0) {
+    // Linux keeps a nice value per thread (the "process" of setpriority is
+    // the thread id here); threads the node starts inherit it.
+    if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), o.nice) != 0)
+      APLOOP_LOG(warn, "robot: " + node.name() + ": cannot set nice " + std::to_string(o.nice) +
+                           ": " + std::strerror(errno));
   }
 }
 
@@ -282,6 +291,12 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
           },
           &e->stats.latency_stamps);
       const double deadline = node.options().deadline_s;
+      e->stats.miss_times.reserve(NodeStats::kMaxMissTimes);  // no allocation in the loop
+      auto missed = [&] {
+        ++e->stats.deadline_misses;
+        if (e->stats.miss_times.size() < NodeStats::kMaxMissTimes)
+          e->stats.miss_times.push_back(clock_->now());
+      };
       // One step, timed on the graph clock (deadlines) and in thread CPU
       // time (the budget per node); false after a fault.
       auto step = [&]() -> bool {
@@ -305,7 +320,7 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
         e->stats.cpu_seconds += thread_cpu_seconds() - cpu0;
         ++e->stats.steps;
         e->stats.max_step_s = std::max(e->stats.max_step_s, dt);
-        if (deadline > 0 && dt > deadline) ++e->stats.deadline_misses;
+        if (deadline > 0 && dt > deadline) missed();
         return true;
       };
       auto queued = [&] {
@@ -315,15 +330,20 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
       };
       if (node.options().rate_hz > 0) {
         const double period = 1.0 / node.options().rate_hz;
+        // Absolute times from the period (a relative sleep would add each
+        // step's duration and wake-up delay to the next period).
         double next = clock_->now();
         while (clock_->sleep_until(next, token)) {
+          const double late = clock_->now() - next;
+          e->stats.max_wake_late_s = std::max(e->stats.max_wake_late_s, late);
+          if (late > 0.5 * period) ++e->stats.late_wakeups;
           if (!step()) return;
           next += period;
           const double now = clock_->now();
           if (now >= next + period) {
             // A whole period lost: count it once and restart the schedule
             // from now instead of bursting to catch up.
-            ++e->stats.deadline_misses;
+            missed();
             next = now;
           }
         }

@@ -168,6 +168,8 @@ TEST(NodeOptions, ValidateSchedulingFields) {
   EXPECT_EQ((NodeOptions{100, 0, 100, -1}.validate()),
             "node.realtime_priority = 100: must be in [0, 99]");
   EXPECT_EQ((NodeOptions{100, 0, 0, -2}.validate()), "node.cpu = -2: must be in [-1, 1023]");
+  EXPECT_EQ((NodeOptions{100, 0, 0, -1, -10}.validate()), "");
+  EXPECT_EQ((NodeOptions{100, 0, 0, -1, -21}.validate()), "node.nice = -21: must be in [-20, 19]");
 }
 
 TEST(Graph, RefusesANodeThatNeverRuns) {

@@ -10,6 +10,7 @@ std::string NodeOptions::validate(std::string_view owner) const {
   v.non_negative("rate_hz", rate_hz);
   v.non_negative("deadline_s", deadline_s);
   v.in_range("realtime_priority", realtime_priority, 0, 99);
+  v.in_range("nice", nice, -20, 19);
   v.in_range("cpu", cpu, -1, 1023);
   return v.message();
 }

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
@@ -6,8 +7,10 @@
 
 #include "aploop/camera/catalog.hpp"
 #include "aploop/core/file_io.hpp"
+#include "aploop/robot/camera_fault.hpp"
 #include "aploop/robot/control_nodes.hpp"
 #include "aploop/robot/epf_node.hpp"
+#include "aploop/robot/imu_fault.hpp"
 #include "aploop/robot/robot.hpp"
 #include "aploop/robot/wheel_nodes.hpp"
 #include "device_factory.hpp"
@@ -21,6 +24,28 @@ struct RobotBuilder {
   Problems& problems;
   std::shared_ptr<const SimWorld> world_;  ///< Not owned (aliasing pointer), may be null.
   const std::map<std::string, NodeType>& extra_types;
+  const BuildOptions& build_options;
+  // What --faults injects, and how many nodes each reached.
+  ImuFaultOptions imu_faults;
+  double camera_stop_s = std::numeric_limits<double>::infinity();
+  int faulty_imus = 0, faulty_cameras = 0;
+
+  // A node's device as the node sees it: with the injected faults for IMUs
+  // and cameras, untouched for the rest.
+  template <class T>
+  std::shared_ptr<T> injected(std::shared_ptr<T> device) {
+    return device;
+  }
+  std::shared_ptr<Imu> injected(std::shared_ptr<Imu> imu) {
+    if (!imu_faults.any()) return imu;
+    ++faulty_imus;
+    return std::make_shared<FaultyImu>(std::move(imu), imu_faults);
+  }
+  std::shared_ptr<vo::FrameSource> injected(std::shared_ptr<vo::FrameSource> camera) {
+    if (!std::isfinite(camera_stop_s)) return camera;
+    ++faulty_cameras;
+    return std::make_shared<FaultyCamera>(std::move(camera), *build_options.clock, camera_stop_s);
+  }
 
   // Nothing when the options are invalid (reported: the node is not built).
   std::optional<NodeOptions> node_options(Params& p) {
@@ -28,6 +53,7 @@ struct RobotBuilder {
     o.rate_hz = p.number("rate_hz", 0.0);
     o.deadline_s = p.number("deadline_s", 0.0);
     o.realtime_priority = p.integer("realtime_priority", 0);
+    o.nice = p.integer("nice", 0);
     o.cpu = p.integer("cpu", -1);
     if (const std::string m = o.validate(p.owner()); !m.empty()) {
       p.problem("", m);
@@ -64,7 +90,7 @@ struct RobotBuilder {
         device_for(p, what, [member](const DeviceHandle& h) { return h.*member != nullptr; });
     p.report_unread();
     if (!valid || !d || !d->ok) return nullptr;
-    return &robot.graph_->add(std::make_unique<N>(spec.name, o, d->*member, extra...));
+    return &robot.graph_->add(std::make_unique<N>(spec.name, o, injected(d->*member), extra...));
   }
 
   // Adds the node when its options are valid; else their message is a problem.
@@ -263,7 +289,12 @@ std::unique_ptr<Robot> Robot::build(const std::string& text, const std::filesyst
                        options.world
                            ? std::shared_ptr<const SimWorld>(std::shared_ptr<void>(), options.world)
                            : nullptr,
-                       options.node_types};
+                       options.node_types, options};
+  for (const InjectedFault& f : options.faults) {
+    if (f.kind == InjectedFaultKind::kImuNan) builder.imu_faults.nan_after_s = f.at_s;
+    if (f.kind == InjectedFaultKind::kImuStop) builder.imu_faults.stop_after_s = f.at_s;
+    if (f.kind == InjectedFaultKind::kCameraStop) builder.camera_stop_s = f.at_s;
+  }
   std::set<std::string> node_names;
   for (ComponentSpec& n : robot->description_.nodes) {
     builder.make_node(n);
@@ -293,6 +324,15 @@ std::unique_ptr<Robot> Robot::build(const std::string& text, const std::filesyst
     }
   }
   problems.throw_if_any();
+  // A fault asked for on the command line that reaches no node would make
+  // a run that tests nothing.
+  for (const InjectedFault& f : options.faults) {
+    const bool camera = f.kind == InjectedFaultKind::kCameraStop;
+    require((camera ? builder.faulty_cameras : builder.faulty_imus) > 0, [&] {
+      return "--faults " + to_string(FaultPlan{f}) + ": " + file.string() + " has no " +
+             (camera ? "camera" : "imu") + " node to inject it into";
+    });
+  }
   return robot;
 }
 

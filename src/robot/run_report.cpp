@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string_view>
 #include <unordered_map>
@@ -31,7 +32,57 @@ const NodeStats* first_of_kind(const RunSummary& s, std::string_view kind) {
   return nullptr;
 }
 
+// The faults reported from `fault`'s time until the next injection's.
+std::vector<const Fault*> faults_after(const RunSummary& s, const InjectedFault& fault) {
+  double until = std::numeric_limits<double>::infinity();
+  for (const InjectedFault& g : s.injected)
+    if (g.at_s > fault.at_s) until = std::min(until, g.at_s);
+  std::vector<const Fault*> out;
+  for (const Fault& f : s.faults)
+    if (f.time >= fault.at_s && f.time < until) out.push_back(&f);
+  return out;
+}
+
 }  // namespace
+
+std::vector<LatencyStage> latency_stages(const RunSummary& s) {
+  std::vector<LatencyStage> stages;
+  const NodeStats* previous = nullptr;
+  for (const std::string_view kind : {"camera", "epf", "evo", "evo_ekf", "motors"}) {
+    const NodeStats* n = first_of_kind(s, kind);
+    if (!n) continue;
+    LatencyStage stage{previous ? previous->name : "exposure", n->name, {}};
+    if (!previous) {
+      stage.seconds = n->latencies_s;
+    } else {
+      // A stamp may be recorded more than once (the EKF gets a frame's
+      // motion once; a node that saw it twice keeps its first record).
+      std::unordered_map<double, double> earlier;
+      for (std::size_t i = 0; i < previous->latencies_s.size(); ++i)
+        earlier.emplace(previous->latency_stamps[i], previous->latencies_s[i]);
+      for (std::size_t i = 0; i < n->latencies_s.size(); ++i)
+        if (auto it = earlier.find(n->latency_stamps[i]); it != earlier.end())
+          stage.seconds.push_back(n->latencies_s[i] - it->second);
+    }
+    stages.push_back(std::move(stage));
+    previous = n;
+  }
+  return stages;
+}
+
+std::string format_injected_faults(const RunSummary& s) {
+  std::string out;
+  for (const InjectedFault& f : s.injected) {
+    out += "injected: " + describe(f) + " ->";
+    const std::vector<const Fault*> then = faults_after(s, f);
+    if (then.empty()) out += " nothing reported";
+    for (std::size_t i = 0; i < then.size(); ++i)
+      out += std::string(i ? "; " : " ") + then[i]->source + " at " +
+             fixed_or_dash(then[i]->time, 3) + " s: " + then[i]->what;
+    out += "\n";
+  }
+  return out;
+}
 
 std::vector<double> frame_to_motor_latencies(const RunSummary& s) {
   const NodeStats* camera = first_of_kind(s, "camera");
@@ -67,6 +118,16 @@ std::string format_run_summary(const RunSummary& s) {
                   n.latencies_s.empty() ? "-" : (fixed_or_dash(p99, 2) + "ms").c_str());
     out += line;
   }
+  for (const NodeStats& n : s.nodes) {
+    if (n.deadline_misses == 0 || n.miss_times.empty()) continue;
+    std::vector<std::string> at;
+    for (const double t : n.miss_times) at.push_back(fixed_or_dash(t, 3));
+    out += n.name + ": misses at " + join(at) +
+           (n.deadline_misses > n.miss_times.size() ? ", ..." : "") + " s; longest step " +
+           fixed_or_dash(n.max_step_s * 1e3, 2) + " ms, latest wake-up " +
+           fixed_or_dash(n.max_wake_late_s * 1e3, 2) + " ms after its time, " +
+           std::to_string(n.late_wakeups) + " more than half a period late\n";
+  }
   for (const EdgeSummary& e : s.edges)
     if (e.stats.dropped > 0)
       out += "edge " + e.from + " -> " + e.to + " (" + policy_name(e.policy) + "): dropped " +
@@ -76,7 +137,17 @@ std::string format_run_summary(const RunSummary& s) {
            fixed_or_dash(percentile(l, 50) * 1e3, 2) + " ms, p99 " +
            fixed_or_dash(percentile(l, 99) * 1e3, 2) + " ms (" + std::to_string(l.size()) +
            " frames)\n";
+  if (const std::vector<LatencyStage> stages = latency_stages(s); stages.size() > 1) {
+    std::string line;
+    for (const LatencyStage& st : stages)
+      if (!st.seconds.empty())
+        line += (line.empty() ? "" : "; ") + st.from + " -> " + st.to + " " +
+                fixed_or_dash(percentile(st.seconds, 50) * 1e3, 2) + " / " +
+                fixed_or_dash(percentile(st.seconds, 99) * 1e3, 2);
+    out += "latency by stage p50 / p99 [ms]: " + line + "\n";
+  }
   out += format_fault_count(s);
+  out += format_injected_faults(s);
   for (const Fault& f : s.faults)
     out += std::string(f.fatal ? "fault: " : "fault (handled): ") + f.source + " at " +
            fixed_or_dash(f.time, 3) + " s: " + f.what + "\n";
@@ -110,6 +181,9 @@ std::string run_summary_json(const RunSummary& s) {
     o["cpu_s"] = n.cpu_seconds;
     o["core_fraction"] = n.cpu_seconds / duration(s);
     o["max_step_s"] = n.max_step_s;
+    o["max_wake_late_s"] = n.max_wake_late_s;
+    o["late_wakeups"] = n.late_wakeups;
+    o["miss_times"] = n.miss_times;
     if (!n.latencies_s.empty()) {
       o["latency_p50_s"] = percentile(n.latencies_s, 50);
       o["latency_p99_s"] = percentile(n.latencies_s, 99);
@@ -130,10 +204,27 @@ std::string run_summary_json(const RunSummary& s) {
     j["frame_to_motor_latency_p99_s"] = percentile(l, 99);
     j["frame_to_motor_latency_samples"] = l.size();
   }
+  auto& stages = j["latency_stages"] = nlohmann::ordered_json::array();
+  for (const LatencyStage& st : latency_stages(s)) {
+    nlohmann::ordered_json o{{"from", st.from}, {"to", st.to}, {"samples", st.seconds.size()}};
+    if (!st.seconds.empty()) {
+      o["p50_s"] = percentile(st.seconds, 50);
+      o["p99_s"] = percentile(st.seconds, 99);
+    }
+    stages.push_back(o);
+  }
   j["fault_count"] = s.faults.size();
   auto& faults = j["faults"] = nlohmann::ordered_json::array();
   for (const Fault& f : s.faults)
     faults.push_back({{"source", f.source}, {"what", f.what}, {"t", f.time}, {"fatal", f.fatal}});
+  auto& injected = j["injected_faults"] = nlohmann::ordered_json::array();
+  for (const InjectedFault& f : s.injected) {
+    nlohmann::ordered_json o{{"fault", fault_kind_name(f.kind)}, {"t", f.at_s}};
+    auto& then = o["then"] = nlohmann::ordered_json::array();
+    for (const Fault* g : faults_after(s, f))
+      then.push_back({{"source", g->source}, {"what", g->what}, {"t", g->time}});
+    injected.push_back(o);
+  }
   return j.dump(2) + "\n";
 }
 

@@ -3,8 +3,10 @@
 # is absent, 2 on a bad file with every problem on one line), graph --dot,
 # a short simulated run with its summary and TUM files, faults while running
 # (the simulated IMU stops, or turns NaN in flight; the pose fixes stop),
-# handled, named and counted in the summary, exit 1; hardware that does not
-# answer stops `run` with one line (exit 2).
+# handled, named and counted in the summary, exit 1; faults injected with
+# --faults named with their detection and safe reaction, bad --faults text
+# one line, exit 2, nothing written; hardware that does not answer stops
+# `run` with one line (exit 2).
 set -euo pipefail
 bin="$1"
 src="$2"
@@ -103,29 +105,66 @@ test "$(wc -l <"$tmp/hw.err")" -eq 1
 grep -q "^aploop: error: .*flypi.yaml: [0-9]* devices do not answer: imu: /dev/i2c-1" "$tmp/hw.err"
 test ! -e "$tmp/hw"
 
-# run_with_handled_fault NAME SECONDS: runs $tmp/NAME.yaml in the office for
-# SECONDS into $tmp/NAME; a handled fault lets it run to its end, exit 1.
+# run_with_handled_fault NAME SECONDS [ARGS...]: runs $tmp/NAME.yaml in the
+# office for SECONDS into $tmp/NAME; a handled fault lets it run to its end,
+# exit 1.
 run_with_handled_fault() {
+  local name="$1" seconds="$2"
+  shift 2
   set +e
-  "$bin" robot run "$tmp/$1.yaml" --sim office --duration "$2" --out "$tmp/$1" >"$tmp/$1.txt" 2>/dev/null
+  "$bin" robot run "$tmp/$name.yaml" --sim office --duration "$seconds" --out "$tmp/$name" "$@" \
+    >"$tmp/$name.txt" 2>/dev/null
   local code=$?
   set -e
-  test "$code" -eq 1 || { echo "$1 run exited $code"; cat "$tmp/$1.txt"; exit 1; }
-  grep -q '"stop_reason": "duration"' "$tmp/$1/summary.json"
+  test "$code" -eq 1 || { echo "$name run exited $code"; cat "$tmp/$name.txt"; exit 1; }
+  grep -q '"stop_reason": "duration"' "$tmp/$name/summary.json"
 }
 
-# The IMU turning NaN 4 s into the FlyPi's flight (pose-fix variant, no
-# renderer): a handled fault; the controller hovers on its motor-model
-# observer corrected by the pose fixes, lands and stops the motors. The
-# summary and flight.txt name it.
-sed -e 's/  quad: {type: sim_quadrotor, /  quad: {type: sim_quadrotor, imu_nan_after_s: 4, /' \
-    -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim-posefix.yaml" >"$tmp/nan.yaml"
-grep -q "imu_nan_after_s: 4" "$tmp/nan.yaml"
-run_with_handled_fault nan 10
+# The IMU turning NaN 4 s into the FlyPi's flight, injected from the command
+# line (pose-fix variant, no renderer): a handled fault; the controller
+# hovers on its motor-model observer corrected by the pose fixes, lands and
+# stops the motors. The summary and flight.txt name the injection, the
+# detection and the safe reaction. (The robot file's own keys,
+# imu_nan_after_s and friends, are tested in fault_flight_test.cpp.)
+sed -e '/camera/d' -e '/evo/d' "$src/robots/flypi-sim-posefix.yaml" >"$tmp/nan.yaml"
+run_with_handled_fault nan 10 --faults imu-nan@4s
 grep -q "fault (handled): imu_reader at .*: simulated quadrotor IMU: non-finite sample at t = 4.* s: IMU lost" "$tmp/nan/summary.txt"
 grep -q "fault (handled): controller at .*: IMU lost (estimate .* s old): hovering" "$tmp/nan/summary.txt"
 grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/nan/summary.txt"
 grep -q "^faults: 3 (3 handled, 0 fatal); first: imu_reader: " "$tmp/nan/flight.txt"
+for f in summary.txt flight.txt; do
+  grep -q "^injected: imu-nan at 4 s -> imu_reader at 4.0.* s: .*IMU lost; controller at 4.1.* s: IMU lost .*hovering on the motor model and vision poses, then landing; controller at .* s: landed: motors off$" "$tmp/nan/$f" \
+    || { echo "injection not named in $f"; cat "$tmp/nan/$f"; exit 1; }
+done
+grep -q '"fault": "imu-nan"' "$tmp/nan/summary.json"
+
+# A camera that stops (injected at 1 s): the camera node with timeout_s
+# names it; nothing else of this open-loop robot reacts.
+cat >"$tmp/cam.yaml" <<'YAML'
+format: aploop-robot 1
+name: cam
+devices:
+  camera: {type: sim_camera, camera: cata480}
+nodes:
+  camera_reader: {type: camera, device: camera, rate_hz: 10, timeout_s: 0.3}
+YAML
+run_with_handled_fault cam 2 --faults camera-stop@1s
+grep -q "^injected: camera-stop at 1 s -> camera_reader at 1\..* s: simulated camera: no frame for 0\..* s (stopped)$" "$tmp/cam/summary.txt"
+
+# Bad fault text, or a fault the robot has no node for: one line, exit 2,
+# nothing written.
+for faults in "imu-nun@5s" "imu-nan" "imu-nan@-1s" "imu-nan@1,imu-nan@2" "camera-stop@1s"; do
+  set +e
+  "$bin" robot run "$tmp/imu-only.yaml" --sim office --preset short --duration 2 \
+    --faults "$faults" --out "$tmp/badfault" >/dev/null 2>"$tmp/badfault.err"
+  code=$?
+  set -e
+  test "$code" -eq 2 || { echo "--faults $faults exited $code"; cat "$tmp/badfault.err"; exit 1; }
+  test "$(wc -l <"$tmp/badfault.err")" -eq 1
+  grep -q "^aploop: error: --faults" "$tmp/badfault.err" || { cat "$tmp/badfault.err"; exit 1; }
+  test ! -e "$tmp/badfault"
+done
+grep -q "camera-stop@1s: .*imu-only.yaml has no camera node to inject it into" "$tmp/badfault.err"
 
 # A handled fault: the FlyPi (the pose-fix variant, no renderer: fast) loses
 # its pose fixes 6 s into the flight; the controller lands where it is and

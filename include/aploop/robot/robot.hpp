@@ -17,6 +17,7 @@
 #include "aploop/robot/description.hpp"
 #include "aploop/robot/device_nodes.hpp"
 #include "aploop/robot/device_set.hpp"
+#include "aploop/robot/fault_plan.hpp"
 #include "aploop/robot/graph.hpp"
 #include "aploop/robot/sim_world.hpp"
 
@@ -41,6 +42,10 @@ struct BuildOptions {
   const SimWorld* world = nullptr;  ///< Required by the sim_* devices.
   /// Node types beyond robot's own, by the `type` robot files give them.
   std::map<std::string, NodeType> node_types;
+  /// Faults to inject (`robot run --faults`): applied where the imu and
+  /// camera nodes read their devices. A fault without such a node in the
+  /// robot is an Error naming it.
+  FaultPlan faults;
 };
 
 class Robot {
