@@ -17,7 +17,11 @@ format: aploop-robot 1
 name: flypi-sim
 devices:
   quad: {type: sim_quadrotor, seed: 1}
-  camera: {type: sim_camera, camera: cata480, vehicle: quad, supersampling: 1}
+  # threads: the renderer stands in for the camera hardware; on 2 threads it
+  # makes a frame in 26 ms p50 / 30 ms p99 (one thread: 54 / 62 ms, which
+  # alone missed the 40 ms exposure -> motor goal; a real camera such as the
+  # Pi Camera v2's IMX219 reads a 640x480 frame out in at most 1/90 s).
+  camera: {type: sim_camera, camera: cata480, vehicle: quad, supersampling: 1, threads: 2}
 nodes:
   vehicle: {type: sim_vehicle, device: quad, rate_hz: 1000, realtime_priority: 70}
   imu_reader: {type: imu, device: quad, rate_hz: 200, deadline_s: 0.005, timeout_s: 0.1,

@@ -1,5 +1,7 @@
 #include "aploop/robot/clock.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,18 +26,30 @@ void SteadyClock::restart() { epoch_ = steady_seconds(); }
 double SteadyClock::now() const { return steady_seconds() - epoch_; }
 
 bool SteadyClock::sleep_until(double t, std::stop_token stop) const {
-  // A private condition variable that is never notified: the wait ends at
-  // the deadline or through the stop token's callback. One per thread, made
-  // once: libstdc++'s condition_variable_any allocates its internal mutex in
-  // its constructor, which every period of the 400 Hz rate loop would do.
-  thread_local std::mutex mutex;
-  thread_local std::condition_variable_any cv;
-  std::unique_lock lock(mutex);
-  const auto deadline = std::chrono::steady_clock::time_point(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(t + epoch_)));
-  cv.wait_until(lock, stop, deadline, [] { return false; });
-  return !stop.stop_requested();
+  // clock_nanosleep to the absolute time on CLOCK_MONOTONIC (libstdc++'s
+  // steady_clock), in slices of at most kStopSlice so a stop is seen within
+  // that; stop_requested() is one atomic load. Not a condition variable
+  // waiting on the stop token: that registers a stop_callback on the
+  // graph's one stop state at every sleep, and libstdc++ guards the state
+  // with a spinlock that waits by sched_yield, which a SCHED_FIFO thread
+  // spins on while the normal thread holding it is preempted (the rate
+  // loop's late wake-ups; a livelock on 2 cores). No allocation either.
+  constexpr double kStopSlice = 0.01;
+  const double deadline = t + epoch_;
+  for (;;) {
+    if (stop.stop_requested()) return false;
+    const double now = steady_seconds();
+    if (now >= deadline) return true;
+    const double until = std::min(deadline, now + kStopSlice);
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(std::floor(until));
+    ts.tv_nsec = static_cast<long>((until - std::floor(until)) * 1e9);
+    if (ts.tv_nsec >= 1000000000L) {
+      ++ts.tv_sec;
+      ts.tv_nsec -= 1000000000L;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);  // EINTR: looped
+  }
 }
 
 double SimClock::now() const {

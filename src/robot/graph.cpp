@@ -348,7 +348,10 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
           }
         }
       } else {
-        while (e->wakeup.wait(token)) {
+        // One stop callback for the thread's life, not one per wait (see
+        // wakeup.hpp: the stop state's lock).
+        std::stop_callback on_stop(token, [e] { e->wakeup.stop(); });
+        while (e->wakeup.wait()) {
           // Step while the node consumes what is queued (a node that leaves
           // a message unread is not spun on; the next push wakes it again).
           std::size_t before = queued();

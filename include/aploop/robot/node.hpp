@@ -32,12 +32,11 @@ struct NodeOptions {
   /// Pin the node's thread to this CPU (-1: any).
   int cpu = -1;
   /// Nice value of the node's thread under the normal scheduler, in [-20,
-  /// 19] (0: unchanged; ignored with realtime_priority). For work that must
-  /// get its share of a loaded machine without being real-time: a thread
-  /// that keeps a CPU busy at SCHED_FIFO starves the normal tasks there, and
-  /// the kernel's fair server (Linux >= 6.12) then runs them for up to 50 ms
-  /// per second ahead of every real-time thread on that CPU, the rate loop
-  /// included. Lowering it needs CAP_SYS_NICE; without it a warning says so.
+  /// 19] (0: unchanged; ignored with realtime_priority). It orders the
+  /// threads of this process only where the kernel groups processes by
+  /// session (autogroup, on here): a renderer at nice -10 got 13 % of a core
+  /// on the loaded 2-core VM, so the simulated camera stays SCHED_FIFO.
+  /// Lowering it needs CAP_SYS_NICE; without it a warning says so.
   int nice = 0;
   [[nodiscard]] std::string validate(std::string_view owner = "node") const;
 };
