@@ -12,10 +12,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -29,6 +31,7 @@
 #include "aploop/geometry/perception.hpp"
 #include "aploop/sim/tabletop_catalog.hpp"
 #include "aploop/sim/tabletop_dataset.hpp"
+#include "aploop/sim/tabletop_truth.hpp"
 #include "aploop/sim/tabletop_truth_io.hpp"
 #include "bench_cli.hpp"
 
@@ -136,6 +139,87 @@ void name_segments(Observation& obs, const SceneInput& in) {
   }
 }
 
+/// The closest voxel pair of objects a and b of `obs` (b = -1: the table
+/// plane, the lowest voxel's height) and tau at its depth, for --sem-details.
+std::pair<double, double> closest_approach(const Observation& obs, int a, int b,
+                                           const SemOptions& o) {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3f at = Eigen::Vector3f::Zero();
+  for (const auto& p : obs.objects[a].voxels) {
+    if (b < 0) {
+      const double z = obs.table.height(p);
+      if (z < best) best = z, at = p;
+      continue;
+    }
+    for (const auto& q : obs.objects[b].voxels) {
+      const double d = (p - q).norm();
+      if (d < best) best = d, at = 0.5f * (p + q);
+    }
+  }
+  if (!std::isfinite(best)) return {best, 0.0};
+  return {best, touching_threshold((at - obs.viewpoint).norm(), obs.voxel_size, o)};
+}
+
+/// One line per wrong or missed relation of a SEM run (--sem-details): the
+/// true distance of the bodies, the closest voxels' distance and tau there.
+void sem_details(std::ostream& out, const std::string& where, const sim::TabletopWorld& world,
+                 const Observation& obs, const SemOptions& o, const SemResult& sem,
+                 const std::set<std::pair<std::string, std::string>>& got_touch,
+                 const std::set<std::pair<std::string, std::string>>& truth_touch,
+                 const std::set<std::pair<std::string, std::string>>& got_sup,
+                 const std::set<std::pair<std::string, std::string>>& truth_sup) {
+  const auto body = [&](const std::string& name) {
+    if (name == "table") return 0;
+    for (std::size_t i = 0; i < world.objects.size(); ++i)
+      if (world.objects[i].name == name) return static_cast<int>(i + 1);
+    return -1;
+  };
+  const auto object = [&](const std::string& name) {
+    if (name == "table") return std::optional<int>(-1);
+    const auto k = obs.find(name);
+    return k ? std::optional<int>(static_cast<int>(*k)) : std::nullopt;
+  };
+  const auto line = [&](const char* what, const std::pair<std::string, std::string>& r) {
+    out << std::fixed << std::setprecision(1) << "  " << where << ": " << what << " " << r.first
+        << " / " << r.second;
+    const int ba = body(r.first), bb = body(r.second);
+    if (ba >= 0 && bb >= 0)
+      out << ": true distance " << 1e3 * sim::body_distance(world, ba, bb) << " mm";
+    auto a = object(r.first), b = object(r.second);
+    if (a && *a < 0) std::swap(a, b);
+    if (!a || !b) {
+      out << ", not both seen\n";
+      return;
+    }
+    const auto [d, tau] = closest_approach(obs, *a, *b, o);
+    out << ", closest voxels " << 1e3 * d << " mm, tau " << 1e3 * tau << " mm";
+    for (const auto& c : sem.contacts)
+      if (c.resting && c.a == *a && c.b == *b)
+        out << " (resting rule, gap " << 1e3 * c.distance << " mm)";
+    out << "\n";
+  };
+  // Every pair of objects seen closer than 3 cm in truth: the separation
+  // between touching and near pairs that the threshold has to make.
+  for (std::size_t i = 0; i < world.objects.size(); ++i)
+    for (std::size_t j = i + 1; j < world.objects.size(); ++j) {
+      const auto a = obs.find(world.objects[i].name), b = obs.find(world.objects[j].name);
+      const double t = sim::body_distance(world, static_cast<int>(i + 1), static_cast<int>(j + 1));
+      if (!a || !b || t > 0.03) continue;
+      const auto [d, tau] = closest_approach(obs, static_cast<int>(*a), static_cast<int>(*b), o);
+      out << std::fixed << std::setprecision(1) << "  " << where << ": gap "
+          << world.objects[i].name << " / " << world.objects[j].name << " true " << 1e3 * t
+          << " measured " << 1e3 * d << " tau " << 1e3 * tau << "\n";
+    }
+  for (const auto& t : truth_touch)
+    if (!got_touch.count(t)) line("missed touching", t);
+  for (const auto& g : got_touch)
+    if (!truth_touch.count(g)) line("false touching", g);
+  for (const auto& t : truth_sup)
+    if (!got_sup.count(t)) line("missed support", t);
+  for (const auto& g : got_sup)
+    if (!truth_sup.count(g)) line("false support", g);
+}
+
 /// Where a table's time goes: CPU seconds of the thread that runs it.
 struct Times {
   double truth = 0, perceive = 0, thesis = 0, ours = 0, fused = 0, sem = 0;
@@ -170,8 +254,14 @@ struct TableResult {
   std::map<std::string, Tally> ours_class;  // ours, single view, per kind of pair (--breakdown)
   Tally thesis, ours, fused;
   std::map<std::string, PR> sem_touch, sem_support;
+  /// The same against the relations among objects some view shows (an
+  /// object no view shows, a ball inside a cup, cannot be perceived), and
+  /// how many relations had an object no view shows.
+  std::map<std::string, PR> seen_touch, seen_support;
+  std::map<std::string, int> unseen;
   std::vector<std::string> errors;  ///< runs refused with an error
   std::string dump;                 ///< --dump lines
+  std::string sem_details;          ///< --sem-details lines
   Times times;
   std::size_t pairs = 0;
 };
@@ -180,13 +270,13 @@ struct TableResult {
 /// fused) and its SEM at noise 0, 1, 2; `tmp` is its own scratch folder.
 TableResult run_table(const std::string& wname, const sim::TabletopWorld& world, PerceiveOptions po,
                       bool skip_segmented, bool sensor_noise_only, bool dumping, int threads,
-                      double cone_noise, const fs::path& tmp) {
+                      double cone_noise, bool sem_only, bool details, const fs::path& tmp) {
   TableResult result;
   Times& times = result.times;
   std::ostringstream dump;
   CpuClock clock;
   // --- cones at the sensor's noise ---
-  const fs::path dir = render(world, cone_noise, true, 7, tmp / "n1", threads);
+  const fs::path dir = render(world, cone_noise, !sem_only, 7, tmp / "n1", threads);
   po.sem.noise_scale = cone_noise;  // (the SEM that feeds the cones)
   const sim::TruthFile truth = sim::read_tabletop_truth(dir / "truth.json");
   times.truth = clock.elapsed_seconds();
@@ -194,76 +284,76 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
   CloudReadOptions ro;
   const SceneInput in = read_scene_input(dir, ro);
   result.pairs = truth.access.size();
-  std::optional<SemResult> fused_sem;  // = the SEM run from labels at noise 1
-  try {
-    clock.restart();
-    const auto fused = perceive(in, nullptr, po);
-    fused_sem = fused.sem;
-    // Per single view.
-    std::vector<std::optional<Perception>> single(in.views.size());
-    for (std::size_t v = 0; v < in.views.size(); ++v) {
-      SceneInput one{in.source + " view " + std::to_string(v), {in.views[v]}, in.labels};
-      try {
-        single[v] = perceive(one, nullptr, po);
-      } catch (const Error&) {
-        // an object with too few points in this view: no trial from it
+  std::optional<Perception> fused_perception;  // its SEM = the run from labels at noise 1
+  if (!sem_only) try {
+      clock.restart();
+      fused_perception = perceive(in, nullptr, po);
+      const Perception& fused = *fused_perception;
+      // Per single view.
+      std::vector<std::optional<Perception>> single(in.views.size());
+      for (std::size_t v = 0; v < in.views.size(); ++v) {
+        SceneInput one{in.source + " view " + std::to_string(v), {in.views[v]}, in.labels};
+        try {
+          single[v] = perceive(one, nullptr, po);
+        } catch (const Error&) {
+          // an object with too few points in this view: no trial from it
+        }
       }
-    }
-    times.perceive = clock.elapsed_seconds();
-    const auto kind_of = [&](const std::string& name) {
-      for (const auto& ob : truth.objects)
-        if (ob.name == name) return ob.kind;
-      return std::string("?");
-    };
-    const auto has = [](const auto& list, const std::string& a, const std::string& b) {
-      return std::find(list.begin(), list.end(), std::pair(a, b)) != list.end();
-    };
-    for (const auto& acc : truth.access) {
-      const std::string key = wname + ": " + acc.from + " -> " + acc.to;
-      // The kind of pair: the kinds, and how they touch in the truth.
-      const std::string relation =
-          has(truth.supports, acc.from, acc.to)   ? "rests on"
-          : has(truth.supports, acc.to, acc.from) ? "carries"
-          : has(truth.touching, acc.from, acc.to) || has(truth.touching, acc.to, acc.from)
-              ? "touches"
-              : "near";
-      const std::string kind_key = kind_of(acc.from) + " " + relation + " " + kind_of(acc.to);
-      const auto cone = [&](const Perception& p, ConeMethod m, const std::string& view,
-                            double& seconds, int& count) -> std::optional<DirectionSet> {
-        const auto& obs = p.observation;
-        const auto a = obs.find(acc.from);
-        const int b = acc.to == obs.table_name ? kTable
-                      : obs.find(acc.to)       ? static_cast<int>(*obs.find(acc.to))
-                                               : -2;
-        if (!a || b == -2) return std::nullopt;  // not seen in this view
-        const CpuClock cone_clock;
-        DirectionSet free =
-            access_cone(obs, static_cast<int>(*a), b, m, po.cones, p.sem.supports).free;
-        seconds += cone_clock.elapsed_seconds(), ++count;
-        if (dumping)
-          dump << key << " | " << view << " | " << (m == ConeMethod::kThesis ? "thesis" : "ours")
-               << " " << std::hex << hash(free) << std::dec << "\n";
-        return free;
+      times.perceive = clock.elapsed_seconds();
+      const auto kind_of = [&](const std::string& name) {
+        for (const auto& ob : truth.objects)
+          if (ob.name == name) return ob.kind;
+        return std::string("?");
       };
-      if (auto c = cone(fused, ConeMethod::kFreeSpace, "fused", times.fused, times.fused_n)) {
-        result.fused.add(*c, acc.free);
-      }
-      for (std::size_t v = 0; v < single.size(); ++v) {
-        const auto& s = single[v];
-        if (!s) continue;
-        const std::string view = "view " + std::to_string(v);
-        if (auto c = cone(*s, ConeMethod::kThesis, view, times.thesis, times.thesis_n)) {
-          result.thesis.add(*c, acc.free), result.thesis_pair[key].add(*c, acc.free);
+      const auto has = [](const auto& list, const std::string& a, const std::string& b) {
+        return std::find(list.begin(), list.end(), std::pair(a, b)) != list.end();
+      };
+      for (const auto& acc : truth.access) {
+        const std::string key = wname + ": " + acc.from + " -> " + acc.to;
+        // The kind of pair: the kinds, and how they touch in the truth.
+        const std::string relation =
+            has(truth.supports, acc.from, acc.to)   ? "rests on"
+            : has(truth.supports, acc.to, acc.from) ? "carries"
+            : has(truth.touching, acc.from, acc.to) || has(truth.touching, acc.to, acc.from)
+                ? "touches"
+                : "near";
+        const std::string kind_key = kind_of(acc.from) + " " + relation + " " + kind_of(acc.to);
+        const auto cone = [&](const Perception& p, ConeMethod m, const std::string& view,
+                              double& seconds, int& count) -> std::optional<DirectionSet> {
+          const auto& obs = p.observation;
+          const auto a = obs.find(acc.from);
+          const int b = acc.to == obs.table_name ? kTable
+                        : obs.find(acc.to)       ? static_cast<int>(*obs.find(acc.to))
+                                                 : -2;
+          if (!a || b == -2) return std::nullopt;  // not seen in this view
+          const CpuClock cone_clock;
+          DirectionSet free =
+              access_cone(obs, static_cast<int>(*a), b, m, po.cones, p.sem.supports).free;
+          seconds += cone_clock.elapsed_seconds(), ++count;
+          if (dumping)
+            dump << key << " | " << view << " | " << (m == ConeMethod::kThesis ? "thesis" : "ours")
+                 << " " << std::hex << hash(free) << std::dec << "\n";
+          return free;
+        };
+        if (auto c = cone(fused, ConeMethod::kFreeSpace, "fused", times.fused, times.fused_n)) {
+          result.fused.add(*c, acc.free);
         }
-        if (auto c = cone(*s, ConeMethod::kFreeSpace, view, times.ours, times.ours_n)) {
-          result.ours.add(*c, acc.free), result.ours_pair[key].add(*c, acc.free);
-          result.ours_class[kind_key].add(*c, acc.free);
+        for (std::size_t v = 0; v < single.size(); ++v) {
+          const auto& s = single[v];
+          if (!s) continue;
+          const std::string view = "view " + std::to_string(v);
+          if (auto c = cone(*s, ConeMethod::kThesis, view, times.thesis, times.thesis_n)) {
+            result.thesis.add(*c, acc.free), result.thesis_pair[key].add(*c, acc.free);
+          }
+          if (auto c = cone(*s, ConeMethod::kFreeSpace, view, times.ours, times.ours_n)) {
+            result.ours.add(*c, acc.free), result.ours_pair[key].add(*c, acc.free);
+            result.ours_class[kind_key].add(*c, acc.free);
+          }
         }
       }
+    } catch (const Error& e) {
+      result.errors.push_back(wname + ": " + e.what());
     }
-  } catch (const Error& e) {
-    result.errors.push_back(wname + ": " + e.what());
-  }
   // --- SEM at noise 0, 1, 2 ---
   clock.restart();
   std::set<std::pair<std::string, std::string>> t_touch, t_sup;
@@ -275,6 +365,22 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
         noise == cone_noise ? dir : render(world, noise, false, 7, tmp / "nx", threads);
     // (at noise 1 from labels the fused perception above is this very run)
     const SceneInput sin = noise == cone_noise ? in : read_scene_input(d, ro);
+    // The objects some view shows: at least 20 points over all views (what
+    // observe() needs to judge a label).
+    std::map<std::uint32_t, std::size_t> points_of;
+    for (const auto& v : sin.views)
+      for (const auto l : v.labels) ++points_of[l];
+    std::set<std::string> shown{"table"};
+    for (const auto& [label, count] : points_of)
+      if (const auto* info = sin.labels->find(label); info != nullptr && count >= 20)
+        shown.insert(info->name);
+    const auto among_shown = [&](const std::set<std::pair<std::string, std::string>>& all) {
+      std::set<std::pair<std::string, std::string>> out;
+      for (const auto& r : all)
+        if (shown.count(r.first) && shown.count(r.second)) out.insert(r);
+      return out;
+    };
+    const auto s_touch = among_shown(t_touch), s_sup = among_shown(t_sup);
     for (const std::string mode : {"labels", "lccp", "euclidean"}) {
       if (skip_segmented && mode != "labels") continue;
       const std::string key = mode + " noise " + std::to_string(static_cast<int>(noise));
@@ -284,12 +390,14 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
         so.observe.use_labels = mode == "labels";
         so.observe.segment = mode == "lccp" ? SegmentMethod::kLccp : SegmentMethod::kEuclidean;
         std::optional<SemResult> run;
-        if (mode == "labels" && noise == cone_noise && fused_sem) {
-          run = fused_sem;
+        std::optional<Observation> seen;
+        const Observation* obs = nullptr;
+        if (mode == "labels" && noise == cone_noise && fused_perception) {
+          run = fused_perception->sem, obs = &fused_perception->observation;
         } else {
-          Observation obs = observe(sin.views, &*sin.labels, so.observe, sin.source);
-          if (mode != "labels") name_segments(obs, sin);
-          run = extract_sem(obs, so.sem);
+          seen = observe(sin.views, &*sin.labels, so.observe, sin.source);
+          if (mode != "labels") name_segments(*seen, sin);
+          run = extract_sem(*seen, so.sem), obs = &*seen;
         }
         const SemResult& sem = *run;
         std::set<std::pair<std::string, std::string>> g_touch, g_sup;
@@ -304,10 +412,22 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
         }
         result.sem_touch[key].add(g_touch, t_touch);
         result.sem_support[key].add(g_sup, t_sup);
+        result.seen_touch[key].add(g_touch, s_touch);
+        result.seen_support[key].add(g_sup, s_sup);
+        result.unseen[key] +=
+            static_cast<int>(t_touch.size() - s_touch.size() + t_sup.size() - s_sup.size());
+        if (details) {
+          std::ostringstream d;
+          sem_details(d, wname + " " + key, world, *obs, so.sem, sem, g_touch, t_touch, g_sup,
+                      t_sup);
+          result.sem_details += d.str();
+        }
       } catch (const Error& e) {
         result.errors.push_back(wname + " " + key + ": " + e.what());
         result.sem_touch[key].fn += static_cast<int>(t_touch.size());
         result.sem_support[key].fn += static_cast<int>(t_sup.size());
+        result.seen_touch[key].fn += static_cast<int>(s_touch.size());
+        result.seen_support[key].fn += static_cast<int>(s_sup.size());
       }
     }
   }
@@ -345,6 +465,13 @@ int main(int argc, char** argv) {
   bool breakdown = false;
   app.add_flag("--breakdown", breakdown,
                "Ours per kind of pair and the worst pairs over all tables (single views)");
+  bool sem_only = false;
+  app.add_flag("--sem-only", sem_only,
+               "Only SEM (no access sets, no cones, no speed): the SEM table at noise 0, 1, 2");
+  bool details = false;
+  app.add_flag("--sem-details", details,
+               "Print every missed or wrong SEM relation with its true distance, the closest "
+               "voxels' distance and tau");
   bool speed_only = false;
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
   int jobs = 1;
@@ -400,9 +527,9 @@ int main(int argc, char** argv) {
     Tally running;
     const Stopwatch all_clock;
     parallel_for(worlds.size(), jobs, [&](std::size_t k) {
-      results[k] =
-          run_table(worlds[k].first, worlds[k].second, po, skip_segmented, sensor_noise_only,
-                    !dump_path.empty(), jobs > 1 ? 1 : 0, cone_noise, tmp / std::to_string(k));
+      results[k] = run_table(worlds[k].first, worlds[k].second, po, skip_segmented,
+                             sensor_noise_only, !dump_path.empty(), jobs > 1 ? 1 : 0, cone_noise,
+                             sem_only, details, tmp / std::to_string(k));
       const std::lock_guard<std::mutex> lock(progress);
       ++done_tables;
       const Times& t = results[k].times;
@@ -424,7 +551,8 @@ int main(int argc, char** argv) {
     });
     std::map<std::string, Tally> thesis_pair, ours_pair;  // geo scenes, per ordered pair
     Tally thesis_all, ours_all, fused_all, thesis_geo, ours_geo, fused_geo;
-    std::map<std::string, PR> sem_touch, sem_support;
+    std::map<std::string, PR> sem_touch, sem_support, seen_touch, seen_support;
+    std::map<std::string, int> unseen;
     std::map<std::string, Tally> ours_class, ours_every_pair;
     Times total;
     int failures = 0;
@@ -441,12 +569,19 @@ int main(int argc, char** argv) {
       for (const auto& [key, t] : r.ours_pair) ours_every_pair[key] += t;
       for (const auto& [key, pr] : r.sem_touch) sem_touch[key] += pr;
       for (const auto& [key, pr] : r.sem_support) sem_support[key] += pr;
+      for (const auto& [key, pr] : r.seen_touch) seen_touch[key] += pr;
+      for (const auto& [key, pr] : r.seen_support) seen_support[key] += pr;
+      for (const auto& [key, k] : r.unseen) unseen[key] += k;
       failures += static_cast<int>(r.errors.size());
       total += r.times;
       if (dump.is_open()) dump << r.dump;
     }
+    if (details) {
+      std::cout << "SEM relations missed or wrong:\n";
+      for (const auto& r : results) std::cout << r.sem_details;
+    }
 
-    if (!speed_only) {
+    if (!speed_only && !sem_only) {
       std::cout
           << "Access cones, per ordered pair of the thesis-style scenes (10 single views each):\n";
       for (const auto& [key, t] : thesis_pair) {
@@ -478,10 +613,15 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < std::min<std::size_t>(30, worst.size()); ++k)
           worst[k].second.print(worst[k].first);
       }
-      std::cout << "SEM (10 views fused), touching pairs | supports:\n";
+    }
+    if (!speed_only) {
+      std::cout << "SEM (10 views fused), touching pairs | supports; all relations of the truth, "
+                   "then those among objects some view shows:\n";
       for (const auto& [key, pr] : sem_touch)
         std::cout << "  " << std::left << std::setw(20) << key << std::right << pr.text() << " | "
-                  << sem_support[key].text() << "\n";
+                  << sem_support[key].text() << "   shown: " << seen_touch[key].text() << " | "
+                  << seen_support[key].text() << " (" << unseen[key]
+                  << " with an object no view shows)\n";
       std::cout << failures << " run(s) refused with an error (listed on stderr)\n";
       const auto ms_per = [](double s, int n) { return n ? 1e3 * s / n : 0.0; };
       std::cout << std::fixed << std::setprecision(1) << "Time over " << done_tables
@@ -494,6 +634,7 @@ int main(int argc, char** argv) {
                 << " s\n";
     }
 
+    if (sem_only) return 0;
     // --- speed: a 10-object table, one view, one core ---
     sim::RandomTableOptions ten;
     ten.min_objects = ten.max_objects = 10;

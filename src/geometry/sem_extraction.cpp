@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
-#include <unordered_set>
+#include <unordered_map>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
@@ -141,18 +141,45 @@ SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Sc
     };
     return (q(ax, du) << 24) ^ q(ay, dw);
   };
+  // Per object, the height of its highest voxel in each cell of the table plane.
+  std::vector<std::unordered_map<std::int64_t, double>> top_in(n);
+  for (std::size_t j = 0; j < n; ++j)
+    for (const auto& v : obs.objects[j].voxels) {
+      const double z = obs.table.height(v);
+      auto [it, added] = top_in[j].try_emplace(cell_of(v, 0, 0), z);
+      if (!added) it->second = std::max(it->second, z);
+    }
   for (std::size_t i = 0; i < n; ++i) {
-    std::unordered_set<std::int64_t> foot;
-    for (const auto& v : obs.objects[i].voxels) foot.insert(cell_of(v, 0, 0));
-    const auto under = [&](const Eigen::Vector3f& p) { return foot.count(cell_of(p, 0, 0)) != 0; };
+    // A's footprint: per cell, A's lowest voxel there.
+    std::unordered_map<std::int64_t, double> low;
+    for (const auto& v : obs.objects[i].voxels) {
+      const double z = obs.table.height(v);
+      auto [it, added] = low.try_emplace(cell_of(v, 0, 0), z);
+      if (!added) it->second = std::min(it->second, z);
+    }
     int best = -1;
     double best_top = 0;  // the table's top
     for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || !(h[j].min < h[i].min - tau_low[i])) continue;  // B must reach lower than A
+      if (j == i) continue;
+      // B must reach lower than A. By tau, or, for a support thinner than
+      // the noise band (a plate's base, an L-block's floor: 5-15 mm against
+      // tau = 16 mm at the sensor's noise), by more than one voxel when B
+      // lies under A column by column (below). The lowest voxels of two
+      // objects on one plane lie within a voxel of it.
+      const double reach = h[i].min - h[j].min;
+      if (!(reach > tau_low[i]) && !(reach > obs.voxel_size)) continue;
       double top = -std::numeric_limits<double>::infinity();
       for (const auto& v : obs.objects[j].voxels) {
         const double z = obs.table.height(v);
-        if (z <= h[i].min + tau_low[i] && z > top && under(v)) top = z;
+        if (!(z <= h[i].min + tau_low[i] && z > top)) continue;
+        const std::int64_t c = cell_of(v, 0, 0);
+        const auto a_low = low.find(c);
+        if (a_low == low.end()) continue;  // not under A's footprint
+        // B is under A in this cell only if it does not rise beside A there
+        // (a wall next to A, a neighbour's side): B's top in the cell is not
+        // above A's lowest voxel in it by more than tau.
+        if (!(reach > tau_low[i]) && top_in[j].at(c) > a_low->second + tau_low[i]) continue;
+        top = z;
       }
       if (top > best_top) best_top = top, best = static_cast<int>(j);
     }
@@ -169,10 +196,21 @@ SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Sc
                           format_number(std::round(g * 1000)) +
                           " mm above the table); assumed to rest on the table");
     }
-    if (best >= 0)
+    if (best >= 0) {
       touch[i][best] = touch[best][i] = true;
-    else
+      // A's voxels near the table are explained by its support under it
+      // (an apple 5 mm up on a plate's base, a cube on an L-block's 15 mm
+      // floor, both within tau of the table at the sensor's noise): A also
+      // touches the table only if it reaches below its support's top by
+      // more than tau.
+      if (on_table[i] && !(h[i].min < best_top - tau_low[i])) {
+        on_table[i] = false;
+        std::erase_if(r.contacts,
+                      [&](const Contact& c) { return c.a == static_cast<int>(i) && c.b == -1; });
+      }
+    } else {
       on_table[i] = true;
+    }
   }
 
   // The scene: table, observed objects, then what only the prior knows.
