@@ -472,6 +472,9 @@ int main(int argc, char** argv) {
   app.add_flag("--sem-details", details,
                "Print every missed or wrong SEM relation with its true distance, the closest "
                "voxels' distance and tau");
+  bool no_open_gaps = false;
+  app.add_flag("--no-open-gaps", no_open_gaps,
+               "SEM without SemOptions::open_gaps (a gap seen through is not a contact)");
   bool speed_only = false;
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
   int jobs = 1;
@@ -513,6 +516,7 @@ int main(int argc, char** argv) {
     po.esec = false;
     po.cones.span_own_top = !no_span_own_top;
     po.cones.own_back = !no_own_back;
+    po.sem.open_gaps = !no_open_gaps;
     if (speed_only) worlds.clear();
     std::ofstream dump;
     if (!dump_path.empty()) {

@@ -9,6 +9,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/geometry/depth_view.hpp"
 #include "aploop/geometry/point_index.hpp"
 #include "aploop/geometry/sensor_noise.hpp"
 
@@ -75,6 +76,39 @@ PairContact pair_contact(const ObservedObject& A, const PointIndex& ib, const Ob
   return c;
 }
 
+/// True when every pair of A's and B's voxels closer than tau has its
+/// midpoint seen open in some view: in front of the measured surface by
+/// more than tau (the ray passes through the gap), or on the surface of a
+/// third body (the table seen between them). Two objects a few millimetres
+/// apart at the sensor's noise (10 mm at 1 m) come within tau through their
+/// ragged silhouette edges (lateral noise, Nguyen et al. 2012 eq. 3: 0.8 px
+/// = 1.4 mm at 1 m, up to 3 sigma on each side), but the sensor sees
+/// through the gap between them; the midpoint of two surfaces in contact
+/// lies on them or behind them in every view. Unorganized clouds (no views)
+/// are never open.
+bool gap_seen_open(const ObservedObject& A, const ObservedObject& B, const PointIndex& ib,
+                   const Observation& obs, float tau) {
+  if (obs.views.empty()) return false;
+  bool any = false;
+  std::vector<std::uint32_t> near;
+  for (const auto& a : A.voxels) {
+    ib.within(a, tau, near);
+    for (const auto k : near) {
+      any = true;
+      const Eigen::Vector3f mid = 0.5f * (a + B.voxels[k]);
+      bool seen_open = false;
+      for (const auto& v : obs.views) {
+        const Probe p = v.probe(mid, tau);
+        seen_open = p.seen == Seen::kFree || (p.seen == Seen::kSurface && p.label != 0 &&
+                                              p.label != A.label && p.label != B.label);
+        if (seen_open) break;
+      }
+      if (!seen_open) return false;
+    }
+  }
+  return any;
+}
+
 }  // namespace
 
 SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Scene* prior) {
@@ -107,6 +141,13 @@ SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Sc
       const PairContact c =
           pair_contact(obs.objects[i], index[j], obs.objects[j], index[i], obs, o, search);
       if (!(c.distance <= c.threshold)) continue;
+      if (o.open_gaps && gap_seen_open(obs.objects[i], obs.objects[j], index[j], obs,
+                                       static_cast<float>(c.threshold))) {
+        r.notes.push_back(obs.objects[i].name + " and " + obs.objects[j].name + ": " +
+                          format_number(std::round(c.distance * 1000)) +
+                          " mm apart, but the gap between them is seen open: not touching");
+        continue;
+      }
       touch[i][j] = touch[j][i] = true;
       r.supports.touching.emplace_back(static_cast<int>(i), static_cast<int>(j));
       r.contacts.push_back(

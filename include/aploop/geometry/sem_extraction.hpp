@@ -37,6 +37,10 @@ struct SemOptions {
   /// Contact counts as "at A's bottom" when it lies within this fraction of
   /// A's height above A's lowest voxel (plus tau).
   double bottom_fraction = 0.3;
+  /// Two objects within tau are not touching when the organized views see
+  /// through the gap between them (every close voxel pair's midpoint free
+  /// or on a third body in some view; sem_extraction.cpp, gap_seen_open).
+  bool open_gaps = true;
 
   [[nodiscard]] std::string validate(std::string_view owner = "sem") const;
 };
