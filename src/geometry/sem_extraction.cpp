@@ -92,13 +92,15 @@ bool gap_seen_open(const ObservedObject& A, const ObservedObject& B, const Point
   bool any = false;
   std::vector<std::uint32_t> near;
   for (const auto& a : A.voxels) {
-    ib.within(a, tau, near);
-    for (const auto k : near) {
+    const auto n = ib.nearest(a, tau);
+    if (!n) continue;
+    {
+      const auto k = n->first;
       any = true;
       const Eigen::Vector3f mid = 0.5f * (a + B.voxels[k]);
       bool seen_open = false;
       for (const auto& v : obs.views) {
-        const Probe p = v.probe(mid, tau);
+        const Probe p = v.probe(mid, 0.5f * tau);
         seen_open = p.seen == Seen::kFree || (p.seen == Seen::kSurface && p.label != 0 &&
                                               p.label != A.label && p.label != B.label);
         if (seen_open) break;
