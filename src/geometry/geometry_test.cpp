@@ -260,5 +260,61 @@ TEST(Geometry, SideBySideAndStackedSem) {
   EXPECT_FALSE(s.touching(i("c"), i("table")));
 }
 
+std::vector<Cloud> sensor_views(const std::vector<Box>& boxes, double noise) {
+  // The sensor's resolution (640 x 480, f = 570 px), 3 views 5 cm apart.
+  std::vector<Cloud> v;
+  for (int k = 0; k < 3; ++k)
+    v.push_back(testing::render(
+        boxes, testing::look_at({0.05 * (k - 1), -0.8, 0.5 + 0.02 * k}, {0, 0, 0.03}), 640, 480,
+        570, noise, 0.5, static_cast<unsigned>(k + 1)));
+  return v;
+}
+
+TEST(Geometry, SupportThinnerThanTheNoiseBand) {
+  // A cube on a 10 mm board (a plate's base, an L-block's floor), a tall box
+  // standing on the table against the board's side. At the sensor's noise
+  // tau is about 15 mm, more than the board is thick: the cube's lowest
+  // voxel is within tau of the table, and the board does not reach lower
+  // than the cube by tau. The cube rests on the board, not on the table.
+  const std::vector<Box> boxes{{{0, 0, 0.005}, {0.05, 0.05, 0.005}, 2},
+                               {{0, 0, 0.025}, {0.015, 0.015, 0.015}, 3},
+                               {{0.08, 0, 0.04}, {0.03, 0.03, 0.04}, 4}};
+  const LabelTable names = labels({{2, "board"}, {3, "cube"}, {4, "tall"}});
+  const Observation obs = observe(sensor_views(boxes, 1.0), &names, {}, "s.pcd");
+  const SemResult sem = extract_sem(obs, {});
+  const auto& s = sem.scene;
+  const auto i = [&](const char* n) { return *s.find(n); };
+  EXPECT_GT(sem.contacts.front().threshold, 0.010);  // the band is wider than the board
+  EXPECT_EQ(s.support(i("cube")), static_cast<int>(i("board")));
+  EXPECT_FALSE(s.touching(i("cube"), i("table")));
+  EXPECT_TRUE(s.touching(i("cube"), i("board")));
+  EXPECT_EQ(s.support(i("board")), static_cast<int>(i("table")));
+  EXPECT_EQ(s.support(i("tall")), static_cast<int>(i("table")));  // beside the board, not on it
+  EXPECT_TRUE(s.touching(i("tall"), i("board")));
+}
+
+TEST(Geometry, GapSeenThroughIsNotAContact) {
+  // Two boxes 10 mm apart, closer than tau at the sensor's noise (about
+  // 15 mm), and a third one touching the second. The views see the table
+  // through the gap: not touching; the contact stays.
+  const std::vector<Box> boxes{{{-0.045, 0, 0.03}, {0.03, 0.03, 0.03}, 2},
+                               {{0.025, 0, 0.03}, {0.03, 0.03, 0.03}, 3},
+                               {{0.085, 0, 0.03}, {0.03, 0.03, 0.03}, 4}};
+  const LabelTable names = labels({{2, "a"}, {3, "b"}, {4, "c"}});
+  const Observation obs = observe(sensor_views(boxes, 1.0), &names, {}, "s.pcd");
+  const auto i = [&](const SemResult& r, const char* n) { return *r.scene.find(n); };
+  SemOptions closed;
+  closed.open_gaps = false;
+  const SemResult without = extract_sem(obs, closed);
+  ASSERT_TRUE(without.scene.touching(i(without, "a"), i(without, "b")));  // within tau
+  const SemResult sem = extract_sem(obs, {});
+  EXPECT_FALSE(sem.scene.touching(i(sem, "a"), i(sem, "b")));
+  EXPECT_TRUE(sem.scene.touching(i(sem, "b"), i(sem, "c")));
+  // Without views (an unorganized cloud) nothing is seen open.
+  Observation flat = obs;
+  flat.views.clear();
+  const SemResult blind = extract_sem(flat, {});
+  EXPECT_TRUE(blind.scene.touching(i(blind, "a"), i(blind, "b")));
+}
 }  // namespace
 }  // namespace aploop::geometry
