@@ -3,15 +3,21 @@
 // one supports which, as an aploop.scene/1 Scene that `aploop plan` reads.
 //
 // Touching. Two objects touch when their voxel centroids come closer than
-//   tau(z) = voxel_size + noise_sigmas * sqrt(2) * noise_scale * sigma_z(z),
+//   tau(z) = sqrt(3) voxel_size + noise_sigmas * sqrt(2) * noise_scale * sigma_z(z),
 // sigma_z from sensor_noise.hpp (Nguyen et al. 2012) at the depth z of the
-// closest pair: two surfaces in contact, sampled at voxel centroids, are at
-// most one voxel apart, and each is measured with axial noise sigma_z (the
-// difference of two has sqrt(2) sigma_z). The table is the plane: an object
-// touches it when a voxel lies within tau of it.
+// closest pair: the points of two surfaces in contact fall into one voxel,
+// whose two centroids are at most a voxel diagonal apart, and each is
+// measured with axial noise sigma_z (the difference of two has sqrt(2)
+// sigma_z) - unless the organized views see through the gap between them
+// (`open_gaps`): noise brings objects 10 mm apart within tau through their
+// ragged silhouettes, but the sensor sees the table between them. The table
+// is the plane: an object touches it when a voxel lies within tau of it and
+// it does not rest on an object whose top under it is what is within tau.
 // Support. The support of A is the highest surface right under A's
 // footprint ("up" = the table normal): the table, or an object that reaches
-// lower than A, whose voxels under A lie at most tau above A's lowest voxel.
+// lower than A (by tau, or by a voxel where it lies under A column by
+// column: a plate's base thinner than tau), whose voxels under A lie at
+// most tau above A's lowest voxel.
 // A contact along a side (a cup next to a box, a cube against the wall of
 // an L-block) is not under the footprint, so it is touching, not support.
 // The support is touching even when the gap is not closed by visible points
