@@ -4,11 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <set>
-#include <unordered_set>
+#include <unordered_map>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/geometry/depth_view.hpp"
 #include "aploop/geometry/point_index.hpp"
 #include "aploop/geometry/sensor_noise.hpp"
 
@@ -75,6 +76,41 @@ PairContact pair_contact(const ObservedObject& A, const PointIndex& ib, const Ob
   return c;
 }
 
+/// True when every pair of A's and B's voxels closer than tau has its
+/// midpoint seen open in some view: in front of the measured surface by
+/// more than tau (the ray passes through the gap), or on the surface of a
+/// third body (the table seen between them). Two objects a few millimetres
+/// apart at the sensor's noise (10 mm at 1 m) come within tau through their
+/// ragged silhouette edges (lateral noise, Nguyen et al. 2012 eq. 3: 0.8 px
+/// = 1.4 mm at 1 m, up to 3 sigma on each side), but the sensor sees
+/// through the gap between them; the midpoint of two surfaces in contact
+/// lies on them or behind them in every view. Unorganized clouds (no views)
+/// are never open.
+bool gap_seen_open(const ObservedObject& A, const ObservedObject& B, const PointIndex& ib,
+                   const Observation& obs, float tau) {
+  if (obs.views.empty()) return false;
+  bool any = false;
+  std::vector<std::uint32_t> near;
+  for (const auto& a : A.voxels) {
+    const auto n = ib.nearest(a, tau);
+    if (!n) continue;
+    {
+      const auto k = n->first;
+      any = true;
+      const Eigen::Vector3f mid = 0.5f * (a + B.voxels[k]);
+      bool seen_open = false;
+      for (const auto& v : obs.views) {
+        const Probe p = v.probe(mid, 0.5f * tau);
+        seen_open = p.seen == Seen::kFree || (p.seen == Seen::kSurface && p.label != 0 &&
+                                              p.label != A.label && p.label != B.label);
+        if (seen_open) break;
+      }
+      if (!seen_open) return false;
+    }
+  }
+  return any;
+}
+
 }  // namespace
 
 SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Scene* prior) {
@@ -107,6 +143,13 @@ SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Sc
       const PairContact c =
           pair_contact(obs.objects[i], index[j], obs.objects[j], index[i], obs, o, search);
       if (!(c.distance <= c.threshold)) continue;
+      if (o.open_gaps && gap_seen_open(obs.objects[i], obs.objects[j], index[j], obs,
+                                       static_cast<float>(c.threshold))) {
+        r.notes.push_back(obs.objects[i].name + " and " + obs.objects[j].name + ": " +
+                          format_number(std::round(c.distance * 1000)) +
+                          " mm apart, but the gap between them is seen open: not touching");
+        continue;
+      }
       touch[i][j] = touch[j][i] = true;
       r.supports.touching.emplace_back(static_cast<int>(i), static_cast<int>(j));
       r.contacts.push_back(
@@ -141,18 +184,45 @@ SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Sc
     };
     return (q(ax, du) << 24) ^ q(ay, dw);
   };
+  // Per object, the height of its highest voxel in each cell of the table plane.
+  std::vector<std::unordered_map<std::int64_t, double>> top_in(n);
+  for (std::size_t j = 0; j < n; ++j)
+    for (const auto& v : obs.objects[j].voxels) {
+      const double z = obs.table.height(v);
+      auto [it, added] = top_in[j].try_emplace(cell_of(v, 0, 0), z);
+      if (!added) it->second = std::max(it->second, z);
+    }
   for (std::size_t i = 0; i < n; ++i) {
-    std::unordered_set<std::int64_t> foot;
-    for (const auto& v : obs.objects[i].voxels) foot.insert(cell_of(v, 0, 0));
-    const auto under = [&](const Eigen::Vector3f& p) { return foot.count(cell_of(p, 0, 0)) != 0; };
+    // A's footprint: per cell, A's lowest voxel there.
+    std::unordered_map<std::int64_t, double> low;
+    for (const auto& v : obs.objects[i].voxels) {
+      const double z = obs.table.height(v);
+      auto [it, added] = low.try_emplace(cell_of(v, 0, 0), z);
+      if (!added) it->second = std::min(it->second, z);
+    }
     int best = -1;
     double best_top = 0;  // the table's top
     for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || !(h[j].min < h[i].min - tau_low[i])) continue;  // B must reach lower than A
+      if (j == i) continue;
+      // B must reach lower than A. By tau, or, for a support thinner than
+      // the noise band (a plate's base, an L-block's floor: 5-15 mm against
+      // tau = 16 mm at the sensor's noise), by more than one voxel when B
+      // lies under A column by column (below). The lowest voxels of two
+      // objects on one plane lie within a voxel of it.
+      const double reach = h[i].min - h[j].min;
+      if (!(reach > tau_low[i]) && !(reach > obs.voxel_size)) continue;
       double top = -std::numeric_limits<double>::infinity();
       for (const auto& v : obs.objects[j].voxels) {
         const double z = obs.table.height(v);
-        if (z <= h[i].min + tau_low[i] && z > top && under(v)) top = z;
+        if (!(z <= h[i].min + tau_low[i] && z > top)) continue;
+        const std::int64_t c = cell_of(v, 0, 0);
+        const auto a_low = low.find(c);
+        if (a_low == low.end()) continue;  // not under A's footprint
+        // B is under A in this cell only if it does not rise beside A there
+        // (a wall next to A, a neighbour's side): B's top in the cell is not
+        // above A's lowest voxel in it by more than tau.
+        if (!(reach > tau_low[i]) && top_in[j].at(c) > a_low->second + tau_low[i]) continue;
+        top = z;
       }
       if (top > best_top) best_top = top, best = static_cast<int>(j);
     }
@@ -169,10 +239,21 @@ SemResult extract_sem(const Observation& obs, const SemOptions& o, const sec::Sc
                           format_number(std::round(g * 1000)) +
                           " mm above the table); assumed to rest on the table");
     }
-    if (best >= 0)
+    if (best >= 0) {
       touch[i][best] = touch[best][i] = true;
-    else
+      // A's voxels near the table are explained by its support under it
+      // (an apple 5 mm up on a plate's base, a cube on an L-block's 15 mm
+      // floor, both within tau of the table at the sensor's noise): A also
+      // touches the table only if it reaches below its support's top by
+      // more than tau.
+      if (on_table[i] && !(h[i].min < best_top - tau_low[i])) {
+        on_table[i] = false;
+        std::erase_if(r.contacts,
+                      [&](const Contact& c) { return c.a == static_cast<int>(i) && c.b == -1; });
+      }
+    } else {
       on_table[i] = true;
+    }
   }
 
   // The scene: table, observed objects, then what only the prior knows.
