@@ -90,6 +90,86 @@ double end_scale_ratio(const aploop::eval::EvalResult& e, double seconds) {
   return gt > 0 ? est / gt : 0;
 }
 
+// Ground truth at t (linear in position, slerp in rotation; clamped at the ends).
+Eigen::Isometry3d gt_at(const aploop::eval::Trajectory& gt, double t) {
+  const auto it = std::lower_bound(gt.stamps.begin(), gt.stamps.end(), t);
+  if (it == gt.stamps.begin()) return gt.poses.front();
+  if (it == gt.stamps.end()) return gt.poses.back();
+  const auto i = static_cast<std::size_t>(it - gt.stamps.begin());
+  const double a = (t - gt.stamps[i - 1]) / (gt.stamps[i] - gt.stamps[i - 1]);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() =
+      (1 - a) * gt.poses[i - 1].translation() + a * gt.poses[i].translation();
+  T.linear() = Eigen::Quaterniond(gt.poses[i - 1].linear())
+                   .slerp(a, Eigen::Quaterniond(gt.poses[i].linear()))
+                   .toRotationMatrix();
+  return T;
+}
+
+double yaw_deg(const Eigen::Matrix3d& R) {
+  return std::atan2(R(1, 0), R(0, 0)) * 180.0 / 3.14159265358979323846;
+}
+
+double wrap_deg(double a) {
+  while (a > 180) a -= 360;
+  while (a < -180) a += 360;
+  return a;
+}
+
+// Per keyframe of the window (issue 14's diagnosis), against the ground
+// truth, in the frame the drift is measured in (the estimate aligned at its
+// first pose): position error along and across the true direction of
+// travel, heading and tilt errors, speed ratio, the window's scale over its
+// last 8 keyframes against the true path, the estimate's change between its
+// first solve and its marginalisation, and the solve's figures.
+std::string window_log_csv(const std::vector<aploop::vo::WindowKeyframeLog>& log,
+                           const aploop::eval::Trajectory& gt,
+                           const aploop::eval::Trajectory& est) {
+  std::ostringstream o;
+  o << "t,err_along_m,err_cross_m,err_up_m,heading_err_deg,tilt_err_deg,speed_ratio,"
+       "window_scale,bg_x,bg_y,bg_z,ba_x,ba_y,ba_z,marg_shift_m,marg_heading_change_deg,tracked,"
+       "with_depth,features,residuals,iterations,converged,dropped,cost0,cost1,prior_rank,vo_scale\n";
+  if (log.empty() || est.empty()) return o.str();
+  const double t0 = est.stamps.front();
+  const Eigen::Isometry3d align = gt_at(gt, t0) * est.poses.front().inverse();
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const auto& l = log[k];
+    const Eigen::Isometry3d G = gt_at(gt, l.t);
+    const Eigen::Vector3d p = align * l.p;
+    const Eigen::Matrix3d R = align.linear() * l.R;
+    const Eigen::Vector3d v = align.linear() * l.v;
+    const Eigen::Vector3d vg =
+        (gt_at(gt, l.t + 0.02).translation() - gt_at(gt, l.t - 0.02).translation()) / 0.04;
+    Eigen::Vector3d along = Eigen::Vector3d(vg.x(), vg.y(), 0);
+    along = along.norm() > 1e-6 ? along.normalized() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d cross = Eigen::Vector3d::UnitZ().cross(along);
+    const Eigen::Vector3d e = p - G.translation();
+    const double tilt = std::acos(std::clamp((R.col(2)).dot(G.linear().col(2)), -1.0, 1.0));
+    double est_path = 0, gt_path = 0;
+    const std::size_t from = k >= 7 ? k - 7 : 0;
+    for (std::size_t j = from + 1; j <= k; ++j) {
+      est_path += (log[j].p - log[j - 1].p).norm();
+      gt_path += (gt_at(gt, log[j].t).translation() - gt_at(gt, log[j - 1].t).translation()).norm();
+    }
+    const double shift = l.marginalised ? (l.p_last - l.p).norm() : 0;
+    const double dyaw = l.marginalised ? wrap_deg(yaw_deg(l.R_last) - yaw_deg(l.R)) : 0;
+    char line[640];
+    std::snprintf(line, sizeof line,
+                  "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,"
+                  "%.4f,%d,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%.4f\n",
+                  l.t - t0, e.dot(along), e.dot(cross), e.z(),
+                  wrap_deg(yaw_deg(R) - yaw_deg(G.linear())),
+                  tilt * kDeg, vg.norm() > 1e-3 ? v.norm() / vg.norm() : 0,
+                  gt_path > 1e-6 ? est_path / gt_path : 0, l.bg.x(), l.bg.y(), l.bg.z(), l.ba.x(),
+                  l.ba.y(), l.ba.z(), shift, dyaw, l.tracked, l.with_depth, l.features,
+                  l.residuals, l.iterations, l.converged ? 1 : 0, l.dropped, l.initial_cost,
+                  l.final_cost, l.prior_rank, l.scale);
+    o << line;
+  }
+  return o.str();
+}
+
 std::string stat(const std::vector<double>& v, int digits) {
   if (v.empty()) return "-";
   double mean = 0;
@@ -268,6 +348,11 @@ int main(int argc, char** argv) try {
           row.rpe_percent = e.rpe.empty() ? 0 : rpe / static_cast<double>(e.rpe.size());
           cv::imwrite((out / (row.dataset + "_" + mode + ".png")).string(),
                       aploop::eval::plot_top_view(e));
+          if (!r.window_counters.log.empty()) {
+            aploop::write_text_atomically(
+                out / (row.dataset + "_" + mode + "_keyframes.csv"),
+                window_log_csv(r.window_counters.log, gt, r.trajectory));
+          }
         }
       }
       rows.push_back(row);

@@ -78,6 +78,7 @@ struct KeyframeWindow::Impl {
   std::map<std::int32_t, Feature> features;
   std::int64_t next_seq = 0;
   std::size_t marginalised = 0;
+  int prior_rank = 0;  // rows of the last marginalisation's prior
   // Priors: the first keyframe's gauge and bias priors (until it is
   // marginalised), then the marginalisation's.
   std::vector<std::unique_ptr<LinearPriorCost>> priors;
@@ -243,6 +244,8 @@ struct KeyframeWindow::Impl {
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     st.iterations = static_cast<int>(summary.iterations.size());
+    st.converged = summary.termination_type == ceres::CONVERGENCE;
+    st.prior_rank = prior_rank;
     st.initial_cost = summary.initial_cost;
     st.final_cost = summary.final_cost;
     st.residuals = static_cast<int>(terms.list.size());
@@ -268,6 +271,7 @@ struct KeyframeWindow::Impl {
   void marginalise_oldest(WindowSolveStats& st) {
     const Stopwatch watch;
     Keyframe& old = *kfs.front();
+    st.marginalised = std::make_pair(old.t, old.get());
     Terms terms = collect(old.seq);
     std::vector<double*> remove = {old.q, old.p, old.sb};
     std::vector<std::int32_t> anchored;
@@ -290,6 +294,7 @@ struct KeyframeWindow::Impl {
     }
     priors = std::move(rest);
     // A prior of rank 0 (nothing learnt about the kept states) is no residual.
+    prior_rank = static_cast<int>(prior.J.rows());
     if (!prior.blocks.empty() && prior.J.rows() > 0) {
       priors.push_back(std::make_unique<LinearPriorCost>(std::move(prior)));
     }

@@ -41,6 +41,10 @@ struct WindowSolveStats {
   double solve_ms = 0, marginalise_ms = 0;
   int keyframes = 0, features = 0, residuals = 0, iterations = 0, dropped = 0;
   double initial_cost = 0, final_cost = 0;
+  bool converged = false;  ///< stopped by a tolerance, not the iteration cap
+  int prior_rank = 0;      ///< rows of the marginalisation prior in the solve
+  /// The keyframe marginalised after the solve, if any: its stamp and last state.
+  std::optional<std::pair<double, NavState>> marginalised;
 };
 
 class KeyframeWindow {

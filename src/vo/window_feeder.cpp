@@ -26,7 +26,47 @@ std::vector<KeyframeObservation> observations_of(const std::vector<TrackedFeatur
   return obs;
 }
 
+int with_depth(const std::vector<KeyframeObservation>& obs) {
+  int n = 0;
+  for (const auto& o : obs) n += o.point_world ? 1 : 0;
+  return n;
+}
+
 }  // namespace
+
+void WindowFeeder::log_keyframe(const std::vector<KeyframeObservation>& obs,
+                                const WindowSolveStats& st) {
+  WindowKeyframeLog l;
+  const NavState s = window_->latest();
+  l.t = window_->latest_t();
+  l.R = s.R;
+  l.p = s.p;
+  l.v = s.v;
+  l.bg = s.bg;
+  l.ba = s.ba;
+  l.tracked = static_cast<int>(obs.size());
+  l.with_depth = with_depth(obs);
+  l.features = st.features;
+  l.residuals = st.residuals;
+  l.iterations = st.iterations;
+  l.dropped = st.dropped;
+  l.converged = st.converged;
+  l.initial_cost = st.initial_cost;
+  l.final_cost = st.final_cost;
+  l.prior_rank = st.prior_rank;
+  l.scale = scale_;
+  counters_.log.push_back(l);
+  if (!st.marginalised) return;
+  // The marginalised keyframe's last estimate, on its own entry.
+  for (auto it = counters_.log.rbegin(); it != counters_.log.rend(); ++it) {
+    if (it->t != st.marginalised->first) continue;
+    it->marginalised = true;
+    it->R_last = st.marginalised->second.R;
+    it->p_last = st.marginalised->second.p;
+    it->v_last = st.marginalised->second.v;
+    break;
+  }
+}
 
 WindowFeeder::WindowFeeder(std::vector<ImuSample> clean_imu, const Eigen::Isometry3d& T_body_cam,
                            const RunOptions& options)
@@ -118,6 +158,7 @@ bool WindowFeeder::try_initialise(WindowFrameOutput& out) {
     const bool last = k + 1 == pending_.size();
     const auto st = window_->add(p.t, s, obs, imu_, last);
     window_vo_.emplace_back(p.t, p.T_vo_body);
+    log_keyframe(obs, st);
     if (last) {
       out.solve_ms = st.solve_ms + st.marginalise_ms;
       ++counters_.solves;
@@ -174,6 +215,7 @@ void WindowFeeder::add_to_window(double t, const Eigen::Isometry3d& T_vo_body,
   window_vo_.emplace_back(t, T_vo_body);
   while (window_vo_.size() > window_->size()) window_vo_.pop_front();
   update_scale();
+  log_keyframe(obs, st);
 }
 
 WindowFrameOutput WindowFeeder::after_frame(const FrameResult& r, const Odometry& vo) {

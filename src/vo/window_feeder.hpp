@@ -64,6 +64,7 @@ class WindowFeeder {
   void remember_keyframe(double t, const Eigen::Isometry3d& T_vo_body,
                          const std::vector<TrackedFeature>& now);
   void update_scale();
+  void log_keyframe(const std::vector<KeyframeObservation>& obs, const WindowSolveStats& st);
 
   std::vector<ImuSample> imu_;
   Eigen::Isometry3d T_body_cam_;

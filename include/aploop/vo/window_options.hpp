@@ -7,9 +7,11 @@
 // The window starts metric from the visual-inertial initialisation
 // (vi_initialisation.hpp). See docs/vo.md, "The keyframe window".
 
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "aploop/vo/imu_preintegration.hpp"
 #include "aploop/vo/vi_initialisation.hpp"
@@ -81,12 +83,35 @@ struct WindowOptions {
   [[nodiscard]] std::string validate(std::string_view owner = "window") const;
 };
 
+/// One keyframe as the window left it (diagnosis of issue 14: where the
+/// drift comes from): its state right after the solve it was added in, and
+/// again when it was marginalised (its last estimate), with the solve's
+/// figures.
+struct WindowKeyframeLog {
+  double t = 0;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< world <- body, after its first solve
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
+  bool marginalised = false;  ///< the three below are set
+  Eigen::Matrix3d R_last = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_last = Eigen::Vector3d::Zero(), v_last = Eigen::Vector3d::Zero();
+  int tracked = 0;        ///< features the odometry tracked at this keyframe
+  int with_depth = 0;     ///< ... of them with a converged depth (a point guess)
+  int features = 0;       ///< inverse depths in the solve
+  int residuals = 0, iterations = 0, dropped = 0;
+  bool converged = false;  ///< Ceres stopped by a tolerance, not the iteration cap
+  double initial_cost = 0, final_cost = 0;
+  int prior_rank = 0;  ///< rank of the marginalisation prior in the solve (0: none)
+  double scale = 0;    ///< metres per VO unit after this keyframe
+};
+
 /// What the window did along a run.
 struct WindowCounters {
   std::size_t keyframes = 0, solves = 0, marginalised = 0, dropped_observations = 0;
   std::size_t init_attempts = 0;
   double init_t = -1;     ///< Stamp of the keyframe the initialisation succeeded at (-1: never).
   double init_scale = 0;  ///< Metres per VO unit found by the initialisation.
+  std::vector<WindowKeyframeLog> log;  ///< Every keyframe solved in the window, in order.
 };
 
 }  // namespace aploop::vo
