@@ -98,8 +98,7 @@ Eigen::Isometry3d gt_at(const aploop::eval::Trajectory& gt, double t) {
   const auto i = static_cast<std::size_t>(it - gt.stamps.begin());
   const double a = (t - gt.stamps[i - 1]) / (gt.stamps[i] - gt.stamps[i - 1]);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() =
-      (1 - a) * gt.poses[i - 1].translation() + a * gt.poses[i].translation();
+  T.translation() = (1 - a) * gt.poses[i - 1].translation() + a * gt.poses[i].translation();
   T.linear() = Eigen::Quaterniond(gt.poses[i - 1].linear())
                    .slerp(a, Eigen::Quaterniond(gt.poses[i].linear()))
                    .toRotationMatrix();
@@ -127,8 +126,10 @@ std::string window_log_csv(const std::vector<aploop::vo::WindowKeyframeLog>& log
                            const aploop::eval::Trajectory& est) {
   std::ostringstream o;
   o << "t,err_along_m,err_cross_m,err_up_m,heading_err_deg,tilt_err_deg,speed_ratio,"
-       "window_scale,bg_x,bg_y,bg_z,ba_x,ba_y,ba_z,marg_shift_m,marg_heading_change_deg,tracked,"
-       "with_depth,features,residuals,iterations,converged,dropped,cost0,cost1,prior_rank,vo_scale\n";
+       "window_scale,bg_x,bg_y,bg_z,ba_x,ba_y,ba_z,marg_shift_along_m,marg_heading_change_deg,"
+       "tracked,"
+       "with_depth,features,residuals,iterations,converged,dropped,cost0,cost1,prior_rank,vo_"
+       "scale\n";
   if (log.empty() || est.empty()) return o.str();
   const double t0 = est.stamps.front();
   const Eigen::Isometry3d align = gt_at(gt, t0) * est.poses.front().inverse();
@@ -152,19 +153,19 @@ std::string window_log_csv(const std::vector<aploop::vo::WindowKeyframeLog>& log
       est_path += (log[j].p - log[j - 1].p).norm();
       gt_path += (gt_at(gt, log[j].t).translation() - gt_at(gt, log[j - 1].t).translation()).norm();
     }
-    const double shift = l.marginalised ? (l.p_last - l.p).norm() : 0;
+    // Signed: the last estimate's error along the travel minus the first one's.
+    const double shift = l.marginalised ? (align.linear() * (l.p_last - l.p)).dot(along) : 0;
     const double dyaw = l.marginalised ? wrap_deg(yaw_deg(l.R_last) - yaw_deg(l.R)) : 0;
     char line[640];
-    std::snprintf(line, sizeof line,
-                  "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,"
-                  "%.4f,%d,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%.4f\n",
-                  l.t - t0, e.dot(along), e.dot(cross), e.z(),
-                  wrap_deg(yaw_deg(R) - yaw_deg(G.linear())),
-                  tilt * kDeg, vg.norm() > 1e-3 ? v.norm() / vg.norm() : 0,
-                  gt_path > 1e-6 ? est_path / gt_path : 0, l.bg.x(), l.bg.y(), l.bg.z(), l.ba.x(),
-                  l.ba.y(), l.ba.z(), shift, dyaw, l.tracked, l.with_depth, l.features,
-                  l.residuals, l.iterations, l.converged ? 1 : 0, l.dropped, l.initial_cost,
-                  l.final_cost, l.prior_rank, l.scale);
+    std::snprintf(
+        line, sizeof line,
+        "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,"
+        "%.4f,%d,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%.4f\n",
+        l.t - t0, e.dot(along), e.dot(cross), e.z(), wrap_deg(yaw_deg(R) - yaw_deg(G.linear())),
+        tilt * kDeg, vg.norm() > 1e-3 ? v.norm() / vg.norm() : 0,
+        gt_path > 1e-6 ? est_path / gt_path : 0, l.bg.x(), l.bg.y(), l.bg.z(), l.ba.x(), l.ba.y(),
+        l.ba.z(), shift, dyaw, l.tracked, l.with_depth, l.features, l.residuals, l.iterations,
+        l.converged ? 1 : 0, l.dropped, l.initial_cost, l.final_cost, l.prior_rank, l.scale);
     o << line;
   }
   return o.str();
@@ -204,6 +205,8 @@ int main(int argc, char** argv) try {
                    "       [--estimators ekf,window] (fused runs per estimator)\n"
                    "       [--window-size N] [--bearing-sigma RAD] [--min-parallax DEG] "
                    "[--init-seconds S]\n"
+                   "       [--init-max-scale-sigma F]  (the window's initialisation: largest\n"
+                   "                                    scale change under an accelerometer bias)\n"
                    "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
                    "       [--no-prior]  (no marginalisation prior: the oldest keyframe fixed)\n"
                    "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
@@ -243,6 +246,8 @@ int main(int argc, char** argv) try {
       window.marginalisation_prior = false;
     } else if (a == "--reanchor") {
       window.reanchor_on_used_observations = true;
+    } else if (a == "--init-max-scale-sigma" && i + 1 < argc) {
+      window.init_max_scale_sigma = std::stod(argv[++i]);
     } else if (a == "--init-seconds" && i + 1 < argc) {
       window.init_min_s = std::stod(argv[++i]);
     } else if (a == "--min-parallax" && i + 1 < argc) {
@@ -349,9 +354,8 @@ int main(int argc, char** argv) try {
           cv::imwrite((out / (row.dataset + "_" + mode + ".png")).string(),
                       aploop::eval::plot_top_view(e));
           if (!r.window_counters.log.empty()) {
-            aploop::write_text_atomically(
-                out / (row.dataset + "_" + mode + "_keyframes.csv"),
-                window_log_csv(r.window_counters.log, gt, r.trajectory));
+            aploop::write_text_atomically(out / (row.dataset + "_" + mode + "_keyframes.csv"),
+                                          window_log_csv(r.window_counters.log, gt, r.trajectory));
           }
         }
       }

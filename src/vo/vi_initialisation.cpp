@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/lie.hpp"
@@ -285,6 +286,31 @@ ViRefineResult refine_visual_inertial(std::span<const ViKeyframe> kf,
       Eigen::Quaterniond::FromTwoVectors(g, Eigen::Vector3d(0, 0, -1)).toRotationMatrix();
   out.accel_bias = ba;
   return out;
+}
+
+double scale_sensitivity_to_accel_bias(std::span<const ViKeyframe> keyframes,
+                                       std::span<const ImuSample> imu, double scale,
+                                       double accel_bias_sigma, const ViInitOptions& options) {
+  require(!keyframes.empty() && scale > 0,
+          "scale_sensitivity_to_accel_bias: no keyframes or scale");
+  // Only the samples the solve uses (a run's IMU is the whole flight).
+  const double from = keyframes.front().t - 0.1, to = keyframes.back().t + 0.1;
+  std::vector<ImuSample> span;
+  for (const auto& s : imu) {
+    if (s.t >= from && s.t <= to) span.push_back(s);
+  }
+  double var = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<ImuSample> shifted = span;
+    for (auto& s : shifted) s.accel(axis) += accel_bias_sigma;
+    try {
+      const double ds = initialise_visual_inertial(keyframes, shifted, options).scale - scale;
+      var += ds * ds;
+    } catch (const Error&) {
+      return std::numeric_limits<double>::infinity();
+    }
+  }
+  return std::sqrt(var) / scale;
 }
 
 }  // namespace aploop::vo

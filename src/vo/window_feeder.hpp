@@ -24,6 +24,7 @@
 #include "aploop/vo/imu_sample.hpp"
 #include "aploop/vo/odometry.hpp"
 #include "aploop/vo/run.hpp"
+#include "aploop/vo/vi_initialisation.hpp"
 #include "keyframe_window.hpp"
 
 namespace aploop::vo {

@@ -104,4 +104,16 @@ ViInitResult initialise_visual_inertial(
     const ViInitOptions& options = {},
     const Eigen::Vector3d& gyro_bias_guess = Eigen::Vector3d::Zero());
 
+/// How far an accelerometer bias of `accel_bias_sigma` per axis (which the
+/// linear steps take as zero) moves initialise_visual_inertial's scale:
+/// sqrt(sum over the body axes of (s(b e_axis) - s)^2) / s, each s(b e_axis)
+/// re-solved with every sample's specific force shifted by b along that
+/// axis. Near-constant-speed flight leaves the scale and such a bias hard to
+/// tell apart (issue 14: a street at 5 m/s gave a scale 33 % low); a large
+/// value means the scale is not observable yet. Infinity when a shifted
+/// solve is refused.
+double scale_sensitivity_to_accel_bias(std::span<const ViKeyframe> keyframes,
+                                       std::span<const ImuSample> imu, double scale,
+                                       double accel_bias_sigma, const ViInitOptions& options = {});
+
 }  // namespace aploop::vo

@@ -72,6 +72,10 @@ struct WindowOptions {
   /// this of ViInitOptions::gravity [m/s^2] (a check that scale and gravity
   /// were observable).
   double init_gravity_tolerance = 1.0;
+  /// ... and when an accelerometer bias of accel_bias_sigma (which the
+  /// linear solve takes as zero) would move its scale by less than this
+  /// fraction: at near-constant speed the scale is not observable yet.
+  double init_max_scale_sigma = 0.05;
   ViInitOptions init;
   /// Priors at the first keyframe: position and yaw pin the four directions
   /// neither camera nor IMU observe; the biases around the initialisation.
@@ -95,9 +99,9 @@ struct WindowKeyframeLog {
   bool marginalised = false;  ///< the three below are set
   Eigen::Matrix3d R_last = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_last = Eigen::Vector3d::Zero(), v_last = Eigen::Vector3d::Zero();
-  int tracked = 0;        ///< features the odometry tracked at this keyframe
-  int with_depth = 0;     ///< ... of them with a converged depth (a point guess)
-  int features = 0;       ///< inverse depths in the solve
+  int tracked = 0;     ///< features the odometry tracked at this keyframe
+  int with_depth = 0;  ///< ... of them with a converged depth (a point guess)
+  int features = 0;    ///< inverse depths in the solve
   int residuals = 0, iterations = 0, dropped = 0;
   bool converged = false;  ///< Ceres stopped by a tolerance, not the iteration cap
   double initial_cost = 0, final_cost = 0;
@@ -111,6 +115,8 @@ struct WindowCounters {
   std::size_t init_attempts = 0;
   double init_t = -1;     ///< Stamp of the keyframe the initialisation succeeded at (-1: never).
   double init_scale = 0;  ///< Metres per VO unit found by the initialisation.
+  /// The last attempt's scale sensitivity to the accelerometer bias (relative).
+  double init_scale_sigma = 0;
   std::vector<WindowKeyframeLog> log;  ///< Every keyframe solved in the window, in order.
 };
 
