@@ -15,7 +15,6 @@
 #include "aploop/core/lie.hpp"
 #include "aploop/sim/imu.hpp"
 #include "aploop/sim/scene_catalog.hpp"
-#include "aploop/vo/window_options.hpp"
 
 namespace aploop::vo {
 namespace {
@@ -147,7 +146,7 @@ TEST(ViInitialisation, ScaleSensitivityToTheAccelerometerBiasPredictsItsErrorAtC
   // scale error it causes, be large on the street (so the window refuses
   // it) and small while the flight accelerates from rest.
   const double scale = 13.0, bias = 0.05;
-  const double limit = WindowOptions{}.init_max_scale_sigma;
+  const double limit = 0.05;  // vo_accuracy --init-max-scale-sigma 0.05, as measured
   struct Stretch {
     const char* name;
     double t0, span;

@@ -133,11 +133,13 @@ bool WindowFeeder::try_initialise(WindowFrameOutput& out) {
   // seed 2 was accepted at 8.7 m per VO unit against about 13 (issue 14),
   // and the window never recovered the 30 %. So the scale's sensitivity to
   // that bias, by re-solving with the samples shifted along each body axis,
-  // must stay below init_max_scale_sigma.
-  const double sigma =
-      scale_sensitivity_to_accel_bias(kfs, imu_, init.scale, o.accel_bias_sigma, o.init);
-  counters_.init_scale_sigma = sigma;
-  if (!(sigma <= o.init_max_scale_sigma)) return false;
+  // must stay below init_max_scale_sigma (when set; off by default).
+  if (o.init_max_scale_sigma > 0) {
+    const double sigma =
+        scale_sensitivity_to_accel_bias(kfs, imu_, init.scale, o.accel_bias_sigma, o.init);
+    counters_.init_scale_sigma = sigma;
+    if (!(sigma <= o.init_max_scale_sigma)) return false;
+  }
   const double previous = previous_init_scale_;
   previous_init_scale_ = init.scale;
   if (!(std::abs(init.scale - previous) <= o.init_agreement * init.scale)) return false;

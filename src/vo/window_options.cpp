@@ -24,7 +24,7 @@ std::string WindowOptions::validate(std::string_view owner) const {
       .non_negative("init_min_s", init_min_s)
       .positive("init_agreement", init_agreement)
       .positive("init_gravity_tolerance", init_gravity_tolerance)
-      .positive("init_max_scale_sigma", init_max_scale_sigma)
+      .non_negative("init_max_scale_sigma", init_max_scale_sigma)
       .positive("gauge_sigma", gauge_sigma)
       .positive("gyro_bias_sigma", gyro_bias_sigma)
       .positive("accel_bias_sigma", accel_bias_sigma)

@@ -72,10 +72,13 @@ struct WindowOptions {
   /// this of ViInitOptions::gravity [m/s^2] (a check that scale and gravity
   /// were observable).
   double init_gravity_tolerance = 1.0;
-  /// ... and when an accelerometer bias of accel_bias_sigma (which the
-  /// linear solve takes as zero) would move its scale by less than this
-  /// fraction: at near-constant speed the scale is not observable yet.
-  double init_max_scale_sigma = 0.05;
+  /// ... and, when > 0, when an accelerometer bias of accel_bias_sigma
+  /// (which the linear solve takes as zero) would move its scale by less
+  /// than this fraction: at near-constant speed the scale is not observable
+  /// yet. Off (0) by default: 0.05 helped the urban canyon's worst seed
+  /// (13.5 -> 12.6 %) but not its other (4.8 -> 11.7 %), and indoor never
+  /// got below 0.26 (docs/benchmarks.md, EVO).
+  double init_max_scale_sigma = 0;
   ViInitOptions init;
   /// Priors at the first keyframe: position and yaw pin the four directions
   /// neither camera nor IMU observe; the biases around the initialisation.
