@@ -77,7 +77,7 @@ struct WindowOptions {
   /// than this fraction: at near-constant speed the scale is not observable
   /// yet. Off (0) by default: 0.05 helped the urban canyon's worst seed
   /// (13.5 -> 12.6 %) but not its other (4.8 -> 11.7 %), and indoor never
-  /// got below 0.26 (docs/benchmarks.md, EVO).
+  /// got below 0.086 (docs/benchmarks.md, EVO).
   double init_max_scale_sigma = 0;
   ViInitOptions init;
   /// Priors at the first keyframe: position and yaw pin the four directions
