@@ -138,35 +138,6 @@ TEST(ViInitialisation, ConstantVelocityLeavesScaleUnobservable) {
             ViInitOptions{}.min_conditioning);
 }
 
-TEST(ViInitialisation, ScaleSensitivityToTheAccelerometerBiasPredictsItsErrorAtConstantSpeed) {
-  // Issue 14: on the urban canyon's street (5 m/s, only the flight's wobble
-  // accelerates) the linear solve, which takes the accelerometer bias as
-  // zero, was accepted 33 % low. With a bias of 0.05 m/s^2 per axis (the
-  // simulated IMU's 1 sigma) injected, the sensitivity must predict the
-  // scale error it causes, be large on the street (so the window refuses
-  // it) and small while the flight accelerates from rest.
-  const double scale = 13.0, bias = 0.05;
-  const double limit = 0.05;  // vo_accuracy --init-max-scale-sigma 0.05, as measured
-  struct Stretch {
-    const char* name;
-    double t0, span;
-  };
-  for (const Stretch& st : {Stretch{"street", 6.0, 2.0}, Stretch{"accelerating", 1.5, 2.5}}) {
-    const InitCase c = make_case("urban-canyon", st.t0, st.span, 0.1, scale,
-                                 Eigen::Vector3d::Zero(), Eigen::Vector3d(bias, bias, 0));
-    const ViInitResult r = initialise_visual_inertial(c.keyframes, c.imu);
-    const double error = std::abs(r.scale - scale) / scale;
-    const double sensitivity = scale_sensitivity_to_accel_bias(c.keyframes, c.imu, r.scale, bias);
-    std::printf("%s: scale error %.4f, sensitivity %.4f\n", st.name, error, sensitivity);
-    EXPECT_LT(error, 2.0 * sensitivity) << st.name;
-    if (std::string(st.name) == "street") {
-      EXPECT_GT(sensitivity, limit);
-    } else {
-      EXPECT_LT(sensitivity, limit);
-    }
-  }
-}
-
 TEST(ViInitialisation, RefinementEstimatesTheAccelerometerBias) {
   // An accelerometer bias of 0.1-0.15 m/s^2 (2-3 MEMS sigmas) that the
   // linear steps ignore; 4 s of the office flight.

@@ -109,8 +109,10 @@ ViInitResult initialise_visual_inertial(
 /// sqrt(sum over the body axes of (s(b e_axis) - s)^2) / s, each s(b e_axis)
 /// re-solved with every sample's specific force shifted by b along that
 /// axis. Near-constant-speed flight leaves the scale and such a bias hard to
-/// tell apart (issue 14: a street at 5 m/s gave a scale 33 % low); a large
-/// value means the scale is not observable yet. Infinity when a shifted
+/// tell apart (issue 14: a street at 5 m/s gave a scale 33 % low), but on a
+/// noise-free flight an x/y bias barely moved the scale while this measure
+/// was 4.4 %: an experiment (WindowOptions::init_max_scale_sigma, off by
+/// default), not a validated observability test. Infinity when a shifted
 /// solve is refused.
 double scale_sensitivity_to_accel_bias(std::span<const ViKeyframe> keyframes,
                                        std::span<const ImuSample> imu, double scale,
