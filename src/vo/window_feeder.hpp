@@ -24,6 +24,7 @@
 #include "aploop/vo/imu_sample.hpp"
 #include "aploop/vo/odometry.hpp"
 #include "aploop/vo/run.hpp"
+#include "aploop/vo/vi_initialisation.hpp"
 #include "keyframe_window.hpp"
 
 namespace aploop::vo {
@@ -64,6 +65,7 @@ class WindowFeeder {
   void remember_keyframe(double t, const Eigen::Isometry3d& T_vo_body,
                          const std::vector<TrackedFeature>& now);
   void update_scale();
+  void log_keyframe(const std::vector<KeyframeObservation>& obs, const WindowSolveStats& st);
 
   std::vector<ImuSample> imu_;
   Eigen::Isometry3d T_body_cam_;
