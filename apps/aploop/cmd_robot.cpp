@@ -10,13 +10,17 @@
 #include "aploop/core/log.hpp"
 #include "aploop/core/output.hpp"
 #include "aploop/eval/trajectory.hpp"
-#include "aploop/fleet/dds_transport.hpp"
-#include "aploop/fleet/robot_nodes.hpp"
 #include "aploop/robot/description.hpp"
 #include "aploop/robot/flight_metrics.hpp"
 #include "aploop/robot/robot.hpp"
 #include "aploop/robot/run_report.hpp"
 #include "command.hpp"
+// The fleet's node types are optional: a build without the fleet module
+// (the Raspberry Pi build) runs every robot file without ROS 2 topic nodes.
+#if APLOOP_CLI_FLEET
+#include "aploop/fleet/dds_transport.hpp"
+#include "aploop/fleet/robot_nodes.hpp"
+#endif
 
 namespace aploop::cli::cmd_robot {
 namespace {
@@ -28,6 +32,7 @@ namespace robot = aploop::robot;
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_sigint(int) { g_interrupted = 1; }
 
+#if APLOOP_CLI_FLEET
 // The transport of a robot file's topic bridges (the fleet's ros_publish and
 // ros_subscribe nodes): Cyclone DDS on ROS_DOMAIN_ID for `run`, opened with
 // the first such node; an in-process bus for `check`, which sends nothing.
@@ -51,6 +56,17 @@ class FleetLink {
   bool dds_;
   std::unique_ptr<aploop::fleet::Transport> transport_;
 };
+#else
+// Without the fleet module there are no topic bridges: a robot file that
+// names one gets the robot library's "unknown node type" (exit 2).
+class FleetLink {
+ public:
+  explicit FleetLink(bool) {}
+  robot::BuildOptions options(std::shared_ptr<robot::Clock> clock, const robot::SimWorld* world) {
+    return {std::move(clock), world, {}};
+  }
+};
+#endif
 
 struct RobotArgs {
   std::string file, world, out, preset = "full";

@@ -18,13 +18,17 @@
 #include "aploop/core/progress.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
-#include "aploop/fleet/ros2_bag.hpp"
-#include "aploop/fleet/ros2_convert.hpp"
 #include "aploop/vo/dataset.hpp"
 #include "aploop/vo/frame_source.hpp"
 #include "aploop/vo/point_cloud.hpp"
 #include "aploop/vo/run.hpp"
 #include "command.hpp"
+// --mcap writes through the fleet's recorder; a build without the fleet
+// module (the Raspberry Pi build) refuses --mcap.
+#if APLOOP_CLI_FLEET
+#include "aploop/fleet/ros2_bag.hpp"
+#include "aploop/fleet/ros2_convert.hpp"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -53,6 +57,7 @@ std::string timing_json(const aploop::vo::StageTimer& timer) {
   return j.dump(2) + "\n";
 }
 
+#if APLOOP_CLI_FLEET
 // run.mcap (--mcap): the run as a ROS 2 recording, in time order, for
 // Foxglove / ros2 bag: /imu (sensor_msgs/Imu), /evo/pose and /tf (the
 // output trajectory in "world"), /evo/vo_pose (the VO poses, when fused),
@@ -107,6 +112,7 @@ void write_recording(const fs::path& path, const aploop::vo::RunResult& r,
   }
   bag.close();
 }
+#endif
 
 std::string report_markdown(const VoArgs& args, const aploop::vo::RunResult& r,
                             const std::optional<aploop::eval::EvalResult>& e) {
@@ -164,6 +170,8 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
           "vo run: --estimator must be ekf or window, not '" + args.estimator + "'");
   require(args.max_features > 0, "vo run: --max-features must be positive");
   require(args.window >= 2, "vo run: --window must be at least 2");
+  require(!args.mcap || APLOOP_CLI_FLEET,
+          "vo run: --mcap: this aploop was built without the fleet module (ROS 2 recordings)");
 
   // Everything goes to a staged sibling folder moved into place at the end:
   // a failure leaves nothing, and --overwrite never touches the inputs (the
@@ -241,11 +249,13 @@ void run_command(const VoArgs& args, aploop::cli::Context& ctx) {
     }
   }
   write_text_atomically(dir / "report.md", report_markdown(args, result, evaluation));
+#if APLOOP_CLI_FLEET
   if (args.mcap) {
     std::optional<eval::Trajectory> truth;
     if (groundtruth) truth = eval::read_trajectory(*groundtruth);
     write_recording(dir / "run.mcap", result, imu, truth);
   }
+#endif
   staging.commit();
 
   std::cout << "EVO: " << result.frames << " frames, " << result.trajectory.size() << " poses, "
