@@ -72,8 +72,9 @@ fuzz: deps
 # Not part of `make test` or CI (docs/development.md, "Raspberry Pi (arm64)").
 ARM64_MODULES ?= core epf camera sim eval vo robot
 ARM64_JOBS ?= 2
-# The renderer of vo's test flights (the fixture of its slow tests).
-ARM64_EXTRA_TARGETS ?= aploop_vo_testdata
+# The renderer of vo's test flights (the fixture of its slow tests) and the
+# CLI with the commands of those modules (`aploop robot run` on the Pi).
+ARM64_EXTRA_TARGETS ?= aploop_vo_testdata aploop
 cross-arm64:
 	@scripts/install-deps-arm64
 	@cmake --preset arm64 >/dev/null
