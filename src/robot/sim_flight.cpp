@@ -64,8 +64,14 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
   require_valid(o.validate());
   std::mt19937 rng(o.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
+  // Three draws in a fixed order. C++ leaves the evaluation order of
+  // constructor arguments unspecified, and GCC drew Vector3d(n01(rng),
+  // n01(rng), n01(rng)) last to first on x86-64 but first to last on
+  // aarch64: the same seed gave the Pi another IMU bias and noise (the
+  // landing test failed there, 1.11 m). z, y, x keeps x86-64's flights.
   auto gauss3 = [&](double sigma) -> Eigen::Vector3d {
-    return Eigen::Vector3d(n01(rng), n01(rng), n01(rng)) * sigma;  // a value, not an expression
+    const double z = n01(rng), y = n01(rng), x = n01(rng);
+    return Eigen::Vector3d(x, y, z) * sigma;  // a value, not an expression
   };
 
   // Start at rest at the path's start, rotors at hover speed (on the skids).

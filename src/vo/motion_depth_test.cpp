@@ -148,7 +148,12 @@ Window make_window(const camera::CameraModel& cam, const Eigen::Isometry3d& curr
   std::normal_distribution<double> noise(0.0, noise_px);
   win.features.reserve(count);
   while (static_cast<int>(win.features.size()) < count) {
-    const Eigen::Vector2d px(u(rng), u(rng));
+    // Draws in a fixed order, y first: C++ leaves the order of constructor
+    // arguments unspecified (GCC evaluated Vector2d(u(rng), u(rng)) last to
+    // first on x86-64, first to last on aarch64, so the Pi build tested
+    // another window). y first keeps the window the bounds were set on.
+    const double py = u(rng), px_x = u(rng);
+    const Eigen::Vector2d px(px_x, py);
     const auto b = cam.unproject(px);
     if (!b.valid) continue;
     const double d = depth(rng);
@@ -162,7 +167,8 @@ Window make_window(const camera::CameraModel& cam, const Eigen::Isometry3d& curr
       const Eigen::Isometry3d& pose = j < 3 ? win.fixed[j] : win.current;
       const auto pr = cam.project(pose.inverse() * (p_world));
       seen = pr.valid;
-      pixels.push_back(pr.pixel + Eigen::Vector2d(noise(rng), noise(rng)));
+      const double ny = noise(rng), nx = noise(rng);  // in order, as above
+      pixels.push_back(pr.pixel + Eigen::Vector2d(nx, ny));
     }
     if (!seen) continue;
     for (int j = 1; j < 4; ++j) {
