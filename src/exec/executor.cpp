@@ -10,6 +10,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/exec/holder_slot.hpp"
 #include "aploop/sec/replan.hpp"
 #include "aploop/sec/scene_json.hpp"
 #include "aploop/sec/task.hpp"
@@ -195,6 +196,11 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
   if (action == "put on top") {
     const auto target = scene.find(step.secondary);
     if (target && scene.is_global_support(*target)) return place_on_table(step.main);
+    // A knife onto its holder (the kitchen rule's error routine): into the
+    // slot, not onto the walls' top.
+    if (fits_into_slot(world, step.main, step.secondary)) {
+      return insert_into_holder(world, step.main, step.secondary, o.primitive);
+    }
     const Footprint f = footprint(world, body_named(world, step.secondary));
     return pick_and_place(world, step.main, {f.center.x(), f.center.y(), f.top}, o.primitive);
   }

@@ -11,6 +11,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/exec/holder_slot.hpp"
 #include "aploop/exec/inverse_kinematics.hpp"
 #include "aploop/exec/observe.hpp"
 
@@ -20,6 +21,7 @@ namespace {
 constexpr double kControlPeriod = 0.01;        // servo targets are updated at 100 Hz
 constexpr double kFingerLength = 0.12;         // tool point to palm [m]
 constexpr double kCollisionDistance = 0.0005;  // closer than this is touching for the watch [m]
+constexpr double kRampLength = 0.02;  // straight lines speed up and slow down over this [m]
 
 bool touching(const std::vector<ContactPair>& contacts, std::string_view a, std::string_view b) {
   return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
@@ -108,15 +110,22 @@ class Mover {
   bool line_move(const Eigen::Isometry3d& T_goal, std::string_view what, double speed = 0.0) {
     if (failed()) return false;
     if (speed <= 0.0) speed = o_.line_speed;
+    stopped_ = false;  // stopped() tells about this line only
     const Eigen::Isometry3d T0 = world_.hand_pose();
     const double length = (T_goal.translation() - T0.translation()).norm();
     const int n = std::max(1, static_cast<int>(std::ceil(length / o_.cartesian_step)));
     const Eigen::Quaterniond q0(T0.linear());
     const Eigen::Quaterniond q1(T_goal.linear());
     Eigen::VectorXd seed = world_.arm_q();
-    const double dt = std::max(kControlPeriod, length / n / speed);
+    const double segment = length / n;
     for (int i = 1; i <= n; ++i) {
       const double s = static_cast<double>(i) / n;
+      // Slower over the first and last 2 cm (down to a quarter of the
+      // speed): stopped from full speed, the servoed arm overshot by ~3 mm
+      // (measured: fingertips 1 mm above the table, aimed at 4 mm).
+      const double from_ends = std::min(s - 0.5 / n, 1.0 - s + 0.5 / n) * length;
+      const double v = speed * std::clamp(from_ends / kRampLength, 0.25, 1.0);
+      const double dt = std::max(kControlPeriod, segment / v);
       const Eigen::Isometry3d T =
           pose_of(q0.slerp(s, q1).toRotationMatrix(),
                   T0.translation() + s * (T_goal.translation() - T0.translation()));
@@ -125,9 +134,16 @@ class Mover {
         return fail(PrimitiveStatus::unreachable,
                     std::string(what) + ": no joint solution for the hand at " + format(T));
       }
+      // The servo target moves on every control period, from one waypoint's
+      // joints to the next: jumped a waypoint (1 cm) at a time, a slow line
+      // was a staircase, and the arm rang ±5 mm after every step (measured
+      // putting the knife into its holder at 0.03 m/s).
+      const int sub = std::max(1, static_cast<int>(std::lround(dt / kControlPeriod)));
+      for (int k = 1; k <= sub && !stopped_; ++k) {
+        world_.set_arm_target(seed + (*q - seed) * (static_cast<double>(k) / sub));
+        if (!advance(dt / sub, what)) return false;
+      }
       seed = *q;
-      world_.set_arm_target(*q);
-      if (!advance(dt, what)) return false;
       if (stopped_) {
         // Hold where the hand is now instead of finishing the line.
         world_.set_arm_target(world_.arm_q());
@@ -245,6 +261,7 @@ std::string PrimitiveOptions::validate(std::string_view owner) const {
   v.non_negative("pour_hold", pour_hold);
   v.positive("pour_speed", pour_speed);
   v.positive("cut_speed", cut_speed);
+  v.positive("insert_speed", insert_speed);
   v.in_range("cut_offset", cut_offset, -0.5, 0.5);
   v.check(slip_fraction < 0.0 || slip_fraction <= 1.0, "slip_fraction", slip_fraction,
           "< 0 (none) or in [0, 1]");
@@ -288,8 +305,23 @@ struct Grasp {
 
 // Opens the fingers just wider than `name`, approaches it from above, descends
 // and closes; fails with the reason unless the fingers hold it.
+// How deep and where a grasp from above takes an object.
+struct GraspSpec {
+  double depth = 0.8;  ///< the fingers' length over the object, as a fraction
+  /// The grasp's centre on a part (a knife's handle), body frame; default
+  /// the extent's centre.
+  std::optional<Eigen::Vector3d> at_body;
+  /// The fingertips at least this far above the object's bottom: a knife
+  /// lying flat is 1.6 cm high, held 1 cm above the table only by its top
+  /// 6 mm [m].
+  double floor_gap = 0.01;
+  /// Opened this much wider than the object per finger [m].
+  double opening_margin = 0.02;
+};
+
 Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
-                       const PrimitiveOptions& options, const char* what, double depth = 0.8) {
+                       const PrimitiveOptions& options, const char* what,
+                       const GraspSpec& spec = {}) {
   const PhysicsBody& body = find_body(world, name);
   require(!body.fixed, [&] { return std::string(what) + ": '" + body.name + "' is fixed"; });
   Grasp g;
@@ -310,19 +342,24 @@ Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
     center.x() = c.x();
     center.y() = c.y();
   }
+  if (spec.at_body) {
+    const Eigen::Vector3d c = T_world_object * *spec.at_body;
+    center.x() = c.x();
+    center.y() = c.y();
+  }
   // Heights from the extent turned into the world: a body lying on its side
   // (a cucumber, its long axis z horizontal) is low, not long.
   const double half_height = (T_world_object.linear().cwiseAbs() * extent.half).z();
   const double top = center.z() + half_height;
   const double bottom = center.z() - half_height;
-  const double grasp_z = std::max(bottom + 0.01, top - depth * kFingerLength);
+  const double grasp_z = std::max(bottom + spec.floor_gap, top - spec.depth * kFingerLength);
   const Eigen::Matrix3d R = hand_down(choose_yaw(T_world_object, extent));
   const Eigen::Vector3d above(center.x(), center.y(), top + options.approach_height);
 
   // Open just wider than the object: fully open fingers would hit the walls
   // of a bowl the object lies in, or its neighbours.
-  g.pre_grasp =
-      std::min(world.options().finger_range, std::min(extent.half.x(), extent.half.y()) + 0.02);
+  g.pre_grasp = std::min(world.options().finger_range,
+                         std::min(extent.half.x(), extent.half.y()) + spec.opening_margin);
   m.grip(g.pre_grasp, "opening");
   if (const auto q = m.solve(pose_of(R, above), world.arm_q())) {
     m.joint_move(*q, "the approach to '" + name + "'");
@@ -490,7 +527,8 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
   const Eigen::Isometry3d T_world_start = world.pose(name);
   // Not as deep as other grasps: tilted, the mouth would swing into the
   // last link, whose housing reaches 6 cm past the flange.
-  const Grasp g = grasp_from_above(m, world, name, options, "pour", 0.62);
+  const Grasp g =
+      grasp_from_above(m, world, name, options, "pour", {0.62, std::nullopt, 0.01, 0.02});
   if (m.failed()) return m.finish();
   const Eigen::Vector3d start_bottom =
       T_world_start * (g.extent.center_body - Eigen::Vector3d(0, 0, g.extent.half.z()));
@@ -676,7 +714,246 @@ PrimitiveResult put_back_tool(PhysicsWorld& world, const std::string& tool,
   return m.finish();
 }
 
+// A tool's blade as the insertion needs it, in the tool's frame: the centre
+// of its tip (the end away from the handle), the direction toward the tip,
+// and its wide side.
+struct BladeGeometry {
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();
+  Eigen::Vector3d to_tip = -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d wide = Eigen::Vector3d::UnitX();
+};
+
+BladeGeometry blade_geometry(const PhysicsBody& tool, const Shape& blade) {
+  std::array<int, 3> axes = {0, 1, 2};
+  std::sort(axes.begin(), axes.end(), [&](int a, int b) { return blade.size[a] < blade.size[b]; });
+  const Eigen::Matrix3d R = blade.T_body_shape.linear();
+  const Eigen::Vector3d c = blade.T_body_shape.translation();
+  Eigen::Vector3d along = R.col(axes[2]);
+  // The tip is the end away from the rest of the tool (the handle).
+  if (along.dot(c - body_extent(tool).center_body) < 0.0) along = -along;
+  BladeGeometry g;
+  g.to_tip = along;
+  g.tip = c + blade.size[axes[2]] * along;
+  g.wide = R.col(axes[1]);
+  return g;
+}
+
+// The tool's pose with its blade's tip `h` above the slot's floor centre,
+// pointing down the slot, its wide side along the slot's long side (`side`
+// = ±1: the two ways round).
+Eigen::Isometry3d tool_in_slot(const HolderSlot& slot, const BladeGeometry& b, double side,
+                               double h) {
+  Eigen::Matrix3d U, V;
+  U.col(0) = b.wide;
+  U.col(1) = -b.to_tip;
+  U.col(2) = U.col(0).cross(U.col(1));
+  const Eigen::Matrix3d S = slot.T_world_slot.linear();
+  V.col(0) = side * S.col(0);
+  V.col(1) = S.col(2);
+  V.col(2) = V.col(0).cross(V.col(1));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = V * U.transpose();
+  T.translation() = slot.T_world_slot * Eigen::Vector3d(0, 0, h) - T.linear() * b.tip;
+  return T;
+}
+
+// The world position of the held tool's blade tip.
+Eigen::Vector3d tip_now(const PhysicsWorld& world, const std::string& tool,
+                        const BladeGeometry& b) {
+  return world.pose(tool) * b.tip;
+}
+
+// The blade's tip in the slot's frame.
+Eigen::Vector3d tip_in_slot(const PhysicsWorld& world, const std::string& tool,
+                            const BladeGeometry& b, const HolderSlot& slot) {
+  return slot.T_world_slot.inverse() * tip_now(world, tool, b);
+}
+
+// Puts the held `tool` into `holder`'s slot (the hand above at `travel_z`
+// or lower): turned blade-down over the slot in the air, lowered to just
+// above the holder's top, its pose in the fingers measured and the hand
+// corrected, then down the slot's axis at insert_speed. A blade that stops
+// above the slot's mouth (on a wall's top: the tool slides up in the
+// fingers) is lifted, corrected from where it now sits, and tried again
+// (three tries); inside the slot the fingers open and the tool slides the
+// rest of the way on its own, and the hand goes straight up.
+void insert_held(Mover& m, PhysicsWorld& world, const std::string& tool, const std::string& holder,
+                 double opening, const PrimitiveOptions& options) {
+  if (m.failed()) return;
+  const PhysicsBody& tool_body = find_body(world, tool);
+  const auto first = holder_slot(world, holder);
+  require(first.has_value(), [&] { return "insert: '" + holder + "' has no slot"; });
+  const Shape* blade = blade_for(tool_body, *first);
+  require(blade != nullptr,
+          [&] { return "insert: no blade of '" + tool + "' fits the slot of '" + holder + "'"; });
+  const BladeGeometry b = blade_geometry(tool_body, *blade);
+  m.hold(tool);
+  const auto hand_for = [&](const HolderSlot& slot, double side, double h) {
+    const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * world.pose(tool);
+    return Eigen::Isometry3d(tool_in_slot(slot, b, side, h) * T_tool_object.inverse());
+  };
+  constexpr double kMouth = 0.015;  // the tip above the holder's top before going in [m]
+  // Of the two ways round, the one whose pose over the slot the arm reaches
+  // nearer its present joints.
+  const double h_over = first->depth + options.approach_height;
+  double side = 0.0;
+  Eigen::VectorXd q_over;
+  for (double s : {1.0, -1.0}) {
+    const auto q = m.solve(hand_for(*first, s, h_over), world.arm_q());
+    const auto q_in = m.solve(hand_for(*first, s, 0.0), world.arm_q());
+    if (!q || !q_in) continue;
+    if (side == 0.0 || (*q - world.arm_q()).norm() < (q_over - world.arm_q()).norm()) {
+      side = s;
+      q_over = *q;
+    }
+  }
+  if (side == 0.0) {
+    m.fail(PrimitiveStatus::unreachable,
+           "no joint solution for '" + tool + "' over the slot of '" + holder + "'");
+    return;
+  }
+  m.joint_move(q_over, "the carry of '" + tool + "' over '" + holder + "'");
+  m.setting_down();
+  for (int attempt = 0; attempt < 3 && !m.failed(); ++attempt) {
+    // Measured again each time: the tool turns and slides in the fingers,
+    // and the loose holder may have moved.
+    HolderSlot slot = *holder_slot(world, holder);
+    m.line_move(hand_for(slot, side, slot.depth + kMouth), "aligning '" + tool + "' over the slot");
+    slot = *holder_slot(world, holder);
+    m.line_move(hand_for(slot, side, slot.depth + kMouth), "aligning '" + tool + "' over the slot");
+    if (m.failed()) return;
+    // Down the slot's axis; stopped when the tip lags the hand (blocked) by
+    // more than 3 mm: the tool would be pushed up through the fingers.
+    const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * world.pose(tool);
+    const Eigen::Vector3d tip_tool = T_tool_object * b.tip;
+    m.stop_when([&](const std::vector<ContactPair>&) {
+      const Eigen::Vector3d expected = world.hand_pose() * tip_tool;
+      return (tip_now(world, tool, b) - expected).norm() > 0.003;
+    });
+    m.line_move(hand_for(slot, side, 0.003), "putting '" + tool + "' into '" + holder + "'",
+                options.insert_speed);
+    const bool blocked = m.stopped();
+    m.stop_when(nullptr);
+    if (m.failed()) return;
+    const Eigen::Vector3d tip = tip_in_slot(world, tool, b, slot);
+    const bool inside = tip.z() < slot.depth - 0.01 && std::abs(tip.x()) < slot.half_long &&
+                        std::abs(tip.y()) < slot.half_narrow;
+    if (!blocked || inside) break;
+    if (attempt == 2) {
+      m.fail(PrimitiveStatus::collided,
+             "the blade of '" + tool + "' meets the top of '" + holder + "' beside its slot");
+      return;
+    }
+    // Up out of the contact, and again from a fresh measurement.
+    Eigen::Isometry3d up = world.hand_pose();
+    up.translation() += 0.02 * slot.T_world_slot.linear().col(2);
+    m.line_move(up, "lifting '" + tool + "' off the holder");
+  }
+  m.release();
+  m.grip(opening, "the release of '" + tool + "'");
+  // Leaving it: the handle may lean on the fingers as they go.
+  m.allow(tool);
+  // Straight up, also for a hand that came from the side (a knife picked
+  // up lying): the open fingers slide up off the handle's top.
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() += options.approach_height;
+  m.line_move(up, "the retreat from '" + tool + "'");
+}
+
+// Where the fingers take a tool (body frame): on its biggest shape (a
+// knife's handle), the point along it nearest the shape's middle that
+// leaves the open fingers 1 cm clear of every other object seen from above,
+// else the clearest one: a knife dropped beside its holder was taken by the
+// handle's end, and a finger hit the holder.
+Eigen::Vector3d tool_grasp_point(const PhysicsWorld& world, const std::string& tool) {
+  const PhysicsBody& body = find_body(world, tool);
+  const Shape* handle = nullptr;
+  for (const auto& s : body.shapes) {
+    if (handle == nullptr || s.size.prod() > handle->size.prod()) handle = &s;
+  }
+  if (handle == nullptr) return Eigen::Vector3d::Zero();
+  PhysicsBody one;
+  one.shapes = {*handle};
+  const BodyExtent he = body_extent(one);
+  int along = 0;
+  he.half.maxCoeff(&along);
+  const Eigen::Isometry3d T = world.pose(tool);
+  const double reach = he.half.minCoeff() + 0.012 + 0.016;    // the open finger's outer face [m]
+  const double room = std::max(0.0, he.half[along] - 0.012);  // fingers 2.4 cm wide
+  Eigen::Vector3d best = he.center_body;
+  double best_clear = -std::numeric_limits<double>::infinity();
+  for (double t = 0.0; t <= room + 1e-9; t += 0.005) {
+    for (double sign : {1.0, -1.0}) {
+      Eigen::Vector3d p = he.center_body;
+      p[along] += sign * t;
+      const Eigen::Vector2d pw = (T * p).head<2>();
+      double clear = std::numeric_limits<double>::infinity();
+      for (const auto& other : world.bodies()) {
+        if (other.fixed || other.name == tool || !other.content.empty()) continue;
+        const BodyExtent e = body_extent(other);
+        const Eigen::Isometry3d To = world.pose(other.name);
+        const Eigen::Vector2d c = (To * e.center_body).head<2>();
+        const Eigen::Vector2d h = (To.linear().cwiseAbs() * e.half).head<2>();
+        const Eigen::Vector2d d = ((pw - c).cwiseAbs() - h).cwiseMax(0.0);
+        clear = std::min(clear, d.norm() - reach);
+      }
+      if (clear >= 0.01) return p;
+      if (clear > best_clear) {
+        best_clear = clear;
+        best = p;
+      }
+    }
+  }
+  return best;
+}
+
+// The body (other than `tool`) whose slot holds the tool's blade tip now:
+// the holder a knife stands in, or "".
+std::string holder_of(const PhysicsWorld& world, const std::string& tool) {
+  const PhysicsBody& t = find_body(world, tool);
+  for (const auto& b : world.bodies()) {
+    if (b.name == t.name || !b.content.empty()) continue;
+    if (!fits_into_slot(world, tool, b.name)) continue;
+    const auto slot = holder_slot(world, b.name);
+    const Shape* blade = blade_for(t, *slot);
+    const Eigen::Vector3d tip = tip_in_slot(world, tool, blade_geometry(t, *blade), *slot);
+    if (tip.z() < slot->depth && std::abs(tip.x()) < slot->half_long + 0.002 &&
+        std::abs(tip.y()) < slot->half_narrow + 0.002) {
+      return b.name;
+    }
+  }
+  return "";
+}
 }  // namespace
+
+PrimitiveResult insert_into_holder(PhysicsWorld& world, std::string_view tool,
+                                   std::string_view holder, const PrimitiveOptions& options) {
+  require_valid(options.validate());
+  const std::string name(tool);
+  const std::string into(holder);
+  const PhysicsBody& body = find_body(world, name);
+  const auto slot = holder_slot(world, into);
+  require(slot.has_value() && blade_for(body, *slot) != nullptr,
+          [&] { return "insert: '" + into + "' has no slot that a blade of '" + name + "' fits"; });
+  PrimitiveOptions o = options;
+  o.slip_fraction = -1.0;  // the slip fault strikes pick and place and the cut's carry
+  Mover m(world, o);
+  // By the handle, the fingertips just above what the tool lies on: a knife
+  // lying flat is 1.6 cm high.
+  const Grasp g = grasp_from_above(m, world, name, o, "insert",
+                                   {0.8, tool_grasp_point(world, name), 0.005, 0.012});
+  if (m.failed()) return m.finish();
+  // Up high enough for the tool to turn blade-down above the holder.
+  m.hold(name);
+  Eigen::Isometry3d lifted = world.hand_pose();
+  lifted.translation().z() =
+      std::max(lifted.translation().z() + o.approach_height,
+               slot->T_world_slot.translation().z() + slot->depth + o.approach_height +
+                   2.0 * body_extent(body).half.maxCoeff());
+  m.line_move(lifted, "the lift of '" + name + "'");
+  insert_held(m, world, name, into, g.pre_grasp, o);
+  return m.finish();
+}
 
 PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_view knife,
                     const PrimitiveOptions& options) {
@@ -689,10 +966,25 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   const PhysicsBody knife_body = find_body(world, tool);
   Mover m(world, options);
   const Eigen::Isometry3d T_world_knife_start = world.pose(tool);
+  // The holder it stands in, if any: it goes back into its slot.
+  const std::string holder = holder_of(world, tool);
   // A shallower grasp than for objects: the handle's top would otherwise
   // reach into the last link's housing (6 cm past the flange).
-  const Grasp g = grasp_from_above(m, world, tool, options, "cut", 0.6);
+  const Grasp g = grasp_from_above(m, world, tool, options, "cut",
+                                   {0.6, tool_grasp_point(world, tool), 0.01, 0.02});
   if (m.failed()) return m.finish();
+  if (!holder.empty()) {
+    // Out of the slot along its axis, slowly: pulled straight up at speed,
+    // the leaning blade dragged the loose holder ~1 cm and turned it ~3°.
+    const HolderSlot slot = *holder_slot(world, holder);
+    const PhysicsBody& kb = find_body(world, tool);
+    const BladeGeometry bg = blade_geometry(kb, *blade_for(kb, slot));
+    const double out = slot.depth + 0.01 - tip_in_slot(world, tool, bg, slot).z();
+    m.hold(tool);
+    Eigen::Isometry3d up = world.hand_pose();
+    up.translation() += std::max(0.0, out) * slot.T_world_slot.linear().col(2);
+    m.line_move(up, "taking '" + tool + "' out of '" + holder + "'", options.insert_speed);
+  }
   const Eigen::Isometry3d T_tool_knife = world.hand_pose().inverse() * world.pose(tool);
 
   // The blade: the knife's lowest shape; its thinnest axis is the normal of
@@ -790,8 +1082,17 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   // The knife back where it was, also when the cut stopped part-way with
   // the knife still in the fingers (backing off would drop it anywhere).
   if (touching(world.contacts(), tool, "hand")) {
-    const PrimitiveResult back =
-        put_back_tool(world, tool, T_world_knife_start, travel_z, g.pre_grasp, options);
+    PrimitiveResult back;
+    if (!holder.empty()) {
+      PrimitiveOptions o = options;
+      o.slip_fraction = -1.0;
+      Mover back_mover(world, o);
+      back_mover.target(tool);
+      insert_held(back_mover, world, tool, holder, g.pre_grasp, o);
+      back = back_mover.finish();
+    } else {
+      back = put_back_tool(world, tool, T_world_knife_start, travel_z, g.pre_grasp, options);
+    }
     if (!back.ok()) m.fail(back.status, back.message);
   }
   PrimitiveResult r = m.finish();
@@ -845,8 +1146,15 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
   const Eigen::Vector3d end = start + (distance + 0.02) * d;
   if (!until.empty()) {
     const std::string other(until);
+    // Stopped at a real touch, not at the first listing within MuJoCo's
+    // 4 mm margin: two box faces left ~1 mm apart inside the margin blew
+    // apart a few tenths of a second later (MuJoCo 2.2 reported them 6 cm
+    // deep in each other and shot the lighter one 6 cm away).
     m.stop_when([name, other](const std::vector<ContactPair>& contacts) {
-      return touching(contacts, name, other);
+      return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
+        return ((c.a == name && c.b == other) || (c.a == other && c.b == name)) &&
+               c.distance < kCollisionDistance;
+      });
     });
   }
   m.line_move(pose_of(R, {end.x(), end.y(), push_z}), "the push of '" + name + "'",
@@ -855,10 +1163,17 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
     m.fail(PrimitiveStatus::missed_contact, "'" + name + "' was pushed " + format_number(distance) +
                                                 " m without touching '" + std::string(until) + "'");
   }
-  // Straight up from wherever the push ended (it may have stopped early).
+  // Off the object first, then straight up from wherever the push ended
+  // (it may have stopped early): lifted while still pressing, the fingers
+  // dragged the cube up by friction and tipped it into its neighbour
+  // (measured: MuJoCo then reported the two boxes 6 cm deep in each other
+  // and shot the neighbour 6 cm away).
+  Eigen::Isometry3d off = world.hand_pose();
+  off.translation() -= 0.01 * d;
+  m.line_move(off, "backing off '" + name + "'");
   Eigen::Isometry3d retreat = world.hand_pose();
   retreat.translation().z() = top + options.approach_height;
-  m.line_move(retreat, "the retreat from '" + name + "'");
+  m.line_move(retreat, "the retreat from '" + name + "'", options.push_speed);
   return m.finish();
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "aploop/core/error.hpp"
+#include "aploop/exec/holder_slot.hpp"
 #include "aploop/exec/observe.hpp"
 #include "aploop/exec/world_builder.hpp"
 #include "aploop/sec/scene_json.hpp"
@@ -184,6 +185,18 @@ TEST(Primitives, CutSeparatesTheHalvesIntoThePlannersPiece) {
   EXPECT_TRUE(scene.touching(*piece, 0));
   EXPECT_EQ(scene.support(*piece), 0);
   EXPECT_EQ(scene.object(*piece).kinds, scene.object(*cucumber).kinds);
+  // The knife went back into its holder's slot: its blade's tip (knife
+  // frame (0, 0, -0.1)) inside the slot, within 3 mm of its floor, and it
+  // rests on the holder (it used to wedge on a wall's top).
+  const auto slot = holder_slot(*run.world, "holder");
+  ASSERT_TRUE(slot.has_value());
+  const Eigen::Vector3d tip =
+      slot->T_world_slot.inverse() * (run.world->pose("knife") * Eigen::Vector3d(0, 0, -0.1));
+  EXPECT_LT(std::abs(tip.x()), slot->half_long);
+  EXPECT_LT(std::abs(tip.y()), slot->half_narrow);
+  EXPECT_LT(tip.z(), 0.003);
+  EXPECT_TRUE(run.result.ok()) << run.result.message;
+  EXPECT_EQ(scene.support(*scene.find("knife")), static_cast<int>(*scene.find("holder")));
 }
 
 TEST(Primitives, CutThatMissesLeavesTheObjectWhole) {

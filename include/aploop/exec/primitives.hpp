@@ -37,6 +37,8 @@ struct PrimitiveOptions {
   double pour_hold = 1.5;   ///< pour: held tilted so long [s]
   double pour_speed = 0.1;  ///< pour: hand speed while tilting [m/s]
   double cut_speed = 0.03;  ///< cut: blade speed through the object [m/s]
+  /// Putting a knife into its holder: blade speed along the slot [m/s].
+  double insert_speed = 0.03;
   /// Fault injection, cut: the stroke passes this far beside the cut plane
   /// along the object's axis (a miss when beyond its end) [m].
   double cut_offset = 0.0;
@@ -105,6 +107,17 @@ PrimitiveResult pour(PhysicsWorld& world, std::string_view container, std::strin
 /// the two halves two bodies. The knife then goes back where it was.
 PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_view knife,
                     const PrimitiveOptions& options = {});
+
+/// Puts `tool` (a knife) into the slot of `holder` (holder_slot.hpp): grasps
+/// it from above by its handle wherever it lies (on the table after a drop),
+/// lifts it, turns it so its blade points down along the slot's axis with
+/// its wide side along the slot, carries it over the slot, lowers it along
+/// the slot's axis (guarded: a blade blocked on the holder's top is lifted,
+/// re-aligned from where it sits in the fingers and tried again), lets go once
+/// the blade is inside the slot and backs away along the fingers. Throws
+/// Error when the holder has no slot the tool's blade fits.
+PrimitiveResult insert_into_holder(PhysicsWorld& world, std::string_view tool,
+                                   std::string_view holder, const PrimitiveOptions& options = {});
 
 /// Pushes `object` horizontally along `direction` by `distance` with the
 /// closed fingers against its side, then retreats. With `until` naming
