@@ -676,6 +676,20 @@ Eigen::Isometry3d hand_for_tool_at(PhysicsWorld& world, const std::string& tool,
   return T;
 }
 
+// Opens the fingers on a tool set down and takes the hand straight up, also
+// a hand that came from the side (a knife picked up lying): the open
+// fingers slide up off the handle's top. Leaving it, the tool may lean on
+// the fingers or the last link as they go: no collision.
+void let_go_of_tool(Mover& m, PhysicsWorld& world, const std::string& tool, double opening,
+                    const PrimitiveOptions& options) {
+  m.release();
+  m.grip(opening, "the release of '" + tool + "'");
+  m.allow(tool);
+  Eigen::Isometry3d up = world.hand_pose();
+  up.translation().z() += options.approach_height;
+  m.line_move(up, "the retreat from '" + tool + "'");
+}
+
 // Puts the held `tool` back at `T_world_place` as the cut found it (the
 // knife into its holder's slot): carried over its place at `travel_z`, the
 // hand pose measured again from where the tool sits in the fingers (it turns
@@ -704,13 +718,7 @@ PrimitiveResult put_back_tool(PhysicsWorld& world, const std::string& tool,
     });
   });
   m.line_move(T_back, "putting back '" + tool + "'");
-  m.release();
-  m.grip(opening, "the release of '" + tool + "'");
-  // Leaving it: the tool may lean on the fingers or the last link as they go.
-  m.allow(tool);
-  Eigen::Isometry3d retreat = world.hand_pose();
-  retreat.translation().z() += options.approach_height;
-  m.line_move(retreat, "the retreat from '" + tool + "'");
+  let_go_of_tool(m, world, tool, opening, options);
   return m.finish();
 }
 
@@ -849,15 +857,7 @@ void insert_held(Mover& m, PhysicsWorld& world, const std::string& tool, const s
     up.translation() += 0.02 * slot.T_world_slot.linear().col(2);
     m.line_move(up, "lifting '" + tool + "' off the holder");
   }
-  m.release();
-  m.grip(opening, "the release of '" + tool + "'");
-  // Leaving it: the handle may lean on the fingers as they go.
-  m.allow(tool);
-  // Straight up, also for a hand that came from the side (a knife picked
-  // up lying): the open fingers slide up off the handle's top.
-  Eigen::Isometry3d up = world.hand_pose();
-  up.translation().z() += options.approach_height;
-  m.line_move(up, "the retreat from '" + tool + "'");
+  let_go_of_tool(m, world, tool, opening, options);
 }
 
 // Where the fingers take a tool (body frame): on its biggest shape (a
