@@ -19,7 +19,7 @@ const SimWorld& world() {
 }
 
 BuildOptions sim_options() {
-  return {.clock = std::make_shared<SimClock>(), .world = &world(), .node_types = {}};
+  return {.clock = std::make_shared<SimClock>(), .world = &world(), .node_types = {}, .faults = {}};
 }
 
 constexpr const char* kGood = R"(format: aploop-robot 1
@@ -109,9 +109,9 @@ devices:
 nodes:
   imu_reader: {type: imu, device: imu, rate_hz: 200}
 )";
-  auto robot =
-      Robot::build(text, "hw.yaml",
-                   {.clock = std::make_shared<SteadyClock>(), .world = nullptr, .node_types = {}});
+  auto robot = Robot::build(
+      text, "hw.yaml",
+      {.clock = std::make_shared<SteadyClock>(), .world = nullptr, .node_types = {}, .faults = {}});
   const DeviceHandle* imu = robot->devices().find("imu");
   ASSERT_NE(imu, nullptr);
   EXPECT_FALSE(imu->ok);
@@ -119,9 +119,9 @@ nodes:
       << imu->error;
   EXPECT_FALSE(robot->devices().all_ok());
   // And a simulated device without a world says what is missing.
-  auto sim =
-      Robot::build(kGood, "good.yaml",
-                   {.clock = std::make_shared<SimClock>(), .world = nullptr, .node_types = {}});
+  auto sim = Robot::build(
+      kGood, "good.yaml",
+      {.clock = std::make_shared<SimClock>(), .world = nullptr, .node_types = {}, .faults = {}});
   EXPECT_EQ(sim->devices().find("imu")->error, "a simulated device: run with --sim WORLD");
 }
 
@@ -145,8 +145,10 @@ TEST(RobotFiles, ShippedFilesAreValid) {
   EXPECT_FALSE(read_robot_description(dir / "wheelpi-sim.yaml").nodes.empty());
   const SimWorld office("office", sim::Preset::kShort);
   for (const char* name : {"flypi-sim.yaml", "flypi-sim-posefix.yaml"}) {
-    auto robot = Robot::load(
-        dir / name, {.clock = std::make_shared<SteadyClock>(), .world = &office, .node_types = {}});
+    auto robot = Robot::load(dir / name, {.clock = std::make_shared<SteadyClock>(),
+                                          .world = &office,
+                                          .node_types = {},
+                                          .faults = {}});
     EXPECT_TRUE(robot->devices().all_ok()) << name;
     EXPECT_EQ(robot->graph().size(), robot->description().nodes.size()) << name;
   }

@@ -38,9 +38,9 @@ TEST(EpfStage, IsInTheFlyPiGraphsBetweenCameraAndEvo) {
   }
   // The sim file builds with it: the stage is a real node of the graph.
   const SimWorld office("office", sim::Preset::kShort);
-  auto robot =
-      Robot::load(dir / "flypi-sim.yaml",
-                  {.clock = std::make_shared<SteadyClock>(), .world = &office, .node_types = {}});
+  auto robot = Robot::load(
+      dir / "flypi-sim.yaml",
+      {.clock = std::make_shared<SteadyClock>(), .world = &office, .node_types = {}, .faults = {}});
   const Node* epf = robot->graph().find("epf");
   ASSERT_NE(epf, nullptr);
   EXPECT_EQ(epf->kind(), "epf (off)");
@@ -135,8 +135,9 @@ connections:
   - {from: camera_reader.image, to: epf.image, policy: latest}
 )";
   const std::string e = testing::error_of([&] {
-    Robot::build(text, "bad-epf.yaml",
-                 {.clock = std::make_shared<SimClock>(), .world = &office, .node_types = {}});
+    Robot::build(
+        text, "bad-epf.yaml",
+        {.clock = std::make_shared<SimClock>(), .world = &office, .node_types = {}, .faults = {}});
   });
   EXPECT_NE(e.find("bad-epf.yaml:7: nodes.epf.mode: 'fancy': must be improved or reference"),
             std::string::npos)

@@ -72,7 +72,7 @@ struct FaultFlight {
 
 FaultFlight fly_with(const std::string& text, double duration_s) {
   auto clock = std::make_shared<SimClock>();
-  auto robot = Robot::build(text, "flypi-fault.yaml", {clock, &office(), {}});
+  auto robot = Robot::build(text, "flypi-fault.yaml", {clock, &office(), {}, {}});
   Graph& g = robot->graph();
   // Sleepers on the clock: the five periodic nodes and run() itself.
   testing::Lockstep driver(*clock, 6, [&g] { return g.idle(); });
@@ -158,7 +158,7 @@ TEST(FaultFlight, APoseSourceThatStopsLands) {
 TEST(FaultFlight, InjectedFaultsAreCheckedLikeEveryParameter) {
   const std::string e = testing::error_of([] {
     Robot::build(flypi(", imu_nan_after_s: -1"), "bad.yaml",
-                 {std::make_shared<SimClock>(), &office(), {}});
+                 {std::make_shared<SimClock>(), &office(), {}, {}});
   });
   EXPECT_NE(e.find("bad.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("nan_after_s"), std::string::npos) << e;

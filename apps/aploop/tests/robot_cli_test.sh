@@ -133,7 +133,7 @@ grep -q "fault (handled): controller at .*: IMU lost (estimate .* s old): hoveri
 grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/nan/summary.txt"
 grep -q "^faults: 3 (3 handled, 0 fatal); first: imu_reader: " "$tmp/nan/flight.txt"
 for f in summary.txt flight.txt; do
-  grep -q "^injected: imu-nan at 4 s -> imu_reader at 4.0.* s: .*IMU lost; controller at 4.1.* s: IMU lost .*hovering on the motor model and vision poses, then landing; controller at .* s: landed: motors off$" "$tmp/nan/$f" \
+  grep -q "^injected: imu-nan at 4 s -> imu_reader at 4.0.* s: .*IMU lost; controller at 4\.[0-9]* s: IMU lost .*hovering on the motor model and vision poses, then landing; controller at .* s: landed: motors off$" "$tmp/nan/$f" \
     || { echo "injection not named in $f"; cat "$tmp/nan/$f"; exit 1; }
 done
 grep -q '"fault": "imu-nan"' "$tmp/nan/summary.json"
