@@ -252,6 +252,7 @@ std::string ExecuteOptions::validate(std::string_view owner) const {
   v.non_negative("max_replans", max_replans);
   v.non_negative("settle_time", settle_time);
   v.non_negative("rest_timeout", rest_timeout);
+  v.positive("still_speed", still_speed);
   v.in_range("free_spot_clearance", free_spot_clearance, 0.0, 0.2);
   v.in_range("drop_height", drop_height, 0.0, 0.5);
   v.nested(faults.validate(v.child("faults")));
@@ -283,6 +284,13 @@ ExecutionResult execute(PhysicsWorld& world, const sec::Planner& planner,
   };
   const auto look = [&](const sec::Scene& ref, double settle) {
     world.step(settle);
+    // The world settles before it is looked at. (With the camera this
+    // stands in for waiting until successive frames stop changing.)
+    for (double waited = 0.0;
+         waited < options.rest_timeout && world.fastest_body().second > options.still_speed;
+         waited += 0.05) {
+      world.step(0.05);
+    }
     Observation o = perceive(ref);
     for (double waited = 0.0; !o.at_rest() && waited < options.rest_timeout; waited += 0.25) {
       world.step(0.25);

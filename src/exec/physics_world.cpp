@@ -269,6 +269,18 @@ void PhysicsWorld::set_velocity(std::string_view body, const Eigen::Vector3d& v_
   for (int k = 0; k < 3; ++k) qvel[k] = v_world[k];
 }
 
+std::pair<std::string, double> PhysicsWorld::fastest_body() const {
+  std::pair<std::string, double> fastest{"", 0.0};
+  for (const auto& [name, id] : impl_->body_ids) {
+    const int joint = impl_->model->body_jntadr[id];
+    if (joint < 0 || impl_->model->jnt_type[joint] != mjJNT_FREE) continue;
+    const mjtNum* v = impl_->data->qvel + impl_->model->jnt_dofadr[joint];
+    const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (speed > fastest.second) fastest = {name, speed};
+  }
+  return fastest;
+}
+
 Eigen::Isometry3d PhysicsWorld::hand_pose() const {
   Eigen::Isometry3d T = body_pose(impl_->data.get(), impl_->hand_body);
   T.translate(Eigen::Vector3d(0.0, 0.0, kHandToolLength));

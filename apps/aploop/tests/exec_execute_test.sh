@@ -44,7 +44,8 @@ rules="$(dirname "$0")/../../../data/rules/kitchen.json"
 "$bin" execute scenario4 --action cut --main cucumber --secondary knife --rules "$rules" \
   --out "$tmp/c" >"$tmp/c.txt" 2>/dev/null
 grep -q "^achieved" "$tmp/c.txt"
-test -e "$tmp/c/keyframes/04_cut.png"
+# The cut's keyframe (its number depends on the re-plans before it).
+compgen -G "$tmp/c/keyframes/*_cut.png" >/dev/null
 grep -q "(came apart)" "$tmp/c/events.log"
 grep -q '"silent_failure": false' "$tmp/c/summary.json"
 

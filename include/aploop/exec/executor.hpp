@@ -30,8 +30,12 @@ struct ExecuteOptions {
   int max_replans = 4;        ///< re-plans before escalating
   double settle_time = 0.5;   ///< after a primitive, before observing [s]
   double rest_timeout = 2.0;  ///< longest wait for the scene to come to rest [s]
-  FaultRates faults;          ///< injected faults (none by default)
-  std::uint64_t seed = 1;     ///< of the faults
+  /// Before a look, the loop waits (up to rest_timeout) until no object moves
+  /// faster than this [m/s]: an apple still rolling away from where it was
+  /// pushed touched its neighbour in the look but not seconds later.
+  double still_speed = 0.002;
+  FaultRates faults;       ///< injected faults (none by default)
+  std::uint64_t seed = 1;  ///< of the faults
   double free_spot_clearance =
       0.06;  ///< around a spot an object is set down on: the open fingers reach that far [m]
   double drop_height = 0.03;  ///< drop: the object's bottom above the target's top at release [m]

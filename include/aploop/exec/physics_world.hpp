@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "aploop/exec/arm_kinematics.hpp"
@@ -68,6 +69,10 @@ class PhysicsWorld {
   /// Sets a free body's linear velocity (world frame) [m/s]: an external
   /// push. Throws Error for an unknown or fixed body.
   void set_velocity(std::string_view body, const Eigen::Vector3d& v_world);
+  /// The fastest free body (objects, pieces; not the arm) and its linear
+  /// speed [m/s]; {"", 0} when nothing is free. The loop waits for this to
+  /// fall before it looks: an object still rolling is not a scene yet.
+  [[nodiscard]] std::pair<std::string, double> fastest_body() const;
 
   /// T_world_tool of the hand (between the fingertips), from the simulator.
   [[nodiscard]] Eigen::Isometry3d hand_pose() const;
