@@ -11,7 +11,7 @@ mkdir -p "$out"
 frames=("$out"/indoor-short/mav0/cam0/data/*.png)
 cp "${frames[$(( ${#frames[@]} / 2 ))]}" "$out/indoor_frame.png"
 "$APLOOP_BIN" eval --gt "$out/indoor-short" --est "$out/indoor-short/groundtruth.tum" \
-  --out "$out/trajectory" >/dev/null
+  --overwrite --out "$out/trajectory" >/dev/null
 cp "$out/trajectory/top_view.png" "$out/indoor_trajectory.png"
 echo "sim demo: EuRoC dataset   $out/indoor-short"
 echo "sim demo: a frame         $out/indoor_frame.png"
