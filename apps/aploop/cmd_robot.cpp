@@ -70,7 +70,7 @@ class FleetLink {
 #endif
 
 struct RobotArgs {
-  std::string file, world, out, preset = "full", faults;
+  std::string file, world, out, preset = "full", faults, clock = "steady";
   double duration = 0.0;
   bool dot = false, overwrite = false;
 };
@@ -143,8 +143,13 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
       "camera nodes read their devices: imu-nan@T (every IMU sample NaN), imu-stop@T (no\n"
       "more samples), camera-stop@T (no more frames); the summary names each with the faults\n"
       "and safe reactions that followed.\n"
+      "--clock lockstep (simulated devices only) runs on a simulated clock that moves to the\n"
+      "next periodic step whenever every node is idle: as fast as the machine computes it,\n"
+      "and the same on a slow or loaded machine; misses and latencies then measure nothing.\n"
       "Example: aploop robot run robots/flypi-sim.yaml --sim office --duration 5 --out "
       "out/flypi\n"
+      "         aploop robot run robots/flypi-sim-posefix.yaml --sim office --duration 40 "
+      "--clock lockstep --out out/fast\n"
       "         aploop robot run robots/flypi-sim-posefix.yaml --sim office --duration 10 "
       "--faults imu-nan@4s --out out/nan");
   add_robot_and_world(*cmd, *args);
@@ -155,13 +160,23 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
   cmd->add_option("--faults", args->faults,
                   "Faults to inject, KIND@SECONDS[,...]: imu-nan, imu-stop, camera-stop "
                   "(e.g. imu-nan@5s,camera-stop@8s)");
+  cmd->add_option("--clock", args->clock, "steady (real time) or lockstep (simulated, see below)")
+      ->check(CLI::IsMember({"steady", "lockstep"}))
+      ->capture_default_str();
   cmd->callback([args, &ctx] {
     aploop::require(args->duration >= 0, "--duration: must be >= 0");
+    const bool lockstep = args->clock == "lockstep";
+    aploop::require(!lockstep || args->duration > 0,
+                    "--clock lockstep: needs a --duration > 0 (nothing stops a simulated clock)");
+    aploop::require(!lockstep || !args->world.empty(),
+                    "--clock lockstep: needs --sim WORLD (real devices run in real time)");
     robot::FaultPlan faults = robot::parse_fault_plan(args->faults);
     const aploop::OutputRules rules{{args->file}, args->overwrite};
     aploop::check_output_folder(args->out, rules);  // before any device is touched
     const auto world = make_world(*args);
-    auto clock = std::make_shared<robot::SteadyClock>();
+    auto steady = std::make_shared<robot::SteadyClock>();
+    std::shared_ptr<robot::Clock> clock = steady;
+    if (lockstep) clock = std::make_shared<robot::SimClock>();
     FleetLink fleet(true);
     auto r = robot::Robot::load(args->file, fleet.options(clock, world.get(), faults));
     if (!r->devices().all_ok()) {
@@ -175,7 +190,7 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
                           (n == 1 ? " device does not answer: " : " devices do not answer: ") +
                           failed);
     }
-    clock->restart();  // the run, and the simulated flight, start at 0
+    steady->restart();  // the run, and the simulated flight, start at 0 (a SimClock is at 0)
     std::stop_source stop;
     g_interrupted = 0;
     auto previous = std::signal(SIGINT, on_sigint);
@@ -187,7 +202,7 @@ void setup_run(CLI::App& parent, aploop::cli::Context& ctx) {
     });
     APLOOP_LOG(info, "robot run: started " + r->description().name + " (" +
                          std::to_string(r->graph().size()) + " nodes); Ctrl-C stops it");
-    robot::RunSummary summary = r->graph().run({args->duration}, stop.get_token());
+    robot::RunSummary summary = r->graph().run({args->duration, lockstep}, stop.get_token());
     summary.injected = std::move(faults);
     watcher.request_stop();
     watcher.join();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -60,55 +61,60 @@ double SimClock::now() const {
 bool SimClock::sleep_until(double t, std::stop_token stop) const {
   std::unique_lock lock(mutex_);
   if (now_ >= t) return !stop.stop_requested();
-  const auto it = wake_times_.insert(t);
-  changed_.notify_all();  // a lockstep driver counts sleepers
-  changed_.wait(lock, stop, [&] { return now_ >= t; });
-  wake_times_.erase(it);
+  std::condition_variable_any woken;
+  const auto it = sleepers_.emplace(t, &woken);
+  sleeper_came_.notify_all();
+  woken.wait(lock, stop, [&] { return now_ >= t; });
+  sleepers_.erase(it);
   return !stop.stop_requested();
+}
+
+std::size_t SimClock::asleep() const {
+  return static_cast<std::size_t>(std::distance(sleepers_.upper_bound(now_), sleepers_.end()));
+}
+
+void SimClock::wake_due() const {
+  for (auto it = sleepers_.begin(); it != sleepers_.end() && it->first <= now_; ++it)
+    it->second->notify_one();
 }
 
 bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
                                  const std::function<bool()>& quiet) {
-  {
-    std::unique_lock lock(mutex_);
-    for (;;) {
-      if (!changed_.wait(lock, stop, [&] { return wake_times_.size() >= sleepers; })) return false;
-      if (!quiet) break;
-      lock.unlock();
-      // Polled: a few yields, then short sleeps, so the driver does not take
-      // the core from the nodes it waits for (2 cores, a loaded machine).
-      for (int k = 0; !quiet(); ++k) {
-        if (stop.stop_requested()) return false;
-        if (k < 8)
-          std::this_thread::yield();
-        else
-          std::this_thread::sleep_for(std::chrono::microseconds(20));
-      }
-      lock.lock();
-      // A sleeper woken by the last advance may still have been counted (its
-      // wake time is erased only when it holds the lock again) and may have
-      // left while quiet() was polled, before its next step began: advancing
-      // now would jump to the next sleeper's time and skip its periods (an
-      // IMU node that lost 45 of 50 steps in a 0.5 s lockstep run). Advance
-      // only while they are all still asleep.
-      if (wake_times_.size() >= sleepers) break;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    if (!sleeper_came_.wait(lock, stop, [&] { return asleep() >= sleepers; })) return false;
+    if (!quiet) break;
+    lock.unlock();
+    // Polled: a few yields, then short sleeps, so the driver does not take
+    // the core from the nodes it waits for (2 cores, a loaded machine).
+    for (int k = 0; !quiet(); ++k) {
+      if (stop.stop_requested()) return false;
+      if (k < 8)
+        std::this_thread::yield();
+      else
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
     }
-    now_ = std::max(now_, *wake_times_.begin());
+    lock.lock();
+    // A sleeper woken by the last advance may have been counted before it
+    // left and may have left while quiet() was polled, before its next step
+    // began: advancing now would jump to the next sleeper's time and skip its
+    // periods (an IMU node that lost 45 of 50 steps in a 0.5 s lockstep
+    // run). Advance only while they are all still asleep.
+    if (asleep() >= sleepers) break;
   }
-  changed_.notify_all();
+  if (const auto next = sleepers_.upper_bound(now_); next != sleepers_.end()) now_ = next->first;
+  wake_due();
   return true;
 }
 
 void SimClock::advance_to(double t) {
-  {
-    std::lock_guard lock(mutex_);
-    require(std::isfinite(t) && t >= now_, [&] {
-      return "simulated clock: cannot go from " + std::to_string(now_) + " s back to " +
-             std::to_string(t) + " s";
-    });
-    now_ = t;
-  }
-  changed_.notify_all();
+  std::lock_guard lock(mutex_);
+  require(std::isfinite(t) && t >= now_, [&] {
+    return "simulated clock: cannot go from " + std::to_string(now_) + " s back to " +
+           std::to_string(t) + " s";
+  });
+  now_ = t;
+  wake_due();
 }
 
 }  // namespace aploop::robot

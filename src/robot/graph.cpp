@@ -96,6 +96,7 @@ std::string EdgePolicy::validate(std::string_view owner) const {
 std::string RunOptions::validate(std::string_view owner) const {
   Validator v(owner);
   v.non_negative("duration_s", duration_s);
+  v.fail_if(lockstep && !(duration_s > 0), "lockstep needs a duration_s > 0");
   return v.message();
 }
 
@@ -274,8 +275,13 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
   // The caller's stop (SIGINT in the CLI) stops the graph.
   std::stop_callback forward(stop, [this] { stop_.request_stop(); });
 
+  auto* sim_clock = dynamic_cast<SimClock*>(clock_.get());
+  require(!options.lockstep || sim_clock != nullptr,
+          "graph: lockstep needs a simulated clock (SimClock)");
+
   RunSummary summary;
   summary.start_time = clock_->now();
+  summary.lockstep = options.lockstep;
 
   for (auto& ex : executors_) {
     Executor* e = ex.get();
@@ -366,6 +372,18 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
     });
   }
 
+  // Lockstep: the clock's sleepers are the periodic nodes and this thread
+  // (waiting for the end of the run); time moves only while all of them sleep
+  // and no reactive node has work (Graph::idle).
+  std::jthread driver;
+  if (options.lockstep) {
+    const auto periodic = static_cast<std::size_t>(std::count_if(
+        nodes_.begin(), nodes_.end(), [](const auto& n) { return n->options().rate_hz > 0; }));
+    driver = std::jthread([this, sim_clock, sleepers = periodic + 1](std::stop_token done) {
+      while (sim_clock->advance_when_idle(sleepers, done, [this] { return idle(); })) {
+      }
+    });
+  }
   if (options.duration_s > 0) {
     clock_->sleep_until(summary.start_time + options.duration_s, token);
   } else {
@@ -386,6 +404,10 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
   }
   stop_.request_stop();
   for (auto& e : executors_) e->thread.join();
+  if (driver.joinable()) {
+    driver.request_stop();
+    driver.join();
+  }
   run_safe_state();
 
   summary.end_time = clock_->now();

@@ -214,6 +214,47 @@ TEST(Graph, CarriesStampsEndToEndThroughFifoEdges) {
   EXPECT_GE(s.nodes[2].latencies_s.size(), 10u);
 }
 
+// RunOptions::lockstep: run() drives the SimClock itself. Two periodic
+// sources at different rates and a reactive chain: every period is stepped
+// exactly once and every message reaches the sink before time moves on
+// (stamp == arrival time), however loaded the machine is.
+TEST(Graph, LockstepRunStepsEveryPeriodAndDeliversBeforeTimeMoves) {
+  auto clock = std::make_shared<SimClock>();
+  Graph g(clock);
+  g.add(std::make_unique<Counter>("fast", NodeOptions{200, 0}));
+  g.add(std::make_unique<Counter>("slow", NodeOptions{30, 0}));
+  g.add(std::make_unique<Relay>("relay"));
+  auto& sink = g.add(std::make_unique<Sink>("sink"));
+  g.connect("fast.out", "relay.in", EdgePolicy::fifo(4));
+  g.connect("relay.out", "sink.in", EdgePolicy::fifo(4));
+  const RunSummary s = within(60s, "lockstep run", [&] { return g.run({2.0025, true}); });
+  EXPECT_TRUE(s.lockstep);
+  EXPECT_EQ(s.stop_reason, "duration");
+  EXPECT_NEAR(s.end_time, 2.0025, 1e-9);  // between two ticks: no race with the end
+  ASSERT_EQ(s.nodes.size(), 4u);
+  EXPECT_EQ(s.nodes[0].steps, 401u);  // t = 0, 0.005, ..., 2.0
+  EXPECT_EQ(s.nodes[1].steps, 61u);
+  std::lock_guard lock(sink.mutex);
+  ASSERT_EQ(sink.got.size(), 401u);
+  for (const EdgeSummary& e : s.edges) EXPECT_EQ(e.stats.dropped, 0u) << e.from;
+  for (const double age : s.nodes[3].latencies_s) EXPECT_EQ(age, 0.0);
+}
+
+TEST(Graph, LockstepNeedsASimulatedClockAndADuration) {
+  Graph steady(std::make_shared<SteadyClock>());
+  steady.add(std::make_unique<Counter>("src", NodeOptions{10, 0}));
+  EXPECT_NE(testing::error_of([&] {
+              steady.run({1.0, true});
+            }).find("needs a simulated clock"),
+            std::string::npos);
+  Graph sim(std::make_shared<SimClock>());
+  sim.add(std::make_unique<Counter>("src", NodeOptions{10, 0}));
+  EXPECT_NE(testing::error_of([&] {
+              sim.run({0.0, true});
+            }).find("lockstep needs a duration_s > 0"),
+            std::string::npos);
+}
+
 // Deadlines on the simulated clock: every third step "costs" 80 ms against a
 // 50 ms deadline, the others 10 ms; exactly those steps are counted.
 TEST(Graph, CountsDeadlineMissesOnTheSimulatedClock) {

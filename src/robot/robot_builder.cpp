@@ -285,11 +285,14 @@ std::unique_ptr<Robot> Robot::build(const std::string& text, const std::filesyst
   SharedBuses buses;
   for (ComponentSpec& d : robot->description_.devices)
     make_device(d, robot->description_, options, robot->devices_, buses);
-  RobotBuilder builder{*robot, problems,
+  RobotBuilder builder{*robot,
+                       problems,
                        options.world
                            ? std::shared_ptr<const SimWorld>(std::shared_ptr<void>(), options.world)
                            : nullptr,
-                       options.node_types, options};
+                       options.node_types,
+                       options,
+                       {}};
   for (const InjectedFault& f : options.faults) {
     if (f.kind == InjectedFaultKind::kImuNan) builder.imu_faults.nan_after_s = f.at_s;
     if (f.kind == InjectedFaultKind::kImuStop) builder.imu_faults.stop_after_s = f.at_s;

@@ -104,6 +104,10 @@ std::string format_run_summary(const RunSummary& s) {
   char line[256];
   std::string out =
       "run: " + fixed_or_dash(duration(s), 2) + " s, ended by " + s.stop_reason + "\n";
+  if (s.lockstep)
+    out +=
+        "clock: simulated, in lockstep (misses and latencies are in simulated time, where a "
+        "step takes none)\n";
   std::snprintf(line, sizeof line, "%-14s %-10s %8s %8s %8s %7s %9s %9s\n", "node", "kind", "steps",
                 "misses", "cpu s", "core %", "lat p50", "lat p99");
   out += line;
@@ -171,6 +175,7 @@ std::string run_summary_json(const RunSummary& s) {
   j["format"] = "aploop-robot-run 1";
   j["duration_s"] = duration(s);
   j["stop_reason"] = s.stop_reason;
+  j["clock"] = s.lockstep ? "lockstep" : "steady";
   auto& nodes = j["nodes"] = nlohmann::ordered_json::array();
   for (const NodeStats& n : s.nodes) {
     nlohmann::ordered_json o;

@@ -84,7 +84,7 @@ nodes:
   motor_out: {type: motors, device: motors}
 YAML
 set +e
-"$bin" robot run "$tmp/imu-only.yaml" --sim office --preset short --duration 4 \
+"$bin" robot run "$tmp/imu-only.yaml" --sim office --preset short --duration 4 --clock lockstep \
   --out "$tmp/fault" >"$tmp/fault.txt" 2>/dev/null
 code=$?
 set -e
@@ -106,13 +106,15 @@ grep -q "^aploop: error: .*flypi.yaml: [0-9]* devices do not answer: imu: /dev/i
 test ! -e "$tmp/hw"
 
 # run_with_handled_fault NAME SECONDS [ARGS...]: runs $tmp/NAME.yaml in the
-# office for SECONDS into $tmp/NAME; a handled fault lets it run to its end,
-# exit 1.
+# office for SECONDS into $tmp/NAME, in lockstep (simulated time: the fault
+# times do not depend on the machine's load, and it takes less than real
+# time); a handled fault lets it run to its end, exit 1.
 run_with_handled_fault() {
   local name="$1" seconds="$2"
   shift 2
   set +e
-  "$bin" robot run "$tmp/$name.yaml" --sim office --duration "$seconds" --out "$tmp/$name" "$@" \
+  "$bin" robot run "$tmp/$name.yaml" --sim office --duration "$seconds" --clock lockstep \
+    --out "$tmp/$name" "$@" \
     >"$tmp/$name.txt" 2>/dev/null
   local code=$?
   set -e
@@ -137,6 +139,22 @@ for f in summary.txt flight.txt; do
     || { echo "injection not named in $f"; cat "$tmp/nan/$f"; exit 1; }
 done
 grep -q '"fault": "imu-nan"' "$tmp/nan/summary.json"
+grep -q '"clock": "lockstep"' "$tmp/nan/summary.json"
+grep -q "^clock: simulated, in lockstep" "$tmp/nan/summary.txt"
+# Lockstep without a duration, or without a simulated world: one line, exit 2,
+# nothing written.
+for args in "--sim office" "--duration 2"; do
+  set +e
+  # shellcheck disable=SC2086 # the words of $args are separate options
+  "$bin" robot run "$tmp/nan.yaml" $args --clock lockstep --out "$tmp/badclock" \
+    >/dev/null 2>"$tmp/badclock.err"
+  code=$?
+  set -e
+  test "$code" -eq 2 || { echo "--clock lockstep $args exited $code"; exit 1; }
+  test "$(wc -l <"$tmp/badclock.err")" -eq 1
+  grep -q "^aploop: error: --clock lockstep: needs " "$tmp/badclock.err"
+  test ! -e "$tmp/badclock"
+done
 
 # A camera that stops (injected at 1 s): the camera node with timeout_s
 # names it; nothing else of this open-loop robot reacts.

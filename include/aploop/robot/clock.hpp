@@ -7,8 +7,8 @@
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <mutex>
-#include <set>
 #include <stop_token>
 
 namespace aploop::robot {
@@ -62,10 +62,21 @@ class SimClock final : public Clock {
                          const std::function<bool()>& quiet = {});
 
  private:
+  /// Threads in sleep_until whose time has not come (a woken one leaves
+  /// its entry until it holds the lock again, so it is not counted).
+  [[nodiscard]] std::size_t asleep() const;
+  /// Notifies the sleepers whose time has come (with mutex_ held).
+  void wake_due() const;
+
   mutable std::mutex mutex_;
-  mutable std::condition_variable_any changed_;
+  /// Told when a thread starts sleeping (the lockstep driver counts them).
+  mutable std::condition_variable_any sleeper_came_;
   double now_;
-  mutable std::multiset<double> wake_times_;  ///< of the threads in sleep_until
+  /// The threads in sleep_until: wake time and each one's own condition
+  /// variable, so an advance wakes only those whose time has come (one
+  /// shared one woke every node thread at every 1 ms step: most of a
+  /// lockstep run's context switches).
+  mutable std::multimap<double, std::condition_variable_any*> sleepers_;
 };
 
 }  // namespace aploop::robot

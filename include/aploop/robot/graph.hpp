@@ -36,6 +36,12 @@ namespace aploop::robot {
 struct RunOptions {
   /// Run length on the graph clock [s]; 0 runs until a stop or a fault.
   double duration_s = 0.0;
+  /// Lockstep: the graph's clock must be a SimClock, and run() moves it
+  /// itself, to the next periodic step, whenever every node is idle. The run
+  /// goes as fast as the machine computes it and its result does not depend
+  /// on the machine's speed or load (deadline misses and latencies are then
+  /// in simulated time, so they measure nothing). Needs duration_s > 0.
+  bool lockstep = false;
   [[nodiscard]] std::string validate(std::string_view owner = "run") const;
 };
 

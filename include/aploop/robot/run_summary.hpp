@@ -55,6 +55,8 @@ struct RunSummary {
   std::vector<Fault> faults;
   /// Why the run ended: "duration", "stop requested" or "fault".
   std::string stop_reason;
+  /// The run was in lockstep on a simulated clock (RunOptions::lockstep).
+  bool lockstep = false;
   /// What `robot run --faults` injected (the graph does not know; the
   /// program that built the robot fills it in for the report).
   FaultPlan injected;
