@@ -87,6 +87,15 @@ class EdgeQueue final : public EdgeQueueBase {
     consumer_.notify();
   }
 
+// GCC 12 reports the disengaged std::optional<vo::VoMotion> inside a moved
+// EvoMeasurement as "used uninitialized" (a false positive of its
+// uninitialized-use analysis through optional's move; clang and ASan/UBSan
+// see nothing). Silenced for this function only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
   std::optional<Stamped<T>> pop() {
     std::lock_guard lock(mutex_);
     if (items_.empty()) return std::nullopt;
@@ -94,6 +103,9 @@ class EdgeQueue final : public EdgeQueueBase {
     items_.pop_front();
     return front;
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
   [[nodiscard]] std::size_t size() const override {
     std::lock_guard lock(mutex_);
