@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iterator>
 #include <string>
 #include <thread>
 
@@ -58,24 +57,45 @@ double SimClock::now() const {
   return now_;
 }
 
+namespace {
+thread_local int t_sleep_order = 0;
+}  // namespace
+
+struct SimClock::Sleeper {
+  double t;
+  int order;
+  std::uint64_t arrival;
+  bool woken = false;
+  std::condition_variable_any cv;
+  /// Due before `o`: earlier time, then lower thread order, then first come.
+  [[nodiscard]] bool before(const Sleeper& o) const {
+    if (t != o.t) return t < o.t;
+    if (order != o.order) return order < o.order;
+    return arrival < o.arrival;
+  }
+};
+
+void SimClock::set_thread_order(int order) { t_sleep_order = order; }
+
+void SimClock::set_lockstep(bool on) {
+  std::lock_guard lock(mutex_);
+  lockstep_ = on;
+}
+
 bool SimClock::sleep_until(double t, std::stop_token stop) const {
   std::unique_lock lock(mutex_);
-  if (now_ >= t) return !stop.stop_requested();
-  std::condition_variable_any woken;
-  const auto it = sleepers_.emplace(t, &woken);
+  if (lockstep_ ? now_ > t : now_ >= t) return !stop.stop_requested();
+  Sleeper me{t, t_sleep_order, arrivals_++, false, {}};
+  sleepers_.push_back(&me);
   sleeper_came_.notify_all();
-  woken.wait(lock, stop, [&] { return now_ >= t; });
-  sleepers_.erase(it);
+  me.cv.wait(lock, stop, [&] { return me.woken; });
+  std::erase(sleepers_, &me);
   return !stop.stop_requested();
 }
 
 std::size_t SimClock::asleep() const {
-  return static_cast<std::size_t>(std::distance(sleepers_.upper_bound(now_), sleepers_.end()));
-}
-
-void SimClock::wake_due() const {
-  for (auto it = sleepers_.begin(); it != sleepers_.end() && it->first <= now_; ++it)
-    it->second->notify_one();
+  return static_cast<std::size_t>(std::count_if(sleepers_.begin(), sleepers_.end(),
+                                                [](const Sleeper* s) { return !s->woken; }));
 }
 
 bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
@@ -95,15 +115,19 @@ bool SimClock::advance_when_idle(std::size_t sleepers, std::stop_token stop,
         std::this_thread::sleep_for(std::chrono::microseconds(20));
     }
     lock.lock();
-    // A sleeper woken by the last advance may have been counted before it
-    // left and may have left while quiet() was polled, before its next step
-    // began: advancing now would jump to the next sleeper's time and skip its
-    // periods (an IMU node that lost 45 of 50 steps in a 0.5 s lockstep
-    // run). Advance only while they are all still asleep.
+    // advance_to may have woken a sleeper while quiet() was polled; its step
+    // has not begun, so wait for it to sleep again (waking the next one now
+    // would jump past its periods).
     if (asleep() >= sleepers) break;
   }
-  if (const auto next = sleepers_.upper_bound(now_); next != sleepers_.end()) now_ = next->first;
-  wake_due();
+  Sleeper* next = nullptr;
+  for (Sleeper* s : sleepers_)
+    if (!s->woken && (next == nullptr || s->before(*next))) next = s;
+  if (next != nullptr) {
+    now_ = std::max(now_, next->t);
+    next->woken = true;
+    next->cv.notify_one();
+  }
   return true;
 }
 
@@ -114,7 +138,12 @@ void SimClock::advance_to(double t) {
            std::to_string(t) + " s";
   });
   now_ = t;
-  wake_due();
+  for (Sleeper* s : sleepers_) {
+    if (!s->woken && s->t <= now_) {
+      s->woken = true;
+      s->cv.notify_one();
+    }
+  }
 }
 
 }  // namespace aploop::robot

@@ -282,12 +282,16 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
   RunSummary summary;
   summary.start_time = clock_->now();
   summary.lockstep = options.lockstep;
+  if (options.lockstep) sim_clock->set_lockstep(true);
 
-  for (auto& ex : executors_) {
-    Executor* e = ex.get();
-    e->thread = std::thread([this, e, token] {
+  for (std::size_t index = 0; index < executors_.size(); ++index) {
+    Executor* e = executors_[index].get();
+    e->thread = std::thread([this, e, token, index] {
       Node& node = *e->node;
       apply_scheduling(node);
+      // Nodes due at one instant of a lockstep run step in the order they
+      // were added (the robot file's order), the same in every run.
+      SimClock::set_thread_order(static_cast<int>(index));
       StepContext ctx(
           *clock_, token, e->stats.latencies_s,
           [this, &node](const std::string& what) {

@@ -240,6 +240,43 @@ TEST(Graph, LockstepRunStepsEveryPeriodAndDeliversBeforeTimeMoves) {
   for (const double age : s.nodes[3].latencies_s) EXPECT_EQ(age, 0.0);
 }
 
+// Records, per step, which of its two inputs had a message ("a", "b", "ab").
+class TwoInputs final : public Node {
+ public:
+  explicit TwoInputs(std::string name) : Node(std::move(name), {}) {}
+  Input<int>& a = add_input<int>("a");
+  Input<int>& b = add_input<int>("b");
+  std::mutex mutex;
+  std::string seen;
+  void step(StepContext&) override {
+    std::string got;
+    while (a.take()) got += 'a';
+    while (b.take()) got += 'b';
+    std::lock_guard lock(mutex);
+    seen += got + ' ';
+  }
+};
+
+// The events of one instant happen one after the other, in node order: two
+// sources due at the same times, each message handled by the reactive node
+// before the second source steps. With every due node woken at once, the
+// two raced (both messages in one step, or b first) and lockstep runs of
+// the FlyPi differed from run to run.
+TEST(Graph, LockstepStepsTheNodesOfOneInstantInNodeOrder) {
+  auto clock = std::make_shared<SimClock>();
+  Graph g(clock);
+  g.add(std::make_unique<Counter>("first", NodeOptions{100, 0}));
+  g.add(std::make_unique<Counter>("second", NodeOptions{100, 0}));
+  auto& both = g.add(std::make_unique<TwoInputs>("both"));
+  g.connect("first.out", "both.a", EdgePolicy::fifo(8));
+  g.connect("second.out", "both.b", EdgePolicy::fifo(8));
+  within(60s, "lockstep run", [&] { return g.run({0.995, true}); });
+  std::string expected;
+  for (int k = 0; k < 100; ++k) expected += "a b ";
+  std::lock_guard lock(both.mutex);
+  EXPECT_EQ(both.seen, expected);
+}
+
 TEST(Graph, LockstepNeedsASimulatedClockAndADuration) {
   Graph steady(std::make_shared<SteadyClock>());
   steady.add(std::make_unique<Counter>("src", NodeOptions{10, 0}));

@@ -141,6 +141,12 @@ done
 grep -q '"fault": "imu-nan"' "$tmp/nan/summary.json"
 grep -q '"clock": "lockstep"' "$tmp/nan/summary.json"
 grep -q "^clock: simulated, in lockstep" "$tmp/nan/summary.txt"
+# Lockstep is deterministic: the same flight again, pose for pose.
+mv "$tmp/nan" "$tmp/nan-first"
+run_with_handled_fault nan 10 --faults imu-nan@4s
+for f in truth.tum estimate.tum flight.txt; do
+  cmp -s "$tmp/nan-first/$f" "$tmp/nan/$f" || { echo "lockstep runs differ in $f"; exit 1; }
+done
 # Lockstep without a duration, or without a simulated world: one line, exit 2,
 # nothing written.
 for args in "--sim office" "--duration 2"; do

@@ -6,10 +6,11 @@
 
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
-#include <map>
 #include <mutex>
 #include <stop_token>
+#include <vector>
 
 namespace aploop::robot {
 
@@ -52,31 +53,41 @@ class SimClock final : public Clock {
   void advance_to(double t);
   void advance_by(double dt) { advance_to(now() + dt); }
   /// Lockstep driving (discrete-event style): waits until at least `sleepers`
-  /// threads are blocked in sleep_until, then advances to the earliest time
-  /// one of them waits for. Returns false on a stop. With every periodic
-  /// thread counted, time moves only while all of them are idle, so what
-  /// happens in a step does not depend on the machine's speed.
-  /// `quiet`, when given, must also hold before the time moves (polled:
+  /// threads are blocked in sleep_until, then wakes the one due first,
+  /// advancing the time to its wake time. Sleepers due at the same time are
+  /// woken one per call, in the order of set_thread_order (then of arrival),
+  /// so with every periodic thread counted and `quiet` = Graph::idle the
+  /// events of one instant happen one after the other, in the same order
+  /// every run: what happens does not depend on the machine's speed or load.
+  /// `quiet`, when given, must also hold before a sleeper is woken (polled:
   /// Graph::idle, for the threads that wait on their inputs, not the clock).
+  /// Returns false on a stop.
   bool advance_when_idle(std::size_t sleepers, std::stop_token stop,
                          const std::function<bool()>& quiet = {});
+  /// The calling thread's rank among sleepers due at the same time (lower
+  /// first; default 0). The graph gives each node's thread its node's index.
+  static void set_thread_order(int order);
+  /// For a lockstep driver: sleep_until(now()) then waits for its turn
+  /// like any other instant (without it, the nodes' first steps at the
+  /// start returned at once and ran together).
+  void set_lockstep(bool on);
 
  private:
-  /// Threads in sleep_until whose time has not come (a woken one leaves
-  /// its entry until it holds the lock again, so it is not counted).
+  struct Sleeper;
+  /// Sleepers not yet woken.
   [[nodiscard]] std::size_t asleep() const;
-  /// Notifies the sleepers whose time has come (with mutex_ held).
-  void wake_due() const;
 
   mutable std::mutex mutex_;
   /// Told when a thread starts sleeping (the lockstep driver counts them).
   mutable std::condition_variable_any sleeper_came_;
   double now_;
-  /// The threads in sleep_until: wake time and each one's own condition
-  /// variable, so an advance wakes only those whose time has come (one
-  /// shared one woke every node thread at every 1 ms step: most of a
-  /// lockstep run's context switches).
-  mutable std::multimap<double, std::condition_variable_any*> sleepers_;
+  /// The threads in sleep_until, each with its own condition variable, so
+  /// a wake-up wakes only the thread it is for (one shared one woke every
+  /// node thread at every 1 ms step: most of a lockstep run's context
+  /// switches).
+  mutable std::vector<Sleeper*> sleepers_;
+  mutable std::uint64_t arrivals_ = 0;
+  bool lockstep_ = false;
 };
 
 }  // namespace aploop::robot
