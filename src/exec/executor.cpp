@@ -224,6 +224,10 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
     Eigen::Vector3d d = world.pose(step.main).translation() - from;
     d.z() = 0.0;
     if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitX();
+    // Apart is apart, however it is done: when the fork cannot come down
+    // behind the object (a cucumber slipped onto the board's edge has the
+    // board there), it is picked and set down on a free spot instead.
+    if (!push_blocked_by(world, step.main, d).empty()) return place_on_table(step.main);
     return push(world, step.main, d, 0.06, o.primitive);
   }
   if (action == "drop") {

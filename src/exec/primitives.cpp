@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <utility>
 
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
@@ -296,6 +297,38 @@ BodyExtent body_extent(const PhysicsBody& body) {
 
 namespace {
 
+// The lowest and highest world z of a body at pose T, shape by shape: a
+// tilted capsule is its axis's height plus its radius, not the box around
+// its body-frame extent turned (a cucumber leaning on the board's edge,
+// 11° up, came out 9 mm lower than it is, and the fingers went down into
+// the table).
+std::pair<double, double> vertical_span(const PhysicsBody& body, const Eigen::Isometry3d& T) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const auto& s : body.shapes) {
+    const Eigen::Isometry3d Ts = T * s.T_body_shape;
+    const double axis_z = std::abs(Ts.linear()(2, 2));
+    double h = 0.0;
+    switch (s.kind) {
+      case ShapeKind::box:
+        h = Ts.linear().row(2).cwiseAbs().dot(s.size);
+        break;
+      case ShapeKind::sphere:
+        h = s.size.x();
+        break;
+      case ShapeKind::cylinder:
+        h = axis_z * s.size.y() + s.size.x() * std::sqrt(std::max(0.0, 1.0 - axis_z * axis_z));
+        break;
+      case ShapeKind::capsule:
+        h = axis_z * s.size.y() + s.size.x();
+        break;
+    }
+    lo = std::min(lo, Ts.translation().z() - h);
+    hi = std::max(hi, Ts.translation().z() + h);
+  }
+  return {lo, hi};
+}
+
 // What a grasp from above leaves behind: how wide the fingers were opened
 // (to open as wide again on release) and the object's extent.
 struct Grasp {
@@ -349,9 +382,7 @@ Grasp grasp_from_above(Mover& m, PhysicsWorld& world, const std::string& name,
   }
   // Heights from the extent turned into the world: a body lying on its side
   // (a cucumber, its long axis z horizontal) is low, not long.
-  const double half_height = (T_world_object.linear().cwiseAbs() * extent.half).z();
-  const double top = center.z() + half_height;
-  const double bottom = center.z() - half_height;
+  const auto [bottom, top] = vertical_span(body, T_world_object);
   const double grasp_z = std::max(bottom + spec.floor_gap, top - spec.depth * kFingerLength);
   const Eigen::Matrix3d R = hand_down(choose_yaw(T_world_object, extent));
   const Eigen::Vector3d above(center.x(), center.y(), top + options.approach_height);
@@ -382,9 +413,9 @@ Eigen::Isometry3d hand_for_bottom_at(const PhysicsWorld& world, const std::strin
                                      const Eigen::Vector3d& p_world_bottom) {
   const Eigen::Isometry3d T_world_object = world.pose(name);
   const Eigen::Isometry3d T_tool_object = world.hand_pose().inverse() * T_world_object;
-  const Eigen::Vector3d bottom_offset =
-      T_world_object.linear() * extent.center_body -
-      Eigen::Vector3d(0, 0, (T_world_object.linear().cwiseAbs() * extent.half).z());
+  Eigen::Vector3d bottom_offset = T_world_object.linear() * extent.center_body;
+  bottom_offset.z() = vertical_span(find_body(world, name), T_world_object).first -
+                      T_world_object.translation().z();
   Eigen::Isometry3d T_object_goal = T_world_object;
   T_object_goal.translation() = p_world_bottom - bottom_offset;
   return T_object_goal * T_tool_object.inverse();
@@ -1045,20 +1076,48 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   double phi = std::atan2(nb.cross(n).z(), nb.dot(n));
   if (phi > std::numbers::pi / 2) phi -= std::numbers::pi;
   if (phi < -std::numbers::pi / 2) phi += std::numbers::pi;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            world.hand_pose().linear();
+  const Eigen::Matrix3d R_held = world.hand_pose().linear();
+  Eigen::Matrix3d R;
   const auto hand_for_edge = [&](const Eigen::Vector3d& p) {
     return pose_of(R, p - R * edge_tool);
   };
-  const Eigen::Vector3d edge_start =
-      stroke_plane - width * across + Eigen::Vector3d(0, 0, top + 0.01 - stroke_plane.z());
-  const Eigen::Vector3d edge_end =
-      stroke_plane + width * across + Eigen::Vector3d(0, 0, bottom + 0.001 - stroke_plane.z());
+  const auto stroke_edge = [&](double way, double z) {
+    return Eigen::Vector3d(stroke_plane + way * width * across +
+                           Eigen::Vector3d(0, 0, z - stroke_plane.z()));
+  };
+  const double lift_z = world.hand_pose().translation().z() + (lowest < top ? top - lowest : 0.0);
+  // Four ways to make the same stroke: the blade turned by phi or half a
+  // turn more (its normal reversed, the same plane), the edge sliding across
+  // either way. The first whose carry, start and end the arm reaches; the
+  // first one as before when none does (its failure is reported). After
+  // re-plans, a cucumber on a pushed board left the one way's carry
+  // without a joint solution ("no joint solution above the goal").
+  double way = -1.0;
+  bool found = false;
+  for (const auto& [turn, w] :
+       std::array<std::pair<double, double>, 4>{{{phi, -1.0},
+                                                 {phi, 1.0},
+                                                 {phi + std::numbers::pi, -1.0},
+                                                 {phi + std::numbers::pi, 1.0}}}) {
+    R = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_held;
+    const Eigen::Isometry3d start = hand_for_edge(stroke_edge(w, top + 0.01));
+    Eigen::Isometry3d over = start;
+    over.translation().z() = std::max(lift_z, start.translation().z()) + options.approach_height;
+    const auto q_over = m.solve(over, world.arm_q());
+    const auto q_start = q_over ? m.solve(start, *q_over) : std::nullopt;
+    const auto q_end =
+        q_start ? m.solve(hand_for_edge(stroke_edge(-w, bottom + 0.001)), *q_start) : std::nullopt;
+    if (q_end) {
+      way = w;
+      found = true;
+      break;
+    }
+  }
+  if (!found) R = Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_held;
+  const Eigen::Vector3d edge_start = stroke_edge(way, top + 0.01);
+  const Eigen::Vector3d edge_end = stroke_edge(-way, bottom + 0.001);
   const Eigen::Isometry3d T_start = hand_for_edge(edge_start);
-  const double travel_z =
-      std::max(world.hand_pose().translation().z() + (lowest < top ? top - lowest : 0.0),
-               T_start.translation().z()) +
-      options.approach_height;
+  const double travel_z = std::max(lift_z, T_start.translation().z()) + options.approach_height;
   lift_and_carry(m, world, tool, T_start, travel_z, options);
   m.line_move(T_start, "the descent of '" + tool + "' to '" + name + "'");
 
@@ -1101,41 +1160,100 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   return r;
 }
 
-PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::Vector3d& direction,
-                     double distance, const PrimitiveOptions& options, std::string_view until) {
-  require_valid(options.validate());
-  Eigen::Vector3d d(direction.x(), direction.y(), 0.0);
-  require(d.norm() > 1e-9 && direction.allFinite(), "push: direction must have a horizontal part");
-  require(std::isfinite(distance) && distance > 0.0 && distance <= 1.0,
-          [&] { return "push: distance " + format_number(distance) + " m must be in (0, 1] m"; });
-  d.normalize();
-  const PhysicsBody& body = find_body(world, object);
-  require(!body.fixed, [&] { return "push: '" + body.name + "' is fixed"; });
-  const BodyExtent extent = body_extent(body);
-  Mover m(world, options);
-  const std::string name(object);
-  m.target(name);
+namespace {
 
-  const Eigen::Isometry3d T_world_object = world.pose(object);
+// Where a push puts the open fingers (a fork across the push direction d):
+// behind the object at `start`, the fingertips at `push_z`, each finger's
+// inner face `opening` from the middle.
+struct PushGeometry {
+  Eigen::Vector3d d;
+  Eigen::Vector3d start;
+  double push_z = 0.0;
+  double top = 0.0;
+  double opening = 0.0;
+  Eigen::Matrix3d R;
+};
+
+PushGeometry push_geometry(const PhysicsWorld& world, const std::string& name,
+                           const Eigen::Vector3d& direction) {
+  PushGeometry g;
+  g.d = Eigen::Vector3d(direction.x(), direction.y(), 0.0).normalized();
+  const Eigen::Vector3d& d = g.d;
+  const PhysicsBody& body = find_body(world, name);
+  const BodyExtent extent = body_extent(body);
+  const Eigen::Isometry3d T_world_object = world.pose(name);
   const Eigen::Vector3d center = T_world_object * extent.center_body;
-  const double bottom = center.z() - extent.half.z();
-  const double top = center.z() + extent.half.z();
+  // Heights in the world, as for grasps: from the body-frame extent, a
+  // cucumber lying on its side (long axis z horizontal) had its "bottom"
+  // 8 cm below the table, and the fork went down into the board or the
+  // table behind it.
+  const Eigen::Vector3d half_world = T_world_object.linear().cwiseAbs() * extent.half;
+  const auto [bottom, top] = vertical_span(body, T_world_object);
+  g.top = top;
   // Half the object's width along d (its box turned into the world), plus the
   // finger's half-thickness and a gap to descend in.
-  const Eigen::Vector3d half_world = T_world_object.linear().cwiseAbs() * extent.half;
   const double reach_back = half_world.cwiseProduct(d.cwiseAbs()).sum() + 0.012 + 0.02;
   // Fingers across the push direction, so their broad faces push.
-  const double yaw = std::atan2(d.y(), d.x());
-  const Eigen::Matrix3d R = hand_down(yaw);
-  const Eigen::Vector3d start = center - reach_back * d;
-  const double push_z = bottom + std::min(0.015, 0.5 * (top - bottom));
-
+  g.R = hand_down(std::atan2(d.y(), d.x()));
+  g.start = center - reach_back * d;
+  g.push_z = bottom + std::min(0.015, 0.5 * (top - bottom));
   // The open fingers make a fork across the push direction that cradles the
   // object between two contacts: a single fingertip lets a round object
   // slip sideways off it and miss what it is pushed toward.
   const Eigen::Vector3d across(-d.y(), d.x(), 0.0);
   const double half_across = half_world.cwiseProduct(across.cwiseAbs()).sum();
-  m.grip(std::min(world.options().finger_range, 0.6 * half_across), "opening the fork");
+  g.opening = std::min(world.options().finger_range, 0.6 * half_across);
+  return g;
+}
+
+}  // namespace
+
+std::string push_blocked_by(const PhysicsWorld& world, std::string_view object,
+                            const Eigen::Vector3d& direction) {
+  const std::string name(object);
+  const PushGeometry g = push_geometry(world, name, direction);
+  // The fork's box at the start, in the world's axes (conservative): the
+  // fingers 2.4 cm wide along d, 1.6 cm thick outside the opening, from the
+  // fingertips up to the palm.
+  const Eigen::Vector3d across(-g.d.y(), g.d.x(), 0.0);
+  const Eigen::Vector2d fork_half =
+      (0.012 * g.d.cwiseAbs() + (g.opening + 0.016) * across.cwiseAbs()).head<2>();
+  constexpr double kGap = 0.003;  // closer than this counts as in the way [m]
+  for (const auto& b : world.bodies()) {
+    if (b.name == name || !b.content.empty()) continue;
+    const BodyExtent e = body_extent(b);
+    const Eigen::Isometry3d T = b.fixed ? b.T_world_body : world.pose(b.name);
+    const Eigen::Vector3d c = T * e.center_body;
+    const Eigen::Vector3d h = T.linear().cwiseAbs() * e.half;
+    if (c.z() + h.z() + kGap <= g.push_z || c.z() - h.z() - kGap >= g.push_z + kFingerLength) {
+      continue;
+    }
+    const Eigen::Vector2d gap =
+        (c.head<2>() - g.start.head<2>()).cwiseAbs() - h.head<2>() - fork_half;
+    if (gap.maxCoeff() < kGap) return b.name;
+  }
+  return "";
+}
+
+PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::Vector3d& direction,
+                     double distance, const PrimitiveOptions& options, std::string_view until) {
+  require_valid(options.validate());
+  require(Eigen::Vector2d(direction.x(), direction.y()).norm() > 1e-9 && direction.allFinite(),
+          "push: direction must have a horizontal part");
+  require(std::isfinite(distance) && distance > 0.0 && distance <= 1.0,
+          [&] { return "push: distance " + format_number(distance) + " m must be in (0, 1] m"; });
+  const PhysicsBody& body = find_body(world, object);
+  require(!body.fixed, [&] { return "push: '" + body.name + "' is fixed"; });
+  Mover m(world, options);
+  const std::string name(object);
+  m.target(name);
+  const PushGeometry g = push_geometry(world, name, direction);
+  const Eigen::Vector3d& d = g.d;
+  const Eigen::Vector3d& start = g.start;
+  const Eigen::Matrix3d& R = g.R;
+  const double push_z = g.push_z;
+  const double top = g.top;
+  m.grip(g.opening, "opening the fork");
   if (const auto q = m.solve(pose_of(R, {start.x(), start.y(), top + options.approach_height}),
                              world.arm_q())) {
     m.joint_move(*q, "the approach behind '" + name + "'");

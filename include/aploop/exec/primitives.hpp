@@ -127,6 +127,14 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
                      double distance, const PrimitiveOptions& options = {},
                      std::string_view until = {});
 
+/// The body (other than `object`) in the way of the open fingers where
+/// push() would put them down behind `object` to push it along
+/// `direction` (its box within 3 mm of the fork's, seen in the world's
+/// axes), or "" when the place is free. A cucumber lying across the cutting
+/// board's edge has the board there: the fork would come down on it.
+std::string push_blocked_by(const PhysicsWorld& world, std::string_view object,
+                            const Eigen::Vector3d& direction);
+
 /// After a primitive that stopped part-way: opens the fingers and moves the
 /// hand straight up by approach_height, ignoring what it and the arm touch
 /// as they leave (the next primitive would otherwise start in contact).
