@@ -1093,31 +1093,43 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   // re-plans, a cucumber on a pushed board left the one way's carry
   // without a joint solution ("no joint solution above the goal").
   double way = -1.0;
+  double travel_z = 0.0;
   bool found = false;
-  for (const auto& [turn, w] :
-       std::array<std::pair<double, double>, 4>{{{phi, -1.0},
-                                                 {phi, 1.0},
-                                                 {phi + std::numbers::pi, -1.0},
-                                                 {phi + std::numbers::pi, 1.0}}}) {
-    R = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_held;
-    const Eigen::Isometry3d start = hand_for_edge(stroke_edge(w, top + 0.01));
-    Eigen::Isometry3d over = start;
-    over.translation().z() = std::max(lift_z, start.translation().z()) + options.approach_height;
-    const auto q_over = m.solve(over, world.arm_q());
-    const auto q_start = q_over ? m.solve(start, *q_over) : std::nullopt;
-    const auto q_end =
-        q_start ? m.solve(hand_for_edge(stroke_edge(-w, bottom + 0.001)), *q_start) : std::nullopt;
-    if (q_end) {
-      way = w;
-      found = true;
-      break;
+  const double hand_z = world.hand_pose().translation().z();
+  for (int low = 0; low < 2 && !found; ++low) {
+    for (const auto& [turn, w] :
+         std::array<std::pair<double, double>, 4>{{{phi, -1.0},
+                                                   {phi, 1.0},
+                                                   {phi + std::numbers::pi, -1.0},
+                                                   {phi + std::numbers::pi, 1.0}}}) {
+      R = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_held;
+      const Eigen::Isometry3d start = hand_for_edge(stroke_edge(w, top + 0.01));
+      // Carried high (clear of everything by the knife's own length), or,
+      // when that is out of reach, no higher than the hand is now and the
+      // approach height above the stroke's start.
+      Eigen::Isometry3d over = start;
+      over.translation().z() =
+          low == 0 ? std::max(lift_z, start.translation().z()) + options.approach_height
+                   : std::max(hand_z, start.translation().z() + options.approach_height);
+      const auto q_over = m.solve(over, world.arm_q());
+      const auto q_start = q_over ? m.solve(start, *q_over) : std::nullopt;
+      const Eigen::Isometry3d end = hand_for_edge(stroke_edge(-w, bottom + 0.001));
+      const auto q_end = q_start ? m.solve(end, *q_start) : std::nullopt;
+      Eigen::Isometry3d up = end;
+      up.translation().z() = over.translation().z();
+      if (q_end && m.solve(up, *q_end)) {
+        way = w;
+        travel_z = over.translation().z();
+        found = true;
+        break;
+      }
     }
   }
   if (!found) R = Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_held;
   const Eigen::Vector3d edge_start = stroke_edge(way, top + 0.01);
   const Eigen::Vector3d edge_end = stroke_edge(-way, bottom + 0.001);
   const Eigen::Isometry3d T_start = hand_for_edge(edge_start);
-  const double travel_z = std::max(lift_z, T_start.translation().z()) + options.approach_height;
+  if (!found) travel_z = std::max(lift_z, T_start.translation().z()) + options.approach_height;
   lift_and_carry(m, world, tool, T_start, travel_z, options);
   m.line_move(T_start, "the descent of '" + tool + "' to '" + name + "'");
 
@@ -1136,6 +1148,11 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   m.each_period(nullptr);
   Eigen::Isometry3d up = world.hand_pose();
   up.translation().z() = travel_z;
+  if (!m.failed() && !m.solve(up, world.arm_q())) {
+    // Out of the arm's reach that high (a cucumber on a pushed board):
+    // only as high as the carry to the stroke came down from the start.
+    up.translation().z() = T_start.translation().z() + options.approach_height;
+  }
   m.line_move(up, "the lift of '" + tool + "' out of '" + name + "'");
 
   // The knife back where it was, also when the cut stopped part-way with

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 
 #include "aploop/core/error.hpp"
 #include "aploop/exec/holder_slot.hpp"
@@ -124,6 +126,66 @@ TEST(Primitives, ObjectOutOfReachIsReportedNotMoved) {
   const PrimitiveResult r = pick_and_place(world, "far", {0.5, 0.0, 0.0});
   EXPECT_EQ(r.status, PrimitiveStatus::unreachable) << r.message;
   EXPECT_NE(r.message.find("far"), std::string::npos);
+}
+
+// A cucumber-like capsule (r 2.2 cm, 16 cm long plus its caps) whose long
+// axis is its body z, as the tabletop worlds build a lying cucumber.
+PhysicsBody lying_capsule(const std::string& name, const Eigen::Vector3d& p,
+                          const Eigen::Matrix3d& R) {
+  PhysicsBody b;
+  b.name = name;
+  b.mass = 0.25;
+  b.shapes = {{ShapeKind::capsule, {0.022, 0.08, 0.0}, Eigen::Isometry3d::Identity()}};
+  b.T_world_body.linear() = R;
+  b.T_world_body.translation() = p;
+  return b;
+}
+
+TEST(Primitives, PushMovesALyingCapsuleAcrossTheTable) {
+  // Its body-frame extent is 10 cm tall: the fork went down to where that
+  // box's bottom would be, into the table.
+  const Eigen::Matrix3d along_x =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  PhysicsWorld world({table(), lying_capsule("cucumber", {0.5, -0.1, 0.022}, along_x)});
+  world.step(0.3);
+  const Eigen::Vector3d p0 = world.pose("cucumber").translation();
+  EXPECT_EQ(push_blocked_by(world, "cucumber", {0.0, 1.0, 0.0}), "");  // only the table below
+  const PrimitiveResult r = push(world, "cucumber", {0.0, 1.0, 0.0}, 0.05);
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  world.step(0.5);
+  EXPECT_GT(world.pose("cucumber").translation().y() - p0.y(), 0.03);
+  EXPECT_LT(world.pose("cucumber").translation().z(), 0.03);  // still lying on the table
+}
+
+// The cucumber slipped from the fingers over the board and came to rest
+// with one end on the table and its middle on the board's edge, 11° up
+// (scenario 4, slip seed 3).
+std::vector<PhysicsBody> cucumber_on_the_board_edge() {
+  const double tilt = 11.0 * std::numbers::pi / 180.0;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(-(std::numbers::pi / 2 - tilt), Eigen::Vector3d::UnitX())
+          .toRotationMatrix();
+  return {table(), testing::box_body("board", {0.1, 0.1, 0.01}, {0.5, 0.1, 0.01}, false, 0.4),
+          lying_capsule("cucumber", {0.5, -0.0265, 0.0375}, R)};
+}
+
+TEST(Primitives, CucumberOnTheBoardEdgeIsPickedNotPushed) {
+  PhysicsWorld world(cucumber_on_the_board_edge());
+  world.step(0.5);
+  ASSERT_GT(world.pose("cucumber").translation().z(), 0.03) << "it should lean on the board";
+  // Pushed off the board (away from it, -y), the fork would come down on it.
+  EXPECT_EQ(push_blocked_by(world, "cucumber", {0.0, -1.0, 0.0}), "board");
+  // Picked from above at its true height, the fingertips clear the table
+  // (they went 9 mm too low and touched it).
+  const PrimitiveResult r = pick_and_place(world, "cucumber", {0.5, -0.25, 0.0});
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  world.step(0.5);
+  const auto contacts = world.contacts();
+  const bool on_board = std::any_of(contacts.begin(), contacts.end(), [](const ContactPair& c) {
+    return (c.a == "cucumber" && c.b == "board") || (c.a == "board" && c.b == "cucumber");
+  });
+  EXPECT_FALSE(on_board);
+  EXPECT_LT(world.pose("cucumber").translation().z(), 0.03);  // lying on the table
 }
 
 TEST(Primitives, RejectsUnknownAndFixedObjects) {
