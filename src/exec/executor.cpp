@@ -225,9 +225,16 @@ PrimitiveResult run_step(PhysicsWorld& world, const sec::PlanStep& step, const s
     d.z() = 0.0;
     if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitX();
     // Apart is apart, however it is done: when the fork cannot come down
-    // behind the object (a cucumber slipped onto the board's edge has the
-    // board there), it is picked and set down on a free spot instead.
-    if (!push_blocked_by(world, step.main, d).empty()) return place_on_table(step.main);
+    // behind the object because what it is pushed from lies low under it
+    // (a cucumber slipped onto the board's edge has the board there), it is
+    // picked and set down on a free spot instead. Only then: the fork's box
+    // is conservative, and scenario 1's pedestal pushed from an apple
+    // beside it was pushed well before.
+    if (push_blocked_by(world, step.main, d) == step.primary &&
+        footprint(world, body_named(world, step.primary)).top <
+            footprint(world, body_named(world, step.main)).center.z()) {
+      return place_on_table(step.main);
+    }
     return push(world, step.main, d, 0.06, o.primitive);
   }
   if (action == "drop") {
