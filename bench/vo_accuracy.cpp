@@ -208,6 +208,10 @@ int main(int argc, char** argv) try {
                    "       [--init-max-scale-sigma F]  (the window's initialisation: largest\n"
                    "                                    scale change under an accelerometer bias;\n"
                    "                                    0 = off, the default)\n"
+                   "       [--init-attempts N]  (consecutive initialisation attempts that must\n"
+                   "                             agree; 2 = the rule before issue 14's fix)\n"
+                   "       [--no-fej]  (no first-estimate Jacobians: re-linearise everywhere)\n"
+                   "       [--no-handover]  (restart a feature whose anchor is marginalised)\n"
                    "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
                    "       [--no-prior]  (no marginalisation prior: the oldest keyframe fixed)\n"
                    "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
@@ -249,6 +253,12 @@ int main(int argc, char** argv) try {
       window.reanchor_on_used_observations = true;
     } else if (a == "--init-max-scale-sigma" && i + 1 < argc) {
       window.init_max_scale_sigma = std::stod(argv[++i]);
+    } else if (a == "--no-handover") {
+      window.hand_over_anchors = false;
+    } else if (a == "--no-fej") {
+      window.first_estimate_jacobians = false;
+    } else if (a == "--init-attempts" && i + 1 < argc) {
+      window.init_agreement_attempts = std::stoi(argv[++i]);
     } else if (a == "--init-seconds" && i + 1 < argc) {
       window.init_min_s = std::stod(argv[++i]);
     } else if (a == "--min-parallax" && i + 1 < argc) {

@@ -15,10 +15,11 @@ set(VO_CORE_SOURCES stage_timer.cpp reprojection_cost.cpp motion_depth.cpp
     feature_detector.cpp feature_tracker.cpp depth_filter.cpp two_view_init.cpp
     frame_gate.cpp track_set.cpp initialiser.cpp body_motion.cpp odometry.cpp
     ekf_feeder.cpp run_collector.cpp run.cpp imu_factor.cpp window_options.cpp
-    marginalisation.cpp bearing_factor.cpp keyframe_window.cpp window_feeder.cpp)
+    marginalisation.cpp first_estimate_cost.cpp bearing_factor.cpp keyframe_window.cpp window_feeder.cpp)
 set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp two_view_depth_test.cpp odometry_test.cpp
     odometry_robustness_test.cpp run_test.cpp rotation_warp_test.cpp imu_factor_test.cpp
     marginalisation_test.cpp keyframe_window_test.cpp keyframe_window_scale_test.cpp
+    keyframe_window_marginalisation_test.cpp window_feeder_test.cpp
     test_flights.cpp)
 
 aploop_module(vo

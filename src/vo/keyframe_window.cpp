@@ -11,6 +11,7 @@
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
 #include "bearing_factor.hpp"
+#include "first_estimate_cost.hpp"
 #include "imu_factor.hpp"
 #include "marginalisation.hpp"
 
@@ -25,6 +26,21 @@ struct Keyframe {
   double sb[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // v, bg, ba
   std::map<std::int32_t, Eigen::Vector3d> obs;
   std::unique_ptr<ImuFactor> imu_from_prev;  // null for the oldest / first
+  // The first estimate: the state when the keyframe first entered the
+  // marginalisation prior; its residuals' Jacobians are taken there
+  // (first_estimate_cost.hpp) when options.first_estimate_jacobians.
+  bool has_first = false;
+  double q0[4] = {0, 0, 0, 1};
+  double p0[3] = {0, 0, 0};
+  double sb0[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+
+  void freeze_first_estimate() {
+    if (has_first) return;
+    std::copy(q, q + 4, q0);
+    std::copy(p, p + 3, p0);
+    std::copy(sb, sb + 9, sb0);
+    has_first = true;
+  }
 
   void set(const NavState& s) {
     const Eigen::Quaterniond qq(s.R);
@@ -160,6 +176,26 @@ struct KeyframeWindow::Impl {
     std::vector<std::size_t> bearing_index;
   };
 
+  // `cost` with its Jacobians at the first estimates of the keyframes that
+  // have one (block k: first[k].second of keyframe first[k].first), or as
+  // it is when none has one or the option is off.
+  const ceres::CostFunction* first_estimates(
+      Terms& t, const ceres::CostFunction* cost,
+      const std::vector<std::pair<const Keyframe*, const double*>>& first,
+      std::vector<BlockKind> kinds) const {
+    if (!options.first_estimate_jacobians) return cost;
+    std::vector<const double*> at;
+    bool any = false;
+    for (const auto& [k, value] : first) {
+      const bool use = k != nullptr && k->has_first;
+      at.push_back(use ? value : nullptr);
+      any |= use;
+    }
+    if (!any) return cost;
+    t.owned.push_back(std::make_unique<FirstEstimateCost>(cost, std::move(kinds), std::move(at)));
+    return t.owned.back().get();
+  }
+
   // Every residual of the window; with `only_seq` >= 0 only those touching
   // that keyframe (and its anchored features).
   Terms collect(std::int64_t only_seq) {
@@ -180,7 +216,11 @@ struct KeyframeWindow::Impl {
       if (b.imu_from_prev == nullptr) continue;
       if (only_seq >= 0 && a.seq != only_seq && b.seq != only_seq) continue;
       t.list.push_back(
-          {b.imu_from_prev.get(),
+          {first_estimates(
+               t, b.imu_from_prev.get(),
+               {{&a, a.q0}, {&a, a.p0}, {&a, a.sb0}, {&b, b.q0}, {&b, b.p0}, {&b, b.sb0}},
+               {BlockKind::quaternion, BlockKind::euclidean, BlockKind::euclidean,
+                BlockKind::quaternion, BlockKind::euclidean, BlockKind::euclidean}),
            nullptr,
            {quat(a.q), vec(a.p, 3), vec(a.sb, 9), quat(b.q), vec(b.p, 3), vec(b.sb, 9)}});
     }
@@ -195,9 +235,13 @@ struct KeyframeWindow::Impl {
         if (o == k->obs.end()) continue;
         t.owned.emplace_back(
             make_bearing_cost(f.anchor_bearing, o->second, T_body_cam, options.bearing_sigma_rad));
-        t.list.push_back({t.owned.back().get(),
-                          &huber,
-                          {quat(a->q), vec(a->p, 3), quat(k->q), vec(k->p, 3), vec(&f.rho, 1)}});
+        const ceres::CostFunction* cost = first_estimates(
+            t, t.owned.back().get(),
+            {{a, a->q0}, {a, a->p0}, {k.get(), k->q0}, {k.get(), k->p0}, {nullptr, nullptr}},
+            {BlockKind::quaternion, BlockKind::euclidean, BlockKind::quaternion,
+             BlockKind::euclidean, BlockKind::euclidean});
+        t.list.push_back(
+            {cost, &huber, {quat(a->q), vec(a->p, 3), quat(k->q), vec(k->p, 3), vec(&f.rho, 1)}});
         t.bearing_obs.emplace_back(id, k.get());
         t.bearing_index.push_back(t.list.size() - 1);
       }
@@ -268,10 +312,41 @@ struct KeyframeWindow::Impl {
     return st;
   }
 
+  // Features anchored in `old` that a later keyframe in the window saw move
+  // their anchor to the first such keyframe, at the depth the window
+  // estimates now, and keep their later observations; only the old anchor's
+  // own view is dropped (not marginalised: the depth stays a state, and a
+  // prior on depths would join them all). Marginalising the depth instead
+  // and starting the feature again keeps that view but cuts every link
+  // between the feature's observations before the marginalisation and after
+  // it (KeyframeWindowMarginalisation: 0.9 sigma off the full window after
+  // one keyframe, 0.01 sigma when those links are left out of both).
+  void hand_over_anchors(const Keyframe& old) {
+    for (auto& [id, f] : features) {
+      if (f.anchor_seq != old.seq) continue;
+      const Eigen::Vector3d X = world_point(f);
+      for (std::size_t k = 1; k < kfs.size(); ++k) {
+        if (kfs[k]->seq < f.min_seq) continue;
+        const auto o = kfs[k]->obs.find(id);
+        if (o == kfs[k]->obs.end()) continue;
+        const double rho = rho_from(*kfs[k], X);
+        if (!(rho > 0) || !std::isfinite(rho)) break;
+        f.anchor_seq = f.min_seq = kfs[k]->seq;
+        f.anchor_bearing = o->second;
+        f.rho = rho;
+        break;
+      }
+    }
+  }
+
   void marginalise_oldest(WindowSolveStats& st) {
     const Stopwatch watch;
     Keyframe& old = *kfs.front();
     st.marginalised = std::make_pair(old.t, old.get());
+    // Every keyframe left is in the prior from now on: linearised here, so
+    // its residuals' Jacobians stay here (first-estimate Jacobians).
+    for (auto& k : kfs) k->freeze_first_estimate();
+    if (options.hand_over_anchors) hand_over_anchors(old);
     Terms terms = collect(old.seq);
     std::vector<double*> remove = {old.q, old.p, old.sb};
     std::vector<std::int32_t> anchored;
@@ -365,6 +440,29 @@ WindowSolveStats KeyframeWindow::add(double t, const NavState& guess,
   if (w.kfs.size() > static_cast<std::size_t>(w.options.size)) w.marginalise_oldest(st);
   st.keyframes = static_cast<int>(w.kfs.size());
   return st;
+}
+
+WindowSolveStats KeyframeWindow::solve() {
+  if (impl_->kfs.size() < 2) return {};
+  return impl_->solve();
+}
+
+Eigen::MatrixXd KeyframeWindow::information() {
+  Impl& w = *impl_;
+  const Impl::Terms terms = w.collect(-1);
+  std::vector<double*> remove, order;
+  for (auto& [id, f] : w.features) {
+    if (f.anchor_seq >= 0) remove.push_back(&f.rho);
+  }
+  for (auto& k : w.kfs) {
+    order.push_back(k->q);
+    order.push_back(k->p);
+    order.push_back(k->sb);
+  }
+  const ReducedSystem red = reduce(terms.list, remove, 1e-12, order);
+  APLOOP_CHECK(red.kept.size() == order.size(),
+               "KeyframeWindow::information: a keyframe state no residual touches");
+  return red.H;
 }
 
 bool KeyframeWindow::empty() const { return impl_->kfs.empty(); }

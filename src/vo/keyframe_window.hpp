@@ -64,6 +64,17 @@ class KeyframeWindow {
                        const std::vector<KeyframeObservation>& observations,
                        std::span<const ImuSample> imu, bool solve = true);
 
+  /// Solves the window again as it stands (no keyframe added, nothing
+  /// marginalised): for tests and diagnosis.
+  WindowSolveStats solve();
+
+  /// The Gauss-Newton information of the window's problem at its current
+  /// estimate (every residual, the priors included), over the keyframes'
+  /// states [dphi (R Exp(dphi)), p, v, bg, ba], 15 per keyframe, oldest
+  /// first, with the inverse depths eliminated (Schur complement). Its
+  /// inverse is the states' covariance. For tests and diagnosis.
+  [[nodiscard]] Eigen::MatrixXd information();
+
   [[nodiscard]] bool empty() const;
   [[nodiscard]] std::size_t size() const;
   [[nodiscard]] NavState latest() const;

@@ -22,54 +22,19 @@
 #include <vector>
 
 #include "keyframe_window.hpp"
+#include "synthetic_street.hpp"
 
 namespace aploop::vo {
 namespace {
 
-constexpr double kG = 9.81;
-
-struct TruthState {
-  Eigen::Matrix3d R;
-  Eigen::Vector3d p, v, a, omega;  // a: world acceleration, omega: body rate
-};
-
-// The street flight: 3 m/s along x, 3 cm side and 1.5 cm height waves
-// (accelerations below 0.07 m/s^2), yaw oscillating by 0.1 rad.
-TruthState street(double t) {
-  TruthState s;
-  const double yaw = 0.1 * std::sin(0.7 * t), yaw_rate = 0.07 * std::cos(0.7 * t);
-  s.R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  s.omega = Eigen::Vector3d(0, 0, yaw_rate);
-  s.p = Eigen::Vector3d(3 * t, 0.03 * std::sin(1.5 * t), 1.5 + 0.015 * std::sin(2 * t));
-  s.v = Eigen::Vector3d(3, 0.045 * std::cos(1.5 * t), 0.03 * std::cos(2 * t));
-  s.a = Eigen::Vector3d(0, -0.0675 * std::sin(1.5 * t), -0.06 * std::sin(2 * t));
-  return s;
-}
-
-std::vector<ImuSample> street_imu(double duration) {
-  std::vector<ImuSample> imu;
-  for (int k = 0; k <= static_cast<int>(duration * 200) + 2; ++k) {
-    const double t = k / 200.0;
-    const TruthState s = street(t);
-    imu.push_back({t, s.omega, s.R.transpose() * (s.a + Eigen::Vector3d(0, 0, kG))});
-  }
-  return imu;
-}
-
-std::vector<Eigen::Vector3d> street_walls(int n) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> x(-5, 40), z(0, 6), side(0, 1);
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(x(rng), side(rng) < 0.5 ? -5 : 5, z(rng));
-  return pts;
-}
+using street::TruthState;
 
 // Path length of the window's keyframes over the truth's at the same stamps.
 double window_scale(const KeyframeWindow& w) {
   double est = 0, truth = 0;
   for (std::size_t k = 1; k < w.size(); ++k) {
     est += (w.state(k).p - w.state(k - 1).p).norm();
-    truth += (street(w.stamp(k)).p - street(w.stamp(k - 1)).p).norm();
+    truth += (street::at(w.stamp(k)).p - street::at(w.stamp(k - 1)).p).norm();
   }
   return est / truth;
 }
@@ -79,14 +44,14 @@ double window_scale(const KeyframeWindow& w) {
 double street_window_scale(double guess_scale, const WindowOptions& options, double* speed_ratio) {
   Eigen::Isometry3d T_body_cam = Eigen::Isometry3d::Identity();
   T_body_cam.translation() = Eigen::Vector3d(0.05, 0, 0.02);
-  KeyframeWindow w(T_body_cam, Eigen::Vector3d(0, 0, -kG), options);
+  KeyframeWindow w(T_body_cam, Eigen::Vector3d(0, 0, -street::kG), options);
   const double duration = 10.0, step = 0.25;
-  const auto imu = street_imu(duration);
-  const auto walls = street_walls(400);
+  const auto imu = street::imu(duration);
+  const auto walls = street::walls(400);
   double t_last = 0;
   for (int k = 0; k * step <= duration + 1e-9; ++k) {
     const double t = k * step;
-    const TruthState s = street(t);
+    const TruthState s = street::at(t);
     // The guess, as the feeder makes it: the latest window state and the
     // true motion since its keyframe at the wrong scale.
     NavState guess;
@@ -97,7 +62,7 @@ double street_window_scale(double guess_scale, const WindowOptions& options, dou
       guess.v = guess_scale * s.v;
     } else {
       const NavState last = w.latest();
-      const TruthState sl = street(t_last);
+      const TruthState sl = street::at(t_last);
       guess.R = last.R * sl.R.transpose() * s.R;
       guess.p = last.p + last.R * (guess_scale * (sl.R.transpose() * (s.p - sl.p)));
       guess.v = last.v + guess_scale * (s.v - sl.v);
@@ -122,7 +87,7 @@ double street_window_scale(double guess_scale, const WindowOptions& options, dou
     t_last = t;
   }
   EXPECT_GT(w.marginalised(), 30u);
-  if (speed_ratio != nullptr) *speed_ratio = w.latest().v.norm() / street(t_last).v.norm();
+  if (speed_ratio != nullptr) *speed_ratio = w.latest().v.norm() / street::at(t_last).v.norm();
   return window_scale(w);
 }
 

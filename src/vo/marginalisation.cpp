@@ -32,21 +32,31 @@ Eigen::VectorXd block_minus(const ParameterBlock& block, const double* x, const 
   return d;
 }
 
-LinearPrior marginalise(const std::vector<ResidualTerm>& terms, const std::vector<double*>& remove,
-                        double relative_eps) {
-  // Columns: removed blocks first, then kept ones, each in first-seen order.
+ReducedSystem reduce(const std::vector<ResidualTerm>& terms, const std::vector<double*>& remove,
+                     double relative_eps, const std::vector<double*>& kept_order) {
+  // Columns: removed blocks first, then kept ones (kept_order first), each in
+  // first-seen order.
   std::vector<ParameterBlock> removed, kept;
   std::map<const double*, int> column;
   auto is_removed = [&](const double* p) {
     return std::find(remove.begin(), remove.end(), p) != remove.end();
   };
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < 3; ++pass) {
     for (const auto& t : terms) {
       for (const auto& b : t.blocks) {
         if (column.count(b.data) || is_removed(b.data) != (pass == 0)) continue;
+        const bool ordered =
+            std::find(kept_order.begin(), kept_order.end(), b.data) != kept_order.end();
+        if (pass == 1 && !ordered) continue;  // the ordered ones, below
         column[b.data] = -1;
         (pass == 0 ? removed : kept).push_back(b);
       }
+    }
+    if (pass == 1) {
+      std::stable_sort(kept.begin(), kept.end(), [&](const auto& a, const auto& b) {
+        return std::find(kept_order.begin(), kept_order.end(), a.data) <
+               std::find(kept_order.begin(), kept_order.end(), b.data);
+      });
     }
   }
   int m = 0, n = 0;
@@ -58,8 +68,9 @@ LinearPrior marginalise(const std::vector<ResidualTerm>& terms, const std::vecto
     column[b.data] = m + n;
     n += b.tangent_size();
   }
-  LinearPrior prior;
-  if (kept.empty()) return prior;
+  ReducedSystem out;
+  out.kept = kept;
+  if (kept.empty()) return out;
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + n, m + n);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(m + n);
   for (const auto& t : terms) {
@@ -109,7 +120,19 @@ LinearPrior marginalise(const std::vector<ResidualTerm>& terms, const std::vecto
     Hs.noalias() -= Hkm * Hmm_inv * Hkm.transpose();
     gs.noalias() -= Hkm * (Hmm_inv * g.head(m));
   }
-  Hs = 0.5 * (Hs + Hs.transpose());
+  out.H = 0.5 * (Hs + Hs.transpose());
+  out.b = gs;
+  return out;
+}
+
+LinearPrior marginalise(const std::vector<ResidualTerm>& terms, const std::vector<double*>& remove,
+                        double relative_eps) {
+  ReducedSystem red = reduce(terms, remove, relative_eps);
+  LinearPrior prior;
+  if (red.kept.empty()) return prior;
+  const Eigen::MatrixXd& Hs = red.H;
+  const Eigen::VectorXd& gs = red.b;
+  const int n = static_cast<int>(Hs.rows());
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hs);
   const double top = std::max(es.eigenvalues().maxCoeff(), 0.0);
   std::vector<int> keep;
@@ -125,8 +148,8 @@ LinearPrior marginalise(const std::vector<ResidualTerm>& terms, const std::vecto
     prior.J.row(k) = s * v.transpose();
     prior.e0(k) = v.dot(gs) / s;
   }
-  prior.blocks = kept;
-  for (const auto& b : kept) prior.x0.emplace_back(b.data, b.data + b.size);
+  prior.blocks = red.kept;
+  for (const auto& b : prior.blocks) prior.x0.emplace_back(b.data, b.data + b.size);
   return prior;
 }
 

@@ -62,6 +62,22 @@ struct LinearPrior {
   [[nodiscard]] Eigen::MatrixXd information() const { return J.transpose() * J; }
 };
 
+/// The Gauss-Newton system of some residuals with some blocks eliminated:
+/// H* dx = -b* over `kept` (tangent, in that order).
+struct ReducedSystem {
+  std::vector<ParameterBlock> kept;
+  Eigen::MatrixXd H;
+  Eigen::VectorXd b;
+};
+
+/// Linearises `terms` at the current values of their blocks and eliminates
+/// the blocks in `remove` by the Schur complement (H_mm by a pseudo-inverse,
+/// eigenvalues below relative_eps of its largest dropped). The kept blocks
+/// come in `kept_order` first (those the terms touch), then any others in
+/// first-seen order.
+ReducedSystem reduce(const std::vector<ResidualTerm>& terms, const std::vector<double*>& remove,
+                     double relative_eps = 1e-10, const std::vector<double*>& kept_order = {});
+
 /// Linearises `terms` at the current values of their blocks and
 /// marginalises the blocks whose data pointers are in `remove`; every other
 /// block the terms touch is kept. Returns an empty prior (no blocks) when

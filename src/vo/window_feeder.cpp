@@ -34,6 +34,12 @@ int with_depth(const std::vector<KeyframeObservation>& obs) {
 
 }  // namespace
 
+bool init_scales_agree(const std::deque<double>& scales, const WindowOptions& o) {
+  if (scales.size() < static_cast<std::size_t>(o.init_agreement_attempts)) return false;
+  const auto [lo, hi] = std::minmax_element(scales.begin(), scales.end());
+  return *hi - *lo <= o.init_agreement * scales.back();
+}
+
 void WindowFeeder::log_keyframe(const std::vector<KeyframeObservation>& obs,
                                 const WindowSolveStats& st) {
   WindowKeyframeLog l;
@@ -124,9 +130,13 @@ bool WindowFeeder::try_initialise(WindowFrameOutput& out) {
     init = initialise_visual_inertial(kfs, imu_, o.init);
   } catch (const Error&) {
     // Not enough excitation yet: tried again at the next keyframe.
+    init_scales_.clear();
     return false;
   }
-  if (std::abs(init.gravity_unrefined - o.init.gravity) > o.init_gravity_tolerance) return false;
+  if (std::abs(init.gravity_unrefined - o.init.gravity) > o.init_gravity_tolerance) {
+    init_scales_.clear();
+    return false;
+  }
   // The linear solve takes the accelerometer bias as zero. Where the flight
   // barely accelerates (a street at constant speed) a bias of the size the
   // window's prior allows moves the scale by tens of percent: urban canyon
@@ -138,11 +148,16 @@ bool WindowFeeder::try_initialise(WindowFrameOutput& out) {
     const double sigma =
         scale_sensitivity_to_accel_bias(kfs, imu_, init.scale, o.accel_bias_sigma, o.init);
     counters_.init_scale_sigma = sigma;
-    if (!(sigma <= o.init_max_scale_sigma)) return false;
+    if (!(sigma <= o.init_max_scale_sigma)) {
+      init_scales_.clear();
+      return false;
+    }
   }
-  const double previous = previous_init_scale_;
-  previous_init_scale_ = init.scale;
-  if (!(std::abs(init.scale - previous) <= o.init_agreement * init.scale)) return false;
+  init_scales_.push_back(init.scale);
+  while (init_scales_.size() > static_cast<std::size_t>(o.init_agreement_attempts)) {
+    init_scales_.pop_front();
+  }
+  if (!init_scales_agree(init_scales_, o)) return false;
   R_world_vo_ = init.R_world_vo;
   scale_ = init.scale;
   counters_.init_t = pending_.back().t;

@@ -29,6 +29,11 @@
 
 namespace aploop::vo {
 
+/// Whether the initialisation's last attempts agree: at least
+/// o.init_agreement_attempts scales, all within o.init_agreement of the
+/// newest (max - min). A run of attempts that keeps rising does not.
+bool init_scales_agree(const std::deque<double>& scales, const WindowOptions& o);
+
 struct WindowFrameOutput {
   std::optional<Eigen::Isometry3d> pose;  ///< metric world <- body
   /// Set on the frame the initialisation succeeded: world <- VO world as
@@ -81,7 +86,9 @@ class WindowFeeder {
   std::deque<std::pair<double, Eigen::Isometry3d>> window_vo_;
   Eigen::Matrix3d R_world_vo_ = Eigen::Matrix3d::Identity();
   double scale_ = 1.0;
-  double previous_init_scale_ = 0;  ///< the last accepted-looking attempt's scale
+  /// The scales of the last attempts that passed the gravity (and
+  /// sensitivity) checks, at consecutive keyframes, oldest first.
+  std::deque<double> init_scales_;
   WindowCounters counters_;
 };
 

@@ -23,6 +23,7 @@ std::string WindowOptions::validate(std::string_view owner) const {
       .at_least("init_keyframes", init_keyframes, 3)
       .non_negative("init_min_s", init_min_s)
       .positive("init_agreement", init_agreement)
+      .at_least("init_agreement_attempts", init_agreement_attempts, 2)
       .positive("init_gravity_tolerance", init_gravity_tolerance)
       .non_negative("init_max_scale_sigma", init_max_scale_sigma)
       .positive("gauge_sigma", gauge_sigma)

@@ -47,9 +47,22 @@ struct WindowOptions {
   /// prior); true re-anchors it at the next keyframe that saw it and keeps
   /// those observations (VINS-Mono's depth shift, which counts them twice).
   bool reanchor_on_used_observations = false;
+  /// A feature whose anchor keyframe is marginalised and that a later
+  /// keyframe in the window saw: true moves its anchor there (its depth
+  /// stays a state, its later observations stay residuals, only the old
+  /// anchor's view is dropped); false marginalises its depth and starts it
+  /// again (the links between its observations before and after are lost).
+  /// Before reanchor_on_used_observations.
+  bool hand_over_anchors = true;
   /// Diagnosis (issue 14, the scale shrink): false replaces the
   /// marginalisation prior by holding the oldest kept keyframe fixed.
   bool marginalisation_prior = true;
+  /// First-estimate Jacobians: every residual on a keyframe that is in the
+  /// marginalisation prior takes its Jacobians at the state the keyframe had
+  /// when it entered the prior, as the prior does (first_estimate_cost.hpp).
+  /// false: re-linearised wherever the solver goes (as VINS-Mono), which
+  /// gives the window information along the visual scale it does not have.
+  bool first_estimate_jacobians = true;
   int iterations = 6;  ///< Levenberg-Marquardt iterations per solve.
   /// Levenberg-Marquardt's first trust region radius (the inverse of its
   /// first damping) in every solve. Ceres's default, 1e4, damps each step by
@@ -64,10 +77,15 @@ struct WindowOptions {
   /// keyframes span at least init_min_s seconds.
   int init_keyframes = 5;
   double init_min_s = 2.0;
-  /// ... and when its scale agrees with the previous attempt's within this
-  /// fraction (a linear solve over a short, weakly excited stretch can be
-  /// tens of percent off; two agreeing attempts rarely are).
+  /// ... and when the scales of the last init_agreement_attempts attempts
+  /// (consecutive keyframes) all lie within this fraction of the newest (a
+  /// linear solve over a short, weakly excited stretch can be tens of
+  /// percent off). Two attempts were not enough: on urban canyon seed 2 each
+  /// new keyframe raised the scale 4-5 %, so every pair "agreed" while the
+  /// scale was still 33 % low; over three, a steady rise must stay below
+  /// half the band.
   double init_agreement = 0.05;
+  int init_agreement_attempts = 3;
   /// Accepted when the free gravity magnitude of the linear solve is within
   /// this of ViInitOptions::gravity [m/s^2] (a check that scale and gravity
   /// were observable).
