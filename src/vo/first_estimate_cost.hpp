@@ -12,6 +12,9 @@
 // cannot outweigh. This wrapper evaluates the residual at the current values
 // and the Jacobians at each block's first estimate (the value it had when it
 // entered the prior), so every residual on a state uses the same point.
+// WindowOptions::first_estimate_jacobians, off by default: it needs first
+// estimates close to the final ones, and EVO's keyframes still move metres
+// after their first solve (docs/vo.md, "The keyframe window").
 
 #include <ceres/ceres.h>
 

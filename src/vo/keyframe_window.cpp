@@ -312,8 +312,10 @@ struct KeyframeWindow::Impl {
     return st;
   }
 
-  // Features anchored in `old` that a later keyframe in the window saw move
-  // their anchor to the first such keyframe, at the depth the window
+  // WindowOptions::hand_over_anchors (off by default: on the rendered street
+  // the window swung with it). Features anchored in `old` that the newest
+  // keyframe still sees (their track goes on) move their anchor to the first
+  // later keyframe that saw them, at the depth the window
   // estimates now, and keep their later observations; only the old anchor's
   // own view is dropped (not marginalised: the depth stays a state, and a
   // prior on depths would join them all). Marginalising the depth instead
@@ -322,8 +324,12 @@ struct KeyframeWindow::Impl {
   // it (KeyframeWindowMarginalisation: 0.9 sigma off the full window after
   // one keyframe, 0.01 sigma when those links are left out of both).
   void hand_over_anchors(const Keyframe& old) {
+    const Keyframe& newest = *kfs.back();
     for (auto& [id, f] : features) {
       if (f.anchor_seq != old.seq) continue;
+      // A track the newest keyframe lost never comes back: marginalised
+      // whole, it keeps all its information.
+      if (newest.obs.count(id) == 0) continue;
       const Eigen::Vector3d X = world_point(f);
       for (std::size_t k = 1; k < kfs.size(); ++k) {
         if (kfs[k]->seq < f.min_seq) continue;

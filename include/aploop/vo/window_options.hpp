@@ -47,22 +47,25 @@ struct WindowOptions {
   /// prior); true re-anchors it at the next keyframe that saw it and keeps
   /// those observations (VINS-Mono's depth shift, which counts them twice).
   bool reanchor_on_used_observations = false;
-  /// A feature whose anchor keyframe is marginalised and that a later
-  /// keyframe in the window saw: true moves its anchor there (its depth
-  /// stays a state, its later observations stay residuals, only the old
-  /// anchor's view is dropped); false marginalises its depth and starts it
-  /// again (the links between its observations before and after are lost).
-  /// Before reanchor_on_used_observations.
-  bool hand_over_anchors = true;
+  /// A feature whose anchor keyframe is marginalised while the newest
+  /// keyframe still tracks it: true moves its anchor to the next keyframe
+  /// that saw it (its depth stays a state, its later observations stay
+  /// residuals, only the old anchor's view is dropped); false (default)
+  /// marginalises its depth and starts it again, which loses the links
+  /// between its observations before and after. Off: on urban canyon seed 2
+  /// the along-track error swung by +-15 m with it (docs/benchmarks.md).
+  bool hand_over_anchors = false;
   /// Diagnosis (issue 14, the scale shrink): false replaces the
   /// marginalisation prior by holding the oldest kept keyframe fixed.
   bool marginalisation_prior = true;
   /// First-estimate Jacobians: every residual on a keyframe that is in the
   /// marginalisation prior takes its Jacobians at the state the keyframe had
   /// when it entered the prior, as the prior does (first_estimate_cost.hpp).
-  /// false: re-linearised wherever the solver goes (as VINS-Mono), which
-  /// gives the window information along the visual scale it does not have.
-  bool first_estimate_jacobians = true;
+  /// On a solved synthetic window this keeps the full problem's solution
+  /// (0.01 sigma, against 0.27 re-linearised). Off by default: EVO's
+  /// keyframes still move 0.4-2.5 m after their first solve, and Jacobians
+  /// frozen there made urban canyon seed 2 drift 24.5 % instead of 13.5 %.
+  bool first_estimate_jacobians = false;
   int iterations = 6;  ///< Levenberg-Marquardt iterations per solve.
   /// Levenberg-Marquardt's first trust region radius (the inverse of its
   /// first damping) in every solve. Ceres's default, 1e4, damps each step by
