@@ -210,8 +210,10 @@ int main(int argc, char** argv) try {
                    "                                    0 = off, the default)\n"
                    "       [--init-attempts N]  (consecutive initialisation attempts that must\n"
                    "                             agree; 2 = the rule before issue 14's fix)\n"
-                   "       [--no-fej]  (no first-estimate Jacobians: re-linearise everywhere)\n"
-                   "       [--no-handover]  (restart a feature whose anchor is marginalised)\n"
+                   "       [--fej | --no-fej]  (first-estimate Jacobians for the prior's states;\n"
+                   "                           off by default)\n"
+                   "       [--handover | --no-handover]  (move the anchor of a tracked feature\n"
+                   "                                      whose anchor is marginalised; off)\n"
                    "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
                    "       [--no-prior]  (no marginalisation prior: the oldest keyframe fixed)\n"
                    "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
@@ -253,6 +255,10 @@ int main(int argc, char** argv) try {
       window.reanchor_on_used_observations = true;
     } else if (a == "--init-max-scale-sigma" && i + 1 < argc) {
       window.init_max_scale_sigma = std::stod(argv[++i]);
+    } else if (a == "--fej") {
+      window.first_estimate_jacobians = true;
+    } else if (a == "--handover") {
+      window.hand_over_anchors = true;
     } else if (a == "--no-handover") {
       window.hand_over_anchors = false;
     } else if (a == "--no-fej") {
