@@ -214,7 +214,8 @@ int main(int argc, char** argv) try {
                    "                           off by default)\n"
                    "       [--handover | --no-handover]  (move the anchor of a tracked feature\n"
                    "                                      whose anchor is marginalised; off)\n"
-                   "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
+                   "       [--reanchor | --no-reanchor]  (VINS-Mono's depth shift at a\n"
+                   "                                      marginalisation; on by default)\n"
                    "       [--no-prior]  (no marginalisation prior: the oldest keyframe fixed)\n"
                    "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
                    "       [--trust-region R]  (its first trust region radius)\n"
@@ -253,6 +254,8 @@ int main(int argc, char** argv) try {
       window.marginalisation_prior = false;
     } else if (a == "--reanchor") {
       window.reanchor_on_used_observations = true;
+    } else if (a == "--no-reanchor") {
+      window.reanchor_on_used_observations = false;
     } else if (a == "--init-max-scale-sigma" && i + 1 < argc) {
       window.init_max_scale_sigma = std::stod(argv[++i]);
     } else if (a == "--fej") {

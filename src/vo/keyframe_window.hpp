@@ -12,10 +12,12 @@
 // marginalised (marginalisation.hpp) together with the depths anchored in
 // it. Ceres stays in the .cpp.
 //
-// A feature whose anchor is marginalised is not re-anchored on the
-// observations the prior already holds (that would count them twice, as
-// VINS-Mono's depth shift does): it starts again at the next keyframe that
-// sees it, with its depth taken from the current estimate.
+// A feature whose anchor is marginalised is re-anchored at the next
+// keyframe that saw it and keeps its observations, which the prior holds as
+// well (VINS-Mono's depth shift: counted twice), by default; starting it
+// again instead (WindowOptions::reanchor_on_used_observations = false) is
+// consistent but cuts the links between its observations before and after,
+// and drifted twice as much on the urban canyon.
 
 #include <Eigen/Geometry>
 #include <cstdint>

@@ -77,13 +77,14 @@ std::vector<KeyframeInput> street_keyframes(int count) {
   return out;
 }
 
-// A window solved to convergence; by default with exact marginalisation
-// (no anchor hand-over: the depths anchored in the marginalised keyframe go
-// into the prior with all their observations).
+// A window solved to convergence with exact marginalisation (no anchor
+// hand-over, no depth shift: the depths anchored in the marginalised
+// keyframe go into the prior with all their observations, once).
 WindowOptions solved_window(int size, bool first_estimates = true, bool hand_over = false) {
   WindowOptions o;
   o.first_estimate_jacobians = first_estimates;
   o.hand_over_anchors = hand_over;
+  o.reanchor_on_used_observations = false;
   o.size = size;
   o.iterations = 100;  // to convergence: the test is about the prior, not the solver's cap
   return o;
@@ -271,14 +272,21 @@ TEST_F(KeyframeWindowMarginalisation, AnchorHandOverKeepsTheScaleOfTheFeaturesLi
                            solved_window(kSize)};
   KeyframeWindow handed{street_body_cam(), Eigen::Vector3d(0, 0, -street::kG),
                         solved_window(kSize, true, true)};
+  WindowOptions shift = solved_window(kSize);
+  shift.reanchor_on_used_observations = true;  // VINS-Mono's depth shift, for the record
+  KeyframeWindow shifted{street_body_cam(), Eigen::Vector3d(0, 0, -street::kG), shift};
   feed(full_, inputs_, 0, kSize + 2, imu_);
   feed(restarted, inputs_, 0, kSize + 2, imu_);
   feed(handed, inputs_, 0, kSize + 2, imu_);
+  feed(shifted, inputs_, 0, kSize + 2, imu_);
   const StateGap r = worst_gap(restarted, full_, 2), h = worst_gap(handed, full_, 2);
   print("restarted features against the full window", r);
   print("handed-over anchors against the full window", h);
+  print("depth shift (observations counted twice) against the full window",
+        worst_gap(shifted, full_, 2));
   std::cout << "  in the full window's sigmas: " << mahalanobis_gap(restarted, full_, 2)
-            << " (restarted), " << mahalanobis_gap(handed, full_, 2) << " (handed over)\n";
+            << " (restarted), " << mahalanobis_gap(handed, full_, 2) << " (handed over), "
+            << mahalanobis_gap(shifted, full_, 2) << " (depth shift)\n";
   EXPECT_LT(h.position, 0.5 * r.position);
   EXPECT_LT(h.velocity, 0.5 * r.velocity);
 }

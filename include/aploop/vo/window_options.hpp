@@ -42,11 +42,17 @@ struct WindowOptions {
   double bearing_sigma_rad = 0.006;
   double huber_sigmas = 2.0;    ///< Huber loss threshold, in sigmas.
   double outlier_sigmas = 6.0;  ///< Observations further off after a solve are dropped.
-  /// A feature whose anchor keyframe is marginalised: false starts it
-  /// again at the next new keyframe (its older observations are in the
-  /// prior); true re-anchors it at the next keyframe that saw it and keeps
-  /// those observations (VINS-Mono's depth shift, which counts them twice).
-  bool reanchor_on_used_observations = false;
+  /// A feature whose anchor keyframe is marginalised: true (default)
+  /// re-anchors it at the next keyframe that saw it and keeps those
+  /// observations (VINS-Mono's depth shift, which counts them twice: they
+  /// are in the prior too); false starts it again at the next new keyframe,
+  /// which loses every link between its observations before and after
+  /// (0.9 sigma off the full problem after one keyframe on the synthetic
+  /// street, KeyframeWindowMarginalisation). On by default since session 3
+  /// of issue 14: urban canyon 11.7 / 12.4 -> 4.5 / 6.1 %, indoor 1.35 ->
+  /// 0.85 %, office 1.24 -> 1.27 % (seed 1; urban 1 and 2), at 3-4x the
+  /// solve time (docs/benchmarks.md, EVO).
+  bool reanchor_on_used_observations = true;
   /// A feature whose anchor keyframe is marginalised while the newest
   /// keyframe still tracks it: true moves its anchor to the next keyframe
   /// that saw it (its depth stays a state, its later observations stay
