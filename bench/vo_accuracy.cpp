@@ -208,7 +208,14 @@ int main(int argc, char** argv) try {
                    "       [--init-max-scale-sigma F]  (the window's initialisation: largest\n"
                    "                                    scale change under an accelerometer bias;\n"
                    "                                    0 = off, the default)\n"
-                   "       [--reanchor]  (VINS-Mono's depth shift at a marginalisation)\n"
+                   "       [--init-attempts N]  (consecutive initialisation attempts that must\n"
+                   "                             agree; 2 = the rule before issue 14's fix)\n"
+                   "       [--fej | --no-fej]  (first-estimate Jacobians for the prior's states;\n"
+                   "                           off by default)\n"
+                   "       [--handover | --no-handover]  (move the anchor of a tracked feature\n"
+                   "                                      whose anchor is marginalised; off)\n"
+                   "       [--reanchor | --no-reanchor]  (VINS-Mono's depth shift at a\n"
+                   "                                      marginalisation; on by default)\n"
                    "       [--no-prior]  (no marginalisation prior: the oldest keyframe fixed)\n"
                    "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
                    "       [--trust-region R]  (its first trust region radius)\n"
@@ -247,8 +254,20 @@ int main(int argc, char** argv) try {
       window.marginalisation_prior = false;
     } else if (a == "--reanchor") {
       window.reanchor_on_used_observations = true;
+    } else if (a == "--no-reanchor") {
+      window.reanchor_on_used_observations = false;
     } else if (a == "--init-max-scale-sigma" && i + 1 < argc) {
       window.init_max_scale_sigma = std::stod(argv[++i]);
+    } else if (a == "--fej") {
+      window.first_estimate_jacobians = true;
+    } else if (a == "--handover") {
+      window.hand_over_anchors = true;
+    } else if (a == "--no-handover") {
+      window.hand_over_anchors = false;
+    } else if (a == "--no-fej") {
+      window.first_estimate_jacobians = false;
+    } else if (a == "--init-attempts" && i + 1 < argc) {
+      window.init_agreement_attempts = std::stoi(argv[++i]);
     } else if (a == "--init-seconds" && i + 1 < argc) {
       window.init_min_s = std::stod(argv[++i]);
     } else if (a == "--min-parallax" && i + 1 < argc) {

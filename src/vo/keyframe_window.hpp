@@ -12,10 +12,12 @@
 // marginalised (marginalisation.hpp) together with the depths anchored in
 // it. Ceres stays in the .cpp.
 //
-// A feature whose anchor is marginalised is not re-anchored on the
-// observations the prior already holds (that would count them twice, as
-// VINS-Mono's depth shift does): it starts again at the next keyframe that
-// sees it, with its depth taken from the current estimate.
+// A feature whose anchor is marginalised is re-anchored at the next
+// keyframe that saw it and keeps its observations, which the prior holds as
+// well (VINS-Mono's depth shift: counted twice), by default; starting it
+// again instead (WindowOptions::reanchor_on_used_observations = false) is
+// consistent but cuts the links between its observations before and after,
+// and drifted twice as much on the urban canyon.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -63,6 +65,17 @@ class KeyframeWindow {
   WindowSolveStats add(double t, const NavState& guess,
                        const std::vector<KeyframeObservation>& observations,
                        std::span<const ImuSample> imu, bool solve = true);
+
+  /// Solves the window again as it stands (no keyframe added, nothing
+  /// marginalised): for tests and diagnosis.
+  WindowSolveStats solve();
+
+  /// The Gauss-Newton information of the window's problem at its current
+  /// estimate (every residual, the priors included), over the keyframes'
+  /// states [dphi (R Exp(dphi)), p, v, bg, ba], 15 per keyframe, oldest
+  /// first, with the inverse depths eliminated (Schur complement). Its
+  /// inverse is the states' covariance. For tests and diagnosis.
+  [[nodiscard]] Eigen::MatrixXd information();
 
   [[nodiscard]] bool empty() const;
   [[nodiscard]] std::size_t size() const;

@@ -42,14 +42,36 @@ struct WindowOptions {
   double bearing_sigma_rad = 0.006;
   double huber_sigmas = 2.0;    ///< Huber loss threshold, in sigmas.
   double outlier_sigmas = 6.0;  ///< Observations further off after a solve are dropped.
-  /// A feature whose anchor keyframe is marginalised: false starts it
-  /// again at the next new keyframe (its older observations are in the
-  /// prior); true re-anchors it at the next keyframe that saw it and keeps
-  /// those observations (VINS-Mono's depth shift, which counts them twice).
-  bool reanchor_on_used_observations = false;
+  /// A feature whose anchor keyframe is marginalised: true (default)
+  /// re-anchors it at the next keyframe that saw it and keeps those
+  /// observations (VINS-Mono's depth shift, which counts them twice: they
+  /// are in the prior too); false starts it again at the next new keyframe,
+  /// which loses every link between its observations before and after
+  /// (0.9 sigma off the full problem after one keyframe on the synthetic
+  /// street, KeyframeWindowMarginalisation). On by default since session 3
+  /// of issue 14: urban canyon 11.7 / 12.4 -> 4.5 / 6.1 %, indoor 1.35 ->
+  /// 0.85 %, office 1.24 -> 1.27 % (seed 1; urban 1 and 2), at 3-4x the
+  /// solve time (docs/benchmarks.md, EVO).
+  bool reanchor_on_used_observations = true;
+  /// A feature whose anchor keyframe is marginalised while the newest
+  /// keyframe still tracks it: true moves its anchor to the next keyframe
+  /// that saw it (its depth stays a state, its later observations stay
+  /// residuals, only the old anchor's view is dropped); false (default)
+  /// marginalises its depth and starts it again, which loses the links
+  /// between its observations before and after. Off: on urban canyon seed 2
+  /// the along-track error swung by +-15 m with it (docs/benchmarks.md).
+  bool hand_over_anchors = false;
   /// Diagnosis (issue 14, the scale shrink): false replaces the
   /// marginalisation prior by holding the oldest kept keyframe fixed.
   bool marginalisation_prior = true;
+  /// First-estimate Jacobians: every residual on a keyframe that is in the
+  /// marginalisation prior takes its Jacobians at the state the keyframe had
+  /// when it entered the prior, as the prior does (first_estimate_cost.hpp).
+  /// On a solved synthetic window this keeps the full problem's solution
+  /// (0.01 sigma, against 0.27 re-linearised). Off by default: EVO's
+  /// keyframes still move 0.4-2.5 m after their first solve, and Jacobians
+  /// frozen there made urban canyon seed 2 drift 24.5 % instead of 13.5 %.
+  bool first_estimate_jacobians = false;
   int iterations = 6;  ///< Levenberg-Marquardt iterations per solve.
   /// Levenberg-Marquardt's first trust region radius (the inverse of its
   /// first damping) in every solve. Ceres's default, 1e4, damps each step by
@@ -64,10 +86,15 @@ struct WindowOptions {
   /// keyframes span at least init_min_s seconds.
   int init_keyframes = 5;
   double init_min_s = 2.0;
-  /// ... and when its scale agrees with the previous attempt's within this
-  /// fraction (a linear solve over a short, weakly excited stretch can be
-  /// tens of percent off; two agreeing attempts rarely are).
+  /// ... and when the scales of the last init_agreement_attempts attempts
+  /// (consecutive keyframes) all lie within this fraction of the newest (a
+  /// linear solve over a short, weakly excited stretch can be tens of
+  /// percent off). Two attempts were not enough: on urban canyon seed 2 each
+  /// new keyframe raised the scale 4-5 %, so every pair "agreed" while the
+  /// scale was still 33 % low; over three, a steady rise must stay below
+  /// half the band.
   double init_agreement = 0.05;
+  int init_agreement_attempts = 3;
   /// Accepted when the free gravity magnitude of the linear solve is within
   /// this of ViInitOptions::gravity [m/s^2] (a check that scale and gravity
   /// were observable).
