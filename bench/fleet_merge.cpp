@@ -113,13 +113,29 @@ double position_error(const Sim3& estimate, const Sim3& T_world_ref, const Robot
 // Per run and session, where the time between the overlap and the merge
 // goes (--timeline): the first verified match that agrees with the truth
 // (with any session, and with one already merged, i.e. a hypothesis), and
-// how many true and false (off the truth by more than 5 deg or 10 % scale)
-// matches with merged sessions came before the merge.
+// how many true and false matches with merged sessions came before the
+// merge. A match is false when it is off the truth by more than 5 deg, 10 %
+// scale or 0.5 m where it puts the keyframe (the wrong-merge bound; an
+// earlier version tested rotation and scale only, and counted a look-alike
+// room at a similar heading as true). Hypotheses count from both sides: the
+// session's own new keyframes, and merged sessions' new keyframes matching
+// one of its held keyframes (most of a look-alike room's hypotheses).
 struct Timeline {
   double first_true_any = NAN, first_true_merged = NAN;
   int true_merged = 0, false_merged = 0, true_any = 0;
   int keyframes_before_merge = 0;
 };
+
+// Whether a verified match T_other_this of keyframe `kf` (of session `self`)
+// agrees with the truth (see Timeline).
+bool true_match(const Sim3& T_other_this, const RobotTruth& self, const RobotTruth& other,
+                const fleet::Keyframe& kf) {
+  const Sim3 T_true = other.T_world_odom.inverse() * self.T_world_odom;
+  const fleet::Sim3Difference d = difference(T_true, T_other_this);
+  const Eigen::Vector3d cam = kf.T_odom_cam().translation();
+  const double metres = other.T_world_odom.scale * (T_true * cam - T_other_this * cam).norm();
+  return d.rotation_rad * kDeg < 5 && d.log_scale < 0.1 && metres < 0.5;
+}
 
 struct RunResult {
   std::string world;
@@ -225,9 +241,7 @@ RunResult merge(const std::string& world, unsigned seed, bool e2e, Robots& robot
       ++tl.keyframes_before_merge;
       for (const fleet::VerifiedMatch& m : added.matches) {
         if (!truth.count(m.other)) continue;
-        const Sim3 T_true = truth.at(m.other)->T_world_odom.inverse() * truth.at(key)->T_world_odom;
-        const fleet::Sim3Difference d = difference(T_true, m.T_other_this);
-        const bool ok = d.rotation_rad * kDeg < 5 && d.log_scale < 0.1;
+        const bool ok = true_match(m.T_other_this, *truth.at(key), *truth.at(m.other), kf);
         if (ok && std::isnan(tl.first_true_any)) tl.first_true_any = kf.stamp;
         tl.true_any += ok;
         if (!merged_before.count(m.other)) continue;
@@ -235,6 +249,16 @@ RunResult merge(const std::string& world, unsigned seed, bool e2e, Robots& robot
         (ok ? tl.true_merged : tl.false_merged) += 1;
       }
     }
+    // A merged session's keyframe matching a held keyframe of a session
+    // not merged yet: a hypothesis for that session too.
+    if (merged_before.count(key) && truth.count(key))
+      for (const fleet::VerifiedMatch& m : added.matches) {
+        if (m.other == ref_key || merged_before.count(m.other) || !truth.count(m.other)) continue;
+        Timeline& tl = out.timeline[m.other.str()];
+        const bool ok = true_match(m.T_other_this, *truth.at(key), *truth.at(m.other), kf);
+        if (ok && std::isnan(tl.first_true_merged)) tl.first_true_merged = kf.stamp;
+        (ok ? tl.true_merged : tl.false_merged) += 1;
+      }
     positions[{kf.robot, kf.session}].push_back(kf.T_odom_body.translation());
     for (const auto& f : merger.frames()) {
       if (!f.merged || !truth.count(f.key)) continue;

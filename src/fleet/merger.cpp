@@ -273,6 +273,8 @@ std::optional<Merger::Constraint> Merger::verify(std::size_t query, std::size_t 
   c.b = slots_[query]->session;
   c.cam_a = T_t.translation();
   c.cam_b = T_q.translation();
+  c.id_a = t.id;
+  c.id_b = q.id;
   c.T_a_b = r.T_a_b;
   for (int i : r.inliers) c.pairs.push_back(pairs[static_cast<std::size_t>(i)]);
   c.stamp = std::max(q.stamp, t.stamp);
@@ -390,7 +392,8 @@ void Merger::resolve(AddResult& result, double stamp) {
       Eigen::Vector3d own;           // u's keyframe camera, u's frame
       Eigen::Vector3d other_common;  // the merged side's keyframe camera, common frame
       double stamp;
-      double depth;  // scene depth, common units
+      double depth;          // scene depth, common units
+      std::uint64_t own_id;  // u's keyframe
     };
     std::map<std::size_t, std::vector<Hypothesis>> hypotheses;
     for (const Constraint& c : pending_) {
@@ -399,11 +402,11 @@ void Merger::resolve(AddResult& result, double stamp) {
       if (a.frame.merged && !b.frame.merged) {
         hypotheses[c.b].push_back({a.frame.T_common_session * c.T_a_b, c.cam_b,
                                    a.frame.T_common_session * c.cam_a, c.stamp,
-                                   a.frame.T_common_session.scale * c.depth_a});
+                                   a.frame.T_common_session.scale * c.depth_a, c.id_b});
       } else if (b.frame.merged && !a.frame.merged) {
         hypotheses[c.a].push_back({b.frame.T_common_session * c.T_a_b.inverse(), c.cam_a,
                                    b.frame.T_common_session * c.cam_b, c.stamp,
-                                   b.frame.T_common_session.scale * c.depth_b});
+                                   b.frame.T_common_session.scale * c.depth_b, c.id_a});
       }
     }
     counters_.hypotheses = 0;
@@ -420,11 +423,22 @@ void Merger::resolve(AddResult& result, double stamp) {
                                          std::min(hs[i].depth, hs[j].depth));
           size[i] += agree[i][j];
         }
-      // The largest cluster whose centre disagrees with i's.
+      // A cluster's support: how many of u's keyframes it places (the
+      // places on u's path that back it; several matches of one keyframe
+      // are one place seen again, see `dominance`).
+      std::vector<std::size_t> support(n, 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<std::uint64_t> ids;
+        for (std::size_t j = 0; j < n; ++j)
+          if (agree[i][j]) ids.push_back(hs[j].own_id);
+        std::sort(ids.begin(), ids.end());
+        support[i] = static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
+      }
+      // The best supported cluster whose centre disagrees with i's.
       const auto largest_conflicting = [&](std::size_t i) {
         std::size_t largest = 0;
         for (std::size_t k = 0; k < n; ++k)
-          if (!agree[i][k]) largest = std::max(largest, size[k]);
+          if (!agree[i][k]) largest = std::max(largest, support[k]);
         return largest;
       };
       std::optional<std::size_t> best;
@@ -447,11 +461,12 @@ void Merger::resolve(AddResult& result, double stamp) {
         if (!partner) continue;
         // A place that repeats (a symmetric room, a copied one) gives a
         // second, self-consistent cluster: merge only when this cluster
-        // outnumbers every conflicting one by `dominance`.
+        // has `dominance` times the support of every conflicting one.
         const std::size_t conflicting = largest_conflicting(i);
-        if (static_cast<double>(size[i]) < options_.dominance * static_cast<double>(conflicting))
+        if (static_cast<double>(support[i]) < options_.dominance * static_cast<double>(conflicting))
           continue;
-        if (!best || size[i] > size[*best]) {
+        if (!best || support[i] > support[*best] ||
+            (support[i] == support[*best] && size[i] > size[*best])) {
           best = i;
           best_partner = *partner;
         }
@@ -462,14 +477,16 @@ void Merger::resolve(AddResult& result, double stamp) {
           // conflicts with it (how the slow office merges were found).
           std::size_t big = 0;
           for (std::size_t i = 0; i < n; ++i)
-            if (size[i] > size[big]) big = i;
+            if (support[i] > support[big]) big = i;
           const std::size_t conflicting = largest_conflicting(big);
           double latest = 0;
           for (const Hypothesis& h : hs) latest = std::max(latest, h.stamp);
-          APLOOP_LOG(debug, "merger: " + sessions_[u].frame.key.str() + " waits at t = " +
-                                std::to_string(latest) + ": " + std::to_string(n) +
-                                " hypotheses, largest cluster " + std::to_string(size[big]) +
-                                ", conflicting " + std::to_string(conflicting));
+          APLOOP_LOG(debug, "merger: " + sessions_[u].frame.key.str() +
+                                " waits at t = " + std::to_string(latest) + ": " +
+                                std::to_string(n) + " hypotheses, best cluster " +
+                                std::to_string(size[big]) + " from " +
+                                std::to_string(support[big]) + " keyframes, conflicting " +
+                                std::to_string(conflicting) + " keyframes");
         }
         continue;
       }
@@ -477,7 +494,7 @@ void Merger::resolve(AddResult& result, double stamp) {
       const Hypothesis& y = hs[best_partner];
       APLOOP_LOG(debug, "merger: " + sessions_[u].frame.key.str() + " cluster of " +
                             std::to_string(size[*best]) + " of " + std::to_string(n) +
-                            " hypotheses");
+                            " hypotheses, from " + std::to_string(support[*best]) + " keyframes");
       // Merged now, by the keyframe being added: its stamp is when the
       // evidence was complete (the two hypotheses' own stamps can be much
       // earlier when the dominance rule made the cluster wait).

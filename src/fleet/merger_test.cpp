@@ -188,6 +188,74 @@ TEST(Merger, ASimilarLookingRoomDoesNotMergeAWrongFrame) {
   EXPECT_GT(merger.counters().rejected_inconsistent, 0u);
 }
 
+// A look-alike room that one robot passes once but the others revisit: b
+// sees, for its first 1.5 s, what a sees at another place (as in the test
+// above), then nothing in common with a until `true_from`. Meanwhile a
+// circles past that place again and again, and each of its keyframes there
+// matches b's few held look-alike keyframes once more: many hypotheses of
+// one wrong frame, from 3-4 of b's keyframes. When b's true views come, the
+// true frame has to outweigh the wrong one by the places on b's path that
+// back it, not by how often the merged robot saw the look-alike place (the
+// bench's slow merges waited for that: a wrong cluster of 17-25 hypotheses
+// from 3-5 keyframes).
+struct RevisitedLookAlike {
+  std::optional<double> merged_stamp;
+  std::size_t wrong_hypotheses = 0;  ///< a's verified matches with b before true_from.
+  double worst_rotation_deg = 0, worst_translation_m = 0;  ///< While merged.
+};
+
+RevisitedLookAlike revisited_look_alike(double true_from, double end) {
+  World& w = world();
+  const SyntheticRobot a =
+      robot("wheelpi1", 1, circle({-1.2, 0}, 1.0, 0.5, 0, 0.3), 0, end, frame(0.0, {0, 0, 0}, 1.0));
+  SyntheticRobot b = robot("wheelpi2", 1, circle({1.2, 0.3}, 1.0, 0.5, 2.0, 0.3), 0, end,
+                           frame(1.0, {0.5, 0.5, 0.3}, 0.7));
+  Eigen::Isometry3d T_seen_true = Eigen::Isometry3d::Identity();
+  T_seen_true.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_seen_true.translation() = Eigen::Vector3d(-2.4, 0, 0);
+  b.aliases.push_back({0, 1.5, T_seen_true});
+  std::vector<Keyframe> b_kfs;
+  for (const Keyframe& kf : synthetic_keyframes(w.spec.scene, w.landmarks, b, w.camera, 2))
+    if (kf.stamp <= 1.5 || kf.stamp >= true_from) b_kfs.push_back(kf);
+  RevisitedLookAlike out;
+  Merger merger;
+  for (const Keyframe& kf :
+       interleave({synthetic_keyframes(w.spec.scene, w.landmarks, a, w.camera, 1), b_kfs})) {
+    const AddResult r = merger.add(kf);
+    if (kf.robot == "wheelpi1" && kf.stamp < true_from)
+      for (const VerifiedMatch& m : r.matches) out.wrong_hypotheses += m.other.robot == "wheelpi2";
+    if (const auto f = merger.frame({"wheelpi2", 1}); f && f->merged) {
+      const FrameError e = frame_error(f->T_common_session, a, b);
+      out.worst_rotation_deg = std::max(out.worst_rotation_deg, e.rotation_deg);
+      out.worst_translation_m = std::max(out.worst_translation_m, e.translation_m);
+      out.merged_stamp = f->merged_stamp;
+    }
+  }
+  return out;
+}
+
+TEST(Merger, ALookAlikePlaceSeenAgainAndAgainDoesNotDelayTheTrueFrame) {
+  // a passes the look-alike place for 20 s; b's true views from 20 s on.
+  // Counting hypotheses instead of b's keyframes, this waited 19.6 s (39.6 s
+  // with the sequence run to 40 s; 11.7 s with true views from 12 s).
+  const RevisitedLookAlike r = revisited_look_alike(20.0, 28.0);
+  EXPECT_GE(r.wrong_hypotheses, 20u) << "a did not match b's look-alike keyframes again";
+  ASSERT_TRUE(r.merged_stamp) << "b never merged";
+  EXPECT_GE(*r.merged_stamp, 20.0);
+  EXPECT_LT(*r.merged_stamp - 20.0, 5.0) << "issue 13's goal: merged within 5 s of the overlap";
+  EXPECT_LT(r.worst_rotation_deg, 1.0);
+  EXPECT_LT(r.worst_translation_m, 0.1);
+}
+
+TEST(Merger, ALookAlikePlaceSeenAgainAndAgainStillCannotMergeAlone) {
+  // The same wrong cluster, grown by a's revisits, with no true views of b
+  // at all: b must stay unmerged (one place on b's path places nothing).
+  const RevisitedLookAlike r = revisited_look_alike(1e9, 26.0);
+  EXPECT_GE(r.wrong_hypotheses, 30u);
+  EXPECT_FALSE(r.merged_stamp) << "merged from the look-alike place alone at t = "
+                               << r.merged_stamp.value_or(0);
+}
+
 // A room whose two halves look alike: for its first 8 s every view of b
 // holds, beside its true features, the view from a place rotated by 180
 // degrees (a point-symmetric room). Both the true and the symmetric frame

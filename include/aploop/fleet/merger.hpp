@@ -16,10 +16,10 @@
 //   session's frame. A session is first accepted only when two verified
 //   matches from places at least min_independent_distance apart (on both
 //   robots' paths) agree on the same frame, and that cluster of agreeing
-//   hypotheses outnumbers any conflicting cluster (dominance): one
-//   similar-looking place cannot place a robot, and a room that looks alike
-//   as a whole (symmetric walls) blocks the merge until the evidence is
-//   lopsided.
+//   hypotheses covers more of the robot's keyframes than any conflicting
+//   cluster (dominance): one similar-looking place cannot place a robot,
+//   and a room that looks alike as a whole (symmetric walls) blocks the
+//   merge until the evidence is lopsided.
 // Robots joining late are merged when they first overlap; a robot that
 // leaves keeps its frame and map; a restart (new session id) is a new
 // unknown, merged again like a new robot (its earlier sessions' keyframes
@@ -67,9 +67,15 @@ struct MergerOptions {
   /// far apart on both robots' paths, as a multiple of the scene depth.
   double min_independent_distance = 0.5;
   /// A session's frame is accepted only when the agreeing cluster has at
-  /// least this many times the members of any conflicting cluster (a
-  /// symmetric or repeated room gives a consistent wrong cluster).
-  double dominance = 2.0;
+  /// least this many times the support of any conflicting cluster (a
+  /// symmetric or repeated room gives a consistent wrong cluster). Support
+  /// is the number of distinct keyframes of the unmerged session among the
+  /// cluster's hypotheses, not the number of hypotheses: every merged
+  /// keyframe that later sees a look-alike place matches the same few held
+  /// keyframes of the robot that passed it again, which adds hypotheses but
+  /// no new place on that robot's path (measured: the wrong clusters that
+  /// delayed the bench's slow merges had 17-25 hypotheses from 3-5 keyframes).
+  double dominance = 1.5;
   /// Once a session is merged, verify its keyframes against others only
   /// every this many keyframes (the constraints keep the graph up to date;
   /// verifying every keyframe costs time and adds little).
@@ -189,6 +195,7 @@ class Merger {
     /// The two keyframes' camera positions, each in its session's frame (the
     /// keyframes themselves may be dropped by the memory bound meanwhile).
     Eigen::Vector3d cam_a = Eigen::Vector3d::Zero(), cam_b = Eigen::Vector3d::Zero();
+    std::uint64_t id_a = 0, id_b = 0;  ///< The two keyframes' ids.
     Sim3 T_a_b;
     std::vector<PointPair> pairs;
     double stamp = 0;
