@@ -516,10 +516,11 @@ std::string summary(const std::vector<double>& v, int digits = 2) {
 int main(int argc, char** argv) {
   CLI::App app{"Fleet map merging: frame errors, merged-map error, time to merge (issue 13)"};
   std::string out_dir, worlds_arg = "office,indoor";
-  int runs = 100, e2e_runs = 1;
+  int runs = 100, e2e_runs = 1, first_seed = 1;
   double duration = 40, e2e_duration = 24, rate_hz = 30;
   app.add_option("--out", out_dir, "Output folder (results.md, map PNGs)")->required();
   app.add_option("--runs", runs, "Synthetic seeded runs per world (with distractor rooms)");
+  app.add_option("--first-seed", first_seed, "Seed of the first synthetic run (to rerun one)");
   app.add_option("--e2e-runs", e2e_runs, "End-to-end runs per world (render + EVO); 0 = none");
   app.add_option("--duration", duration, "Synthetic sequence length [s]");
   app.add_option("--e2e-duration", e2e_duration, "End-to-end sequence length [s]");
@@ -547,7 +548,7 @@ int main(int argc, char** argv) {
       const WorldData w = make_world(world);
       std::cerr << world << ": " << w.landmarks.positions.size() << " landmarks\n";
       std::vector<RunResult> results;
-      for (int s = 1; s <= runs; ++s) {
+      for (int s = first_seed; s < first_seed + runs; ++s) {
         Robots robots = synthetic_robots(w, static_cast<unsigned>(s), true, duration);
         results.push_back(merge(world, static_cast<unsigned>(s), false, robots));
         for (const RobotTruth& t : robots.truth) {
@@ -562,7 +563,7 @@ int main(int argc, char** argv) {
                  << x.true_any << ',' << x.true_merged << ',' << x.false_merged << ','
                  << x.keyframes_before_merge << '\n';
         }
-        if (s == 1) {
+        if (s == first_seed) {
           std::map<std::string, std::vector<Eigen::Vector3d>> true_paths;
           for (const Plan& p : plans(world, duration))
             for (const auto& [t, T] : fleet::keyframe_poses(p.path, p.t0, p.t1, 0.05, 0.25, 15))
