@@ -196,7 +196,7 @@ TEST(Merger, ASimilarLookingRoomDoesNotMergeAWrongFrame) {
 // one wrong frame, from 3-4 of b's keyframes. When b's true views come, the
 // true frame has to outweigh the wrong one by the places on b's path that
 // back it, not by how often the merged robot saw the look-alike place (the
-// bench's slow merges waited for that: a wrong cluster of 17-25 hypotheses
+// bench's slow merges waited for that: a wrong cluster of 13-25 hypotheses
 // from 3-5 keyframes).
 struct RevisitedLookAlike {
   std::optional<double> merged_stamp;

@@ -74,7 +74,7 @@ struct MergerOptions {
   /// keyframe that later sees a look-alike place matches the same few held
   /// keyframes of the robot that passed it again, which adds hypotheses but
   /// no new place on that robot's path (measured: the wrong clusters that
-  /// delayed the bench's slow merges had 17-25 hypotheses from 3-5 keyframes).
+  /// delayed the bench's slow merges had 13-25 hypotheses from 3-5 keyframes).
   double dominance = 1.5;
   /// Once a session is merged, verify its keyframes against others only
   /// every this many keyframes (the constraints keep the graph up to date;
