@@ -8,12 +8,13 @@
 # against the truth (fleet compare) and the traffic per host (nftables
 # byte counters on each veth) and per keyframe topic (CDR payload, from the
 # merge summary). Needs root and nft (Debian: nftables).
-# Usage: bench/fleet_netns_faults.sh build/bin/aploop [LOSS=10] [CUT=10] [RATE=1]
+# Usage: bench/fleet_netns_faults.sh build/bin/aploop [LOSS=10] [CUT=10] [RATE=1] [WORLD=indoor]
 set -euo pipefail
 bin="$(realpath "$1")"
 loss="${2:-10}"
 cut="${3:-10}"
 rate="${4:-1}"
+world="${5:-indoor}"
 here="$(cd "$(dirname "$0")" && pwd)"
 # shellcheck source=../scripts/netns-hosts.sh
 source "$here/../scripts/netns-hosts.sh"
@@ -25,7 +26,7 @@ for h in 0 1 2 3; do netns_count "$h"; done
 if [ "$loss" -gt 0 ]; then for h in 1 2 3; do netns_loss "$h" "$loss"; done; fi
 duration=40
 wall=$(awk -v d="$duration" -v r="$rate" 'BEGIN { print d / r + 8 }')
-scenario=(--world indoor --seed 1 --duration "$duration" --rate "$rate" --quiet)
+scenario=(--world "$world" --seed 1 --duration "$duration" --rate "$rate" --quiet)
 start=$(date +%s.%N)
 ip netns exec "${NETNS_NAMES[0]}" "$bin" fleet merge --duration "$wall" --out "$tmp/merge.json" >"$tmp/merge.out" 2>"$tmp/merge.err" &
 merge=$!
@@ -48,7 +49,7 @@ wait "$merge"
 end=$(date +%s.%N)
 cat "$tmp/merge.out"
 secs=$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')
-echo "loss $loss %, cut $cut s, rate $rate, $secs s"
+echo "$world, loss $loss %, cut $cut s, rate $rate, $secs s"
 i=0
 for h in merge wheelpi1 wheelpi2 flypi; do
   read -r out in < <(netns_bytes $i)
