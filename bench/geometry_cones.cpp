@@ -252,6 +252,7 @@ std::uint64_t hash(const DirectionSet& d) {
 struct TableResult {
   std::map<std::string, Tally> thesis_pair, ours_pair;  // per ordered pair
   std::map<std::string, Tally> ours_class;  // ours, single view, per kind of pair (--breakdown)
+  std::map<std::string, Tally> fused_pair;  // ours, 10 views fused, per ordered pair (--breakdown)
   Tally thesis, ours, fused;
   std::map<std::string, PR> sem_touch, sem_support;
   /// The same against the relations among objects some view shows (an
@@ -336,7 +337,7 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
           return free;
         };
         if (auto c = cone(fused, ConeMethod::kFreeSpace, "fused", times.fused, times.fused_n)) {
-          result.fused.add(*c, acc.free);
+          result.fused.add(*c, acc.free), result.fused_pair[key].add(*c, acc.free);
         }
         for (std::size_t v = 0; v < single.size(); ++v) {
           const auto& s = single[v];
@@ -557,7 +558,7 @@ int main(int argc, char** argv) {
     Tally thesis_all, ours_all, fused_all, thesis_geo, ours_geo, fused_geo;
     std::map<std::string, PR> sem_touch, sem_support, seen_touch, seen_support;
     std::map<std::string, int> unseen;
-    std::map<std::string, Tally> ours_class, ours_every_pair;
+    std::map<std::string, Tally> ours_class, ours_every_pair, fused_every_pair;
     Times total;
     int failures = 0;
     for (std::size_t k = 0; k < worlds.size(); ++k) {
@@ -571,6 +572,7 @@ int main(int argc, char** argv) {
       }
       for (const auto& [key, t] : r.ours_class) ours_class[key] += t;
       for (const auto& [key, t] : r.ours_pair) ours_every_pair[key] += t;
+      for (const auto& [key, t] : r.fused_pair) fused_every_pair[key] += t;
       for (const auto& [key, pr] : r.sem_touch) sem_touch[key] += pr;
       for (const auto& [key, pr] : r.sem_support) sem_support[key] += pr;
       for (const auto& [key, pr] : r.seen_touch) seen_touch[key] += pr;
@@ -616,6 +618,14 @@ int main(int argc, char** argv) {
         const auto worst = by_misses(ours_every_pair);
         for (std::size_t k = 0; k < std::min<std::size_t>(30, worst.size()); ++k)
           worst[k].second.print(worst[k].first);
+        // Every pair the fused views miss (strict or relaxed), beside the
+        // same pair's single views: fusing should not lose what one view has.
+        std::cout << "Ours, 10 views fused, every pair missed (fused, then its single views):\n";
+        for (const auto& [key, t] : fused_every_pair) {
+          if (t.strict == t.n && t.relaxed == t.n) continue;
+          t.print("fused  " + key);
+          ours_every_pair[key].print("single " + key);
+        }
       }
     }
     if (!speed_only) {
