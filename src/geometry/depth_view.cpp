@@ -1,5 +1,6 @@
 #include "aploop/geometry/depth_view.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -60,6 +61,8 @@ std::optional<DepthView> DepthView::fit(const Cloud& cloud) {
   if (!(norm3 > 0)) return std::nullopt;
   v.P_ /= norm3;
   if ((v.P_ * cloud.points[0].cast<double>().homogeneous()).z() < 0) v.P_ = -v.P_;
+  // P_ = [M | m]: the centre C has M C + m = 0.
+  v.centre_ = -v.P_.leftCols<3>().partialPivLu().solve(v.P_.col(3));
   v.width_ = cloud.width;
   v.height_ = cloud.height;
   v.depth_.assign(std::size_t(cloud.width) * cloud.height, std::numeric_limits<float>::quiet_NaN());
@@ -80,6 +83,20 @@ std::optional<DepthView> DepthView::fit(const Cloud& cloud) {
 void DepthView::set_labels(const Cloud& cloud, const std::vector<std::uint32_t>& labels) {
   APLOOP_CHECK(labels.size() == cloud.size() && cloud.organized());
   for (std::size_t i = 0; i < cloud.size(); ++i) label_[cloud.pixel[i]] = labels[i];
+}
+
+std::optional<Measured> DepthView::measure(const Eigen::Vector3f& p) const {
+  const auto q = project(p);
+  if (!q) return std::nullopt;
+  const long u = std::lround(q->x()), v = std::lround(q->y());
+  if (u < 0 || v < 0 || u >= width_ || v >= height_) return std::nullopt;
+  const std::size_t px = std::size_t(v) * width_ + u;
+  const float d = depth_[px];
+  if (std::isnan(d)) return std::nullopt;
+  // Depth is linear along a ray from the centre: the point at depth d on
+  // the ray through p is C + (p - C) d / z.
+  const Eigen::Vector3d c = centre_ + (p.cast<double>() - centre_) * (d / q->z());
+  return Measured{q->z(), d, label_[px], c.cast<float>()};
 }
 
 Probe DepthView::probe(const Eigen::Vector3f& p, float margin) const {

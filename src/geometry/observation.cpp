@@ -7,6 +7,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/geometry/sensor_noise.hpp"
 #include "aploop/geometry/voxels.hpp"
 
 namespace aploop::geometry {
@@ -22,6 +23,8 @@ std::string ObserveOptions::validate(std::string_view owner) const {
   v.positive("voxel_size", voxel_size);
   v.positive("min_object_points", min_object_points);
   v.positive("max_table_extent", max_table_extent);
+  v.non_negative("average_sigmas", average_sigmas);
+  v.non_negative("noise_scale", noise_scale);
   v.nested(plane.validate(v.child("plane")));
   v.nested(segmentation.validate(v.child("segmentation")));
   return v.message();
@@ -46,6 +49,52 @@ double table_extent(const std::vector<Eigen::Vector3f>& pts, const Plane& plane)
     return *hi - *lo;
   };
   return std::max(span(ua), span(ub));
+}
+
+/// Fused views: each object point (label not 0 or `table`) averaged with
+/// the surfaces the other views measured on its line of sight that carry its
+/// label and lie within the gate of its depth; with k views agreeing, the
+/// noise drops by sqrt(k). Pooling the views' points instead spreads every
+/// surface over the noise tails of all views. A point where more views
+/// measure another object's surface within the gate than its own is dropped
+/// (nullopt): lateral noise at an occlusion edge puts one object's depth on
+/// the neighbour's pixel, and ten views pile such points up in the crevice
+/// of a contact. `views[k]` is the fitted view of cloud `of_view[k]` (a
+/// cloud that is not organized has none: its points are kept as measured).
+std::vector<std::optional<Eigen::Vector3f>> averaged_over_views(
+    const std::vector<Eigen::Vector3f>& all, const std::vector<std::uint32_t>& labels,
+    const std::vector<std::pair<std::size_t, std::size_t>>& origin,
+    const std::vector<DepthView>& views, const std::vector<std::size_t>& of_view,
+    std::uint32_t table, const ObserveOptions& o) {
+  std::vector<std::optional<Eigen::Vector3f>> out(all.begin(), all.end());
+  if (views.size() < 2) return out;
+  std::vector<std::ptrdiff_t> fitted(origin.empty() ? 0 : origin.back().first + 1, -1);
+  for (std::size_t k = 0; k < of_view.size(); ++k)
+    fitted[of_view[k]] = static_cast<std::ptrdiff_t>(k);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::uint32_t l = labels[i];
+    const std::ptrdiff_t own = fitted[origin[i].first];
+    if (l == 0 || l == table || own < 0) continue;
+    Eigen::Vector3d sum = all[i].cast<double>();
+    int same = 1, other = 0;
+    for (std::size_t w = 0; w < views.size(); ++w) {
+      if (static_cast<std::ptrdiff_t>(w) == own) continue;
+      const auto m = views[w].measure(all[i]);
+      if (!m) continue;
+      const double gate =
+          o.average_sigmas * std::sqrt(2.0) * o.noise_scale * axial_sigma(m->point_depth) + 0.001;
+      if (std::abs(m->surface_depth - m->point_depth) > gate) continue;
+      if (m->label == l)
+        sum += m->surface.cast<double>(), ++same;
+      else
+        ++other;
+    }
+    if (other > same)
+      out[i].reset();
+    else
+      out[i] = (sum / same).cast<float>();
+  }
+  return out;
 }
 
 }  // namespace
@@ -108,10 +157,34 @@ Observation observe(std::span<const Cloud> views, const LabelTable* names, const
     labels = segment_objects(all, obs.table, o.segment, o.segmentation);
     obs.table_label = 0;
   }
+  // Organized views for occlusion reasoning, labelled like the objects.
+  std::vector<std::vector<std::uint32_t>> per_view(views.size());
+  for (std::size_t v = 0; v < views.size(); ++v) per_view[v].resize(views[v].size(), 0);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    std::uint32_t l = labels[i];
+    if (!o.use_labels && std::abs(obs.table.height(all[i])) <= o.plane.inlier_distance) l = 0;
+    per_view[origin[i].first][origin[i].second] = l;
+  }
+  std::vector<std::size_t> of_view;  // the cloud of each fitted view
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    auto dv = DepthView::fit(views[v]);
+    if (!dv) continue;
+    dv->set_labels(views[v], per_view[v]);
+    obs.views.push_back(std::move(*dv));
+    of_view.push_back(v);
+  }
+  const std::vector<std::optional<Eigen::Vector3f>> averaged =
+      o.average_views
+          ? averaged_over_views(all, labels, origin, obs.views, of_view, obs.table_label, o)
+          : std::vector<std::optional<Eigen::Vector3f>>(all.begin(), all.end());
+
   // Objects per label, in label order.
-  std::map<std::uint32_t, std::vector<Eigen::Vector3f>> by_label;
+  std::map<std::uint32_t, std::vector<Eigen::Vector3f>> by_label, averaged_by_label;
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (labels[i] != 0 && labels[i] != obs.table_label) by_label[labels[i]].push_back(all[i]);
+    if (labels[i] != 0 && labels[i] != obs.table_label) {
+      by_label[labels[i]].push_back(all[i]);
+      if (averaged[i]) averaged_by_label[labels[i]].push_back(*averaged[i]);
+    }
   for (auto& [label, pts] : by_label) {
     ObservedObject ob;
     ob.label = label;
@@ -129,24 +202,13 @@ Observation observe(std::span<const Cloud> views, const LabelTable* names, const
              std::to_string(o.min_object_points) + " are needed to judge it";
     });
     ob.points = std::move(pts);
-    ob.voxels = voxel_centroids(ob.points, o.voxel_size);
+    // (an object the views' labels all contradict keeps its measured points)
+    const auto& fused = averaged_by_label[label];
+    ob.voxels =
+        voxel_centroids(fused.size() >= o.min_object_points ? fused : ob.points, o.voxel_size);
     obs.objects.push_back(std::move(ob));
   }
 
-  // Organized views for occlusion reasoning, labelled like the objects.
-  std::vector<std::vector<std::uint32_t>> per_view(views.size());
-  for (std::size_t v = 0; v < views.size(); ++v) per_view[v].resize(views[v].size(), 0);
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    std::uint32_t l = labels[i];
-    if (!o.use_labels && std::abs(obs.table.height(all[i])) <= o.plane.inlier_distance) l = 0;
-    per_view[origin[i].first][origin[i].second] = l;
-  }
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    auto dv = DepthView::fit(views[v]);
-    if (!dv) continue;
-    dv->set_labels(views[v], per_view[v]);
-    obs.views.push_back(std::move(*dv));
-  }
   return obs;
 }
 

@@ -78,8 +78,9 @@ Perception perceive(const SceneInput& input, const sec::Scene* prior, const Perc
   require_valid(o.validate());
   Perception r;
   Stopwatch clock;
-  r.observation =
-      observe(input.views, input.labels ? &*input.labels : nullptr, o.observe, input.source);
+  ObserveOptions oo = o.observe;
+  oo.noise_scale = o.sem.noise_scale;  // one sensor: the SEM's noise band and the views' gate
+  r.observation = observe(input.views, input.labels ? &*input.labels : nullptr, oo, input.source);
   r.observe_ms = clock.elapsed_ms();
   clock.restart();
   r.sem = extract_sem(r.observation, o.sem, prior);

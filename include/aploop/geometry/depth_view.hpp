@@ -27,6 +27,14 @@ struct Probe {
   float behind = 0;         ///< Depth behind the measured surface [m] (kHidden).
 };
 
+/// What a view measured along the line of sight through a point.
+struct Measured {
+  double point_depth = 0;    ///< The point's own depth in this view [m].
+  double surface_depth = 0;  ///< The measured depth of the pixel it projects to [m].
+  std::uint32_t label = 0;   ///< That pixel's owner.
+  Eigen::Vector3f surface;   ///< The point moved along this view's ray to surface_depth.
+};
+
 class DepthView {
  public:
   /// Fits the projection of an organized cloud; nullopt when it is not one.
@@ -34,6 +42,9 @@ class DepthView {
 
   /// `margin` [m]: depth band around the measured surface counted as surface.
   [[nodiscard]] Probe probe(const Eigen::Vector3f& p, float margin) const;
+  /// The measured surface on this view's ray through `p` (nearest pixel);
+  /// nullopt outside the image, behind the camera or without depth.
+  [[nodiscard]] std::optional<Measured> measure(const Eigen::Vector3f& p) const;
   /// Relabels the pixels (after segmentation); `labels` is per cloud point.
   void set_labels(const Cloud& cloud, const std::vector<std::uint32_t>& labels);
   [[nodiscard]] double rms_pixels() const { return rms_; }
@@ -44,6 +55,7 @@ class DepthView {
 
  private:
   Eigen::Matrix<double, 3, 4> P_;  ///< Row 3 scaled so that it gives the depth [m].
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();  ///< Camera centre (null space of P_).
   int width_ = 0, height_ = 0;
   double rms_ = 0;
   std::vector<float> depth_;          ///< NaN where the pixel has no point.

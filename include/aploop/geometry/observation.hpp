@@ -23,8 +23,11 @@ namespace aploop::geometry {
 struct ObservedObject {
   std::uint32_t label = 0;  ///< Label in the cloud (or segment id).
   std::string name, kind;
-  std::vector<Eigen::Vector3f> points;  ///< All views fused.
-  std::vector<Eigen::Vector3f> voxels;  ///< Voxel centroids (ObserveOptions::voxel_size).
+  std::vector<Eigen::Vector3f> points;  ///< All views' points, as measured.
+  /// Voxel centroids (ObserveOptions::voxel_size) of the points averaged
+  /// over the views that measured the same surface (ObserveOptions::
+  /// average_views); of the measured points for a single view.
+  std::vector<Eigen::Vector3f> voxels;
 };
 
 struct Observation {
@@ -53,6 +56,18 @@ struct ObserveOptions {
   double max_table_extent = 20.0;
   PlaneFitOptions plane;
   SegmentationOptions segmentation;
+  /// Several organized views: each object point is averaged with the
+  /// surface the other views measured on the same line of sight (same
+  /// label, depths within average_sigmas * sqrt(2) * noise_scale *
+  /// sigma_z(z) + 1 mm), before voxelisation. Pooling the views' points
+  /// instead would make every surface as thick as the noise tails of ten
+  /// views, and two surfaces in contact would interleave (docs/geometry.md,
+  /// "Fusing views").
+  bool average_views = true;
+  double average_sigmas = 3.0;
+  /// Multiplier of the sensor's axial noise sigma_z (sensor_noise.hpp); 0:
+  /// noiseless input. perceive() sets it from SemOptions::noise_scale.
+  double noise_scale = 1.0;
 
   [[nodiscard]] std::string validate(std::string_view owner = "observe") const;
 };

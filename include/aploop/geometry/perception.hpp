@@ -29,7 +29,7 @@ struct SceneInput {
 SceneInput read_scene_input(const std::filesystem::path& path, const CloudReadOptions& options);
 
 struct PerceiveOptions {
-  ObserveOptions observe;
+  ObserveOptions observe;  ///< (its noise_scale is replaced by sem.noise_scale)
   SemOptions sem;
   ConeOptions cones;
   ConeMethod method = ConeMethod::kFreeSpace;  ///< For the ESEC vectors.
