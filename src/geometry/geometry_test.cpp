@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <span>
 
 #include "aploop/core/error.hpp"
 #include "aploop/geometry/access_cone.hpp"
@@ -184,6 +185,54 @@ TEST(Geometry, HiddenBackOfAnObjectApartLeadsTowardTheOneBehind) {
   const ConeResult visible = access_cone(obs, 0, 1, ConeMethod::kFreeSpace, no_back, sem.supports);
   EXPECT_TRUE(visible.free.contains(Eigen::Vector3d::UnitY()));
   EXPECT_LT((ours.free - truth).count(), (visible.free - truth).count());
+}
+
+TEST(Geometry, FusedViewsAreNoWorseThanEachView) {
+  // Two boxes side by side, touching along x = 0, seen from the front in 10
+  // slightly different poses at twice the sensor's noise (axial, and
+  // lateral at occlusion edges as the sim camera has it). A moves away
+  // from B freely over a half-sphere. Every single view gives a non-empty
+  // cone inside the true one (17-47 % of it); pooling the ten views' points
+  // made the two surfaces interleave at the contact and the fused cone
+  // empty. Averaged over the views (ObserveOptions::average_views) it is
+  // right again, and no smaller than the smallest single view's.
+  const Box a{{-0.04, 0, 0.04}, {0.04, 0.04, 0.04}, 2}, b{{0.04, 0, 0.05}, {0.04, 0.04, 0.05}, 3};
+  const double noise = 2;
+  std::vector<Cloud> views;
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::Vector3d eye(0.02 * (k - 5), -0.75 + 0.01 * (k % 3), 0.45 + 0.01 * k);
+    views.push_back(testing::render({a, b}, testing::look_at(eye, {0, 0, 0.04}), 320, 240, 285,
+                                    noise, 0.5, static_cast<unsigned>(k + 1), 0.8));
+  }
+  const LabelTable names = labels({{2, "a"}, {3, "b"}});
+  ConeOptions co;
+  co.directions = 2000;
+  const auto truth = testing::sweep_truth({a}, {b}, false, co.travel, co.directions);
+  SemOptions so;
+  so.noise_scale = noise;
+  ObserveOptions oo;
+  oo.noise_scale = noise;
+  const auto cone = [&](std::span<const Cloud> v, const ObserveOptions& o) {
+    const Observation obs = observe(v, &names, o, "pair.pcd");
+    const SemResult sem = extract_sem(obs, so);
+    EXPECT_TRUE(sem.supports.touch(0, 1));
+    return access_cone(obs, 0, 1, ConeMethod::kFreeSpace, co, sem.supports).free;
+  };
+  std::size_t smallest = co.directions;
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    const DirectionSet one = cone(std::span<const Cloud>(&views[k], 1), oo);
+    EXPECT_TRUE(judge(one, truth).strict) << "view " << k << ": free " << one.count();
+    smallest = std::min(smallest, one.count());
+  }
+  const DirectionSet fused = cone(views, oo);
+  const Verdict v = judge(fused, truth);
+  EXPECT_TRUE(v.strict) << "free " << fused.count() << ", wrong " << (fused - truth).count();
+  EXPECT_TRUE(v.relaxed);
+  ObserveOptions pooled = oo;
+  pooled.average_views = false;
+  EXPECT_GE(fused.count(), smallest);
+  // (the views pooled, as before: empty here)
+  EXPECT_LT(cone(views, pooled).count(), smallest);
 }
 
 TEST(Geometry, CameraFrameCloudNeedsNoZUp) {

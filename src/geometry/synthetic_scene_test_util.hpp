@@ -38,9 +38,13 @@ inline Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector
 }
 
 /// Ray casts boxes and the table (|x|,|y| <= table_half) at w x h pixels.
+/// `noise` scales the axial sigma of the sensor model; `lateral_px` (pixels,
+/// as the sim camera's lateral noise) takes each pixel's depth and label from
+/// a ray a little off its centre, and puts the point on the centre's ray: at
+/// an occlusion edge one object's depth lands on its neighbour's pixels.
 inline Cloud render(const std::vector<Box>& boxes, const Eigen::Isometry3d& T_world_camera,
                     int w = 160, int h = 120, double f = 140, double noise = 0,
-                    double table_half = 0.5, unsigned seed = 1) {
+                    double table_half = 0.5, unsigned seed = 1, double lateral_px = 0) {
   Cloud c;
   c.source = "synthetic";
   c.width = w, c.height = h;
@@ -48,11 +52,14 @@ inline Cloud render(const std::vector<Box>& boxes, const Eigen::Isometry3d& T_wo
   std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0, 1);
   const Eigen::Vector3d o = T_world_camera.translation();
+  const auto ray = [&](double u, double v) {
+    return Eigen::Vector3d((u - w / 2.0) / f, (v - h / 2.0) / f, 1);
+  };
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
-      const Eigen::Vector3d d =
-          (T_world_camera.linear() * Eigen::Vector3d((u - w / 2.0) / f, (v - h / 2.0) / f, 1))
-              .normalized();
+      const double du = lateral_px > 0 ? lateral_px * gauss(rng) : 0,
+                   dv = lateral_px > 0 ? lateral_px * gauss(rng) : 0;
+      const Eigen::Vector3d d = (T_world_camera.linear() * ray(u + du, v + dv)).normalized();
       double best = 1e9;
       std::uint32_t label = 0;
       if (d.z() < 0) {
@@ -76,7 +83,9 @@ inline Cloud render(const std::vector<Box>& boxes, const Eigen::Isometry3d& T_wo
       const Eigen::Vector3d pc = T_world_camera.inverse() * (o + best * d);
       const double z =
           pc.z() + noise * (0.0012 + 0.0019 * (pc.z() - 0.4) * (pc.z() - 0.4)) * gauss(rng);
-      const Eigen::Vector3d p = T_world_camera * (pc * (z / pc.z()));
+      // (without lateral noise pc is on the pixel's own ray already)
+      const Eigen::Vector3d p =
+          T_world_camera * (lateral_px > 0 ? Eigen::Vector3d(ray(u, v) * z) : pc * (z / pc.z()));
       c.points.push_back(p.cast<float>());
       c.rgb.push_back({200, 200, 200});
       c.labels.push_back(label);
