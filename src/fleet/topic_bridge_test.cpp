@@ -110,7 +110,7 @@ namespace {
 // node types: ros_subscribe -> trajectory recorder, and -> ros_publish.
 TEST(RobotFileNodes, RelayPosesBetweenTopics) {
   auto bus = make_in_process_transport();
-  robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), nullptr, {}};
+  robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), nullptr, {}, {}};
   add_node_types(o.node_types, [&]() -> Transport& { return *bus; });
   auto r = robot::Robot::build(R"(format: aploop-robot 1
 name: relay
@@ -149,7 +149,7 @@ connections:
 }
 
 TEST(RobotFileNodes, ReportBadParametersWithTheOtherProblems) {
-  robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), nullptr, {}};
+  robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), nullptr, {}, {}};
   bool opened = false;
   auto bus = make_in_process_transport();
   add_node_types(o.node_types, [&]() -> Transport& {
@@ -186,7 +186,7 @@ TEST(RobotFileNodes, ShippedSimRobotsBuild) {
   const robot::SimWorld office("office", sim::Preset::kShort);
   auto bus = make_in_process_transport();
   for (const char* name : {"flypi-sim.yaml", "wheelpi-sim.yaml"}) {
-    robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), &office, {}};
+    robot::BuildOptions o{std::make_shared<robot::SteadyClock>(), &office, {}, {}};
     add_node_types(o.node_types, [&]() -> Transport& { return *bus; });
     auto r = robot::Robot::load(dir / name, o);
     EXPECT_TRUE(r->devices().all_ok()) << name;
