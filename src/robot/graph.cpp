@@ -282,7 +282,8 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
   RunSummary summary;
   summary.start_time = clock_->now();
   summary.lockstep = options.lockstep;
-  if (options.lockstep) sim_clock->set_lockstep(true);
+  lockstep_ = options.lockstep;
+  if (lockstep_) sim_clock->set_lockstep(true);
 
   for (std::size_t index = 0; index < executors_.size(); ++index) {
     Executor* e = executors_[index].get();
@@ -310,6 +311,8 @@ RunSummary Graph::run(const RunOptions& options, std::stop_token stop) {
       // One step, timed on the graph clock (deadlines) and in thread CPU
       // time (the budget per node); false after a fault.
       auto step = [&]() -> bool {
+        std::unique_lock<std::mutex> serial;
+        if (lockstep_) serial = std::unique_lock(lockstep_step_);
         const double t0 = clock_->now();
         const double cpu0 = thread_cpu_seconds();
         ++stepping_;

@@ -105,6 +105,12 @@ class Graph {
   std::stop_source stop_;
   std::atomic<int> stepping_{0};
   std::atomic<std::uint64_t> steps_started_{0};
+  /// Held for every step of a lockstep run: one node steps at a time, so a
+  /// reactive node never takes a producer's messages while the producer is
+  /// still publishing them (whether it took one or both of two IMU samples
+  /// published in one step varied from run to run).
+  std::mutex lockstep_step_;
+  bool lockstep_ = false;
   bool ran_ = false;
 };
 
