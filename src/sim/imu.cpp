@@ -27,8 +27,15 @@ std::vector<ImuSample> synthesize_imu(const FlightTrajectory& traj, double rate_
   require(rate_hz > 0.0 && std::isfinite(rate_hz), "imu: rate must be > 0");
   std::mt19937_64 gyro_rng(seed), accel_rng(seed + 1u);
   std::normal_distribution<double> n01;
-  auto gvec = [&]() { return Eigen::Vector3d(n01(gyro_rng), n01(gyro_rng), n01(gyro_rng)); };
-  auto avec = [&]() { return Eigen::Vector3d(n01(accel_rng), n01(accel_rng), n01(accel_rng)); };
+  // Named draws, z first: the order of constructor arguments is unspecified
+  // and this is x86-64 GCC's (docs/development.md, "Raspberry Pi"), so one
+  // seed gives the same IMU noise on a Pi.
+  auto draw3 = [&](std::mt19937_64& rng) -> Eigen::Vector3d {
+    const double z = n01(rng), y = n01(rng), x = n01(rng);
+    return {x, y, z};
+  };
+  auto gvec = [&]() { return draw3(gyro_rng); };
+  auto avec = [&]() { return draw3(accel_rng); };
   const double dt = 1.0 / rate_hz;
   Eigen::Vector3d bg = noise.gyro_bias_sigma * gvec(), ba = noise.accel_bias_sigma * avec();
   const Eigen::Vector3d g(0, 0, -kGravity);

@@ -101,7 +101,11 @@ RgbdFrame render_rgbd(const TabletopWorld& world, const Eigen::Isometry3d& T_wor
         // Lateral noise: the depth at this pixel comes from a surface point
         // seen a little off the pixel centre (Nguyen et al. 2012, eq. 3).
         const double s = n.factor * lateral_sigma_px(theta);
-        std::tie(hit, dir) = cast_pixel(u + s * gauss(rng), v + s * gauss(rng));
+        // Named draws, v's first: the order of a call's arguments is
+        // unspecified and this is x86-64 GCC's (docs/development.md,
+        // "Raspberry Pi"), so one seed gives the same noise on a Pi.
+        const double dv = s * gauss(rng), du = s * gauss(rng);
+        std::tie(hit, dir) = cast_pixel(u + du, v + dv);
         if (!hit) continue;
         theta = std::acos(std::min(1.0, std::abs(hit->normal.dot(dir))));
         if (theta > max_incidence) continue;

@@ -288,8 +288,14 @@ void urban_city(Builder& b, const std::vector<Eigen::Vector2d>& route, double ha
         const Eigen::Vector2d p0 = a + dir * s + normal * side * off;
         const Eigen::Vector2d p1 = p0 + dir * w + normal * side * dpt;
         const Eigen::Vector2d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
-        if (!blocked(lo, hi, 0.2))
-          b.box({lo.x(), lo.y(), 0}, {hi.x(), hi.y(), height(rng)}, facades[pick(rng)]);
+        if (!blocked(lo, hi, 0.2)) {
+          // Named draws, the facade first: the order of a call's arguments
+          // is unspecified and this is x86-64 GCC's (docs/development.md,
+          // "Raspberry Pi"), so the street is the same on a Pi.
+          const int facade = pick(rng);
+          const double top = height(rng);
+          b.box({lo.x(), lo.y(), 0}, {hi.x(), hi.y(), top}, facades[facade]);
+        }
         s += w + gap(rng);
       }
     }
@@ -303,12 +309,15 @@ void urban_city(Builder& b, const std::vector<Eigen::Vector2d>& route, double ha
   std::uniform_real_distribution<double> fx(lo.x() - 160, hi.x() + 160),
       fy(lo.y() - 160, hi.y() + 160), size(15, 35), tall(45, 130);
   for (int k = 0, placed = 0; k < 2000 && placed < 90; ++k) {
-    const Eigen::Vector2d c(fx(rng), fy(rng));
+    const double cy = fy(rng), cx = fx(rng);  // y first, as above
+    const Eigen::Vector2d c(cx, cy);
     const double s = size(rng);
     const Eigen::Vector2d tlo = c - Eigen::Vector2d::Constant(s / 2),
                           thi = c + Eigen::Vector2d::Constant(s / 2);
     if (blocked(tlo, thi, 28.0)) continue;
-    b.box({tlo.x(), tlo.y(), 0}, {thi.x(), thi.y(), tall(rng)}, facades[pick(rng)]);
+    const int facade = pick(rng);
+    const double top = tall(rng);
+    b.box({tlo.x(), tlo.y(), 0}, {thi.x(), thi.y(), top}, facades[facade]);
     ++placed;
   }
 }

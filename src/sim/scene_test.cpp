@@ -60,16 +60,22 @@ TEST(Scene, BvhAgreesWithBruteForce) {
   Scene all;
   all.add_material({nullptr, 1.0, 1.0});
   for (int i = 0; i < 150; ++i) {
-    const Eigen::Vector3d lo(u(rng), u(rng), 0);
-    all.boxes.push_back({lo, lo + Eigen::Vector3d(sz(rng), sz(rng), h(rng)), 0});
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double ly = u(rng), lx = u(rng);
+    const Eigen::Vector3d lo(lx, ly, 0);
+    const double bz = h(rng), by = sz(rng), bx = sz(rng);
+    all.boxes.push_back({lo, lo + Eigen::Vector3d(bx, by, bz), 0});
     all.cylinders.push_back({{u(rng), u(rng)}, 0.5 * sz(rng), 0.0, h(rng), 0});
   }
   all.build();
   std::uniform_real_distribution<double> dir(-1, 1);
   int hits = 0;
   for (int r = 0; r < 400; ++r) {
-    const Eigen::Vector3d o(u(rng), u(rng), 5.0);
-    const Eigen::Vector3d d = Eigen::Vector3d(dir(rng), dir(rng), 0.3 * dir(rng)).normalized();
+    const double oy = u(rng), ox = u(rng);  // in x86-64's order, as above
+    const Eigen::Vector3d o(ox, oy, 5.0);
+    const double dz = 0.3 * dir(rng), dy = dir(rng), dx = dir(rng);
+    const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
     double best = 1e300;
     for (const auto& b : all.boxes) {
       Scene one;

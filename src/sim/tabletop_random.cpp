@@ -38,11 +38,14 @@ Candidate make_candidate(std::mt19937_64& rng, bool small) {
       c.half_height = c.footprint = s.radius;
       c.object.kind = "ball";
       break;
-    case 1:  // box
+    case 1: {  // box
       s.type = ShapeType::kBox;
-      s.size = Eigen::Vector3d(uniform(rng, 0.04, 0.12), uniform(rng, 0.04, 0.12),
-                               uniform(rng, 0.03, 0.10)) *
-               k;
+      // Named draws, z first: the order of constructor arguments is
+      // unspecified and this is x86-64 GCC's (docs/development.md,
+      // "Raspberry Pi"), so one seed gives the same world on a Pi.
+      const double sz = uniform(rng, 0.03, 0.10), sy = uniform(rng, 0.04, 0.12),
+                   sx = uniform(rng, 0.04, 0.12);
+      s.size = Eigen::Vector3d(sx, sy, sz) * k;
       c.half_height = 0.5 * s.size.z();
       c.footprint = 0.5 * std::hypot(s.size.x(), s.size.y());
       c.role = Role::kFlatTop;
@@ -50,6 +53,7 @@ Candidate make_candidate(std::mt19937_64& rng, bool small) {
       c.top = s.size.z();
       c.object.kind = "box";
       break;
+    }
     case 2:  // upright cylinder
       s.type = ShapeType::kCylinder;
       s.radius = uniform(rng, 0.025, 0.05) * k;
@@ -135,8 +139,8 @@ TabletopWorld random_tabletop_world(std::uint64_t seed, const RandomTableOptions
     if (c.object.shape.type == ShapeType::kCapsule)
       T.linear() = T.linear() * Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY());
     if (support < 0) {
-      T.translation() = Eigen::Vector3d(uniform(rng, -o.area_x, o.area_x),
-                                        uniform(rng, -o.area_y, o.area_y), c.half_height);
+      const double y = uniform(rng, -o.area_y, o.area_y), x = uniform(rng, -o.area_x, o.area_x);
+      T.translation() = Eigen::Vector3d(x, y, c.half_height);  // y drawn first, as above
     } else {
       const Candidate& s = placed[static_cast<std::size_t>(support)];
       const double room =

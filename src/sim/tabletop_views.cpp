@@ -65,7 +65,11 @@ std::vector<Eigen::Isometry3d> front_views(const TabletopWorld& world, const Vie
     const double h = o.height + o.jitter * u(rng);
     const Eigen::Vector3d eye(centre.x() + d * std::cos(azimuth),
                               centre.y() + d * std::sin(azimuth), h);
-    const Eigen::Vector3d aim = centre + o.aim_jitter * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    // Named draws, z first: the order of constructor arguments is
+    // unspecified and this is x86-64 GCC's (docs/development.md, "Raspberry
+    // Pi"), so one seed gives the same views on a Pi.
+    const double az = u(rng), ay = u(rng), ax = u(rng);
+    const Eigen::Vector3d aim = centre + o.aim_jitter * Eigen::Vector3d(ax, ay, az);
     views.push_back(look_at(eye, aim));
   }
   return views;
