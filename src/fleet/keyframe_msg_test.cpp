@@ -28,7 +28,10 @@ Keyframe sample_keyframe(const std::string& robot, std::uint64_t session, std::u
   kf.T_body_cam.translation() = Eigen::Vector3d(0, 0, 0.3);
   for (int i = 0; i < features; ++i) {
     KeyframeFeature f;
-    f.bearing = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double bz = n(rng), by = n(rng), bx = n(rng);
+    f.bearing = Eigen::Vector3d(bx, by, bz).normalized();
     for (auto& b : f.descriptor) b = static_cast<std::uint8_t>(rng());
     f.rho = i % 3 ? 0.5 + 0.01 * i : 0;
     f.rho_variance = i % 3 ? 1e-3 : 0;

@@ -28,9 +28,13 @@ PoseGraphEdge edge(std::size_t a, std::size_t b, const Sim3& Ta, const Sim3& Tb,
   const Sim3 T_a_b = Ta.inverse() * Tb;
   e.scale_ab = T_a_b.scale;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d common(u(rng), u(rng), u(rng));
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double cz = u(rng), cy = u(rng), cx = u(rng);
+    const Eigen::Vector3d common(cx, cy, cz);
     PointPair p;
-    p.a = Ta.inverse() * common + Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const double nz = g(rng), ny = g(rng), nx = g(rng);
+    p.a = Ta.inverse() * common + Eigen::Vector3d(nx, ny, nz);
     p.b = Tb.inverse() * common;
     p.sigma_a = sigma;
     p.sigma_b = sigma / T_a_b.scale;

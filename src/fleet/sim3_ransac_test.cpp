@@ -25,13 +25,19 @@ std::vector<PointPair> make_pairs(const Sim3& T, int n, int outliers, double sig
   std::uniform_real_distribution<double> u(-3, 3);
   std::normal_distribution<double> g(0, 1);
   std::vector<PointPair> pairs;
+  // Named draws in x86-64 GCC's order (the last argument first): a call's
+  // argument order is unspecified (docs/development.md, "Raspberry Pi").
+  auto draw3 = [&](auto& d, double z_divisor) -> Eigen::Vector3d {
+    const double z = d(rng) / z_divisor, y = d(rng), x = d(rng);
+    return {x, y, z};
+  };
   for (int i = 0; i < n; ++i) {
     PointPair p;
-    p.b = Eigen::Vector3d(u(rng), u(rng), u(rng) / 3);
+    p.b = draw3(u, 3);
     p.sigma_b = sigma / T.scale;
     p.sigma_a = sigma;
-    p.a = T * p.b + sigma * Eigen::Vector3d(g(rng), g(rng), g(rng)) / std::sqrt(2.0);
-    if (i < outliers) p.a = T * Eigen::Vector3d(u(rng), u(rng), u(rng) / 3);
+    p.a = T * p.b + sigma * draw3(g, 1) / std::sqrt(2.0);
+    if (i < outliers) p.a = T * draw3(u, 3);
     pairs.push_back(p);
   }
   return pairs;

@@ -84,7 +84,11 @@ std::vector<SyntheticFleetRobot> synthetic_fleet(const SyntheticWorld& w, unsign
     r.keyframes = keyframe_poses(ps[i].path, ps[i].t0, ps[i].t1, 0.05, 0.25, 15);
     r.T_world_odom.R =
         Eigen::AngleAxisd(std::numbers::pi * u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    r.T_world_odom.t = Eigen::Vector3d(2 * u(rng), 2 * u(rng), 0.3 * u(rng));
+    // Named draws, z first: the order of constructor arguments is
+    // unspecified and this is x86-64 GCC's (docs/development.md, "Raspberry
+    // Pi"), so one seed gives the same fleet on every platform.
+    const double tz = 0.3 * u(rng), ty = 2 * u(rng), tx = 2 * u(rng);
+    r.T_world_odom.t = Eigen::Vector3d(tx, ty, tz);
     r.T_world_odom.scale = std::exp(0.7 * u(rng));
     if (distractors && i > 0) {
       // Once, for 1.5 s (0.75-0.9 m of path), a room that looks exactly like

@@ -37,8 +37,11 @@ Descriptor random_descriptor(std::mt19937_64& rng) {
 
 Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0, 1);
-  Eigen::Vector3d v(n(rng), n(rng), n(rng));
-  return v.normalized();
+  // Named draws, z first: the order of constructor arguments is unspecified
+  // and this is x86-64 GCC's (docs/development.md, "Raspberry Pi"), so one
+  // seed gives the same keyframes on every platform.
+  const double z = n(rng), y = n(rng), x = n(rng);
+  return Eigen::Vector3d(x, y, z).normalized();
 }
 
 }  // namespace
@@ -140,7 +143,8 @@ std::vector<Keyframe> synthetic_keyframes(const sim::Scene& scene, const Landmar
         const Eigen::Vector3d p_cam = T_view_world * landmarks.positions[i];
         const double range = p_cam.norm();
         KeyframeFeature f;
-        const Eigen::Vector3d noise(gauss(rng), gauss(rng), gauss(rng));
+        const double nz = gauss(rng), ny = gauss(rng), nx = gauss(rng);  // as in random_unit
+        const Eigen::Vector3d noise(nx, ny, nz);
         f.bearing = (p_cam / range + options.bearing_sigma * noise).normalized();
         const double rho_true = 1.0 / (range * s_ow);
         const double sigma = options.rho_relative_sigma * rho_true;
