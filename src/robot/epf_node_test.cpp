@@ -87,7 +87,12 @@ cv::Mat noisy_frame() {
     for (int c = 0; c < img.cols; ++c)
       img.at<std::uint8_t>(r, c) =
           cv::saturate_cast<std::uint8_t>((c < 48 ? 60.0 : 180.0) + 0.3 * r + noise(rng));
-  for (int k = 0; k < 40; ++k) img.at<std::uint8_t>(rng() % 96, rng() % 96) = 255;
+  for (int k = 0; k < 40; ++k) {
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const auto col = static_cast<int>(rng() % 96), row = static_cast<int>(rng() % 96);
+    img.at<std::uint8_t>(row, col) = 255;
+  }
   return img;
 }
 

@@ -87,7 +87,11 @@ SimVehicle::SimVehicle(SimVehicleOptions options, const Eigen::Isometry3d& start
 }
 
 Eigen::Vector3d SimVehicle::gauss3(double sigma) {
-  return Eigen::Vector3d(n01_(rng_), n01_(rng_), n01_(rng_)) * sigma;
+  // Named draws, z first: the order of constructor arguments is unspecified
+  // and this is x86-64 GCC's (docs/development.md, "Raspberry Pi"), so one
+  // seed gives the same noise on a Pi (as robot::fly's gauss3).
+  const double z = n01_(rng_), y = n01_(rng_), x = n01_(rng_);
+  return Eigen::Vector3d(x, y, z) * sigma;
 }
 
 void SimVehicle::advance_to(double t) {
