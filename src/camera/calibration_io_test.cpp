@@ -23,7 +23,10 @@ void expect_same_camera(const CameraModel& a, const CameraModel& b) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-0.5, a.width() - 0.5), v(-0.5, a.height() - 0.5);
   for (int i = 0; i < 2000; ++i) {
-    const Eigen::Vector2d px(u(rng), v(rng));
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double py = v(rng), px_x = u(rng);
+    const Eigen::Vector2d px(px_x, py);
     const Bearing ba = a.unproject(px), bb = b.unproject(px);
     ASSERT_EQ(ba.valid, bb.valid) << px.transpose();
     if (ba.valid) {

@@ -35,7 +35,10 @@ inline InvariantReport check_camera_invariants(const CameraModel& cam, int step 
   // 1. pixel -> bearing -> pixel, and the unprojection Jacobian.
   for (int v = 0; v < cam.height(); v += step) {
     for (int u = 0; u < cam.width(); u += step) {
-      const Eigen::Vector2d px(u + jitter(rng), v + jitter(rng));
+      // Named draws in x86-64 GCC's order (the last argument first): a call's
+      // argument order is unspecified (docs/development.md, "Raspberry Pi").
+      const double jv = jitter(rng), ju = jitter(rng);
+      const Eigen::Vector2d px(u + ju, v + jv);
       JacobianBearingPixel J;
       const Bearing b = cam.unproject(px, &J);
       EXPECT_TRUE(b.bearing.allFinite());
@@ -77,7 +80,8 @@ inline InvariantReport check_camera_invariants(const CameraModel& cam, int step 
   // 2. ray -> pixel -> ray over the whole sphere, and the projection Jacobian.
   std::normal_distribution<double> gauss;
   for (int i = 0; i < 20000; ++i) {
-    Eigen::Vector3d ray(gauss(rng), gauss(rng), gauss(rng));
+    const double rz = gauss(rng), ry = gauss(rng), rx = gauss(rng);  // as above
+    Eigen::Vector3d ray(rx, ry, rz);
     ray *= std::exp(3.0 * jitter(rng)) / ray.norm();  // any distance from 0.05 to 20
     JacobianPixelPoint J;
     const Projection p = cam.project(ray, &J);

@@ -70,7 +70,10 @@ TEST(Hyperbolic, EqualsTheUnifiedModelWithXiAOverEps) {
   std::normal_distribution<double> g;
   int compared = 0;
   for (int i = 0; i < 5000; ++i) {
-    const Eigen::Vector3d w(g(rng), g(rng), g(rng));
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double wz = g(rng), wy = g(rng), wx = g(rng);
+    const Eigen::Vector3d w(wx, wy, wz);
     const Projection ph = hyper.project(w);
     if (!ph.valid) continue;
     const Projection pu = uni.project(R * w);

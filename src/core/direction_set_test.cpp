@@ -39,7 +39,10 @@ TEST(SphereLattice, NearestMatchesALinearScan) {
   for (const std::size_t n : {1u, 2u, 7u, 100u, 10000u, 20001u}) {
     const auto& l = SphereLattice::get(n);
     for (int k = 0; k < 400; ++k) {
-      const Eigen::Vector3d q(g(rng), g(rng), g(rng));
+      // Named draws in x86-64 GCC's order (the last argument first): a call's
+      // argument order is unspecified (docs/development.md, "Raspberry Pi").
+      const double qz = g(rng), qy = g(rng), qx = g(rng);
+      const Eigen::Vector3d q(qx, qy, qz);
       EXPECT_EQ(l.nearest(q), brute_nearest(l, q.normalized())) << "n=" << n;
     }
     // The poles, the seam phi = 0 and the lattice points themselves.

@@ -9,7 +9,10 @@ namespace {
 
 Eigen::Vector3d random_phi(std::mt19937& rng, double max_angle) {
   std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+  // Named draws in x86-64 GCC's order (the last argument first): a call's
+  // argument order is unspecified (docs/development.md, "Raspberry Pi").
+  const double z = u(rng), y = u(rng), x = u(rng);
+  Eigen::Vector3d axis(x, y, z);
   axis.normalize();
   return axis * std::abs(u(rng)) * max_angle;
 }

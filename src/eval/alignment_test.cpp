@@ -13,7 +13,12 @@ Points random_points(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-5, 5);
   Points p;
-  for (int i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), 0.3 * u(rng));
+  for (int i = 0; i < n; ++i) {
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double z = 0.3 * u(rng), y = u(rng), x = u(rng);
+    p.emplace_back(x, y, z);
+  }
   return p;
 }
 

@@ -15,8 +15,15 @@ void check_against_brute_force(const std::vector<Eigen::Vector3f>& pts, float ce
   const PointIndex index(pts, cell);
   std::uniform_real_distribution<float> u(-spread, spread), r(0.0f, 3 * cell);
   for (int q = 0; q < 300; ++q) {
-    const Eigen::Vector3f p =
-        q % 3 == 0 ? pts[rng() % pts.size()] : Eigen::Vector3f(u(rng), u(rng), u(rng));
+    Eigen::Vector3f p;
+    if (q % 3 == 0) {
+      p = pts[rng() % pts.size()];
+    } else {
+      // Named draws in x86-64 GCC's order (the last argument first): a call's
+      // argument order is unspecified (docs/development.md, "Raspberry Pi").
+      const float z = u(rng), y = u(rng), x = u(rng);
+      p = Eigen::Vector3f(x, y, z);
+    }
     const float radius = r(rng);
     std::vector<std::uint32_t> want;
     float best = radius * radius;
@@ -52,8 +59,15 @@ TEST(PointIndex, MatchesBruteForceOnFarApartClusters) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<float> u(-0.05f, 0.05f);
   std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 500; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
-  for (int i = 0; i < 500; ++i) pts.emplace_back(100 + u(rng), u(rng), -50 + u(rng));
+  // Named draws in x86-64 GCC's order (z first), as above.
+  for (int i = 0; i < 500; ++i) {
+    const float z = u(rng), y = u(rng), x = u(rng);
+    pts.emplace_back(x, y, z);
+  }
+  for (int i = 0; i < 500; ++i) {
+    const float z = -50 + u(rng), y = u(rng), x = 100 + u(rng);
+    pts.emplace_back(x, y, z);
+  }
   check_against_brute_force(pts, 0.01f, rng, 0.06f);
   const PointIndex index(pts, 0.01f);
   EXPECT_TRUE(index.any_within({100, 0, -50}, 0.1f));

@@ -25,7 +25,10 @@ TEST(ImuIntegration, ExpLogRoundTripAndRightJacobian) {
   std::normal_distribution<double> n01;
   for (double scale : {1e-12, 1e-7, 1e-3, 0.5, 2.0, 3.1}) {
     for (int k = 0; k < 5; ++k) {
-      Eigen::Vector3d phi(n01(rng), n01(rng), n01(rng));
+      // Named draws in x86-64 GCC's order (the last argument first): a call's
+      // argument order is unspecified (docs/development.md, "Raspberry Pi").
+      const double z = n01(rng), y = n01(rng), x = n01(rng);
+      Eigen::Vector3d phi(x, y, z);
       phi *= scale / phi.norm();
       EXPECT_LT((so3::log(so3::exp_quaternion(phi)) - phi).norm(), 1e-12 * std::max(1.0, scale))
           << scale;
@@ -106,9 +109,11 @@ TEST(ImuAlignment, RollAndPitchFromGravityYawZero) {
   for (int k = 0; k < 400; ++k) {
     ImuSample s;
     s.t = 0.005 * k;
-    s.accel = R.transpose() * Eigen::Vector3d(0, 0, 9.81) +
-              0.05 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
-    s.gyro = gyro_bias + 0.001 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    // Named draws in x86-64's order (z first), as above.
+    const double az = n01(rng), ay = n01(rng), ax = n01(rng);
+    s.accel = R.transpose() * Eigen::Vector3d(0, 0, 9.81) + 0.05 * Eigen::Vector3d(ax, ay, az);
+    const double gz = n01(rng), gy = n01(rng), gx = n01(rng);
+    s.gyro = gyro_bias + 0.001 * Eigen::Vector3d(gx, gy, gz);
     samples.push_back(s);
   }
   samples[7].accel.x() = std::numeric_limits<double>::infinity();  // skipped

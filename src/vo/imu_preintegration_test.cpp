@@ -166,12 +166,17 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
   auto run = [&](std::mt19937_64* rng) {
     ImuPreintegration pre(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), noise);
     std::normal_distribution<double> n01;
-    auto nvec = [&] {
-      return rng ? Eigen::Vector3d(n01(*rng), n01(*rng), n01(*rng)) : Eigen::Vector3d::Zero();
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    auto nvec = [&]() -> Eigen::Vector3d {
+      if (!rng) return Eigen::Vector3d::Zero();
+      const double z = n01(*rng), y = n01(*rng), x = n01(*rng);
+      return {x, y, z};
     };
     for (const auto& s : window) {
-      pre.integrate(s.gyro + noise.gyro_noise_density / std::sqrt(dt) * nvec(),
-                    s.accel + noise.accel_noise_density / std::sqrt(dt) * nvec(), dt);
+      const Eigen::Vector3d accel_noise = nvec(), gyro_noise = nvec();  // x86-64's order
+      pre.integrate(s.gyro + noise.gyro_noise_density / std::sqrt(dt) * gyro_noise,
+                    s.accel + noise.accel_noise_density / std::sqrt(dt) * accel_noise, dt);
     }
     return pre;
   };

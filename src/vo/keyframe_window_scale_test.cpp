@@ -60,7 +60,14 @@ std::vector<Eigen::Vector3d> street_walls(int n) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> x(-5, 40), z(0, 6), side(0, 1);
   std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(x(rng), side(rng) < 0.5 ? -5 : 5, z(rng));
+  for (int i = 0; i < n; ++i) {
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double pz = z(rng);
+    const int py = side(rng) < 0.5 ? -5 : 5;
+    const double px = x(rng);
+    pts.emplace_back(px, py, pz);
+  }
   return pts;
 }
 

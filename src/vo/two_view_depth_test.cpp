@@ -26,12 +26,16 @@ Scene make_scene(const Eigen::Isometry3d& second_pose, double noise_rad, unsigne
   std::uniform_real_distribution<double> u(1.0, 6.0);
   Scene s;
   for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d dir(g(rng), g(rng), 0.5 * g(rng));
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double dz = 0.5 * g(rng), dy = g(rng), dx = g(rng);
+    Eigen::Vector3d dir(dx, dy, dz);
     dir.normalize();
     const double d = u(rng);
     const Eigen::Vector3d p = d * dir;
     const auto noisy = [&](Eigen::Vector3d b) {
-      b += noise_rad * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      const double nz = g(rng), ny = g(rng), nx = g(rng);  // as above
+      b += noise_rad * Eigen::Vector3d(nx, ny, nz);
       return b.normalized();
     };
     s.first.push_back(noisy(dir));
@@ -48,7 +52,10 @@ TEST(TwoView, RecoversRelativePoseAndDepthsDespiteOutliers) {
   std::mt19937 rng(2);
   std::normal_distribution<double> g(0.0, 1.0);
   for (std::size_t i = 0; i < s.second.size(); i += 5) {
-    s.second[i] = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    // Named draws in x86-64 GCC's order (the last argument first): a call's
+    // argument order is unspecified (docs/development.md, "Raspberry Pi").
+    const double z = g(rng), y = g(rng), x = g(rng);
+    s.second[i] = Eigen::Vector3d(x, y, z).normalized();
   }
   const auto r = solve_two_view(s.first, s.second, {});
   ASSERT_TRUE(r.ok) << r.failure;
