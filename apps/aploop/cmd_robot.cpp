@@ -63,8 +63,9 @@ class FleetLink {
 class FleetLink {
  public:
   explicit FleetLink(bool) {}
-  robot::BuildOptions options(std::shared_ptr<robot::Clock> clock, const robot::SimWorld* world) {
-    return {std::move(clock), world, {}};
+  robot::BuildOptions options(std::shared_ptr<robot::Clock> clock, const robot::SimWorld* world,
+                              robot::FaultPlan faults = {}) {
+    return {std::move(clock), world, {}, std::move(faults)};
   }
 };
 #endif
