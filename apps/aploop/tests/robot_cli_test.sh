@@ -94,16 +94,25 @@ grep -q '"fault_count": 1' "$tmp/fault/summary.json"
 grep -q "fault (handled): imu_reader at .*: simulated IMU at 200 Hz: no sample for .* s (stopped): IMU lost" "$tmp/fault/summary.txt"
 grep -q "^faults: 1 (1 handled, 0 fatal); first: imu_reader: " "$tmp/fault/summary.txt"
 
+# refused OUT PATTERN ARGS...: `robot run ARGS --out $tmp/OUT` exits 2 with
+# one line on stderr ($tmp/OUT.err) matching PATTERN and writes nothing.
+refused() {
+  local out="$1" pattern="$2"
+  shift 2
+  set +e
+  "$bin" robot run "$@" --out "$tmp/$out" >/dev/null 2>"$tmp/$out.err"
+  local code=$?
+  set -e
+  test "$code" -eq 2 || { echo "robot run $* exited $code"; cat "$tmp/$out.err"; exit 1; }
+  test "$(wc -l <"$tmp/$out.err")" -eq 1 || { cat "$tmp/$out.err"; exit 1; }
+  grep -q -- "$pattern" "$tmp/$out.err" || { cat "$tmp/$out.err"; exit 1; }
+  test ! -e "$tmp/$out"
+}
+
 # A device that does not answer: run refuses to start, one line naming
 # every such device, exit 2, nothing written.
-set +e
-"$bin" robot run "$src/robots/flypi.yaml" --out "$tmp/hw" >"$tmp/hw.txt" 2>"$tmp/hw.err"
-code=$?
-set -e
-test "$code" -eq 2 || { echo "hardware run exited $code"; exit 1; }
-test "$(wc -l <"$tmp/hw.err")" -eq 1
-grep -q "^aploop: error: .*flypi.yaml: [0-9]* devices do not answer: imu: /dev/i2c-1" "$tmp/hw.err"
-test ! -e "$tmp/hw"
+refused hw "^aploop: error: .*flypi.yaml: [0-9]* devices do not answer: imu: /dev/i2c-1" \
+  "$src/robots/flypi.yaml"
 
 # run_with_handled_fault NAME SECONDS [ARGS...]: runs $tmp/NAME.yaml in the
 # office for SECONDS into $tmp/NAME, in lockstep (simulated time: the fault
@@ -150,16 +159,8 @@ done
 # Lockstep without a duration, or without a simulated world: one line, exit 2,
 # nothing written.
 for args in "--sim office" "--duration 2"; do
-  set +e
   # shellcheck disable=SC2086 # the words of $args are separate options
-  "$bin" robot run "$tmp/nan.yaml" $args --clock lockstep --out "$tmp/badclock" \
-    >/dev/null 2>"$tmp/badclock.err"
-  code=$?
-  set -e
-  test "$code" -eq 2 || { echo "--clock lockstep $args exited $code"; exit 1; }
-  test "$(wc -l <"$tmp/badclock.err")" -eq 1
-  grep -q "^aploop: error: --clock lockstep: needs " "$tmp/badclock.err"
-  test ! -e "$tmp/badclock"
+  refused badclock "^aploop: error: --clock lockstep: needs " "$tmp/nan.yaml" $args --clock lockstep
 done
 
 # A camera that stops (injected at 1 s): the camera node with timeout_s
@@ -178,15 +179,8 @@ grep -q "^injected: camera-stop at 1 s -> camera_reader at 1\..* s: simulated ca
 # Bad fault text, or a fault the robot has no node for: one line, exit 2,
 # nothing written.
 for faults in "imu-nun@5s" "imu-nan" "imu-nan@-1s" "imu-nan@1,imu-nan@2" "camera-stop@1s"; do
-  set +e
-  "$bin" robot run "$tmp/imu-only.yaml" --sim office --preset short --duration 2 \
-    --faults "$faults" --out "$tmp/badfault" >/dev/null 2>"$tmp/badfault.err"
-  code=$?
-  set -e
-  test "$code" -eq 2 || { echo "--faults $faults exited $code"; cat "$tmp/badfault.err"; exit 1; }
-  test "$(wc -l <"$tmp/badfault.err")" -eq 1
-  grep -q "^aploop: error: --faults" "$tmp/badfault.err" || { cat "$tmp/badfault.err"; exit 1; }
-  test ! -e "$tmp/badfault"
+  refused badfault "^aploop: error: --faults" "$tmp/imu-only.yaml" --sim office --preset short \
+    --duration 2 --faults "$faults"
 done
 grep -q "camera-stop@1s: .*imu-only.yaml has no camera node to inject it into" "$tmp/badfault.err"
 
@@ -206,7 +200,7 @@ grep -q "fault (handled): controller at .*: landed: motors off" "$tmp/lost/summa
 "$bin" robot run "$src/robots/wheelpi-sim.yaml" --sim indoor --out "$tmp/sigint" \
   --log-level info >"$tmp/sigint.txt" 2>"$tmp/sigint.err" &
 pid=$!
-for i in $(seq 1 600); do
+for _ in $(seq 1 600); do
   grep -q "robot run: started" "$tmp/sigint.err" && break
   sleep 0.1
 done
