@@ -107,8 +107,13 @@ TrajectoryRecorder::TrajectoryRecorder(std::string name) : Node(std::move(name),
 void TrajectoryRecorder::step(StepContext&) {
   while (auto m = in.take()) {
     std::lock_guard lock(mutex_);
-    // TUM stamps strictly increase: a repeated stamp replaces the pose.
-    if (!trajectory_.stamps.empty() && m->stamp <= trajectory_.stamps.back()) continue;
+    // TUM stamps strictly increase, written with 9 decimals: a stamp not
+    // 1 ns after the last one is the same instant (in a lockstep run two
+    // sums of periods such as 20 x 0.005 and 0.1 differ in the 17th digit),
+    // and the first pose for it is kept.
+    constexpr double kTumResolution = 1e-9;
+    if (!trajectory_.stamps.empty() && m->stamp < trajectory_.stamps.back() + kTumResolution)
+      continue;
     trajectory_.stamps.push_back(m->stamp);
     trajectory_.poses.push_back(m->value);
   }

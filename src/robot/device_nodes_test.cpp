@@ -96,5 +96,37 @@ TEST(ImuNode, AnImuThatStopsIsAHandledFault) {
   EXPECT_EQ(r.delivered, 3);
 }
 
+// Publishes one pose per step with the stamps it is given.
+class StampSource final : public Node {
+ public:
+  explicit StampSource(std::vector<double> stamps)
+      : Node("source", NodeOptions{10, 0}), stamps_(std::move(stamps)) {}
+  Output<Pose>& out = add_output<Pose>("pose");
+  void step(StepContext&) override {
+    if (k_ < stamps_.size()) out.publish(stamps_[k_++], Pose::Identity());
+  }
+
+ private:
+  std::vector<double> stamps_;
+  std::size_t k_ = 0;
+};
+
+// TUM files carry 9 decimals: two stamps less than 1 ns apart (sums of
+// different periods in a lockstep run) are one instant, kept once, so
+// `aploop eval` does not refuse the file ("timestamps must increase").
+TEST(TrajectoryRecorder, KeepsOnePosePerNanosecondAndDropsOlderStamps) {
+  auto clock = std::make_shared<SimClock>();
+  Graph g(clock);
+  const double a = 20 * 0.005;  // not exactly 0.1
+  g.add(std::make_unique<StampSource>(std::vector<double>{0.1, a + 2e-16, 0.05, 0.1 + 2e-9}));
+  auto& rec = g.add(std::make_unique<TrajectoryRecorder>("rec"));
+  g.connect("source.pose", "rec.pose", EdgePolicy::fifo(8));
+  testing::within(30s, "lockstep run", [&] { return g.run({0.55, true}); });
+  const eval::Trajectory t = rec.trajectory();
+  ASSERT_EQ(t.stamps.size(), 2u);
+  EXPECT_EQ(t.stamps[0], 0.1);
+  EXPECT_EQ(t.stamps[1], 0.1 + 2e-9);
+}
+
 }  // namespace
 }  // namespace aploop::robot
