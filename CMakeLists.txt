@@ -39,7 +39,6 @@ include(AploopHelpers)
 
 if(APLOOP_BUILD_TESTS)
   enable_testing()
-  include(GoogleTest)
 endif()
 
 foreach(module IN LISTS APLOOP_MODULES)

@@ -38,9 +38,12 @@ endif()
 #   PRIVATE_DEPS  what only the sources use (PRIVATE; a static library still
 #                 carries them as link dependencies, see aploopConfig.cmake.in)
 #   TEST_DEPS     what only the tests use
+#   ALONE         a regex of full test names (Suite.Test) that get a ctest entry
+#                 of their own: slow tests, and tests that may GTEST_SKIP. The
+#                 others run one process per suite (cmake/AploopTestSuites.cmake).
 # The library is installed and exported as aploop::<name> (cmake/AploopInstall.cmake).
 function(aploop_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;TESTS;DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "ALONE" "SOURCES;TESTS;DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
   add_library(aploop_${name} STATIC ${M_SOURCES})
   add_library(aploop::${name} ALIAS aploop_${name})
   target_include_directories(aploop_${name}
@@ -68,7 +71,23 @@ function(aploop_module name)
     target_precompile_headers(aploop_${name}_tests PRIVATE <gtest/gtest.h>)
     target_compile_definitions(aploop_${name}_tests PRIVATE
                                APLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(aploop_${name}_tests DISCOVERY_TIMEOUT 120
-                         PROPERTIES LABELS ${name})
+    # One ctest entry per suite, listed after every build of the program.
+    set(suites_file ${CMAKE_CURRENT_BINARY_DIR}/aploop_${name}_tests_suites.cmake)
+    set(include_file ${CMAKE_CURRENT_BINARY_DIR}/aploop_${name}_tests_include.cmake)
+    file(WRITE ${include_file}
+         "if(EXISTS [==[${suites_file}]==])\n"
+         "  include([==[${suites_file}]==])\n"
+         "else()\n"
+         "  add_test(${name}.NOT_BUILT aploop_${name}_tests-NOT-BUILT)\n"
+         "endif()\n")
+    string(REPLACE ";" "$<SEMICOLON>" emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
+    add_custom_command(TARGET aploop_${name}_tests POST_BUILD
+                       COMMAND ${CMAKE_COMMAND} -D EXE=$<TARGET_FILE:aploop_${name}_tests>
+                               -D MODULE=${name} -D OUT=${suites_file}
+                               -D WORKDIR=${CMAKE_CURRENT_BINARY_DIR} -D "ALONE=${M_ALONE}"
+                               -D "EMULATOR=${emulator}" -D TIMEOUT=120
+                               -P ${PROJECT_SOURCE_DIR}/cmake/AploopTestSuites.cmake
+                       VERBATIM)
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include_file})
   endif()
 endfunction()

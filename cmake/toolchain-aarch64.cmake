@@ -1,8 +1,8 @@
 # Cross-compiles aploop for a Raspberry Pi robot (Debian 12 / Raspberry Pi OS
 # 64-bit, aarch64) with Debian's g++-aarch64-linux-gnu, against the sysroot
 # folder that scripts/arm64-sysroot unpacks (never the host's libraries).
-# Tests run under qemu-user: CMAKE_CROSSCOMPILING_EMULATOR makes ctest and
-# gtest_discover_tests run the aarch64 test programs through qemu-aarch64.
+# Tests run under qemu-user: CMAKE_CROSSCOMPILING_EMULATOR makes ctest and the
+# test listing (cmake/AploopTestSuites.cmake) run the aarch64 programs in qemu.
 # `make cross-arm64` / `make test-arm64` (docs/development.md, "Raspberry Pi").
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)

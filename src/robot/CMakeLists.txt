@@ -32,6 +32,8 @@ aploop_module(robot
           ${ROBOT_DESCRIPTION_SOURCES} ${ROBOT_CONTROL_SOURCES}
   TESTS ${ROBOT_GRAPH_TESTS} ${ROBOT_DEVICE_TESTS} ${ROBOT_DESCRIPTION_TESTS}
         ${ROBOT_CONTROL_TESTS}
+  # The flights on EVO are slow (robot_test_properties.cmake).
+  ALONE "^SimFlight\\..*Evo"
   # sim and vo are public: the simulated devices take sim trajectories and
   # renderers, cameras are vo::FrameSource.
   # epf: the optional denoising node (epf_node.hpp names epf::Options).

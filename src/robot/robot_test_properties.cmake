@@ -3,7 +3,7 @@
 # (10-20 s of CPU each), so they carry the label `slow` (`ctest -LE slow` is
 # the quick loop).
 foreach(test IN LISTS aploop_robot_tests_TESTS)
-  if(test MATCHES "^SimFlight\\..*Evo")
+  if(test MATCHES "^robot\\.SimFlight\\..*Evo")
     set_tests_properties("${test}" PROPERTIES LABELS "robot;slow")
   endif()
 endforeach()

@@ -25,6 +25,10 @@ set(VO_CORE_TESTS stage_timer_test.cpp motion_depth_test.cpp frontend_test.cpp t
 aploop_module(vo
   SOURCES ${VO_IO_SOURCES} ${VO_EKF_SOURCES} ${VO_CORE_SOURCES}
   TESTS ${VO_IO_TESTS} ${VO_EKF_TESTS} ${VO_CORE_TESTS}
+  # The end-to-end tests on the rendered flights and the whole-dataset render
+  # are slow (vo_test_properties.cmake); the video test skips without an MJPG
+  # writer. Each gets a ctest entry of its own.
+  ALONE "^(Odometry|OdometryRobustness|RunVo|RunVoWindow)\\.|^EurocDataset\\.RenderedShortDatasetReadsBack$|^VideoCapture\\.VideoFileFramesAreGreyWithIncreasingStamps$"
   # eval is public: vo/run.hpp returns eval::Trajectory.
   DEPS aploop::core aploop::camera aploop::epf aploop::eval Eigen3::Eigen OpenCV::core
        OpenCV::videoio

@@ -4,9 +4,9 @@
 # test that renders a whole dataset are the slow ones (`ctest -LE slow` is the
 # quick loop).
 foreach(test IN LISTS aploop_vo_tests_TESTS)
-  if(test MATCHES "^(Odometry|OdometryRobustness|RunVo|RunVoWindow)\\.")
+  if(test MATCHES "^vo\\.(Odometry|OdometryRobustness|RunVo|RunVoWindow)\\.")
     set_tests_properties("${test}" PROPERTIES LABELS "vo;slow" FIXTURES_REQUIRED vo_flights)
-  elseif(test STREQUAL "EurocDataset.RenderedShortDatasetReadsBack")
+  elseif(test STREQUAL "vo.EurocDataset.RenderedShortDatasetReadsBack")
     set_tests_properties("${test}" PROPERTIES LABELS "vo;slow")
   endif()
 endforeach()
