@@ -51,4 +51,10 @@ rc=$?
 set -e
 [ "$rc" = 2 ] || fail "broken installed ontology: exit $rc, expected 2"
 grep -qF "$p/share/aploop/data/sec/ontology.json" <<<"$err" || fail "the installed aploop did not read its prefix's ontology: $err"
+# 3. The commands with a program of their own (P/libexec/aploop) run from
+# the moved prefix through P/bin/aploop.
+for cmd in perceive execute; do
+  "$p/bin/aploop" "$cmd" --help >"$tmp/help.txt" || fail "installed aploop $cmd --help (exit $?)"
+  grep -qF "Usage: aploop $cmd" "$tmp/help.txt" || fail "installed aploop $cmd --help: $(head -3 "$tmp/help.txt")"
+done
 echo "install test: ok"

@@ -29,6 +29,9 @@ inline constexpr int kExitInternal = 3;
 
 struct Context {
   int exit_code = kExitOk;  ///< A subcommand may set kExitNegative.
+  /// The command line as main() received it: a command with a program of
+  /// its own is run with it unchanged (forward.cpp).
+  char** argv = nullptr;
 };
 
 /// Adds the subcommand(s) to `app`; callbacks throw aploop::Error on bad input.

@@ -63,7 +63,15 @@ int main(int argc, char** argv) {
          "Diagnostics threshold: trace, debug, info, warn (default), error or off")
       ->type_name("LEVEL");
   aploop::cli::Context ctx;
+  ctx.argv = argv;
   aploop::cli::setup_all(app, ctx);
+  // Asked by the build (forwarded_commands.cmake) of a command's own program:
+  // the subcommands it runs, so that `aploop` can list and run them.
+  if (argc == 2 && std::string_view(argv[1]) == "--aploop-list-commands") {
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+      std::cout << sub->get_name() << '\t' << sub->get_description() << '\n';
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -30,8 +30,12 @@ fs::path find_data_dir(const char* env, const fs::path& program, const fs::path&
   if (env != nullptr && *env != '\0') return fs::path(env);
   std::string looked;
   if (!program.empty()) {
-    // <prefix>/bin/<program> -> <prefix>/share/aploop/data
-    fs::path installed = program.parent_path().parent_path() / "share" / "aploop" / "data";
+    // <prefix>/bin/<program> -> <prefix>/share/aploop/data; a command with
+    // a program of its own (<prefix>/libexec/aploop/<program>) one level up.
+    fs::path prefix = program.parent_path().parent_path();
+    if (program.parent_path().filename() == "aploop" && prefix.filename() == "libexec")
+      prefix = prefix.parent_path();
+    fs::path installed = prefix / "share" / "aploop" / "data";
     if (is_folder(installed)) return installed;
     looked += installed.string() + ", ";
   }

@@ -40,6 +40,19 @@ TEST(DataDir, InstalledProgramFindsItsPrefixBeforeTheSources) {
             tmp.path() / "moved-prefix" / "share" / "aploop" / "data");
 }
 
+TEST(DataDir, ACommandsOwnProgramInLibexecFindsItsPrefix) {
+  testing::TempDir tmp("data-dir");
+  make_prefix(tmp.path() / "p", true);
+  fs::create_directories(tmp.path() / "p" / "libexec" / "aploop");
+  const fs::path prog = tmp.path() / "p" / "libexec" / "aploop" / "aploop-perceive";
+  fs::create_directories(tmp.path() / "src-data");
+  EXPECT_EQ(find_data_dir(nullptr, prog, tmp.path() / "src-data"),
+            tmp.path() / "p" / "share" / "aploop" / "data");
+  // Only that layout: P/libexec/other/prog is not an aploop program folder.
+  const fs::path other = tmp.path() / "p" / "libexec" / "other" / "prog";
+  EXPECT_EQ(find_data_dir(nullptr, other, tmp.path() / "src-data"), tmp.path() / "src-data");
+}
+
 TEST(DataDir, BuildTreeProgramFallsBackToTheSources) {
   testing::TempDir tmp("data-dir");
   const fs::path prog = make_prefix(tmp.path() / "build", false);

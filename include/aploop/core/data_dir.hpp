@@ -14,7 +14,8 @@ namespace aploop {
 ///     does not exist: the load that follows then names the missing file);
 ///  2. <folder of the running program>/../share/aploop/data when it is a
 ///     folder: an installed aploop (P/bin/aploop finds P/share/aploop/data,
-///     wherever the prefix P was moved);
+///     wherever the prefix P was moved; so do the commands with a program of
+///     their own, P/libexec/aploop/<program>);
 ///  3. the data/ folder of the sources this library was built from, when it
 ///     is a folder: programs in a build tree.
 /// Throws Error naming the places looked at when none applies.
