@@ -110,13 +110,23 @@ void SimVehicle::advance_to(double t) {
       options_.imu_noise.accel_noise_density * std::sqrt(options_.imu_rate_hz);
   while (quad_.state().t + dt <= t + 1e-12) {
     quad_.step(throttle_, dt);
+    // The IMU samples internally at the physics rate and gives out the mean
+    // of its samples since the last reading (as a decimating IMU with its
+    // low-pass does): a 1 ms event such as the floor's push at touch-down
+    // keeps its velocity change instead of being missed by 4 of 5 readings.
+    force_sum_ += quad_.specific_force_body();
+    rate_sum_ += quad_.state().w_body;
+    ++sum_count_;
     const double now = quad_.state().t;
     if (now + 1e-12 >= next_imu_t_) {
       next_imu_t_ += 1.0 / options_.imu_rate_hz;
       ImuReading r;
       r.t = now;
-      r.gyro = quad_.state().w_body + gyro_bias_ + gauss3(gyro_sigma);
-      r.accel = quad_.specific_force_body() + accel_bias_ + gauss3(accel_sigma);
+      r.gyro = rate_sum_ / sum_count_ + gyro_bias_ + gauss3(gyro_sigma);
+      r.accel = force_sum_ / sum_count_ + accel_bias_ + gauss3(accel_sigma);
+      force_sum_.setZero();
+      rate_sum_.setZero();
+      sum_count_ = 0;
       r.temperature_c = 25.0;
       imu_queue_.push_back(r);
       if (imu_queue_.size() > 10000) imu_queue_.pop_front();  // nobody reads: bounded

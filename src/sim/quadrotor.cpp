@@ -81,18 +81,23 @@ void Quadrotor::step(const std::array<double, 4>& throttle, double dt) {
                       P.linear_drag / P.mass * s.v_world;
   // The floor: it pushes back as hard as needed, and holds the robot still
   // while the thrust does not lift it.
+  const Eigen::Vector3d v_before = s.v_world;
   const bool on_ground = s.p_world.z() <= 0.0 && a.z() <= 0.0;
   if (on_ground) {
     a.setZero();
     s.v_world.setZero();
   }
-  s.a_world = a;
   s.v_world += a * dt;
   s.p_world += s.v_world * dt;
   if (s.p_world.z() < 0.0) {
     s.p_world.z() = 0.0;
     s.v_world.z() = std::max(0.0, s.v_world.z());
   }
+  // What the IMU feels is the velocity's whole change over the step, the
+  // floor's push included. The free acceleration alone left out the stop at
+  // touch-down, so an estimator integrating the IMU went on descending
+  // through the floor while the camera saw the robot stand (issue 12).
+  s.a_world = (s.v_world - v_before) / dt;
   // Rotation: Euler's equations, then the attitude along the body rate.
   const Eigen::Vector3d J = P.inertia;
   const Eigen::Vector3d Jw = J.cwiseProduct(s.w_body);

@@ -44,12 +44,22 @@ TEST(Quadrotor, HoversAtTheBalancingThrust) {
 
 TEST(Quadrotor, FallsFreelyAndStopsOnTheFloor) {
   Quadrotor q(QuadrotorParams{}, airborne());
-  for (int k = 0; k < 200; ++k) q.step({0, 0, 0, 0}, 0.001);
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();  // integrated from a_world (the IMU's)
+  for (int k = 0; k < 200; ++k) {
+    q.step({0, 0, 0, 0}, 0.001);
+    v += q.state().a_world * 0.001;
+  }
   // 0.2 s of fall with a little drag: just under g t^2 / 2 = 0.196 m.
   EXPECT_NEAR(q.state().p_world.z(), 1.0 - 0.5 * kGravity * 0.04, 0.01);
-  for (int k = 0; k < 2000; ++k) q.step({0, 0, 0, 0}, 0.001);
+  for (int k = 0; k < 2000; ++k) {
+    q.step({0, 0, 0, 0}, 0.001);
+    v += q.state().a_world * 0.001;
+  }
   EXPECT_EQ(q.state().p_world.z(), 0.0);
   EXPECT_EQ(q.state().v_world.norm(), 0.0);
+  // The floor's stop is in the acceleration the IMU reads: integrated, it
+  // comes to rest with the robot (it kept the impact speed, 4.4 m/s).
+  EXPECT_LT(v.norm(), 1e-9);
 }
 
 TEST(Quadrotor, TorquesFollowTheRotorLayout) {
