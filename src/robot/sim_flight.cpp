@@ -9,6 +9,7 @@
 #include "aploop/core/lie.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/robot/imu_decimator.hpp"
 #include "aploop/robot/quad_mixer.hpp"
 #include "aploop/sim/renderer.hpp"
 #include "aploop/vo/odometry.hpp"
@@ -115,6 +116,7 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
   };
   std::deque<DelayedVision> visions;
   std::size_t frame_index = 0;
+  ImuDecimator imu_mean;
   Ticker imu_tick{1.0 / o.imu_rate_hz}, pose_tick{1.0 / o.pose_rate_hz},
       control_tick{1.0 / o.control_rate_hz};
   const double dt = 1.0 / o.physics_rate_hz, dt_control = 1.0 / o.control_rate_hz;
@@ -132,10 +134,13 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
   for (double t = 0; t <= end; t += dt) {
     const sim::QuadrotorState& s = vehicle.state();
     if (imu_tick.due(t)) {
+      // The mean over the physics steps since the last reading
+      // (imu_decimator.hpp: the floor's push at touch-down is kept).
+      const auto [rate, force] = imu_mean.take({s.w_body, vehicle.specific_force_body()});
       ImuReading imu;
       imu.t = t;
-      imu.gyro = s.w_body + gyro_bias + gauss3(gyro_sigma);
-      imu.accel = vehicle.specific_force_body() + accel_bias + gauss3(accel_sigma);
+      imu.gyro = rate + gyro_bias + gauss3(gyro_sigma);
+      imu.accel = force + accel_bias + gauss3(accel_sigma);
       if (evo)
         evo->add_imu({imu.t, imu.gyro, imu.accel});
       else
@@ -208,6 +213,7 @@ SimFlightResult fly(const sim::FlightTrajectory& path, const SimFlightOptions& o
       ++n;
     }
     vehicle.step(throttle, dt);
+    imu_mean.add(vehicle.state().w_body, vehicle.specific_force_body());
     r.min_voltage = std::min(r.min_voltage, vehicle.state().voltage);
   }
   r.tracking_rmse_m = std::sqrt(sq_track / std::max<std::size_t>(1, n));

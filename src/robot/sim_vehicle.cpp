@@ -110,23 +110,18 @@ void SimVehicle::advance_to(double t) {
       options_.imu_noise.accel_noise_density * std::sqrt(options_.imu_rate_hz);
   while (quad_.state().t + dt <= t + 1e-12) {
     quad_.step(throttle_, dt);
-    // The IMU samples internally at the physics rate and gives out the mean
-    // of its samples since the last reading (as a decimating IMU with its
-    // low-pass does): a 1 ms event such as the floor's push at touch-down
-    // keeps its velocity change instead of being missed by 4 of 5 readings.
-    force_sum_ += quad_.specific_force_body();
-    rate_sum_ += quad_.state().w_body;
-    ++sum_count_;
+    // The reading is the mean over the physics steps since the last one
+    // (imu_decimator.hpp: the floor's push at touch-down is kept).
+    imu_mean_.add(quad_.state().w_body, quad_.specific_force_body());
     const double now = quad_.state().t;
     if (now + 1e-12 >= next_imu_t_) {
       next_imu_t_ += 1.0 / options_.imu_rate_hz;
+      const auto [rate, force] =
+          imu_mean_.take({quad_.state().w_body, quad_.specific_force_body()});
       ImuReading r;
       r.t = now;
-      r.gyro = rate_sum_ / sum_count_ + gyro_bias_ + gauss3(gyro_sigma);
-      r.accel = force_sum_ / sum_count_ + accel_bias_ + gauss3(accel_sigma);
-      force_sum_.setZero();
-      rate_sum_.setZero();
-      sum_count_ = 0;
+      r.gyro = rate + gyro_bias_ + gauss3(gyro_sigma);
+      r.accel = force + accel_bias_ + gauss3(accel_sigma);
       r.temperature_c = 25.0;
       imu_queue_.push_back(r);
       if (imu_queue_.size() > 10000) imu_queue_.pop_front();  // nobody reads: bounded

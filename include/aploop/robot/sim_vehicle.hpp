@@ -14,6 +14,7 @@
 
 #include "aploop/robot/battery.hpp"
 #include "aploop/robot/imu.hpp"
+#include "aploop/robot/imu_decimator.hpp"
 #include "aploop/robot/motors.hpp"
 #include "aploop/sim/imu.hpp"
 #include "aploop/sim/quadrotor.hpp"
@@ -63,10 +64,7 @@ class SimVehicle : public std::enable_shared_from_this<SimVehicle> {
   std::array<double, 4> throttle_{};
   std::deque<ImuReading> imu_queue_;
   double next_imu_t_ = 0.0;
-  // Sums of the physics steps since the last IMU reading (their means are
-  // the reading).
-  Eigen::Vector3d force_sum_ = Eigen::Vector3d::Zero(), rate_sum_ = Eigen::Vector3d::Zero();
-  int sum_count_ = 0;
+  ImuDecimator imu_mean_;  ///< The physics steps since the last IMU reading.
   bool started_ = false;
   std::mt19937 rng_;
   std::normal_distribution<double> n01_{0.0, 1.0};
