@@ -3,9 +3,11 @@
 # simulation on its own estimate (EVO fused with the IMU, cascaded PID,
 # mixer, motors), then `aploop eval` draws the true path against the
 # estimate the controller flew on. Runs in lockstep (simulated time, the
-# same flight on every machine, about 40 s on 2 idle cores): on the steady
-# clock the EKF diverges at touch-down in some runs (docs/benchmarks.md,
-# "Landing over 10 seeds"), which this step would report as a failure.
+# same flight on every machine, about 40 s on 2 idle cores). The EKF's
+# divergence at touch-down (the simulated IMU felt no floor) is fixed, but
+# lockstep seed 5 still diverges 1.45 s after it (docs/benchmarks.md,
+# "After the touch-down fix"), and a steady-clock run on a loaded machine
+# can lose its pose; this step would report either as a failure.
 set -euo pipefail
 : "${APLOOP_BIN:?}" "${APLOOP_DEMO_OUT:?}" "${APLOOP_ROOT:?}"
 out="$APLOOP_DEMO_OUT/robot"
