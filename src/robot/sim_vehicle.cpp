@@ -110,13 +110,18 @@ void SimVehicle::advance_to(double t) {
       options_.imu_noise.accel_noise_density * std::sqrt(options_.imu_rate_hz);
   while (quad_.state().t + dt <= t + 1e-12) {
     quad_.step(throttle_, dt);
+    // The reading is the mean over the physics steps since the last one
+    // (imu_decimator.hpp: the floor's push at touch-down is kept).
+    imu_mean_.add(quad_.state().w_body, quad_.specific_force_body());
     const double now = quad_.state().t;
     if (now + 1e-12 >= next_imu_t_) {
       next_imu_t_ += 1.0 / options_.imu_rate_hz;
+      const auto [rate, force] =
+          imu_mean_.take({quad_.state().w_body, quad_.specific_force_body()});
       ImuReading r;
       r.t = now;
-      r.gyro = quad_.state().w_body + gyro_bias_ + gauss3(gyro_sigma);
-      r.accel = quad_.specific_force_body() + accel_bias_ + gauss3(accel_sigma);
+      r.gyro = rate + gyro_bias_ + gauss3(gyro_sigma);
+      r.accel = force + accel_bias_ + gauss3(accel_sigma);
       r.temperature_c = 25.0;
       imu_queue_.push_back(r);
       if (imu_queue_.size() > 10000) imu_queue_.pop_front();  // nobody reads: bounded
