@@ -203,6 +203,9 @@ void first_overlaps(Robots& robots) {
 // frame, from anywhere, however many conflict), to show what the distractor
 // rooms would do without them.
 bool g_ablation = false;
+// --no-distrust: keyframes of contradicted matches still give hypotheses
+// (the rule before MergerOptions::distrust_contradicted), for comparison.
+bool g_no_distrust = false;
 
 RunResult merge(const std::string& world, unsigned seed, bool e2e, Robots& robots) {
   RunResult out;
@@ -215,6 +218,7 @@ RunResult merge(const std::string& world, unsigned seed, bool e2e, Robots& robot
     options.min_independent_distance = 0;
     options.dominance = 1;
   }
+  if (g_no_distrust) options.distrust_contradicted = false;
   fleet::Merger merger(options);
   const auto all = interleave(robots.keyframes);
   std::map<fleet::SessionKey, const RobotTruth*> truth;
@@ -532,6 +536,8 @@ int main(int argc, char** argv) {
                "match, first with a merged session, merge");
   app.add_flag("--ablation", g_ablation,
                "Consistency rules off (no independence, no dominance): what distractors do then");
+  app.add_flag("--no-distrust", g_no_distrust,
+               "Contradicted keyframes still give hypotheses (the rule before; to compare)");
   app.add_flag("--verbose", verbose, "Log every verification (stderr)");
   app.footer("Example: build/bench/fleet_merge --out /tmp/fleet --runs 100 --e2e-runs 1");
   if (auto code = bench::parse_command_line(app, argc, argv)) return *code;

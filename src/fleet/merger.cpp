@@ -219,6 +219,7 @@ void Merger::thin(std::size_t s) {
     const std::size_t victim = older_of_nearest(
         at.size(), [&](std::size_t i, std::size_t j) { return (at[i] - at[j]).squaredNorm(); });
     const std::size_t k = session.keyframes[victim];
+    session.distrusted.erase(keyframe(k).id);
     index_.remove(k, keyframe(k));
     slots_[k].reset();
     free_slots_.push_back(k);
@@ -344,6 +345,17 @@ void Merger::accept(const Constraint& c) {
   ++counters_.accepted;
 }
 
+void Merger::distrust(const Constraint& c) {
+  // The two keyframes look alike but the common frame puts them at
+  // different places, so one of them (the match cannot tell which) saw a
+  // look-alike of the other's place. Either one, matched by a robot not
+  // merged yet that sees the real place, would give a consistent wrong
+  // hypothesis (see MergerOptions::distrust_contradicted).
+  if (!options_.distrust_contradicted) return;
+  sessions_[c.a].distrusted.insert(c.id_a);
+  sessions_[c.b].distrusted.insert(c.id_b);
+}
+
 void Merger::merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result) {
   Session& session = sessions_[s];
   session.node = graph_.add_node(T, false);
@@ -381,6 +393,7 @@ void Merger::resolve(AddResult& result, double stamp) {
         accepted_any = true;
       } else {
         ++counters_.rejected_inconsistent;
+        distrust(c);
       }
     }
     pending_ = std::move(keep);
@@ -399,11 +412,13 @@ void Merger::resolve(AddResult& result, double stamp) {
     for (const Constraint& c : pending_) {
       const Session& a = sessions_[c.a];
       const Session& b = sessions_[c.b];
-      if (a.frame.merged && !b.frame.merged) {
+      // A merged keyframe that a verified match has contradicted saw a
+      // place with a look-alike: what it says about others is not evidence.
+      if (a.frame.merged && !b.frame.merged && !a.distrusted.count(c.id_a)) {
         hypotheses[c.b].push_back({a.frame.T_common_session * c.T_a_b, c.cam_b,
                                    a.frame.T_common_session * c.cam_a, c.stamp,
                                    a.frame.T_common_session.scale * c.depth_a, c.id_b});
-      } else if (b.frame.merged && !a.frame.merged) {
+      } else if (b.frame.merged && !a.frame.merged && !b.distrusted.count(c.id_b)) {
         hypotheses[c.a].push_back({b.frame.T_common_session * c.T_a_b.inverse(), c.cam_a,
                                    b.frame.T_common_session * c.cam_b, c.stamp,
                                    b.frame.T_common_session.scale * c.depth_b, c.id_a});

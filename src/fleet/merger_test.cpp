@@ -15,6 +15,7 @@
 #include <set>
 
 #include "aploop/core/error.hpp"
+#include "aploop/fleet/synthetic_fleet.hpp"
 #include "aploop/fleet/synthetic_keyframes.hpp"
 #include "aploop/sim/scene_catalog.hpp"
 
@@ -254,6 +255,53 @@ TEST(Merger, ALookAlikePlaceSeenAgainAndAgainStillCannotMergeAlone) {
   EXPECT_GE(r.wrong_hypotheses, 30u);
   EXPECT_FALSE(r.merged_stamp) << "merged from the look-alike place alone at t = "
                                << r.merged_stamp.value_or(0);
+}
+
+// The bench's office run with seed 33 (bench/fleet_merge, 25 s, distractor
+// rooms): wheelpi2 is merged before it passes its look-alike of a place on
+// wheelpi1's path, so its keyframes there carry wheelpi2's true frame but
+// views of wheelpi1's place. The FlyPi, joining at 10 s, sees the real
+// place: its matches with those keyframes form a wrong cluster (91 deg,
+// 4.6 m off) as large on the FlyPi's side as the true one, and the
+// dominance rule waited 6.7 s. wheelpi1's keyframes that match wheelpi2's
+// look-alike ones contradict the common frame, which marks both as having
+// seen a look-alike place. Returns when the FlyPi merged (sequence time),
+// and fails the test on any wrong merge.
+std::optional<double> office_seed_33_flypi_merge(bool distrust_contradicted) {
+  static const SyntheticWorld office = make_synthetic_world("office");
+  const auto robots = synthetic_fleet(office, 33, true, 25.0);
+  std::vector<std::vector<Keyframe>> streams;
+  for (const SyntheticFleetRobot& r : robots) {
+    std::vector<Keyframe> until;  // the first 18 s are enough either way
+    for (const Keyframe& kf : r.keyframes)
+      if (kf.stamp <= 18.0) until.push_back(kf);
+    streams.push_back(std::move(until));
+  }
+  MergerOptions options;
+  options.distrust_contradicted = distrust_contradicted;
+  Merger merger(options);
+  for (const Keyframe& kf : interleave(streams)) {
+    merger.add(kf);
+    for (std::size_t i = 1; i < robots.size(); ++i)
+      if (const auto f = merger.frame({robots[i].robot.robot, 1}); f && f->merged) {
+        const FrameError e = frame_error(f->T_common_session, robots[0].robot, robots[i].robot);
+        EXPECT_LT(e.rotation_deg, 1.0) << robots[i].robot.robot << " at t = " << kf.stamp;
+      }
+  }
+  const auto f = merger.frame({"flypi", 1});
+  if (!f || !f->merged) return std::nullopt;
+  return f->merged_stamp;
+}
+
+TEST(Merger, AKeyframeOfALookAlikePlaceOnAMergedRobotDoesNotDelayAThirdRobot) {
+  ASSERT_EQ(fleet_plans("office", 25.0).at(2).t0, 10.0) << "the FlyPi's start changed";
+  const auto merged = office_seed_33_flypi_merge(true);
+  ASSERT_TRUE(merged) << "the FlyPi never merged";
+  EXPECT_LT(*merged - 10.0, 5.0) << "issue 13's goal: merged within 5 s of the overlap";
+  // The same data with the look-alike keyframes trusted waits longer than
+  // the goal, or this test would prove nothing.
+  const auto trusted = office_seed_33_flypi_merge(false);
+  EXPECT_TRUE(!trusted || *trusted - 10.0 > 5.0) << "merged at t = " << *trusted;
 }
 
 // A room whose two halves look alike: for its first 8 s every view of b

@@ -19,7 +19,9 @@
 //   hypotheses covers more of the robot's keyframes than any conflicting
 //   cluster (dominance): one similar-looking place cannot place a robot,
 //   and a room that looks alike as a whole (symmetric walls) blocks the
-//   merge until the evidence is lopsided.
+//   merge until the evidence is lopsided. The two keyframes of a match
+//   that contradicts the common frame (both sessions merged) saw a place
+//   with a look-alike; they give no hypotheses for other sessions.
 // Robots joining late are merged when they first overlap; a robot that
 // leaves keeps its frame and map; a restart (new session id) is a new
 // unknown, merged again like a new robot (its earlier sessions' keyframes
@@ -76,6 +78,14 @@ struct MergerOptions {
   /// no new place on that robot's path (measured: the wrong clusters that
   /// delayed the bench's slow merges had 13-25 hypotheses from 3-5 keyframes).
   double dominance = 1.5;
+  /// The keyframes of a verified match between two merged sessions that
+  /// contradicts their frames saw a look-alike place (one of the two, the
+  /// match cannot tell which): they give no hypotheses for sessions not yet
+  /// merged. Without it, a robot merged before it passed a look-alike room
+  /// lends that room its own frame, and a third robot that sees the real
+  /// place gets a consistent wrong cluster as large as the true one
+  /// (measured: the office FlyPi's merges over 5 s in the bench).
+  bool distrust_contradicted = true;
   /// Once a session is merged, verify its keyframes against others only
   /// every this many keyframes (the constraints keep the graph up to date;
   /// verifying every keyframe costs time and adds little).
@@ -220,6 +230,9 @@ class Merger {
     std::vector<std::size_t> keyframes;                    ///< Held slots, in arrival order.
     std::vector<std::pair<double, Eigen::Vector3d>> path;  ///< (stamp, body position), odometry.
     std::map<std::uint64_t, std::uint64_t> seen;  ///< Keyframe ids seen, as [first, last] ranges.
+    /// Held keyframes in a verified match that contradicted the common
+    /// frame (see distrust()); they place no other session.
+    std::set<std::uint64_t> distrusted;
   };
 
   std::size_t session_index(const Keyframe& kf);
@@ -235,6 +248,8 @@ class Merger {
   void thin(std::size_t s);
   void bound_pending(std::size_t s);
   void accept(const Constraint& c);
+  /// Marks both keyframes of a match rejected as inconsistent.
+  void distrust(const Constraint& c);
   void merge_session(std::size_t s, const Sim3& T, double stamp, AddResult& result);
   /// Moves pending constraints into the graph or the bin until nothing
   /// changes; `stamp` is the keyframe being added (a merge's time).
