@@ -3,7 +3,9 @@
 // DDS domain of ROS_DOMAIN_ID; `fleet replay` publishes one robot of the
 // synthetic fleet scenario (fleet/synthetic_fleet.hpp) as keyframes, a light
 // stand-in for `aploop robot run` with keyframe_publish; `fleet compare`
-// scores a merge summary against the truth files replay writes.
+// scores a merge summary against the truth files replay writes, and `fleet
+// truth` writes such a file for a real robot run (its EVO trajectory aligned
+// to the simulator's truth).
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -19,7 +21,11 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/text.hpp"
 #include "aploop/core/validate.hpp"
+#include "aploop/eval/alignment.hpp"
+#include "aploop/eval/association.hpp"
+#include "aploop/eval/trajectory.hpp"
 #include "aploop/fleet/dds_transport.hpp"
 #include "aploop/fleet/keyframe_msg.hpp"
 #include "aploop/fleet/merge_node.hpp"
@@ -309,9 +315,64 @@ void compare(const CompareArgs& a, Context& ctx) {
   if (!ok) ctx.exit_code = kExitNegative;
 }
 
+// ---- truth ----------------------------------------------------------------
+
+struct TruthArgs {
+  std::string robot, gt, est, out;
+  double max_dt = 0.02;
+  bool overwrite = false;
+};
+
+// A robot run's odometry frame in the world: the Sim(3) that aligns its EVO
+// trajectory (the frame its keyframes' T_odom_body are in) to the
+// simulator's true trajectory. EVO's own drift is then part of what
+// `fleet compare` measures, as in bench/fleet_merge's end-to-end runs.
+void truth(const TruthArgs& a) {
+  check_out(a.out, a.overwrite, "fleet truth");
+  if (const std::string p = fleet::robot_name_problem(a.robot); !p.empty())
+    throw Error("fleet truth: --robot '" + a.robot + "': " + p);
+  const eval::Trajectory gt = eval::read_trajectory(a.gt);
+  const eval::Trajectory est = eval::read_trajectory(a.est);
+  const auto pairs = eval::associate(gt, est, a.max_dt);
+  require(pairs.size() >= 3, "fleet truth: " + a.est + " and " + a.gt + " share " +
+                                 std::to_string(pairs.size()) + " stamps within --max-dt (need 3)");
+  eval::Points src, dst;
+  for (const auto& [g, e] : pairs) {
+    src.push_back(est.poses[e].translation());
+    dst.push_back(gt.poses[g].translation());
+  }
+  const eval::Similarity S = eval::align(src, dst, eval::Alignment::sim3);
+  fleet::Sim3 T;
+  T.R = S.rotation;
+  T.t = S.translation;
+  T.scale = S.scale;
+  json t;
+  t["robot"] = a.robot;
+  t["T_world_odom"] = sim3_json(T);
+  // At most 200 positions, evenly spread: compare takes the worst.
+  json positions = json::array();
+  const std::size_t step = std::max<std::size_t>(1, src.size() / 200);
+  for (std::size_t i = 0; i < src.size(); i += step)
+    positions.push_back({src[i].x(), src[i].y(), src[i].z()});
+  double travelled = 0, rms = 0;
+  for (std::size_t i = 0; i < dst.size(); ++i) {
+    if (i) travelled += (dst[i] - dst[i - 1]).norm();
+    rms += (S.apply(src[i]) - dst[i]).squaredNorm();
+  }
+  rms = std::sqrt(rms / static_cast<double>(dst.size()));
+  t["odom_positions"] = positions;
+  t["travelled_m"] = travelled;
+  t["alignment_rms_m"] = rms;
+  t["poses"] = pairs.size();
+  write_text_atomically(a.out, t.dump(1) + "\n", {{}, a.overwrite});
+  std::cout << "fleet truth: " << a.robot << ": " << pairs.size() << " poses, travelled "
+            << format_fixed(travelled, 2) << " m, alignment rms " << format_fixed(rms, 3)
+            << " m, scale " << format_fixed(S.scale, 4) << "\n";
+}
+
 void setup_fleet(CLI::App& app, Context& ctx) {
-  auto* cmd =
-      app.add_subcommand("fleet", "Map merging between robots over DDS: merge, replay, compare");
+  auto* cmd = app.add_subcommand(
+      "fleet", "Map merging between robots over DDS: merge, replay, compare, truth");
   cmd->require_subcommand(1);
   cmd->footer(
       "Robots publish keyframes (aploop_msgs/msg/Keyframe) on /<robot>/keyframes; a merging\n"
@@ -389,6 +450,23 @@ void setup_fleet(CLI::App& app, Context& ctx) {
       "Exit 1 when a robot's latest session is not merged or a merged session is out of bounds.\n"
       "Example: aploop fleet compare merge.json w1.json w2.json flypi.json");
   cc->callback([c, &ctx] { compare(*c, ctx); });
+
+  auto t = std::make_shared<TruthArgs>();
+  auto* tc = cmd->add_subcommand(
+      "truth", "Write a compare truth file for a robot run: its EVO trajectory aligned to truth");
+  tc->add_option("--robot", t->robot, "Robot name, as its keyframes carry it")->required();
+  tc->add_option("--gt", t->gt, "True trajectory (TUM, e.g. the run's truth.tum)")->required();
+  tc->add_option("--est", t->est, "The trajectory its keyframes' poses are in (TUM)")->required();
+  tc->add_option("--out,-o", t->out, "Truth file to write (JSON)")->required();
+  tc->add_option("--max-dt", t->max_dt, "Stamp association tolerance [s]")->capture_default_str();
+  tc->add_flag("--overwrite", t->overwrite, "Replace an existing truth file");
+  tc->footer(
+      "The Sim(3) alignment of the estimate onto the truth is the robot's odometry frame in\n"
+      "the world; EVO's drift is then part of the error fleet compare reports.\n"
+      "Example:\n"
+      "  aploop fleet truth --robot wheelpi1 --gt out/w1/truth.tum --est out/w1/evo_trajectory.tum "
+      "--out w1.json");
+  tc->callback([t] { truth(*t); });
 }
 
 }  // namespace

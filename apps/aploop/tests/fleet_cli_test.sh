@@ -14,7 +14,7 @@ ok() { echo "ok: $1"; }
 bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
 export ROS_DOMAIN_ID=$(( ($$ % 200) + 1 ))
 
-for sub in merge replay compare; do
+for sub in merge replay compare truth; do
   "$bin" fleet "$sub" --help | grep -q "Example:" && ok "fleet $sub --help example" \
     || bad "fleet $sub --help has no example"
 done
@@ -36,6 +36,24 @@ echo '{}' >"$tmp/exists.json"
 expect_2 "existing summary" fleet merge --duration 1 --out "$tmp/exists.json"
 grep -qx '{}' "$tmp/exists.json" && ok "existing summary kept" || bad "existing summary replaced"
 expect_2 "missing summary" fleet compare "$tmp/none.json" "$tmp/none2.json"
+expect_2 "missing trajectory" fleet truth --robot w1 --gt "$tmp/none.tum" --est "$tmp/none.tum" \
+  --out "$tmp/truth.json"
+test -e "$tmp/truth.json" && bad "missing trajectory: truth file written" \
+  || ok "missing trajectory: nothing written"
+
+# fleet truth: an estimate that is the truth seen from a frame turned by 90
+# degrees and scaled by 1/2 gives scale 2 and a zero alignment error.
+printf '%s\n' '0 0 0 0 0 0 0 1' '1 1 0 0 0 0 0 1' '2 1 1 0 0 0 0 1' '3 0 1 0.5 0 0 0 1' \
+  '4 2 1 1 0 0 0 1' >"$tmp/gt.tum"
+printf '%s\n' '0 0 0 0 0 0 0 1' '1 0 -0.5 0 0 0 0 1' '2 0.5 -0.5 0 0 0 0 1' \
+  '3 0.5 0 0.25 0 0 0 1' '4 0.5 -1 0.5 0 0 0 1' >"$tmp/est.tum"
+if "$bin" fleet truth --robot w1 --gt "$tmp/gt.tum" --est "$tmp/est.tum" --out "$tmp/truth.json" \
+  >"$tmp/truth.out" && grep -q "5 poses, .*alignment rms 0.000 m, scale 2.0000" "$tmp/truth.out" \
+  && grep -q '"travelled_m"' "$tmp/truth.json"; then
+  ok "fleet truth: scale 2, exact alignment"
+else
+  bad "fleet truth: $(cat "$tmp/truth.out")"
+fi
 
 # Two robots at 4x real time (14 s of scenario, about 3.5 s), merged.
 "$bin" fleet merge --duration 10 --out "$tmp/merge.json" --quiet >"$tmp/merge.out" 2>&1 &
