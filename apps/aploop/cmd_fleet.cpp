@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <thread>
@@ -320,6 +321,8 @@ void compare(const CompareArgs& a, Context& ctx) {
 struct TruthArgs {
   std::string robot, gt, est, out;
   double max_dt = 0.02;
+  double from = -std::numeric_limits<double>::infinity();
+  double until = std::numeric_limits<double>::infinity();
   bool overwrite = false;
 };
 
@@ -333,9 +336,14 @@ void truth(const TruthArgs& a) {
     throw Error("fleet truth: --robot '" + a.robot + "': " + p);
   const eval::Trajectory gt = eval::read_trajectory(a.gt);
   const eval::Trajectory est = eval::read_trajectory(a.est);
-  const auto pairs = eval::associate(gt, est, a.max_dt);
+  // One odometry session: EVO restarts its frame when it loses tracking,
+  // and the robot's keyframes then start a new session.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (const auto& p : eval::associate(gt, est, a.max_dt))
+    if (est.stamps[p.second] >= a.from && est.stamps[p.second] < a.until) pairs.push_back(p);
   require(pairs.size() >= 3, "fleet truth: " + a.est + " and " + a.gt + " share " +
-                                 std::to_string(pairs.size()) + " stamps within --max-dt (need 3)");
+                                 std::to_string(pairs.size()) +
+                                 " stamps within --max-dt and --from/--until (need 3)");
   eval::Points src, dst;
   for (const auto& [g, e] : pairs) {
     src.push_back(est.poses[e].translation());
@@ -459,6 +467,8 @@ void setup_fleet(CLI::App& app, Context& ctx) {
   tc->add_option("--est", t->est, "The trajectory its keyframes' poses are in (TUM)")->required();
   tc->add_option("--out,-o", t->out, "Truth file to write (JSON)")->required();
   tc->add_option("--max-dt", t->max_dt, "Stamp association tolerance [s]")->capture_default_str();
+  tc->add_option("--from", t->from, "Only estimate poses stamped from here [s] (one session)");
+  tc->add_option("--until", t->until, "... and before here [s]");
   tc->add_flag("--overwrite", t->overwrite, "Replace an existing truth file");
   tc->footer(
       "The Sim(3) alignment of the estimate onto the truth is the robot's odometry frame in\n"

@@ -54,6 +54,8 @@ if "$bin" fleet truth --robot w1 --gt "$tmp/gt.tum" --est "$tmp/est.tum" --out "
 else
   bad "fleet truth: $(cat "$tmp/truth.out")"
 fi
+expect_2 "no poses from --from on" fleet truth --robot w1 --gt "$tmp/gt.tum" --est "$tmp/est.tum" \
+  --from 10 --out "$tmp/truth2.json"
 
 # Two robots at 4x real time (14 s of scenario, about 3.5 s), merged.
 "$bin" fleet merge --duration 10 --out "$tmp/merge.json" --quiet >"$tmp/merge.out" 2>&1 &
