@@ -50,13 +50,7 @@ end=$(date +%s.%N)
 cat "$tmp/merge.out"
 secs=$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')
 echo "$world, loss $loss %, cut $cut s, rate $rate, $secs s"
-i=0
-for h in merge wheelpi1 wheelpi2 flypi; do
-  read -r out in < <(netns_bytes $i)
-  awk -v h="$h" -v o="$out" -v n="$in" -v s="$secs" \
-    'BEGIN { printf "%-9s sent %8.0f B/s  received %8.0f B/s\n", h, o / s, n / s }'
-  i=$(( i + 1 ))
-done
+netns_traffic "$secs" merge wheelpi1 wheelpi2 flypi
 jq -r '.robots[] | "\(.robot): \(.keyframes) keyframes, \(.keyframe_bytes_per_s | floor) B/s of keyframe payload"' "$tmp/merge.json"
 jq -r '"merger: \(.merger.keyframes) keyframes, \(.merger.verified) of \(.merger.verifications) verified, \(.merger.rejected_inconsistent) rejected, dropped unsound \(.dropped_unsound)"' "$tmp/merge.json"
 "$bin" fleet compare "$tmp/merge.json" "$tmp/wheelpi1.json" "$tmp/wheelpi2.json" "$tmp/flypi.json" \

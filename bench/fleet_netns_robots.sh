@@ -65,13 +65,7 @@ wait "$merge" || true
 end=$(date +%s.%N)
 secs=$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')
 echo "$world, $duration s simulated in lockstep, $secs s wall"
-i=0
-for h in merge wheelpi1 wheelpi2 flypi; do
-  read -r out in < <(netns_bytes $i)
-  awk -v h="$h" -v o="$out" -v n="$in" -v s="$secs" \
-    'BEGIN { printf "%-9s sent %8.0f B/s  received %8.0f B/s (wall)\n", h, o / s, n / s }'
-  i=$(( i + 1 ))
-done
+netns_traffic "$secs" merge wheelpi1 wheelpi2 flypi
 jq -r '.robots[] | "\(.robot): \(.keyframes) keyframes, \(.keyframe_bytes_per_s | floor) B/s of keyframe payload (wall)"' "$tmp/merge.json"
 jq -r '.sessions[] | "session \(.robot) #\(.session): \(.keyframes) keyframes, merged \(.merged); first keyframe at sim \(.first_stamp) s, merged at sim \(.merged_stamp // "-") s"' "$tmp/merge.json"
 jq -r '"merger: \(.merger.keyframes) keyframes, \(.merger.verified) of \(.merger.verifications) verified, \(.merger.rejected_inconsistent) rejected"' "$tmp/merge.json"

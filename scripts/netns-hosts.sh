@@ -144,3 +144,15 @@ netns_bytes() {
   in=$(ip netns exec "$ns" nft list chain inet aplcount in | grep -o 'bytes [0-9]*' | cut -d' ' -f2)
   echo "$out $in"
 }
+# netns_traffic SECS NAME...: one line per host 0, 1, ... (named NAME...),
+# bytes per second sent and received over SECS seconds.
+netns_traffic() {
+  local secs="$1" i=0 h out in
+  shift
+  for h in "$@"; do
+    read -r out in < <(netns_bytes $i)
+    awk -v h="$h" -v o="$out" -v n="$in" -v s="$secs" \
+      'BEGIN { printf "%-9s sent %8.0f B/s  received %8.0f B/s\n", h, o / s, n / s }'
+    i=$(( i + 1 ))
+  done
+}
