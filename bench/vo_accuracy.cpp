@@ -31,6 +31,7 @@
 #include "aploop/core/error.hpp"
 #include "aploop/core/file_io.hpp"
 #include "aploop/core/output.hpp"
+#include "aploop/core/stats.hpp"
 #include "aploop/eval/metrics.hpp"
 #include "aploop/eval/report.hpp"
 #include "aploop/vo/dataset.hpp"
@@ -67,8 +68,38 @@ struct Row {
   std::size_t losses = 0, poses = 0, frames = 0;
   double median_ms = 0;
   double solve_median_ms = 0, solve_p90_ms = 0, solve_max_ms = 0, init_t = -1, init_scale = 0;
+  /// CPU time of the window update per keyframe (the thread's clock, so a
+  /// loaded machine does not inflate it): median and p95 of the total, and
+  /// the medians of its parts (WindowSolveProfile).
+  double cpu_median_ms = 0, cpu_p95_ms = 0;
+  aploop::vo::WindowSolveProfile cpu_part_median;
+  double residuals_median = 0;
   std::size_t keyframes = 0;
 };
+
+// Median and p95 of the window's per-keyframe CPU time, medians of its parts.
+void window_cpu(const std::vector<aploop::vo::WindowKeyframeLog>& log, Row& row) {
+  std::vector<double> total, build, ceres, outliers, marg, linear, resid, jac, residuals;
+  for (const auto& l : log) {
+    if (l.cpu.total_ms() <= 0) continue;  // keyframes added without a solve
+    total.push_back(l.cpu.total_ms());
+    build.push_back(l.cpu.build_ms);
+    ceres.push_back(l.cpu.ceres_ms);
+    outliers.push_back(l.cpu.outliers_ms);
+    marg.push_back(l.cpu.marginalise_ms);
+    linear.push_back(l.cpu.linear_solver_ms);
+    resid.push_back(l.cpu.residual_eval_ms);
+    jac.push_back(l.cpu.jacobian_eval_ms);
+    residuals.push_back(l.residuals);
+  }
+  if (total.empty()) return;
+  row.cpu_median_ms = aploop::median(total);
+  row.cpu_p95_ms = aploop::percentile(total, 95);
+  row.cpu_part_median = {aploop::median(build), aploop::median(ceres),  aploop::median(outliers),
+                         aploop::median(marg),  aploop::median(linear), aploop::median(resid),
+                         aploop::median(jac)};
+  row.residuals_median = aploop::median(residuals);
+}
 
 double xy_rmse(const aploop::eval::EvalResult& e) {
   double ss = 0;
@@ -129,7 +160,8 @@ std::string window_log_csv(const std::vector<aploop::vo::WindowKeyframeLog>& log
        "window_scale,bg_x,bg_y,bg_z,ba_x,ba_y,ba_z,marg_shift_along_m,marg_heading_change_deg,"
        "tracked,"
        "with_depth,features,residuals,iterations,converged,dropped,cost0,cost1,prior_rank,vo_"
-       "scale\n";
+       "scale,cpu_build_ms,cpu_ceres_ms,cpu_outliers_ms,cpu_marginalise_ms,linear_solver_ms,"
+       "residual_eval_ms,jacobian_eval_ms\n";
   if (log.empty() || est.empty()) return o.str();
   const double t0 = est.stamps.front();
   const Eigen::Isometry3d align = gt_at(gt, t0) * est.poses.front().inverse();
@@ -156,16 +188,18 @@ std::string window_log_csv(const std::vector<aploop::vo::WindowKeyframeLog>& log
     // Signed: the last estimate's error along the travel minus the first one's.
     const double shift = l.marginalised ? (align.linear() * (l.p_last - l.p)).dot(along) : 0;
     const double dyaw = l.marginalised ? wrap_deg(yaw_deg(l.R_last) - yaw_deg(l.R)) : 0;
-    char line[640];
+    char line[800];
     std::snprintf(
         line, sizeof line,
         "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,"
-        "%.4f,%d,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%.4f\n",
+        "%.4f,%d,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%.4f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n",
         l.t - t0, e.dot(along), e.dot(cross), e.z(), wrap_deg(yaw_deg(R) - yaw_deg(G.linear())),
         tilt * kDeg, vg.norm() > 1e-3 ? v.norm() / vg.norm() : 0,
         gt_path > 1e-6 ? est_path / gt_path : 0, l.bg.x(), l.bg.y(), l.bg.z(), l.ba.x(), l.ba.y(),
         l.ba.z(), shift, dyaw, l.tracked, l.with_depth, l.features, l.residuals, l.iterations,
-        l.converged ? 1 : 0, l.dropped, l.initial_cost, l.final_cost, l.prior_rank, l.scale);
+        l.converged ? 1 : 0, l.dropped, l.initial_cost, l.final_cost, l.prior_rank, l.scale,
+        l.cpu.build_ms, l.cpu.ceres_ms, l.cpu.outliers_ms, l.cpu.marginalise_ms,
+        l.cpu.linear_solver_ms, l.cpu.residual_eval_ms, l.cpu.jacobian_eval_ms);
     o << line;
   }
   return o.str();
@@ -350,6 +384,7 @@ int main(int argc, char** argv) try {
         for (double ms : r.timer.samples("window_solve"))
           row.solve_max_ms = std::max(row.solve_max_ms, ms);
       }
+      window_cpu(r.window_counters.log, row);
       // Relative to the first frame (EuRoC stamps are absolute).
       row.init_t = r.window_counters.init_t < 0 || r.trajectory.stamps.empty()
                        ? -1
@@ -425,7 +460,18 @@ int main(int argc, char** argv) try {
                   {"window_init_scale", r.init_scale},
                   {"window_solve_median_ms", r.solve_median_ms},
                   {"window_solve_p90_ms", r.solve_p90_ms},
-                  {"window_solve_max_ms", r.solve_max_ms}});
+                  {"window_solve_max_ms", r.solve_max_ms},
+                  {"window_cpu_median_ms", r.cpu_median_ms},
+                  {"window_cpu_p95_ms", r.cpu_p95_ms},
+                  {"window_cpu_part_median_ms",
+                   {{"build", r.cpu_part_median.build_ms},
+                    {"ceres", r.cpu_part_median.ceres_ms},
+                    {"outliers", r.cpu_part_median.outliers_ms},
+                    {"marginalise", r.cpu_part_median.marginalise_ms},
+                    {"ceres_linear_solver_wall", r.cpu_part_median.linear_solver_ms},
+                    {"ceres_residual_eval_wall", r.cpu_part_median.residual_eval_ms},
+                    {"ceres_jacobian_eval_wall", r.cpu_part_median.jacobian_eval_ms}}},
+                  {"window_residuals_median", r.residuals_median}});
   }
   md << "\n| scene | camera | mode | seeds | ATE RMSE [m] | x-y RMSE [m] | drift [%] | losses | "
         "thesis |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -449,6 +495,23 @@ int main(int argc, char** argv) try {
        << " | " << g.size() << (failed ? " (" + std::to_string(failed) + " failed)" : "") << " | "
        << stat(ate, 3) << " | " << stat(xy, 3) << " | " << stat(drift, 2) << " | " << losses
        << " | " << (t != kThesis.end() ? t->second.text : "") << " |\n";
+  }
+  // The window's CPU time per keyframe and where it goes (medians).
+  bool any_window = false;
+  for (const auto& r : rows) any_window |= r.cpu_median_ms > 0;
+  if (any_window) {
+    md << "\n| dataset | mode | window CPU per keyframe median / p95 [ms] | build | ceres | "
+          "outliers | marginalise | residuals |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : rows) {
+      if (r.cpu_median_ms <= 0) continue;
+      const auto& c = r.cpu_part_median;
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %.1f / %.1f | %.1f | %.1f | %.1f | %.1f | %.0f |\n",
+                    r.dataset.c_str(), r.mode.c_str(), r.cpu_median_ms, r.cpu_p95_ms, c.build_ms,
+                    c.ceres_ms, c.outliers_ms, c.marginalise_ms, r.residuals_median);
+      md << line;
+    }
   }
   aploop::write_text_atomically(out / "results.md", md.str());
   aploop::write_text_atomically(out / "results.json", js.dump(2) + "\n");

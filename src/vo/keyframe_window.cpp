@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 
+#include "aploop/core/cpu_time.hpp"
 #include "aploop/core/error.hpp"
 #include "aploop/core/stopwatch.hpp"
 #include "aploop/core/validate.hpp"
@@ -252,6 +253,14 @@ struct KeyframeWindow::Impl {
   WindowSolveStats solve() {
     WindowSolveStats st;
     const Stopwatch watch;
+    double cpu = thread_cpu_seconds();
+    // CPU time since the last mark [ms], and a new mark.
+    const auto lap = [&cpu] {
+      const double now = thread_cpu_seconds();
+      const double ms = (now - cpu) * 1e3;
+      cpu = now;
+      return ms;
+    };
     Terms terms = collect(-1);
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -286,7 +295,12 @@ struct KeyframeWindow::Impl {
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
+    st.cpu.build_ms = lap();
     ceres::Solve(so, &problem, &summary);
+    st.cpu.ceres_ms = lap();
+    st.cpu.linear_solver_ms = summary.linear_solver_time_in_seconds * 1e3;
+    st.cpu.residual_eval_ms = summary.residual_evaluation_time_in_seconds * 1e3;
+    st.cpu.jacobian_eval_ms = summary.jacobian_evaluation_time_in_seconds * 1e3;
     st.iterations = static_cast<int>(summary.iterations.size());
     st.converged = summary.termination_type == ceres::CONVERGENCE;
     st.prior_rank = prior_rank;
@@ -307,6 +321,7 @@ struct KeyframeWindow::Impl {
         ++st.dropped;
       }
     }
+    st.cpu.outliers_ms = lap();
     st.solve_ms = watch.elapsed_ms();
     st.keyframes = static_cast<int>(kfs.size());
     return st;
@@ -347,6 +362,7 @@ struct KeyframeWindow::Impl {
 
   void marginalise_oldest(WindowSolveStats& st) {
     const Stopwatch watch;
+    const double cpu = thread_cpu_seconds();
     Keyframe& old = *kfs.front();
     st.marginalised = std::make_pair(old.t, old.get());
     // Every keyframe left is in the prior from now on: linearised here, so
@@ -409,6 +425,7 @@ struct KeyframeWindow::Impl {
       it = seen ? std::next(it) : features.erase(it);
     }
     st.marginalise_ms = watch.elapsed_ms();
+    st.cpu.marginalise_ms = (thread_cpu_seconds() - cpu) * 1e3;
   }
 };
 

@@ -40,7 +40,12 @@ struct KeyframeObservation {
 };
 
 struct WindowSolveStats {
-  double solve_ms = 0, marginalise_ms = 0;
+  double solve_ms = 0, marginalise_ms = 0;  ///< wall time
+  /// CPU time of the calling thread [ms] (what the work costs on a shared
+  /// machine), split where the window spends it: building the problem (the
+  /// residuals collected and handed to Ceres), Ceres's solve, the outlier
+  /// check after it, and the marginalisation.
+  WindowSolveProfile cpu;
   int keyframes = 0, features = 0, residuals = 0, iterations = 0, dropped = 0;
   double initial_cost = 0, final_cost = 0;
   bool converged = false;  ///< stopped by a tolerance, not the iteration cap

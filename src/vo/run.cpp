@@ -62,6 +62,7 @@ RunResult run_vo(FrameSource& frames, const camera::CameraModel& camera,
         window_pose = true;
       }
       if (w.solve_ms) out.timer.add("window_solve", *w.solve_ms);
+      if (w.solve_cpu_ms) out.timer.add("window_solve_cpu", *w.solve_cpu_ms);
       out.timer.add("window", window_watch.elapsed_ms());
     }
     const bool ekf_output = !window || !window->initialised();

@@ -61,6 +61,7 @@ void WindowFeeder::log_keyframe(const std::vector<KeyframeObservation>& obs,
   l.final_cost = st.final_cost;
   l.prior_rank = st.prior_rank;
   l.scale = scale_;
+  l.cpu = st.cpu;
   counters_.log.push_back(l);
   if (!st.marginalised) return;
   // The marginalised keyframe's last estimate, on its own entry.
@@ -189,6 +190,7 @@ bool WindowFeeder::try_initialise(WindowFrameOutput& out) {
     log_keyframe(obs, st);
     if (last) {
       out.solve_ms = st.solve_ms + st.marginalise_ms;
+      out.solve_cpu_ms = st.cpu.total_ms();
       ++counters_.solves;
     }
     counters_.dropped_observations += static_cast<std::size_t>(st.dropped);
@@ -240,6 +242,7 @@ void WindowFeeder::add_to_window(double t, const Eigen::Isometry3d& T_vo_body,
   counters_.marginalised = window_->marginalised();
   counters_.dropped_observations += static_cast<std::size_t>(st.dropped);
   out.solve_ms = st.solve_ms + st.marginalise_ms;
+  out.solve_cpu_ms = st.cpu.total_ms();
   window_vo_.emplace_back(t, T_vo_body);
   while (window_vo_.size() > window_->size()) window_vo_.pop_front();
   update_scale();

@@ -39,7 +39,8 @@ struct WindowFrameOutput {
   /// Set on the frame the initialisation succeeded: world <- VO world as
   /// p_world = scale * R * p_vo, attitude R * R_vo.
   std::optional<std::pair<Eigen::Matrix3d, double>> vo_to_world;
-  std::optional<double> solve_ms;  ///< when a keyframe was solved
+  std::optional<double> solve_ms;      ///< when a keyframe was solved
+  std::optional<double> solve_cpu_ms;  ///< ... its CPU time (this thread's clock)
   std::string event;
 };
 

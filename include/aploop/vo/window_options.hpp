@@ -117,6 +117,20 @@ struct WindowOptions {
   [[nodiscard]] std::string validate(std::string_view owner = "window") const;
 };
 
+/// Where one keyframe's window update spent its CPU time [ms] (the calling
+/// thread's CPU clock, so a loaded machine does not inflate it).
+struct WindowSolveProfile {
+  double build_ms = 0;        ///< residuals collected, Ceres problem built
+  double ceres_ms = 0;        ///< ceres::Solve
+  double outliers_ms = 0;     ///< the outlier check after the solve
+  double marginalise_ms = 0;  ///< the oldest keyframe marginalised (prior built)
+  /// Inside ceres::Solve (Ceres's own wall-clock split of it) [ms].
+  double linear_solver_ms = 0, residual_eval_ms = 0, jacobian_eval_ms = 0;
+  [[nodiscard]] double total_ms() const {
+    return build_ms + ceres_ms + outliers_ms + marginalise_ms;
+  }
+};
+
 /// One keyframe as the window left it (diagnosis of issue 14: where the
 /// drift comes from): its state right after the solve it was added in, and
 /// again when it was marginalised (its last estimate), with the solve's
@@ -135,8 +149,9 @@ struct WindowKeyframeLog {
   int residuals = 0, iterations = 0, dropped = 0;
   bool converged = false;  ///< Ceres stopped by a tolerance, not the iteration cap
   double initial_cost = 0, final_cost = 0;
-  int prior_rank = 0;  ///< rank of the marginalisation prior in the solve (0: none)
-  double scale = 0;    ///< metres per VO unit after this keyframe
+  int prior_rank = 0;      ///< rank of the marginalisation prior in the solve (0: none)
+  double scale = 0;        ///< metres per VO unit after this keyframe
+  WindowSolveProfile cpu;  ///< CPU time of this keyframe's solve and marginalisation
 };
 
 /// What the window did along a run.
