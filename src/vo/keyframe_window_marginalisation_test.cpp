@@ -204,13 +204,23 @@ TEST_F(KeyframeWindowMarginalisation, KeepsTheEstimateAndTheInformationOfTheSolv
   const auto [cov_gap, cov_diag] = matrix_gap(got.inverse(), cov_full);
   const int vx = kStates * (kSize - 1) + 6;  // the newest keyframe's v_x
   const double sigma_vx = std::sqrt(cov_full(vx, vx));
+  // The covariance can agree only as well as double rounding of an
+  // information this ill-conditioned allows: a relative change of ~1e-16 in
+  // it (any other summation order of the same residuals) moves the
+  // covariance by up to the condition number times that. The marginalising
+  // code before issue 14's faster reduce() met 1e-6 in one order (5.1e-7)
+  // and missed it when the same residuals were summed in reverse (2.6e-6).
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(expected);
+  const double cond = es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+  const double rounding = 1e-15 * cond;
   std::cout << "  information: relative gap " << info_gap << ", worst diagonal " << info_diag
             << "; covariance: relative gap " << cov_gap << ", worst diagonal " << cov_diag
-            << "; newest sigma(v_x) " << sigma_vx << " m/s\n";
+            << " (condition number " << cond << ", rounding bound " << rounding
+            << "); newest sigma(v_x) " << sigma_vx << " m/s\n";
   EXPECT_LT(info_gap, 1e-6);
   EXPECT_LT(info_diag, 1e-6);
-  EXPECT_LT(cov_gap, 1e-6);
-  EXPECT_LT(cov_diag, 1e-6);
+  EXPECT_LT(cov_gap, rounding);
+  EXPECT_LT(cov_diag, rounding);
 
   // The estimate: the full window's solution is the reduced problem's
   // optimum, so solving again must not move it.

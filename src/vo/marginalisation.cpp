@@ -59,10 +59,32 @@ ReducedSystem reduce(const std::vector<ResidualTerm>& terms, const std::vector<d
       });
     }
   }
-  int m = 0, n = 0;
+  // Removed scalar blocks that share no residual with another removed
+  // scalar (a feature's inverse depth: each bearing term has one) form a
+  // diagonal part of H_mm; they come first and are eliminated one at a time,
+  // so the dense pseudo-inverse is only over the rest (the old keyframe's
+  // states), not over every depth (issue 14: the dense version cost the
+  // window more than its solve).
+  std::map<const double*, int> scalars_in_term;
+  const auto scalar_removed = [&](const ParameterBlock& b) {
+    return b.tangent_size() == 1 && is_removed(b.data);
+  };
+  for (const auto& t : terms) {
+    int count = 0;
+    for (const auto& b : t.blocks) count += scalar_removed(b) ? 1 : 0;
+    for (const auto& b : t.blocks) {
+      if (scalar_removed(b)) scalars_in_term[b.data] = std::max(scalars_in_term[b.data], count);
+    }
+  }
+  const auto single = [&](const ParameterBlock& b) {
+    return scalar_removed(b) && scalars_in_term[b.data] == 1;
+  };
+  std::stable_partition(removed.begin(), removed.end(), single);
+  int m = 0, n = 0, m_single = 0;
   for (const auto& b : removed) {
     column[b.data] = m;
     m += b.tangent_size();
+    if (single(b)) m_single = m;
   }
   for (const auto& b : kept) {
     column[b.data] = m + n;
@@ -71,6 +93,8 @@ ReducedSystem reduce(const std::vector<ResidualTerm>& terms, const std::vector<d
   ReducedSystem out;
   out.kept = kept;
   if (kept.empty()) return out;
+  // H = J^T J accumulated term by term over the term's own blocks (a dense
+  // J over every column made this O(terms * columns^2)).
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + n, m + n);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(m + n);
   for (const auto& t : terms) {
@@ -86,39 +110,68 @@ ReducedSystem reduce(const std::vector<ResidualTerm>& terms, const std::vector<d
     for (auto& a : ambient) jac_ptrs.push_back(a.data());
     APLOOP_CHECK(t.cost->Evaluate(params.data(), r.data(), jac_ptrs.data()),
                  "marginalise: a residual failed to evaluate at the linearisation point");
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, m + n);
-    for (std::size_t k = 0; k < t.blocks.size(); ++k) {
-      J.middleCols(column[t.blocks[k].data], t.blocks[k].tangent_size()) =
-          to_tangent(t.blocks[k], ambient[k]);
-    }
+    double w = 1;
     if (t.loss != nullptr) {
       // First-order robust weighting (Triggs et al.'s correction without the
       // second-order term): an outlier keeps only the information its
       // down-weighted residual has in the solve.
       double rho[3];
       t.loss->Evaluate(r.squaredNorm(), rho);
-      const double w = std::sqrt(std::max(rho[1], 0.0));
-      r *= w;
-      J *= w;
+      w = std::sqrt(std::max(rho[1], 0.0));
     }
-    H.noalias() += J.transpose() * J;
-    g.noalias() += J.transpose() * r;
+    r *= w;
+    // The term's own columns only, then scattered into H and g.
+    std::vector<int> offset;
+    int width = 0;
+    for (const auto& b : t.blocks) {
+      offset.push_back(width);
+      width += b.tangent_size();
+    }
+    Eigen::MatrixXd J(rows, width);
+    for (std::size_t k = 0; k < t.blocks.size(); ++k) {
+      J.middleCols(offset[k], t.blocks[k].tangent_size()) = w * to_tangent(t.blocks[k], ambient[k]);
+    }
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd Jtr = J.transpose() * r;
+    for (std::size_t k = 0; k < t.blocks.size(); ++k) {
+      const int ck = column[t.blocks[k].data], tk = t.blocks[k].tangent_size();
+      g.segment(ck, tk) += Jtr.segment(offset[k], tk);
+      for (std::size_t l = 0; l < t.blocks.size(); ++l) {
+        const int cl = column[t.blocks[l].data], tl = t.blocks[l].tangent_size();
+        H.block(ck, cl, tk, tl) += JtJ.block(offset[k], offset[l], tk, tl);
+      }
+    }
   }
+  // Pseudo-inverses below relative_eps of H_mm's largest diagonal entry are
+  // taken as no information (a depth seen once, say).
+  const double top = m > 0 ? std::max(H.diagonal().head(m).maxCoeff(), 0.0) : 0.0;
+  const auto pseudo_inverse = [&](const Eigen::MatrixXd& A) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (A + A.transpose()));
+    Eigen::VectorXd inv = es.eigenvalues();
+    for (Eigen::Index i = 0; i < inv.size(); ++i) {
+      inv(i) = inv(i) > relative_eps * top && inv(i) > 0 ? 1 / inv(i) : 0;
+    }
+    return Eigen::MatrixXd(es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose());
+  };
+  // Stage 1: the single blocks, each against the rest of the matrix.
+  for (const auto& b : removed) {
+    const int c = column[b.data], ts = b.tangent_size();
+    if (c >= m_single) break;
+    const Eigen::MatrixXd inv = pseudo_inverse(H.block(c, c, ts, ts));
+    const int rest = m + n - m_single;
+    const Eigen::MatrixXd Hrc = H.block(m_single, c, rest, ts);
+    H.bottomRightCorner(rest, rest).noalias() -= Hrc * inv * Hrc.transpose();
+    g.tail(rest).noalias() -= Hrc * (inv * g.segment(c, ts));
+  }
+  // Stage 2: the coupled removed blocks, by one dense pseudo-inverse.
+  const int mc = m - m_single;
   Eigen::MatrixXd Hs = H.bottomRightCorner(n, n);
   Eigen::VectorXd gs = g.tail(n);
-  if (m > 0) {
-    // H_mm can be singular (e.g. a feature depth seen once): a
-    // pseudo-inverse through its eigen decomposition.
-    const Eigen::MatrixXd Hmm = 0.5 * (H.topLeftCorner(m, m) + H.topLeftCorner(m, m).transpose());
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hmm);
-    const double top = std::max(es.eigenvalues().maxCoeff(), 0.0);
-    Eigen::VectorXd inv = es.eigenvalues();
-    for (int i = 0; i < m; ++i) inv(i) = inv(i) > relative_eps * top && inv(i) > 0 ? 1 / inv(i) : 0;
-    const Eigen::MatrixXd Hmm_inv =
-        es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
-    const Eigen::MatrixXd Hkm = H.bottomLeftCorner(n, m);
+  if (mc > 0) {
+    const Eigen::MatrixXd Hmm_inv = pseudo_inverse(H.block(m_single, m_single, mc, mc));
+    const Eigen::MatrixXd Hkm = H.block(m, m_single, n, mc);
     Hs.noalias() -= Hkm * Hmm_inv * Hkm.transpose();
-    gs.noalias() -= Hkm * (Hmm_inv * g.head(m));
+    gs.noalias() -= Hkm * (Hmm_inv * g.segment(m_single, mc));
   }
   out.H = 0.5 * (Hs + Hs.transpose());
   out.b = gs;

@@ -72,7 +72,11 @@ struct ReducedSystem {
 
 /// Linearises `terms` at the current values of their blocks and eliminates
 /// the blocks in `remove` by the Schur complement (H_mm by a pseudo-inverse,
-/// eigenvalues below relative_eps of its largest dropped). The kept blocks
+/// eigenvalues below relative_eps of its largest diagonal entry dropped).
+/// Removed scalars that share no term with another removed scalar (inverse
+/// depths) are eliminated first, one by one; the other removed blocks by one
+/// dense pseudo-inverse (the same Schur complement, at a fraction of the
+/// cost when there are hundreds of depths). The kept blocks
 /// come in `kept_order` first (those the terms touch), then any others in
 /// first-seen order.
 ReducedSystem reduce(const std::vector<ResidualTerm>& terms, const std::vector<double*>& remove,
