@@ -254,6 +254,8 @@ int main(int argc, char** argv) try {
                    "       [--iterations N]  (Levenberg-Marquardt iterations per window solve)\n"
                    "       [--trust-region R]  (its first trust region radius)\n"
                    "       [--accel-walk S]  (the window's accelerometer bias random walk)\n"
+                   "       [--accel-bias-sigma S]  (the window's prior on the first keyframe's\n"
+                   "                                accelerometer bias [m/s^2])\n"
                    "       [--gyro-prior | --no-gyro-prior] [--no-rotation-warp] [--scale-walk S]\n"
                    "       [--assume-hyperbolic]  (run EVO with the best hyperbolic fit of the\n"
                    "                               dataset's camera: the thesis's mismatch)\n"
@@ -278,6 +280,8 @@ int main(int argc, char** argv) try {
       window.size = std::stoi(argv[++i]);
     } else if (a == "--bearing-sigma" && i + 1 < argc) {
       window.bearing_sigma_rad = std::stod(argv[++i]);
+    } else if (a == "--accel-bias-sigma" && i + 1 < argc) {
+      window.accel_bias_sigma = std::stod(argv[++i]);
     } else if (a == "--accel-walk" && i + 1 < argc) {
       window.noise.accel_random_walk = std::stod(argv[++i]);
     } else if (a == "--iterations" && i + 1 < argc) {
