@@ -388,6 +388,7 @@ TableResult run_table(const std::string& wname, const sim::TabletopWorld& world,
       try {
         PerceiveOptions so = po;
         so.sem.noise_scale = noise;
+        so.observe.noise_scale = noise;  // as perceive() does: the views' gate at this noise
         so.observe.use_labels = mode == "labels";
         so.observe.segment = mode == "lccp" ? SegmentMethod::kLccp : SegmentMethod::kEuclidean;
         std::optional<SemResult> run;
@@ -477,6 +478,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-open-gaps", no_open_gaps,
                "SEM without SemOptions::open_gaps (a gap seen through is not a contact)");
   bool speed_only = false;
+  bool keep_unconfirmed = false;
+  app.add_flag("--keep-unconfirmed", keep_unconfirmed,
+               "Fused views without ObserveOptions::drop_unconfirmed (lone contradicted points "
+               "kept)");
   app.add_flag("--speed-only", speed_only, "Only the speed of a 10-object table");
   int jobs = 1;
   app.add_option("--jobs", jobs, "Tables rendered and measured at once (each on one thread)")
@@ -518,6 +523,7 @@ int main(int argc, char** argv) {
     po.cones.span_own_top = !no_span_own_top;
     po.cones.own_back = !no_own_back;
     po.sem.open_gaps = !no_open_gaps;
+    po.observe.drop_unconfirmed = !keep_unconfirmed;
     if (speed_only) worlds.clear();
     std::ofstream dump;
     if (!dump_path.empty()) {

@@ -59,8 +59,15 @@ double table_extent(const std::vector<Eigen::Vector3f>& pts, const Plane& plane)
 /// measure another object's surface within the gate than its own is dropped
 /// (nullopt): lateral noise at an occlusion edge puts one object's depth on
 /// the neighbour's pixel, and ten views pile such points up in the crevice
-/// of a contact. `views[k]` is the fitted view of cloud `of_view[k]` (a
-/// cloud that is not organized has none: its points are kept as measured).
+/// of a contact. A point no other view confirms is dropped when some other
+/// view contradicts it (`drop_unconfirmed`): that view saw through it (its
+/// surface lies behind the point by more than the gate), or the point lies
+/// behind the table or the background there, where no object can be. These
+/// are the single-view noise tails: at twice the sensor's noise a lone
+/// point 10 mm under the table plane made a cup reach lower than the box
+/// beside it, and the box was put on the cup. `views[k]` is the fitted view
+/// of cloud `of_view[k]` (a cloud that is not organized has none: its
+/// points are kept as measured).
 std::vector<std::optional<Eigen::Vector3f>> averaged_over_views(
     const std::vector<Eigen::Vector3f>& all, const std::vector<std::uint32_t>& labels,
     const std::vector<std::pair<std::size_t, std::size_t>>& origin,
@@ -76,20 +83,24 @@ std::vector<std::optional<Eigen::Vector3f>> averaged_over_views(
     const std::ptrdiff_t own = fitted[origin[i].first];
     if (l == 0 || l == table || own < 0) continue;
     Eigen::Vector3d sum = all[i].cast<double>();
-    int same = 1, other = 0;
+    int same = 1, other = 0, contradicted = 0;
     for (std::size_t w = 0; w < views.size(); ++w) {
       if (static_cast<std::ptrdiff_t>(w) == own) continue;
       const auto m = views[w].measure(all[i]);
       if (!m) continue;
       const double gate =
           o.average_sigmas * std::sqrt(2.0) * o.noise_scale * axial_sigma(m->point_depth) + 0.001;
-      if (std::abs(m->surface_depth - m->point_depth) > gate) continue;
+      const double behind = m->point_depth - m->surface_depth;  // > 0: hidden in view w
+      if (std::abs(behind) > gate) {
+        contradicted += behind < 0 || m->label == 0 || m->label == table;
+        continue;
+      }
       if (m->label == l)
         sum += m->surface.cast<double>(), ++same;
       else
         ++other;
     }
-    if (other > same)
+    if (other > same || (o.drop_unconfirmed && same == 1 && contradicted > 0))
       out[i].reset();
     else
       out[i] = (sum / same).cast<float>();
