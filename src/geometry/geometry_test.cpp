@@ -365,5 +365,52 @@ TEST(Geometry, GapSeenThroughIsNotAContact) {
   const SemResult blind = extract_sem(flat, {});
   EXPECT_TRUE(blind.scene.touching(i(blind, "a"), i(blind, "b")));
 }
+
+TEST(Geometry, LonePointUnderTheTableDoesNotMakeASupport) {
+  // A box beside a 15 mm board, touching, both on the table; SEM at twice
+  // the sensor's noise (tau about 21 mm). In one of 3 views (640 x 480, noiseless) one table
+  // pixel just in front of the board carries the board's label and a depth
+  // 12 mm under the table plane: a noise tail at an occlusion edge (lateral
+  // noise gives the pixel the board's label, axial noise the depth; at twice
+  // the noise such points lay up to 12 mm under the plane in geo1). Kept, it
+  // made the board reach lower than the box by more than a voxel, and the
+  // thin-support rule put the box on the board. The other views see the
+  // table in front of that point and no view confirms it, so the fused
+  // views drop it (ObserveOptions::drop_unconfirmed).
+  const Box box{{-0.04, 0, 0.03}, {0.04, 0.04, 0.03}, 2},
+      board{{0.06, 0, 0.0075}, {0.06, 0.04, 0.0075}, 3};
+  auto views = sensor_views({box, board}, 0);
+  Cloud& v0 = views[0];
+  const Eigen::Vector3f eye = v0.viewpoint();
+  std::size_t tail = v0.size();  // the table point nearest the board's front, in front of it
+  for (std::size_t k = 0; k < v0.size(); ++k) {
+    const Eigen::Vector3f& p = v0.points[k];
+    if (v0.labels[k] == testing::kTableLabel && p.x() > 0.04f && p.x() < 0.08f &&
+        p.y() < -0.0405f && (tail == v0.size() || p.y() > v0.points[tail].y()))
+      tail = k;
+  }
+  ASSERT_LT(tail, v0.size());
+  const Eigen::Vector3f ray = v0.points[tail] - eye;  // the table point is at z = 0
+  v0.points[tail] = eye + ray * (1 + 0.012f / eye.z());
+  v0.labels[tail] = 3;
+  ASSERT_NEAR(v0.points[tail].z(), -0.012f, 1e-4f);
+  const LabelTable names = labels({{2, "box"}, {3, "board"}});
+  SemOptions so;
+  so.noise_scale = 2;
+  ObserveOptions oo;
+  oo.noise_scale = 2;
+  const auto support_of_box = [&](const ObserveOptions& o) {
+    const SemResult sem = extract_sem(observe(views, &names, o, "pair.pcd"), so);
+    const auto& s = sem.scene;
+    EXPECT_TRUE(s.touching(*s.find("box"), *s.find("board")));
+    EXPECT_EQ(s.support(*s.find("board")), static_cast<int>(*s.find("table")));
+    return s.name(static_cast<std::size_t>(s.support(*s.find("box"))));
+  };
+  EXPECT_EQ(support_of_box(oo), "table");
+  ObserveOptions kept = oo;
+  kept.drop_unconfirmed = false;
+  EXPECT_EQ(support_of_box(kept), "board");  // as before
+}
+
 }  // namespace
 }  // namespace aploop::geometry
