@@ -267,6 +267,38 @@ struct TableResult {
   std::size_t pairs = 0;
 };
 
+/// CPU ms (this thread, best of `reps`) of observe, SEM and the cones that
+/// perceive() computes (every pair within esec_radius, ours) on `in`.
+struct PhaseCpu {
+  double observe = 1e18, sem = 1e18, cones = 1e18;
+  std::size_t points = 0, objects = 0, pairs = 0;
+};
+PhaseCpu phase_cpu(const SceneInput& in, const PerceiveOptions& po, int reps) {
+  PhaseCpu r;
+  for (const auto& v : in.views) r.points += v.size();
+  for (int rep = 0; rep < reps; ++rep) {
+    CpuClock c;
+    const Observation obs =
+        observe(in.views, in.labels ? &*in.labels : nullptr, po.observe, in.source);
+    r.observe = std::min(r.observe, 1e3 * c.elapsed_seconds());
+    c.restart();
+    const SemResult sem = extract_sem(obs, po.sem);
+    r.sem = std::min(r.sem, 1e3 * c.elapsed_seconds());
+    c.restart();
+    std::size_t pairs = 0;
+    const int n = static_cast<int>(obs.objects.size());
+    for (int a = 0; a < n; ++a)
+      for (int b = kTable; b < n; ++b)
+        if (a != b && within_distance(obs, a, b, po.esec_radius)) {
+          (void)access_cone(obs, a, b, ConeMethod::kFreeSpace, po.cones, sem.supports);
+          ++pairs;
+        }
+    r.cones = std::min(r.cones, 1e3 * c.elapsed_seconds());
+    r.objects = obs.objects.size(), r.pairs = pairs;
+  }
+  return r;
+}
+
 /// Renders one table, computes its cones (both methods, single views and
 /// fused) and its SEM at noise 0, 1, 2; `tmp` is its own scratch folder.
 TableResult run_table(const std::string& wname, const sim::TabletopWorld& world, PerceiveOptions po,
@@ -477,7 +509,9 @@ int main(int argc, char** argv) {
   bool no_open_gaps = false;
   app.add_flag("--no-open-gaps", no_open_gaps,
                "SEM without SemOptions::open_gaps (a gap seen through is not a contact)");
-  bool speed_only = false;
+  bool speed_only = false, speed_scaling = false;
+  app.add_flag("--speed-scaling", speed_scaling,
+               "Only how SEM and cones grow with objects (2-20) and points (one view thinned)");
   bool keep_unconfirmed = false;
   app.add_flag("--keep-unconfirmed", keep_unconfirmed,
                "Fused views without ObserveOptions::drop_unconfirmed (lone contradicted points "
@@ -524,7 +558,7 @@ int main(int argc, char** argv) {
     po.cones.own_back = !no_own_back;
     po.sem.open_gaps = !no_open_gaps;
     po.observe.drop_unconfirmed = !keep_unconfirmed;
-    if (speed_only) worlds.clear();
+    if (speed_only || speed_scaling) worlds.clear();
     std::ofstream dump;
     if (!dump_path.empty()) {
       dump.open(dump_path);
@@ -593,7 +627,7 @@ int main(int argc, char** argv) {
       for (const auto& r : results) std::cout << r.sem_details;
     }
 
-    if (!speed_only && !sem_only) {
+    if (!speed_only && !speed_scaling && !sem_only) {
       std::cout
           << "Access cones, per ordered pair of the thesis-style scenes (10 single views each):\n";
       for (const auto& [key, t] : thesis_pair) {
@@ -634,7 +668,7 @@ int main(int argc, char** argv) {
         }
       }
     }
-    if (!speed_only) {
+    if (!speed_only && !speed_scaling) {
       std::cout << "SEM (10 views fused), touching pairs | supports; all relations of the truth, "
                    "then those among objects some view shows:\n";
       for (const auto& [key, pr] : sem_touch)
@@ -655,6 +689,48 @@ int main(int argc, char** argv) {
     }
 
     if (sem_only) return 0;
+    if (speed_scaling) {
+      // --- how the time grows with objects (random tables of N objects)
+      // and with points (one 10-object view thinned to every k-th point,
+      // which keeps it organized) ---
+      std::cout << "Speed scaling, one 640x480 view, CPU of this thread, best of " << reps << ":\n";
+      const auto row = [&](const std::string& what, const PhaseCpu& c) {
+        std::cout << std::fixed << std::setprecision(1) << "  " << std::left << std::setw(22)
+                  << what << std::right << " points " << c.points << ", objects " << c.objects
+                  << ", cones " << c.pairs << ": observe " << c.observe << " ms, SEM " << c.sem
+                  << " ms, cones " << c.cones << " ms, SEM + cones " << c.sem + c.cones << " ms\n";
+      };
+      for (int n_objects : {2, 5, 10, 15, 20}) {
+        sim::RandomTableOptions ro;
+        ro.min_objects = ro.max_objects = n_objects;
+        const fs::path d = render(sim::random_tabletop_world(seed, ro), 1.0, false, 7,
+                                  tmp / ("scale" + std::to_string(n_objects)));
+        SceneInput in = read_scene_input(d, {});
+        in.views.resize(1);
+        row(std::to_string(n_objects) + " objects", phase_cpu(in, po, reps));
+      }
+      sim::RandomTableOptions ten;
+      ten.min_objects = ten.max_objects = 10;
+      SceneInput in = read_scene_input(
+          render(sim::random_tabletop_world(seed, ten), 1.0, false, 7, tmp / "scale-points"), {});
+      in.views.resize(1);
+      for (int every : {1, 2, 4, 8}) {
+        SceneInput thin = in;
+        Cloud& c = thin.views[0];
+        Cloud t = c;
+        t.points.clear(), t.rgb.clear(), t.labels.clear(), t.pixel.clear();
+        for (std::size_t i = 0; i < c.size(); ++i) {
+          const auto u = c.pixel[i] % static_cast<std::uint32_t>(c.width),
+                     v = c.pixel[i] / static_cast<std::uint32_t>(c.width);
+          if (u % every || v % every) continue;
+          t.points.push_back(c.points[i]), t.rgb.push_back(c.rgb[i]);
+          t.labels.push_back(c.labels[i]), t.pixel.push_back(c.pixel[i]);
+        }
+        c = std::move(t);
+        row("10 objects, 1/" + std::to_string(every * every) + " px", phase_cpu(thin, po, reps));
+      }
+      return 0;
+    }
     // --- speed: a 10-object table, one view, one core ---
     sim::RandomTableOptions ten;
     ten.min_objects = ten.max_objects = 10;
