@@ -727,7 +727,12 @@ int main(int argc, char** argv) {
           t.labels.push_back(c.labels[i]), t.pixel.push_back(c.pixel[i]);
         }
         c = std::move(t);
-        row("10 objects, 1/" + std::to_string(every * every) + " px", phase_cpu(thin, po, reps));
+        const std::string what = "10 objects, 1/" + std::to_string(every * every) + " px";
+        try {
+          row(what, phase_cpu(thin, po, reps));
+        } catch (const Error& e) {  // too thin for some object: say so, keep the rows above
+          std::cout << "  " << what << ": refused (" << e.what() << ")\n";
+        }
       }
       return 0;
     }
