@@ -60,10 +60,11 @@ double table_extent(const std::vector<Eigen::Vector3f>& pts, const Plane& plane)
 /// (nullopt): lateral noise at an occlusion edge puts one object's depth on
 /// the neighbour's pixel, and ten views pile such points up in the crevice
 /// of a contact. A point no other view confirms is dropped when some other
-/// view contradicts it (`drop_unconfirmed`): that view saw through it (its
-/// surface lies behind the point by more than the gate), or the point lies
-/// behind the table or the background there, where no object can be. These
-/// are the single-view noise tails: at twice the sensor's noise a lone
+/// view sees the table or the background in front of it by more than the
+/// gate (`drop_unconfirmed`): it lies under the table, where no object can
+/// be. (Dropping also the points another view sees through cost geo2's
+/// big box -> ball fused cone its strict success.) These are single-view
+/// noise tails: at twice the sensor's noise a lone
 /// point 10 mm under the table plane made a cup reach lower than the box
 /// beside it, and the box was put on the cup. `views[k]` is the fitted view
 /// of cloud `of_view[k]` (a cloud that is not organized has none: its
@@ -92,7 +93,7 @@ std::vector<std::optional<Eigen::Vector3f>> averaged_over_views(
           o.average_sigmas * std::sqrt(2.0) * o.noise_scale * axial_sigma(m->point_depth) + 0.001;
       const double behind = m->point_depth - m->surface_depth;  // > 0: hidden in view w
       if (std::abs(behind) > gate) {
-        contradicted += behind < 0 || m->label == 0 || m->label == table;
+        contradicted += behind > 0 && (m->label == 0 || m->label == table);
         continue;
       }
       if (m->label == l)

@@ -66,8 +66,8 @@ struct ObserveOptions {
   bool average_views = true;
   double average_sigmas = 3.0;
   /// With average_views: a point no other view confirms is dropped when
-  /// another view saw through it or sees the table or background in front
-  /// of it beyond the gate (a lone noise tail, e.g. under the table plane).
+  /// another view sees the table or background in front of it beyond the
+  /// gate (a lone noise tail under the table plane).
   bool drop_unconfirmed = true;
   /// Multiplier of the sensor's axial noise sigma_z (sensor_noise.hpp); 0:
   /// noiseless input. perceive() sets it from SemOptions::noise_scale.
