@@ -1063,10 +1063,12 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   const Eigen::Vector3d plane = T_obj * split.plane_point;
   const Eigen::Vector3d stroke_plane = plane + options.cut_offset * n;
   const BodyExtent oe = body_extent(obj);
-  const Eigen::Vector3d oc = T_obj * oe.center_body;
   const Eigen::Vector3d oh = T_obj.linear().cwiseAbs() * oe.half;
-  const double top = oc.z() + oh.z();
-  const double bottom = oc.z() - oh.z();
+  // Heights per shape, as the grasp's: the box around the body-frame extent,
+  // turned, put a cucumber rolled on the board 3 mm below its true bottom,
+  // so the edge, stopped by the board, never came within 2 mm of that
+  // bottom and a full stroke did not split it.
+  const auto [bottom, top] = vertical_span(obj, T_obj);
   const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(n);
   const double width = oh.cwiseProduct(across.cwiseAbs()).sum();
 
