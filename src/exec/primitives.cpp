@@ -297,36 +297,44 @@ BodyExtent body_extent(const PhysicsBody& body) {
 
 namespace {
 
-// The lowest and highest world z of a body at pose T, shape by shape: a
-// tilted capsule is its axis's height plus its radius, not the box around
-// its body-frame extent turned (a cucumber leaning on the board's edge,
-// 11° up, came out 9 mm lower than it is, and the fingers went down into
-// the table).
-std::pair<double, double> vertical_span(const PhysicsBody& body, const Eigen::Isometry3d& T) {
+// The lowest and highest coordinate along the world unit direction `d` of
+// a body at pose T, shape by shape: a tilted capsule is its axis's
+// coordinate plus its radius, not the box around its body-frame extent
+// turned (a cucumber leaning on the board's edge, 11° up, came out 9 mm
+// lower than it is, and the fingers went down into the table).
+std::pair<double, double> span_along(const PhysicsBody& body, const Eigen::Isometry3d& T,
+                                     const Eigen::Vector3d& d) {
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
   for (const auto& s : body.shapes) {
     const Eigen::Isometry3d Ts = T * s.T_body_shape;
-    const double axis_z = std::abs(Ts.linear()(2, 2));
+    const Eigen::Vector3d d_shape = Ts.linear().transpose() * d;
+    const double along_axis = std::abs(d_shape.z());
     double h = 0.0;
     switch (s.kind) {
       case ShapeKind::box:
-        h = Ts.linear().row(2).cwiseAbs().dot(s.size);
+        h = d_shape.cwiseAbs().dot(s.size);
         break;
       case ShapeKind::sphere:
         h = s.size.x();
         break;
       case ShapeKind::cylinder:
-        h = axis_z * s.size.y() + s.size.x() * std::sqrt(std::max(0.0, 1.0 - axis_z * axis_z));
+        h = along_axis * s.size.y() +
+            s.size.x() * std::sqrt(std::max(0.0, 1.0 - along_axis * along_axis));
         break;
       case ShapeKind::capsule:
-        h = axis_z * s.size.y() + s.size.x();
+        h = along_axis * s.size.y() + s.size.x();
         break;
     }
-    lo = std::min(lo, Ts.translation().z() - h);
-    hi = std::max(hi, Ts.translation().z() + h);
+    const double c = d.dot(Ts.translation());
+    lo = std::min(lo, c - h);
+    hi = std::max(hi, c + h);
   }
   return {lo, hi};
+}
+
+std::pair<double, double> vertical_span(const PhysicsBody& body, const Eigen::Isometry3d& T) {
+  return span_along(body, T, Eigen::Vector3d::UnitZ());
 }
 
 // What a grasp from above leaves behind: how wide the fingers were opened
@@ -1062,15 +1070,19 @@ PrimitiveResult cut(PhysicsWorld& world, std::string_view object, std::string_vi
   n = n.norm() > 1e-6 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d plane = T_obj * split.plane_point;
   const Eigen::Vector3d stroke_plane = plane + options.cut_offset * n;
-  const BodyExtent oe = body_extent(obj);
-  const Eigen::Vector3d oh = T_obj.linear().cwiseAbs() * oe.half;
   // Heights per shape, as the grasp's: the box around the body-frame extent,
   // turned, put a cucumber rolled on the board 3 mm below its true bottom,
   // so the edge, stopped by the board, never came within 2 mm of that
   // bottom and a full stroke did not split it.
   const auto [bottom, top] = vertical_span(obj, T_obj);
   const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(n);
-  const double width = oh.cwiseProduct(across.cwiseAbs()).sum();
+  // The stroke's half-length across, per shape too, from the plane point:
+  // the turned box of a cucumber re-placed 5° off and rolled on its axis
+  // came out 4.5 cm wide for a 2 cm radius, and the start and the lift out
+  // of the stroke's far end were beyond the arm's reach in every way.
+  const auto [across_lo, across_hi] = span_along(obj, T_obj, across);
+  const double width =
+      std::max(across_hi - across.dot(stroke_plane), across.dot(stroke_plane) - across_lo);
 
   // Turn the hand about the vertical so the blade's normal lies along n.
   Eigen::Vector3d nb = T_world_knife.linear() * T_knife_blade.linear().col(thin);
