@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "aploop/core/error.hpp"
 #include "aploop/exec/holder_slot.hpp"
@@ -218,11 +219,21 @@ struct CutRun {
   Eigen::Vector3d knife_start;
 };
 
-CutRun run_cut(const PrimitiveOptions& options = {}) {
+CutRun run_cut(const PrimitiveOptions& options = {},
+               const std::optional<Eigen::Isometry3d>& T_world_cucumber = std::nullopt) {
   const sim::TabletopWorld w = sim::load_tabletop_world("scenario4");
   CutRun run;
-  run.world =
-      std::make_unique<PhysicsWorld>(scenario_bodies("scenario4", true), physics_options(w));
+  std::vector<PhysicsBody> bodies = scenario_bodies("scenario4", true);
+  if (T_world_cucumber) {
+    // On the board, where the green apple stood: the apple goes to the
+    // cucumber's place on the table, as the kitchen plan moves it.
+    for (auto& b : bodies) {
+      if (b.name == "cucumber") b.T_world_body = *T_world_cucumber;
+      if (b.name == "green apple")
+        b.T_world_body.translation() = Eigen::Vector3d(-0.25, -0.1, 0.035);
+    }
+  }
+  run.world = std::make_unique<PhysicsWorld>(std::move(bodies), physics_options(w));
   run.world->step(0.3);
   run.knife_start = run.world->pose("knife").translation();
   run.result = cut(*run.world, "cucumber", "knife", options);
@@ -259,6 +270,25 @@ TEST(Primitives, CutSeparatesTheHalvesIntoThePlannersPiece) {
   EXPECT_LT(tip.z(), 0.003);
   EXPECT_TRUE(run.result.ok()) << run.result.message;
   EXPECT_EQ(scene.support(*scene.find("knife")), static_cast<int>(*scene.find("holder")));
+}
+
+// Scenario 4, slip seed 3: the cucumber slipped, was pushed off the table's
+// spot and set on the board again, 5° turned and rolled 19° about its own
+// axis (the pose logged at that run's cut). The turned body-frame box made
+// it 3 cm wider across the stroke than its 2 cm radius (none of the cut's
+// eight ways reached the stroke's start or the lift out of its end) and
+// its bottom 5 mm lower than it is (the board stopped the edge short of it,
+// and a full stroke did not split it; push seeds 7 and 20).
+TEST(Primitives, CutSplitsACucumberTurnedAndRolledOnTheBoard) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() =
+      Eigen::Quaterniond(0.704979, -0.118627, 0.697084, -0.054822).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.04739, -0.09957, 0.04187);
+  const CutRun run = run_cut({}, T);
+  EXPECT_TRUE(run.result.ok()) << to_string(run.result.status) << ": " << run.result.message;
+  EXPECT_TRUE(run.result.stroked);
+  EXPECT_TRUE(run.result.separated);
+  EXPECT_TRUE(run.world->separated("cucumber"));
 }
 
 TEST(Primitives, CutThatMissesLeavesTheObjectWhole) {
