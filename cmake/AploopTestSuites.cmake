@@ -17,6 +17,7 @@
 # Inputs (-D): EXE, MODULE, OUT (the ctest file), WORKDIR, ALONE (a regex, may
 # be empty), EMULATOR (a ;-list, may be empty), TIMEOUT (seconds for listing).
 cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/AploopWriteIfChanged.cmake)
 
 execute_process(COMMAND ${EMULATOR} "${EXE}" --gtest_list_tests
                 WORKING_DIRECTORY "${WORKDIR}"
@@ -98,11 +99,4 @@ endforeach()
 list(JOIN names "\" \"" names_joined)
 string(APPEND content "set(aploop_${MODULE}_tests_TESTS \"${names_joined}\")\n")
 
-# Written only when it changes, so ctest and a rebuild see a stable file.
-if(EXISTS "${OUT}")
-  file(READ "${OUT}" old)
-  if(old STREQUAL content)
-    return()
-  endif()
-endif()
-file(WRITE "${OUT}" "${content}")
+aploop_write_if_changed("${OUT}" "${content}")
