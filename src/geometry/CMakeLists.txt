@@ -12,6 +12,10 @@ aploop_module(geometry
           access_cone.cpp access_thesis.cpp access_free_space.cpp perception.cpp
           pictures.cpp
   TESTS cloud_io_test.cpp geometry_test.cpp point_index_test.cpp voxels_test.cpp
+  # The known-geometry scenes take 2-10 s each under ASan: one entry per test
+  # so that a parallel ctest spreads them (as one suite they ran 79 s, last
+  # and alone, in a fresh CI run).
+  ALONE "^Geometry\\."
   DEPS aploop::core aploop::sim aploop::sec Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json OpenCV::imgproc ${APLOOP_GEOMETRY_PCL})
 target_include_directories(aploop_geometry SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
