@@ -52,6 +52,9 @@ connections:
   - {from: epf.denoised, to: evo.image, policy: latest}
   - {from: evo.motion, to: ekf.evo, policy: fifo, capacity: 8}
   - {from: ekf.state, to: controller.state, policy: latest}
+  # The touch-down back to the EKF (motors off; gated motions on the floor
+  # are no divergence): the one intended loop.
+  - {from: controller.landed, to: ekf.landed, policy: latest, feedback: true}
   - {from: controller.wrench, to: mixer.wrench, policy: latest}
   - {from: battery_monitor.battery, to: mixer.battery, policy: latest}
   - {from: mixer.throttle, to: motor_out.throttle, policy: latest}

@@ -22,10 +22,10 @@ set(ROBOT_DEVICE_TESTS mpu6050_test.cpp pca9685_test.cpp gpio_devices_test.cpp s
 # Control: PID, the cascaded quadrotor controller, the quad-X mixer.
 set(ROBOT_CONTROL_SOURCES pid.cpp quad_mixer.cpp quad_controller.cpp pose_imu_filter.cpp evo_ekf.cpp sim_flight.cpp
     sim_vehicle.cpp control_nodes.cpp wheel_odometry.cpp waypoint_follower.cpp
-    sim_ground_vehicle.cpp wheel_nodes.cpp flight_supervisor.cpp flight_metrics.cpp
+    sim_ground_vehicle.cpp wheel_nodes.cpp flight_supervisor.cpp land_detector.cpp flight_metrics.cpp
     imu_loss_observer.cpp)
 set(ROBOT_CONTROL_TESTS pid_test.cpp quad_control_test.cpp wheel_control_test.cpp evo_ekf_test.cpp
-    fault_flight_test.cpp)
+    fault_flight_test.cpp land_detector_test.cpp)
 
 aploop_module(robot
   SOURCES ${ROBOT_GRAPH_SOURCES} ${ROBOT_DEVICE_SOURCES} ${ROBOT_SIM_SOURCES}

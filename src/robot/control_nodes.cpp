@@ -107,6 +107,26 @@ void EvoEkfNode::step(StepContext& ctx) {
         publish_vision_only(state, estimate, m->value.t, *T);
     return;
   }
+  if (!landed_ && filter_.ready() && landed.take_latest()) {
+    landed_ = true;
+    held_ = filter_.state();
+    held_.v_world.setZero();
+    held_.w_body.setZero();
+  }
+  if (landed_) {
+    // Down, motors off: the robot stands on the floor, so the estimate is
+    // held there at zero velocity (what nothing flies on any more) instead
+    // of integrating the floor's stop against EVO's view of the skid.
+    while (evo.take()) ++after_landing_;
+    if (!any) return;
+    held_.t = filter_.state().t;
+    state.publish(filter_.vision_stamp(), held_);
+    Pose T = Pose::Identity();
+    T.linear() = held_.q_world_body.toRotationMatrix();
+    T.translation() = held_.p_world;
+    estimate.publish(held_.t, T);
+    return;
+  }
   bool vision = false;
   while (auto m = evo.take()) {
     vision = true;
@@ -159,10 +179,12 @@ ImuLossObserverOptions observer_for(const QuadControllerOptions& c) {
 ControllerNode::ControllerNode(std::string name, NodeOptions options,
                                QuadControllerOptions controller,
                                std::shared_ptr<const sim::FlightTrajectory> path,
-                               FlightSupervisorOptions supervisor, double imu_timeout_s)
+                               FlightSupervisorOptions supervisor, double imu_timeout_s,
+                               LandDetectorOptions land)
     : Node(std::move(name), options),
       controller_(controller),
       supervisor_(supervisor),
+      land_(*path, land),
       observer_(observer_for(controller)),
       imu_timeout_s_(imu_timeout_s),
       vision_timeout_s_(supervisor.fix_timeout_s),
@@ -253,8 +275,17 @@ void ControllerNode::step(StepContext& ctx) {
   // Vision still corrects the observer: a pose within the supervisor's fix
   // timeout (the same freshness the mission flies on).
   const bool vision_fresh = imu_lost_ && vision_ && now - vision_->stamp <= vision_timeout_s_;
-  const ControlOutput c =
-      supervisor_.control(controller_, sp, estimate, fix_stamp, now, dt, vision_fresh);
+  // Down at the mission's end (not during a safe landing, which stops its
+  // motors itself): motors off from then on.
+  const bool was_landed = land_.landed();
+  if (!supervisor_.landing() && land_.update(now - start_, estimate) && !was_landed) {
+    landed.publish(now, now - start_);
+    APLOOP_LOG(info, name() + ": touched down at mission time " + fault_seconds(now - start_) +
+                         " s: motors off");
+  }
+  const ControlOutput c = land_.landed() ? ControlOutput{}
+                                         : supervisor_.control(controller_, sp, estimate, fix_stamp,
+                                                               now, dt, vision_fresh);
   if (supervisor_.landing() && !landing_reported_) {
     landing_reported_ = true;
     if (!imu_lost_)

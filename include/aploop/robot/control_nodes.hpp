@@ -15,6 +15,7 @@
 #include "aploop/robot/evo_ekf.hpp"
 #include "aploop/robot/flight_supervisor.hpp"
 #include "aploop/robot/imu_loss_observer.hpp"
+#include "aploop/robot/land_detector.hpp"
 #include "aploop/robot/pose_imu_filter.hpp"
 #include "aploop/robot/quad_controller.hpp"
 #include "aploop/robot/quad_mixer.hpp"
@@ -94,15 +95,26 @@ class EvoEkfNode final : public Node {
   void step(StepContext& ctx) override;
   Input<ImuReading>& imu = add_input<ImuReading>("imu");
   Input<EvoMeasurement>& evo = add_input<EvoMeasurement>("evo");
+  /// The controller's touch-down (its `landed` output, a feedback edge):
+  /// from then on the robot stands with its motors off, and the estimate is
+  /// held where it was at zero velocity (the IMU's time still advancing it,
+  /// so the controller does not see an IMU loss); EVO's results are not
+  /// fused, so the floor's stop of a skid, felt by the IMU but barely seen
+  /// by EVO, cannot gate them into a "divergence".
+  Input<double>& landed = add_input<double>("landed");
   Output<EstimatedState>& state = add_output<EstimatedState>("state");
   Output<Pose>& estimate = add_output<Pose>("estimate");
   [[nodiscard]] const EvoEkf& filter() const { return filter_; }
+  [[nodiscard]] bool told_landed() const { return landed_; }
+  [[nodiscard]] long after_landing() const { return after_landing_; }
 
  private:
   EvoEkf filter_;
   double imu_timeout_s_, last_imu_ = -1.0;
   std::string last_problem_;
-  bool diverged_reported_ = false;
+  bool diverged_reported_ = false, landed_ = false;
+  EstimatedState held_;     ///< The estimate at the touch-down (zero velocity).
+  long after_landing_ = 0;  ///< EVO results after the touch-down (not fused).
 };
 
 /// The cascaded controller at its rate, following `path` (the mission; in
@@ -119,11 +131,17 @@ class EvoEkfNode final : public Node {
 /// IMU, brought to the present by replaying the commands sent since, then
 /// driven by its own commands and corrected by the vision poses. The
 /// supervisor hovers and lands on it; reported as a handled fault.
+///
+/// The mission's own landing (LandDetector on the path, when it ends on the
+/// ground): once down, the motors stop (zero output from then on) and the
+/// landing's mission time goes out once on `landed` (for the estimator);
+/// logged, not a fault.
 class ControllerNode final : public Node {
  public:
   ControllerNode(std::string name, NodeOptions options, QuadControllerOptions controller,
                  std::shared_ptr<const sim::FlightTrajectory> path,
-                 FlightSupervisorOptions supervisor = {}, double imu_timeout_s = 0.1);
+                 FlightSupervisorOptions supervisor = {}, double imu_timeout_s = 0.1,
+                 LandDetectorOptions land = {});
   [[nodiscard]] std::string kind() const override { return "quad_controller"; }
   void step(StepContext& ctx) override;
   Input<EstimatedState>& in = add_input<EstimatedState>("state");
@@ -131,13 +149,17 @@ class ControllerNode final : public Node {
   /// The path setpoint it flies to, at a quarter of its rate (the intended
   /// path of the run, on the controller's own time base).
   Output<Pose>& setpoint = add_output<Pose>("setpoint");
+  /// Once, at the mission's touch-down: its mission time [s].
+  Output<double>& landed = add_output<double>("landed");
   [[nodiscard]] bool imu_lost() const { return imu_lost_; }
+  [[nodiscard]] const LandDetector& land_detector() const { return land_; }
   [[nodiscard]] const ImuLossObserver& observer() const { return observer_; }
 
  private:
   void start_observer(double now);
   QuadController controller_;
   FlightSupervisor supervisor_;
+  LandDetector land_;
   ImuLossObserver observer_;
   double imu_timeout_s_, vision_timeout_s_;
   bool landing_reported_ = false, halt_reported_ = false, imu_lost_ = false;
