@@ -87,6 +87,9 @@ EvoEkfNode::EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filt
 
 void EvoEkfNode::step(StepContext& ctx) {
   const double now = ctx.clock.now();
+  // Read on every step, whatever follows: a reactive node that leaves a
+  // message queued keeps a lockstep clock from advancing (Graph::idle).
+  const bool told_landed = landed.take_latest().has_value();
   // The IMU first: a vision measurement is older than the samples queued
   // with it, and the replay needs them in the buffer.
   bool any = false;
@@ -107,7 +110,7 @@ void EvoEkfNode::step(StepContext& ctx) {
         publish_vision_only(state, estimate, m->value.t, *T);
     return;
   }
-  if (!landed_ && filter_.ready() && landed.take_latest()) {
+  if (told_landed && !landed_ && filter_.ready()) {
     landed_ = true;
     held_ = filter_.state();
     held_.v_world.setZero();
