@@ -1218,12 +1218,18 @@ PushGeometry push_geometry(const PhysicsWorld& world, const std::string& name,
   // cucumber lying on its side (long axis z horizontal) had its "bottom"
   // 8 cm below the table, and the fork went down into the board or the
   // table behind it.
-  const Eigen::Vector3d half_world = T_world_object.linear().cwiseAbs() * extent.half;
   const auto [bottom, top] = vertical_span(body, T_world_object);
   g.top = top;
-  // Half the object's width along d (its box turned into the world), plus the
-  // finger's half-thickness and a gap to descend in.
-  const double reach_back = half_world.cwiseProduct(d.cwiseAbs()).sum() + 0.012 + 0.02;
+  // Half the object's width along d, plus the finger's half-thickness and a
+  // gap to descend in. Widths per shape, from the centre (as the heights):
+  // the box of an apple turned by a first push came out up to 2.2 times its
+  // radius across, so the re-planned push opened the fork 5.2 cm per finger
+  // around a 4 cm apple, which passed between the fingers (scenario 1).
+  const auto half_along = [&](const Eigen::Vector3d& u) {
+    const auto [lo, hi] = span_along(body, T_world_object, u);
+    return std::max(hi - u.dot(center), u.dot(center) - lo);
+  };
+  const double reach_back = half_along(d) + 0.012 + 0.02;
   // Fingers across the push direction, so their broad faces push.
   g.R = hand_down(std::atan2(d.y(), d.x()));
   g.start = center - reach_back * d;
@@ -1232,7 +1238,7 @@ PushGeometry push_geometry(const PhysicsWorld& world, const std::string& name,
   // object between two contacts: a single fingertip lets a round object
   // slip sideways off it and miss what it is pushed toward.
   const Eigen::Vector3d across(-d.y(), d.x(), 0.0);
-  const double half_across = half_world.cwiseProduct(across.cwiseAbs()).sum();
+  const double half_across = half_along(across);
   g.opening = std::min(world.options().finger_range, 0.6 * half_across);
   return g;
 }
