@@ -114,6 +114,29 @@ TEST(Primitives, PushTogetherMakesTheCubesTouch) {
   EXPECT_LT((world.pose("b").translation() - pb).norm(), 0.01);
 }
 
+// A first push rolls an apple, and its body frame turns with it. The box
+// around its body-frame extent, turned, is up to sqrt(3) times its radius
+// across: the re-planned push of scenario 1 (seeds 1, 6, 10) opened the fork
+// wider than the apple, which passed between the fingers untouched.
+TEST(Primitives, PushTogetherMovesARolledAppleIntoTheCube) {
+  PhysicsBody apple;
+  apple.name = "apple";
+  apple.mass = 0.2;
+  apple.shapes = {{ShapeKind::sphere, {0.04, 0.0, 0.0}, Eigen::Isometry3d::Identity()}};
+  apple.T_world_body.linear() = Eigen::Quaterniond::FromTwoVectors(
+                                    Eigen::Vector3d(1, 1, 1).normalized(), Eigen::Vector3d::UnitX())
+                                    .toRotationMatrix();
+  apple.T_world_body.translation() = Eigen::Vector3d(0.5, -0.15, 0.04);
+  PhysicsWorld world({table(), apple, light_box("b", {0.04, 0.04, 0.03}, {0.55, 0.15, 0.03})});
+  world.step(0.2);
+  const Eigen::Vector3d pa = world.pose("apple").translation();
+  Eigen::Vector3d d = world.pose("b").translation() - pa;
+  d.z() = 0.0;
+  const PrimitiveResult r = push(world, "apple", d.normalized(), d.norm() - 0.06, {}, "b");
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  EXPECT_GT((world.pose("apple").translation() - pa).norm(), 0.1);
+}
+
 TEST(Primitives, PushThatCannotReachIsAMissedContact) {
   PhysicsWorld world(two_cubes());
   world.step(0.2);
