@@ -23,6 +23,10 @@ constexpr double kControlPeriod = 0.01;        // servo targets are updated at 1
 constexpr double kFingerLength = 0.12;         // tool point to palm [m]
 constexpr double kCollisionDistance = 0.0005;  // closer than this is touching for the watch [m]
 constexpr double kRampLength = 0.02;  // straight lines speed up and slow down over this [m]
+// A push toward a touch goes at full speed up to this short of the expected
+// touch, then creeps at this fraction of the push speed [m, 1].
+constexpr double kPushStandOff = 0.03;
+constexpr double kCreepFraction = 0.25;
 
 bool touching(const std::vector<ContactPair>& contacts, std::string_view a, std::string_view b) {
   return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
@@ -1299,21 +1303,41 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
   }
   m.line_move(pose_of(R, {start.x(), start.y(), push_z}), "the descent behind '" + name + "'");
   const Eigen::Vector3d end = start + (distance + 0.02) * d;
+  // How close the two must come for the push to stop [m]; set per phase.
+  double touch_at = 0.0;
   if (!until.empty()) {
     const std::string other(until);
     // Stopped at a real touch, not at the first listing within MuJoCo's
     // 4 mm margin: two box faces left ~1 mm apart inside the margin blew
     // apart a few tenths of a second later (MuJoCo 2.2 reported them 6 cm
     // deep in each other and shot the lighter one 6 cm away).
-    m.stop_when([name, other](const std::vector<ContactPair>& contacts) {
+    m.stop_when([name, other, &touch_at](const std::vector<ContactPair>& contacts) {
       return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
         return ((c.a == name && c.b == other) || (c.a == other && c.b == name)) &&
-               c.distance < kCollisionDistance;
+               c.distance <= touch_at;
       });
     });
+    // Up to a stand-off before the expected touch at full speed, then a
+    // creep: stopped at the touch from full speed, the fork ran on and shoved
+    // what it pushed against 4 mm on (scenario 1's pedestal, off the green
+    // apple it stood against: apart to the simulator, touching to the
+    // camera). The touch is expected at `distance` along the line (the
+    // fork's 2 cm gap to the object, then the object's way), the end 2 cm on.
+    // A touch already at full speed stops only at zero distance: stopped
+    // 0.45 mm apart, the cube in PushTogetherMakesTheCubesTouch was shot
+    // 6 cm off. Creeping, the watch's touching distance: stopped at zero,
+    // scenario 1's red apple came to rest just off the pedestal, which the
+    // camera saw as apart.
+    const double creep_from = std::max(0.0, distance - kPushStandOff);
+    const Eigen::Vector3d near = start + creep_from * d;
+    m.line_move(pose_of(R, {near.x(), near.y(), push_z}), "the push of '" + name + "'",
+                options.push_speed);
+    touch_at = kCollisionDistance;
   }
-  m.line_move(pose_of(R, {end.x(), end.y(), push_z}), "the push of '" + name + "'",
-              options.push_speed);
+  if (!m.stopped()) {
+    m.line_move(pose_of(R, {end.x(), end.y(), push_z}), "the push of '" + name + "'",
+                until.empty() ? options.push_speed : kCreepFraction * options.push_speed);
+  }
   if (!until.empty() && !m.failed() && !m.stopped()) {
     m.fail(PrimitiveStatus::missed_contact, "'" + name + "' was pushed " + format_number(distance) +
                                                 " m without touching '" + std::string(until) + "'");
