@@ -23,6 +23,10 @@ constexpr double kControlPeriod = 0.01;        // servo targets are updated at 1
 constexpr double kFingerLength = 0.12;         // tool point to palm [m]
 constexpr double kCollisionDistance = 0.0005;  // closer than this is touching for the watch [m]
 constexpr double kRampLength = 0.02;  // straight lines speed up and slow down over this [m]
+// A push toward a touch goes at full speed up to this short of the expected
+// touch, then creeps at this fraction of the push speed [m, 1].
+constexpr double kPushStandOff = 0.03;
+constexpr double kCreepFraction = 0.25;
 
 bool touching(const std::vector<ContactPair>& contacts, std::string_view a, std::string_view b) {
   return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
@@ -1218,12 +1222,18 @@ PushGeometry push_geometry(const PhysicsWorld& world, const std::string& name,
   // cucumber lying on its side (long axis z horizontal) had its "bottom"
   // 8 cm below the table, and the fork went down into the board or the
   // table behind it.
-  const Eigen::Vector3d half_world = T_world_object.linear().cwiseAbs() * extent.half;
   const auto [bottom, top] = vertical_span(body, T_world_object);
   g.top = top;
-  // Half the object's width along d (its box turned into the world), plus the
-  // finger's half-thickness and a gap to descend in.
-  const double reach_back = half_world.cwiseProduct(d.cwiseAbs()).sum() + 0.012 + 0.02;
+  // Half the object's width along d, plus the finger's half-thickness and a
+  // gap to descend in. Widths per shape, from the centre (as the heights):
+  // the box of an apple turned by a first push came out up to 2.2 times its
+  // radius across, so the re-planned push opened the fork 5.2 cm per finger
+  // around a 4 cm apple, which passed between the fingers (scenario 1).
+  const auto half_along = [&](const Eigen::Vector3d& u) {
+    const auto [lo, hi] = span_along(body, T_world_object, u);
+    return std::max(hi - u.dot(center), u.dot(center) - lo);
+  };
+  const double reach_back = half_along(d) + 0.012 + 0.02;
   // Fingers across the push direction, so their broad faces push.
   g.R = hand_down(std::atan2(d.y(), d.x()));
   g.start = center - reach_back * d;
@@ -1232,7 +1242,7 @@ PushGeometry push_geometry(const PhysicsWorld& world, const std::string& name,
   // object between two contacts: a single fingertip lets a round object
   // slip sideways off it and miss what it is pushed toward.
   const Eigen::Vector3d across(-d.y(), d.x(), 0.0);
-  const double half_across = half_world.cwiseProduct(across.cwiseAbs()).sum();
+  const double half_across = half_along(across);
   g.opening = std::min(world.options().finger_range, 0.6 * half_across);
   return g;
 }
@@ -1293,21 +1303,41 @@ PrimitiveResult push(PhysicsWorld& world, std::string_view object, const Eigen::
   }
   m.line_move(pose_of(R, {start.x(), start.y(), push_z}), "the descent behind '" + name + "'");
   const Eigen::Vector3d end = start + (distance + 0.02) * d;
+  // How close the two must come for the push to stop [m]; set per phase.
+  double touch_at = 0.0;
   if (!until.empty()) {
     const std::string other(until);
     // Stopped at a real touch, not at the first listing within MuJoCo's
     // 4 mm margin: two box faces left ~1 mm apart inside the margin blew
     // apart a few tenths of a second later (MuJoCo 2.2 reported them 6 cm
     // deep in each other and shot the lighter one 6 cm away).
-    m.stop_when([name, other](const std::vector<ContactPair>& contacts) {
+    m.stop_when([name, other, &touch_at](const std::vector<ContactPair>& contacts) {
       return std::any_of(contacts.begin(), contacts.end(), [&](const ContactPair& c) {
         return ((c.a == name && c.b == other) || (c.a == other && c.b == name)) &&
-               c.distance < kCollisionDistance;
+               c.distance <= touch_at;
       });
     });
+    // Up to a stand-off before the expected touch at full speed, then a
+    // creep: stopped at the touch from full speed, the fork ran on and shoved
+    // what it pushed against 4 mm on (scenario 1's pedestal, off the green
+    // apple it stood against: apart to the simulator, touching to the
+    // camera). The touch is expected at `distance` along the line (the
+    // fork's 2 cm gap to the object, then the object's way), the end 2 cm on.
+    // A touch already at full speed stops only at zero distance: stopped
+    // 0.45 mm apart, the cube in PushTogetherMakesTheCubesTouch was shot
+    // 6 cm off. Creeping, the watch's touching distance: stopped at zero,
+    // scenario 1's red apple came to rest just off the pedestal, which the
+    // camera saw as apart.
+    const double creep_from = std::max(0.0, distance - kPushStandOff);
+    const Eigen::Vector3d near = start + creep_from * d;
+    m.line_move(pose_of(R, {near.x(), near.y(), push_z}), "the push of '" + name + "'",
+                options.push_speed);
+    touch_at = kCollisionDistance;
   }
-  m.line_move(pose_of(R, {end.x(), end.y(), push_z}), "the push of '" + name + "'",
-              options.push_speed);
+  if (!m.stopped()) {
+    m.line_move(pose_of(R, {end.x(), end.y(), push_z}), "the push of '" + name + "'",
+                until.empty() ? options.push_speed : kCreepFraction * options.push_speed);
+  }
   if (!until.empty() && !m.failed() && !m.stopped()) {
     m.fail(PrimitiveStatus::missed_contact, "'" + name + "' was pushed " + format_number(distance) +
                                                 " m without touching '" + std::string(until) + "'");
