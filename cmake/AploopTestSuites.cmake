@@ -61,6 +61,17 @@ quoted(label_q "${MODULE}")
 
 set(content "# Written by cmake/AploopTestSuites.cmake from ${EXE} --gtest_list_tests.\n")
 set(names "")
+# One ctest entry: `name` runs the tests `filter` selects; gtest's skip line
+# marks it skipped (SKIP_REGULAR_EXPRESSION) or failed (FAIL_REGULAR_EXPRESSION).
+macro(add_entry name filter on_skip)
+  quoted(name_q "${name}")
+  quoted(filter_q "--gtest_filter=${filter}")
+  string(APPEND content
+         "add_test(${name_q} ${emulator_args}${exe_q} ${filter_q})\n"
+         "set_tests_properties(${name_q} PROPERTIES WORKING_DIRECTORY ${dir_q} LABELS ${label_q}"
+         " ${on_skip} [==[\\[  SKIPPED \\]]==])\n")
+  list(APPEND names "${name}")
+endmacro()
 foreach(suite IN LISTS suites)
   set(alone "")
   foreach(test IN LISTS tests_${suite})
@@ -69,13 +80,7 @@ foreach(suite IN LISTS suites)
     endif()
   endforeach()
   foreach(test IN LISTS alone)
-    quoted(name_q "${MODULE}.${suite}.${test}")
-    quoted(filter_q "--gtest_filter=${suite}.${test}")
-    string(APPEND content
-           "add_test(${name_q} ${emulator_args}${exe_q} ${filter_q})\n"
-           "set_tests_properties(${name_q} PROPERTIES WORKING_DIRECTORY ${dir_q} LABELS ${label_q}"
-           " SKIP_REGULAR_EXPRESSION [==[\\[  SKIPPED \\]]==])\n")
-    list(APPEND names "${MODULE}.${suite}.${test}")
+    add_entry("${MODULE}.${suite}.${test}" "${suite}.${test}" SKIP_REGULAR_EXPRESSION)
   endforeach()
   list(LENGTH alone n_alone)
   list(LENGTH tests_${suite} n_all)
@@ -88,13 +93,7 @@ foreach(suite IN LISTS suites)
     list(JOIN alone ":" excluded)
     string(APPEND filter ":-${excluded}")
   endif()
-  quoted(name_q "${MODULE}.${suite}")
-  quoted(filter_q "--gtest_filter=${filter}")
-  string(APPEND content
-         "add_test(${name_q} ${emulator_args}${exe_q} ${filter_q})\n"
-         "set_tests_properties(${name_q} PROPERTIES WORKING_DIRECTORY ${dir_q} LABELS ${label_q}"
-         " FAIL_REGULAR_EXPRESSION [==[\\[  SKIPPED \\]]==])\n")
-  list(APPEND names "${MODULE}.${suite}")
+  add_entry("${MODULE}.${suite}" "${filter}" FAIL_REGULAR_EXPRESSION)
 endforeach()
 list(JOIN names "\" \"" names_joined)
 string(APPEND content "set(aploop_${MODULE}_tests_TESTS \"${names_joined}\")\n")
