@@ -23,6 +23,22 @@ void publish_vision_only(Output<EstimatedState>& state, Output<Pose>& estimate, 
   estimate.publish(t, T);
 }
 
+// An estimated state's pose, T_world_body.
+Pose pose_of(const EstimatedState& e) {
+  Pose T = Pose::Identity();
+  T.linear() = e.q_world_body.toRotationMatrix();
+  T.translation() = e.p_world;
+  return T;
+}
+
+// The filter's state on both outputs: the state stamped with the fix it
+// rests on, the pose at the state's own time.
+void publish_state(Output<EstimatedState>& state, Output<Pose>& estimate, double fix_stamp,
+                   const EstimatedState& e) {
+  state.publish(fix_stamp, e);
+  estimate.publish(e.t, pose_of(e));
+}
+
 }  // namespace
 
 VehicleNode::VehicleNode(std::string name, NodeOptions options, std::shared_ptr<SimVehicle> vehicle)
@@ -71,11 +87,7 @@ void EstimatorNode::step(StepContext& ctx) {
     last_imu_ = now;
   }
   if (!any || !has_fix_) return;
-  state.publish(fix_stamp_, filter_.state());
-  Pose T = Pose::Identity();
-  T.linear() = filter_.state().q_world_body.toRotationMatrix();
-  T.translation() = filter_.state().p_world;
-  estimate.publish(filter_.state().t, T);
+  publish_state(state, estimate, fix_stamp_, filter_.state());
 }
 
 EvoEkfNode::EvoEkfNode(std::string name, NodeOptions options, EvoEkfOptions filter,
@@ -123,11 +135,7 @@ void EvoEkfNode::step(StepContext& ctx) {
     while (evo.take()) ++after_landing_;
     if (!any) return;
     held_.t = filter_.state().t;
-    state.publish(filter_.vision_stamp(), held_);
-    Pose T = Pose::Identity();
-    T.linear() = held_.q_world_body.toRotationMatrix();
-    T.translation() = held_.p_world;
-    estimate.publish(held_.t, T);
+    publish_state(state, estimate, filter_.vision_stamp(), held_);
     return;
   }
   bool vision = false;
@@ -152,12 +160,7 @@ void EvoEkfNode::step(StepContext& ctx) {
   // to its newest sample), not with the next IMU sample: that waited up to
   // one IMU period (5 ms at 200 Hz) of the exposure -> motor latency.
   if ((!any && !vision) || !filter_.ready()) return;
-  const EstimatedState e = filter_.state();
-  state.publish(filter_.vision_stamp(), e);
-  Pose T = Pose::Identity();
-  T.linear() = e.q_world_body.toRotationMatrix();
-  T.translation() = e.p_world;
-  estimate.publish(e.t, T);
+  publish_state(state, estimate, filter_.vision_stamp(), filter_.state());
 }
 
 EvoEkfNode::~EvoEkfNode() {
@@ -251,10 +254,7 @@ void ControllerNode::step(StepContext& ctx) {
     observer_.predict(held, now);
     if (vision_pending_) {
       const EstimatedState& v = vision_->value;
-      Pose T = Pose::Identity();
-      T.linear() = v.q_world_body.toRotationMatrix();
-      T.translation() = v.p_world;
-      observer_.correct(v.t, T);
+      observer_.correct(v.t, pose_of(v));
       vision_pending_ = false;
     }
   }
